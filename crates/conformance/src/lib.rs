@@ -1,0 +1,530 @@
+//! # shapeplan-conformance
+//!
+//! The checks every [`ShapeAcceleratedSystem`] must pass, as a kit a new system gets for
+//! free: one line, `shapeplan_conformance::conformance_tests!(MySystem::default());`, in the
+//! system crate's tests expands to one `#[test]` per check.
+//!
+//! - `M` symmetric positive definite at random shapes;
+//! - `M`, `C q̇`, `G` unchanged when `q_x`, `q̇_x` change (the shape-accelerated property), and
+//!   `G` zero in the `q_x` rows (Eq. 5);
+//! - the engine's equations of motion equal an independent energy-based derivation
+//!   ([`lagrange`]);
+//! - Theorem 1: with `q̈_x = Γ(q_s, q̇_s, q̈_s)` the unactuated rows vanish (checked on the
+//!   independent derivation);
+//! - Eq. 6 blocks ([`UnactuatedRows`](shapeplan_core::UnactuatedRows)) consistent with `M` and Γ;
+//! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
+//! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
+//!   for random valid contributions; K⁰_qx's output minimises ‖W⁻¹ q_s‖ among all solutions;
+//! - passive energy conservation over 2 s (RK4, 1 kHz), relative drift < 1e-6.
+//!
+//! Random cases come from proptest with a deterministic generator, so CI is reproducible and
+//! a failure prints the (shrunk) case.
+//!
+//! ```
+//! use nalgebra::{SVector, Vector3, Matrix3};
+//! use shapeplan_core::*;
+//! # #[derive(Clone, Debug)] struct P;
+//! # impl ParameterSet for P {
+//! #   const SYSTEM: &'static str = "pendulum-cart"; const SPECS: &'static [ParamSpec] = &[];
+//! #   const PRESETS: &'static [&'static str] = &["default"]; const DEFAULT_PRESET: &'static str = "default";
+//! #   fn preset(_: &str) -> Result<Self, ModelError> { Ok(P) }
+//! #   fn get(&self, _: &str) -> Option<f64> { None } fn slot(&mut self, _: &str) -> Option<&mut f64> { None } }
+//! struct CartPole(P);
+//! impl Mechanism<2> for CartPole {
+//!     fn gravity(&self) -> f64 { 9.81 }
+//!     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
+//!         let cart = Vector3::new(q[0], S::zero(), S::zero());
+//!         visit(Body::Point { mass: 1.0, position: cart });
+//!         let r = rot_y(q[1]);
+//!         visit(Body::Rigid { mass: 1.0, inertia: Matrix3::from_diagonal_element(0.01),
+//!             position: cart + r * Vector3::new(S::zero(), S::zero(), lit(0.5)), rotation: r });
+//!     }
+//! }
+//! impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
+//!     type Params = P;
+//!     fn name(&self) -> &'static str { "pendulum-cart" }
+//!     fn coordinates(&self) -> [Coordinate; 2] {
+//!         [Coordinate { name: "x", unit: "m", role: Role::Position },
+//!          Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape }]
+//!     }
+//!     fn shape_sets(&self) -> &'static [ShapeSet] {
+//!         &[ShapeSet { name: "body", indices: &[0], actuated: false }]
+//!     }
+//!     fn params(&self) -> &P { &self.0 }
+//! }
+//! let settings = shapeplan_conformance::Settings { cases: 8, ..Default::default() };
+//! for (name, outcome) in shapeplan_conformance::check_all(&CartPole(P), &settings) {
+//!     assert!(outcome.is_ok(), "{name}: {outcome:?}");
+//! }
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod lagrange;
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use shapeplan_core::{Contributions, ShapeAcceleratedSystem, engine, lift};
+
+/// Ranges and sizes of the checks.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Random cases per property. Default 64.
+    pub cases: u32,
+    /// Shape angles are drawn from ±this, rad. Default 0.35 (20°).
+    pub shape_range: f64,
+    /// Velocities from ±this, rad/s. Default 1.
+    pub rate_range: f64,
+    /// Accelerations from ±this, rad/s². Default 2.
+    pub accel_range: f64,
+    /// Relative tolerance for agreement of two exact derivations. Default 1e-9.
+    pub tolerance: f64,
+    /// Passive-motion duration for the energy check, s. Default 2.
+    pub energy_duration: f64,
+    /// RK4 step for the energy check, s. Default 1e-3.
+    pub energy_dt: f64,
+    /// Initial states for the energy check. Default 4.
+    pub energy_cases: u32,
+    /// Largest relative energy drift accepted. Default 1e-6.
+    pub energy_drift: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            cases: 64,
+            shape_range: 0.35,
+            rate_range: 1.0,
+            accel_range: 2.0,
+            tolerance: 1e-9,
+            energy_duration: 2.0,
+            energy_dt: 1e-3,
+            energy_cases: 4,
+            energy_drift: 1e-6,
+        }
+    }
+}
+
+/// Outcome of one check: `Err` carries a readable account of the failing case.
+pub type CheckResult = Result<(), String>;
+
+fn runner(cases: u32) -> TestRunner {
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    )
+}
+
+fn vector<const K: usize>(range: f64) -> impl Strategy<Value = SVector<f64, K>> {
+    proptest::collection::vec(-range..range, K).prop_map(|v| SVector::from_column_slice(&v))
+}
+
+fn run<T: std::fmt::Debug>(
+    cases: u32,
+    strategy: impl Strategy<Value = T>,
+    test: impl Fn(T) -> Result<(), TestCaseError>,
+) -> CheckResult {
+    runner(cases)
+        .run(&strategy, test)
+        .map_err(|e| e.to_string())
+}
+
+fn close(a: f64, b: f64, scale: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * scale.max(1.0)
+}
+
+fn max_abs<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 {
+    m.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// `M(q)` symmetric and positive definite at random configurations (random `q_x` too).
+pub fn check_mass_matrix<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    run(s.cases, vector::<N>(s.shape_range), |q| {
+        let m = sys.mass_matrix(&q);
+        let scale = max_abs(&m);
+        prop_assert!(
+            max_abs(&(m - m.transpose())) <= s.tolerance * scale,
+            "M not symmetric at q = {q:?}: {m}"
+        );
+        let eig = DMatrix::from_column_slice(N, N, m.as_slice()).symmetric_eigen();
+        let min = eig.eigenvalues.min();
+        prop_assert!(min > 1e-12 * scale, "M not positive definite at q = {q:?}: eigenvalues {:?}", eig.eigenvalues);
+        Ok(())
+    })
+}
+
+/// `M`, `C q̇`, `G` do not change with `q_x`, `q̇_x`; `G` is zero in the `q_x` rows (Eq. 5).
+pub fn check_position_independence<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<N>(s.shape_range),
+        vector::<N>(s.rate_range),
+        vector::<NX>(50.0),
+        vector::<NX>(5.0),
+    );
+    run(s.cases, strat, |(q, qd, dx, dxd)| {
+        let mut q2 = q;
+        let mut qd2 = qd;
+        for i in 0..NX {
+            q2[i] += dx[i];
+            qd2[i] += dxd[i];
+        }
+        let (m1, m2) = (sys.mass_matrix(&q), sys.mass_matrix(&q2));
+        let (c1, c2) = (sys.coriolis(&q, &qd), sys.coriolis(&q2, &qd2));
+        let (g1, g2) = (sys.gravity_forces(&q), sys.gravity_forces(&q2));
+        let scale = max_abs(&m1) + max_abs(&c1) + max_abs(&g1);
+        prop_assert!(max_abs(&(m1 - m2)) <= s.tolerance * scale, "M depends on q_x: {m1} vs {m2}");
+        prop_assert!(max_abs(&(c1 - c2)) <= s.tolerance * scale, "C q̇ depends on q_x or q̇_x: {c1} vs {c2}");
+        prop_assert!(max_abs(&(g1 - g2)) <= s.tolerance * scale, "G depends on q_x: {g1} vs {g2}");
+        for i in 0..NX {
+            prop_assert!(g1[i].abs() <= s.tolerance * scale, "G[{i}] = {} ≠ 0 (a q_x row, Eq. 5)", g1[i]);
+        }
+        Ok(())
+    })
+}
+
+/// The engine's `M q̈ + C q̇ + G` equals the energy-based derivation of [`lagrange`].
+pub fn check_against_lagrange<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<N>(s.shape_range),
+        vector::<N>(s.rate_range),
+        vector::<N>(s.accel_range),
+    );
+    run(s.cases, strat, |(q, qd, qdd)| {
+        let ours = sys.residual(&q, &qd, &qdd);
+        let reference = lagrange::residual(sys, &q, &qd, &qdd);
+        let scale = max_abs(&reference) + max_abs(&sys.mass_matrix(&q));
+        for i in 0..N {
+            prop_assert!(
+                close(ours[i], reference[i], scale, s.tolerance),
+                "row {i}: engine {} vs Lagrange {} at q = {q:?}, q̇ = {qd:?}, q̈ = {qdd:?}",
+                ours[i],
+                reference[i]
+            );
+        }
+        Ok(())
+    })
+}
+
+/// Theorem 1: the unactuated rows of the full equations of motion (independent derivation)
+/// vanish when `q̈_x = Γ(q_s, q̇_s, q̈_s)`.
+pub fn check_theorem1<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<NS>(s.shape_range),
+        vector::<NS>(s.rate_range),
+        vector::<NS>(s.accel_range),
+        vector::<NX>(10.0),
+    );
+    run(s.cases, strat, |(qs, qsd, qsdd, qx)| {
+        let g = sys
+            .gamma(&qs, &qsd, &qsdd)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let mut q: SVector<f64, N> = lift::<f64, NX, NS, N>(&qs);
+        let mut qd: SVector<f64, N> = lift::<f64, NX, NS, N>(&qsd);
+        let mut qdd: SVector<f64, N> = lift::<f64, NX, NS, N>(&qsdd);
+        for i in 0..NX {
+            q[i] = qx[i];
+            qd[i] = -qx[i] * 0.3;
+            qdd[i] = g[i];
+        }
+        let r = lagrange::residual(sys, &q, &qd, &qdd);
+        let scale = max_abs(&sys.mass_matrix(&q)) * (1.0 + max_abs(&qdd)) + max_abs(&sys.gravity_forces(&q));
+        for i in N - NX..N {
+            prop_assert!(
+                r[i].abs() <= s.tolerance * scale,
+                "unactuated row {i} = {} ≠ 0 with q̈_x = Γ = {g:?} at q_s = {qs:?}",
+                r[i]
+            );
+        }
+        Ok(())
+    })
+}
+
+/// The Eq. 6 blocks agree with `M`, `C q̇`, `G` and with Γ.
+pub fn check_unactuated_rows<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<NS>(s.shape_range),
+        vector::<NS>(s.rate_range),
+        vector::<NS>(s.accel_range),
+    );
+    run(s.cases, strat, |(qs, qsd, qsdd)| {
+        let rows = sys.unactuated_rows(&qs, &qsd);
+        let q = lift::<f64, NX, NS, N>(&qs);
+        let qd = lift::<f64, NX, NS, N>(&qsd);
+        let m = sys.mass_matrix(&q);
+        let c = sys.coriolis(&q, &qd);
+        let g = sys.gravity_forces(&q);
+        let scale = max_abs(&m) + max_abs(&c) + max_abs(&g);
+        let su = N - NX;
+        for r in 0..NX {
+            for k in 0..NX {
+                prop_assert!(close(rows.m_sux[(r, k)], m[(su + r, k)], scale, s.tolerance));
+            }
+            for k in 0..NS {
+                prop_assert!(close(rows.m_sus[(r, k)], m[(su + r, NX + k)], scale, s.tolerance));
+            }
+            prop_assert!(close(rows.c_su[r], c[su + r], scale, s.tolerance));
+            prop_assert!(close(rows.g_su[r], g[su + r], scale, s.tolerance));
+        }
+        let gamma = sys
+            .gamma(&qs, &qsd, &qsdd)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let phi = rows.m_sux * gamma + rows.m_sus * qsdd + rows.c_su + rows.g_su;
+        prop_assert!(max_abs(&phi) <= s.tolerance * scale * (1.0 + max_abs(&gamma)), "Φ = {phi:?} ≠ 0 (Eq. 7)");
+        Ok(())
+    })
+}
+
+/// K⁰_qs by automatic differentiation equals central finite differences of Γ' at the origin.
+pub fn check_k0_qs<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let k0 = sys.k0_qs().map_err(|e| e.to_string())?;
+    let h = 1e-6;
+    let scale = max_abs(&k0);
+    for j in 0..NS {
+        let mut e = SVector::<f64, NS>::zeros();
+        e[j] = h;
+        let gp = sys.gamma_static(&e).map_err(|e| e.to_string())?;
+        let gm = sys.gamma_static(&-e).map_err(|e| e.to_string())?;
+        let fd = (gp - gm) / (2.0 * h);
+        for i in 0..NX {
+            if (fd[i] - k0[(i, j)]).abs() > 1e-6 * scale {
+                return Err(format!(
+                    "K0_qs[{i},{j}] = {} by AD but {} by finite differences",
+                    k0[(i, j)],
+                    fd[i]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Theorem 2 and the weighted pseudo-inverse (Eqs. 19, 24).
+pub fn check_theorem2<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let k0 = sys.k0_qs().map_err(|e| e.to_string())?;
+    let k0d = DMatrix::from_column_slice(NX, NS, k0.as_slice());
+    let sv = k0d.clone().svd(false, false).singular_values;
+    let rank = sv.iter().filter(|&&x| x > 1e-10 * sv.max()).count();
+    if rank != NX {
+        return Err(format!("K0_qs has rank {rank}, expected n_x = {NX}: {k0}"));
+    }
+    if NS == NX && k0d.clone().try_inverse().is_none() {
+        return Err(format!("square K0_qs is not invertible: {k0}"));
+    }
+    let sets = sys.shape_sets();
+    let strat = (
+        proptest::collection::vec(0.05..1.0f64, sets.len()),
+        vector::<NX>(2.0),
+        vector::<NS>(1.0),
+    );
+    run(s.cases, strat, |(raw, a, z)| {
+        let total: f64 = raw.iter().sum();
+        let c = Contributions::new(sets.iter().zip(&raw).map(|(set, r)| (set.name, r / total)));
+        let k = sys.k0_qx(&c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let id = k0 * k;
+        prop_assert!(
+            max_abs(&(id - SMatrix::<f64, NX, NX>::identity())) <= 1e-10,
+            "K0_qs K0_qx = {id} ≠ I for contributions {c:?}"
+        );
+        // Minimum weighted norm: any other solution q* + n, K0 n = 0, has a larger ‖W⁻¹ q‖.
+        let w = sys.weight_matrix(&c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let winv = w.try_inverse().ok_or_else(|| TestCaseError::fail("W singular"))?;
+        let qstar = k * a;
+        let pinv = DMatrix::from_column_slice(NX, NS, k0.as_slice())
+            .pseudo_inverse(1e-12)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let proj = DMatrix::identity(NS, NS) - &pinv * &k0d;
+        let n = SVector::<f64, NS>::from_column_slice((proj * DMatrix::from_column_slice(NS, 1, z.as_slice())).as_slice());
+        prop_assert!(max_abs(&(k0 * n)) <= 1e-10, "null-space vector not in the null space");
+        let best = (winv * qstar).norm();
+        let other = (winv * (qstar + n)).norm();
+        prop_assert!(other >= best * (1.0 - 1e-12), "‖W⁻¹(q*+n)‖ = {other} < ‖W⁻¹q*‖ = {best}");
+        Ok(())
+    })
+}
+
+/// Passive motion (no input) from random leaning states conserves `T + V` (independent
+/// energy functions) to [`Settings::energy_drift`] under RK4 on the engine's dynamics.
+pub fn check_energy<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (vector::<N>(s.shape_range), vector::<N>(0.5));
+    run(s.energy_cases, strat, |(q0, qd0)| {
+        let drift = energy_drift(sys, &q0, &qd0, s.energy_duration, s.energy_dt)
+            .map_err(TestCaseError::fail)?;
+        prop_assert!(drift < s.energy_drift, "relative energy drift {drift:e} from q0 = {q0:?}");
+        Ok(())
+    })
+}
+
+/// Passive forward dynamics `q̈ = −M⁻¹ (C q̇ + G)`.
+pub fn passive_acceleration<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+) -> Result<SVector<f64, N>, String>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let (m, h) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
+    engine::solve(&m, &(-h)).ok_or_else(|| format!("M singular at q = {q:?}"))
+}
+
+/// Largest `|E(t) − E(0)| / max(|E(0)|, max T)` over a passive RK4 run of `duration` s.
+pub fn energy_drift<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    q0: &SVector<f64, N>,
+    qd0: &SVector<f64, N>,
+    duration: f64,
+    dt: f64,
+) -> Result<f64, String>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let f = |q: &SVector<f64, N>, v: &SVector<f64, N>| passive_acceleration(sys, q, v);
+    let (mut q, mut v) = (*q0, *qd0);
+    let e0 = lagrange::energy(sys, &q, &v);
+    let mut worst: f64 = 0.0;
+    let mut t_max: f64 = lagrange::kinetic_energy(sys, &q, &v);
+    let steps = (duration / dt).round() as usize;
+    for _ in 0..steps {
+        let a1 = f(&q, &v)?;
+        let (q2, v2) = (q + v * (dt / 2.0), v + a1 * (dt / 2.0));
+        let a2 = f(&q2, &v2)?;
+        let (q3, v3) = (q + v2 * (dt / 2.0), v + a2 * (dt / 2.0));
+        let a3 = f(&q3, &v3)?;
+        let (q4, v4) = (q + v3 * dt, v + a3 * dt);
+        let a4 = f(&q4, &v4)?;
+        q += (v + v2 * 2.0 + v3 * 2.0 + v4) * (dt / 6.0);
+        v += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (dt / 6.0);
+        worst = worst.max((lagrange::energy(sys, &q, &v) - e0).abs());
+        t_max = t_max.max(lagrange::kinetic_energy(sys, &q, &v));
+    }
+    Ok(worst / e0.abs().max(t_max).max(f64::MIN_POSITIVE))
+}
+
+/// Runs every check; `(name, outcome)` in a fixed order.
+pub fn check_all<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> Vec<(&'static str, CheckResult)>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    vec![
+        ("mass_matrix", check_mass_matrix(sys, s)),
+        ("position_independence", check_position_independence(sys, s)),
+        ("against_lagrange", check_against_lagrange(sys, s)),
+        ("theorem1", check_theorem1(sys, s)),
+        ("unactuated_rows", check_unactuated_rows(sys, s)),
+        ("k0_qs", check_k0_qs(sys)),
+        ("theorem2", check_theorem2(sys, s)),
+        ("energy", check_energy(sys, s)),
+    ]
+}
+
+/// Panics with the failure text (for `#[test]` functions).
+pub fn assert_ok(name: &str, outcome: CheckResult) {
+    if let Err(e) = outcome {
+        panic!("conformance check `{name}` failed: {e}");
+    }
+}
+
+/// Expands to a module `conformance` with one `#[test]` per check, for the system built by
+/// `$make` (an expression, evaluated in each test).
+#[macro_export]
+macro_rules! conformance_tests {
+    ($make:expr) => {
+        mod conformance {
+            #[allow(unused_imports)]
+            use super::*;
+            fn settings() -> $crate::Settings {
+                $crate::Settings::default()
+            }
+            #[test]
+            fn mass_matrix_symmetric_positive_definite() {
+                $crate::assert_ok("mass_matrix", $crate::check_mass_matrix(&$make, &settings()));
+            }
+            #[test]
+            fn dynamics_independent_of_position() {
+                $crate::assert_ok(
+                    "position_independence",
+                    $crate::check_position_independence(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn engine_matches_energy_based_lagrangian() {
+                $crate::assert_ok("against_lagrange", $crate::check_against_lagrange(&$make, &settings()));
+            }
+            #[test]
+            fn theorem1_unactuated_rows_vanish_under_gamma() {
+                $crate::assert_ok("theorem1", $crate::check_theorem1(&$make, &settings()));
+            }
+            #[test]
+            fn unactuated_row_blocks_consistent() {
+                $crate::assert_ok("unactuated_rows", $crate::check_unactuated_rows(&$make, &settings()));
+            }
+            #[test]
+            fn k0_qs_matches_finite_differences() {
+                $crate::assert_ok("k0_qs", $crate::check_k0_qs(&$make));
+            }
+            #[test]
+            fn theorem2_weighted_pseudo_inverse() {
+                $crate::assert_ok("theorem2", $crate::check_theorem2(&$make, &settings()));
+            }
+            #[test]
+            fn passive_energy_conserved() {
+                $crate::assert_ok("energy", $crate::check_energy(&$make, &settings()));
+            }
+        }
+    };
+}

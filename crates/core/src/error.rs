@@ -1,0 +1,133 @@
+//! Typed errors of the core.
+
+use thiserror::Error;
+
+/// What can go wrong when a model is built or queried with user input.
+///
+/// Every variant names the offending field and says why it was refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// A vector has the wrong number of entries.
+    #[error("{field}: expected {expected} values, got {got}")]
+    WrongLength {
+        /// Which input.
+        field: String,
+        /// How many entries the system needs.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
+    /// A number is NaN or infinite.
+    #[error("{field}: value {value} is not finite")]
+    NonFinite {
+        /// Which input.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A parameter name the system does not have.
+    #[error("unknown parameter `{name}` for {system}; allowed: {allowed}")]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+        /// The system.
+        system: String,
+        /// The names allowed, comma-separated.
+        allowed: String,
+    },
+    /// A parameter value physics forbids.
+    #[error("parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// A preset name the system does not have.
+    #[error("unknown preset `{name}` for {system}; allowed: {allowed}")]
+    UnknownPreset {
+        /// The name given.
+        name: String,
+        /// The system.
+        system: String,
+        /// The presets allowed, comma-separated.
+        allowed: String,
+    },
+    /// A contribution names a shape set the system does not have.
+    #[error("contributions: unknown shape set `{name}`; allowed: {allowed}")]
+    UnknownShapeSet {
+        /// The name given.
+        name: String,
+        /// The shape sets of the system, comma-separated.
+        allowed: String,
+    },
+    /// A shape set is given twice.
+    #[error("contributions: shape set `{name}` is given more than once")]
+    DuplicateShapeSet {
+        /// The repeated name.
+        name: String,
+    },
+    /// A contribution ratio is negative.
+    #[error("contributions: ratio for `{set}` is {value}; ratios must be >= 0")]
+    NegativeContribution {
+        /// The shape set.
+        set: String,
+        /// The value given.
+        value: f64,
+    },
+    /// Contribution ratios do not sum to one.
+    #[error("contributions: ratios sum to {sum}, they must sum to 1")]
+    ContributionSum {
+        /// The sum of the ratios given.
+        sum: f64,
+    },
+    /// The weighted linearisation cannot reach every direction of the position space.
+    #[error("contributions: K0_qs*W has rank {rank} < {needed}; {reason}")]
+    RankDeficient {
+        /// Numerical rank found.
+        rank: usize,
+        /// Rank needed (n_x).
+        needed: usize,
+        /// Why (which sets carry weight).
+        reason: String,
+    },
+    /// `M_sux` is singular, so Γ (Eq. 9) is not defined at this shape.
+    #[error("M_sux is singular at q_s = {at:?}: Γ (Eq. 9) is undefined there")]
+    SingularMsux {
+        /// The shape configuration (real parts).
+        at: Vec<f64>,
+    },
+    /// A textual input could not be parsed.
+    #[error("{field}: {reason}")]
+    Parse {
+        /// Which input.
+        field: String,
+        /// What was wrong.
+        reason: String,
+    },
+}
+
+/// Checks that every entry of `values` is finite, naming `field` and the index otherwise.
+pub fn check_finite(field: &str, values: &[f64]) -> Result<(), ModelError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(ModelError::NonFinite {
+            field: format!("{field}[{i}]"),
+            value: values[i],
+        }),
+    }
+}
+
+/// Checks the length of `values`, then that each entry is finite.
+pub fn check_vector(field: &str, values: &[f64], expected: usize) -> Result<(), ModelError> {
+    if values.len() != expected {
+        return Err(ModelError::WrongLength {
+            field: field.to_string(),
+            expected,
+            got: values.len(),
+        });
+    }
+    check_finite(field, values)
+}

@@ -1,0 +1,218 @@
+//! The [`ShapeAcceleratedSystem`] trait: the paper's quantities for any system.
+
+use crate::contributions::{self, Contributions};
+use crate::engine::{self, Mechanism};
+use crate::error::ModelError;
+use crate::params::ParameterSet;
+use crate::scalar::{Scalar, re};
+use nalgebra::{Const, DMatrix, SMatrix, SVector, U1};
+use num_dual::DualVec;
+
+/// The role of a generalised coordinate in the partition `q = [q_x, q_sa, q_su]` (Sec. III-B).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A position variable `q_x` (actuated; absent from `M`).
+    Position,
+    /// An actuated shape variable `q_sa` (e.g. an arm joint).
+    ActuatedShape,
+    /// An unactuated shape variable `q_su` (e.g. a body lean angle).
+    UnactuatedShape,
+}
+
+/// A generalised coordinate: its name (as in the paper), unit and role.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Coordinate {
+    /// Name, e.g. `theta_x`, `phi_y`, `alpha_lx`.
+    pub name: &'static str,
+    /// Unit, e.g. `rad`, `m`.
+    pub unit: &'static str,
+    /// Where the coordinate sits in the partition.
+    pub role: Role,
+}
+
+/// A shape set (Sec. III-B): `n_x` shape variables that can independently accelerate every
+/// position variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShapeSet {
+    /// Name used for contributions, e.g. `body`, `left-arm`, `right-arm`.
+    pub name: &'static str,
+    /// Indices into the shape vector `q_s` (not into `q`).
+    pub indices: &'static [usize],
+    /// Whether the set is actuated (arms) or not (the body).
+    pub actuated: bool,
+}
+
+/// The unactuated rows of the equations of motion (Eq. 6) at `(q_s, q̇_s)`:
+/// `M_sux q̈_x + M_sus q̈_s + c_su + G_su = 0`.
+#[derive(Clone, Copy, Debug)]
+pub struct UnactuatedRows<S, const NX: usize, const NS: usize> {
+    /// `M_sux` (n_x × n_x), invertible near the origin for shape-accelerated systems (Eq. 8).
+    pub m_sux: SMatrix<S, NX, NX>,
+    /// `[M_susa  M_susu]` (n_x × n_s): columns follow `q_s = [q_sa, q_su]`.
+    pub m_sus: SMatrix<S, NX, NS>,
+    /// Velocity terms `C_susa q̇_sa + C_susu q̇_su`.
+    pub c_su: SVector<S, NX>,
+    /// Gravity terms `G_su`.
+    pub g_su: SVector<S, NX>,
+}
+
+/// `q = [0, q_s]`: the shape with the position variables at zero (the dynamics do not depend
+/// on `q_x`, Sec. III-B).
+#[inline]
+pub fn lift<S: Scalar, const NX: usize, const NS: usize, const N: usize>(
+    qs: &SVector<S, NS>,
+) -> SVector<S, N> {
+    join::<S, NX, NS, N>(&SVector::zeros(), qs)
+}
+
+/// Builds `q = [q_x, q_s]`.
+#[inline]
+pub fn join<S: Scalar, const NX: usize, const NS: usize, const N: usize>(
+    qx: &SVector<S, NX>,
+    qs: &SVector<S, NS>,
+) -> SVector<S, N> {
+    const { assert!(NX + NS == N, "n_x + n_s must equal n") };
+    SVector::from_fn(|i, _| if i < NX { qx[i] } else { qs[i - NX] })
+}
+
+/// A shape-accelerated balancing system (Sec. III-B) with `n_x = NX` position variables,
+/// `n_s = NS` shape variables and `n = N = NX + NS` coordinates ordered `q = [q_x, q_sa, q_su]`,
+/// with `n_su = n_x`.
+///
+/// Implementors describe their bodies once ([`Mechanism`]); every quantity of the paper is
+/// derived from that description by the provided methods. All physics methods are generic
+/// over the [`Scalar`], so they run on `f64` and give exact derivatives on dual numbers.
+pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usize>:
+    Mechanism<N>
+{
+    /// The system's parameter set.
+    type Params: ParameterSet;
+
+    /// Machine name, e.g. `ballbot-arms`.
+    fn name(&self) -> &'static str;
+
+    /// The coordinates in the order of `q`.
+    fn coordinates(&self) -> [Coordinate; N];
+
+    /// The shape sets; together they cover every shape variable once.
+    fn shape_sets(&self) -> &'static [ShapeSet];
+
+    /// The parameters in use.
+    fn params(&self) -> &Self::Params;
+
+    /// Mass/inertia matrix `M(q)` (Eqs. 2, 3). Depends on `q_s` only.
+    fn mass_matrix<S: Scalar>(&self, q: &SVector<S, N>) -> SMatrix<S, N, N> {
+        engine::mass_matrix(self, q)
+    }
+
+    /// Velocity terms `C(q, q̇) q̇` (Eq. 4).
+    fn coriolis<S: Scalar>(&self, q: &SVector<S, N>, qd: &SVector<S, N>) -> SVector<S, N> {
+        let z = SVector::zeros();
+        engine::residual(self, q, qd, &z) - engine::residual(self, q, &z, &z)
+    }
+
+    /// Gravity terms `G(q)` (Eq. 5).
+    fn gravity_forces<S: Scalar>(&self, q: &SVector<S, N>) -> SVector<S, N> {
+        let z = SVector::zeros();
+        engine::residual(self, q, &z, &z)
+    }
+
+    /// Left-hand side of Eq. 2: `M q̈ + C q̇ + G`, equal to the generalised forces `B τ`.
+    fn residual<S: Scalar>(
+        &self,
+        q: &SVector<S, N>,
+        qd: &SVector<S, N>,
+        qdd: &SVector<S, N>,
+    ) -> SVector<S, N> {
+        engine::residual(self, q, qd, qdd)
+    }
+
+    /// Actuation map `B` (n × (n − n_x)), `Mq̈ + Cq̇ + G = B u`: inputs act one-to-one on
+    /// `q_x` and `q_sa` (Eq. 2; for the ballbot, Sec. III-C: the ball torques act on θ only,
+    /// which is what its choice of θ achieves) and not at all on `q_su`.
+    fn actuation_map(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(N, N - NX, |r, c| if r == c { 1.0 } else { 0.0 })
+    }
+
+    /// The unactuated rows (Eq. 6) at `q = [0, q_s]`, `q̇ = [0, q̇_s]`.
+    fn unactuated_rows<S: Scalar>(
+        &self,
+        qs: &SVector<S, NS>,
+        qsd: &SVector<S, NS>,
+    ) -> UnactuatedRows<S, NX, NS> {
+        let q = lift::<S, NX, NS, N>(qs);
+        let qd = lift::<S, NX, NS, N>(qsd);
+        let zn = SVector::zeros();
+        let (m, h) = engine::mass_and_residual(self, &q, &qd, &zn);
+        let g = engine::residual(self, &q, &zn, &zn);
+        let su = N - NX;
+        UnactuatedRows {
+            m_sux: m.fixed_view::<NX, NX>(su, 0).into_owned(),
+            m_sus: m.fixed_view::<NX, NS>(su, NX).into_owned(),
+            c_su: (h - g).fixed_rows::<NX>(su).into_owned(),
+            g_su: g.fixed_rows::<NX>(su).into_owned(),
+        }
+    }
+
+    /// Γ(q_s, q̇_s, q̈_s) of Eq. 9: the position acceleration `q̈_x` for which the unactuated
+    /// rows (Eq. 6) vanish.
+    fn gamma<S: Scalar>(
+        &self,
+        qs: &SVector<S, NS>,
+        qsd: &SVector<S, NS>,
+        qsdd: &SVector<S, NS>,
+    ) -> Result<SVector<S, NX>, ModelError> {
+        let (m, r) = engine::mass_and_residual(
+            self,
+            &lift::<S, NX, NS, N>(qs),
+            &lift::<S, NX, NS, N>(qsd),
+            &lift::<S, NX, NS, N>(qsdd),
+        );
+        let su = N - NX;
+        // With q̈_x = 0 the residual rows are M_sus q̈_s + c_su + G_su; Eq. 9 solves for q̈_x.
+        let m_sux: SMatrix<S, NX, NX> = m.fixed_view::<NX, NX>(su, 0).into_owned();
+        let rhs: SVector<S, NX> = -r.fixed_rows::<NX>(su).into_owned();
+        engine::solve(&m_sux, &rhs).ok_or_else(|| ModelError::SingularMsux {
+            at: qs.iter().map(|x| re(*x)).collect(),
+        })
+    }
+
+    /// Γ'(q_s) = −M_sux⁻¹ G_su of Eq. 15: the acceleration a constant shape holds.
+    fn gamma_static<S: Scalar>(&self, qs: &SVector<S, NS>) -> Result<SVector<S, NX>, ModelError> {
+        let z = SVector::zeros();
+        self.gamma(qs, &z, &z)
+    }
+
+    /// K⁰_qs of Eq. 16: the exact Jacobian of Γ' at `q_s = 0`, by forward-mode automatic
+    /// differentiation.
+    fn k0_qs(&self) -> Result<SMatrix<f64, NX, NS>, ModelError> {
+        let qs: SVector<DualVec<f64, f64, Const<NS>>, NS> =
+            SVector::from_fn(|i, _| DualVec::<f64, f64, Const<NS>>::from_re(0.0).derivative(i));
+        let g = self.gamma_static(&qs)?;
+        Ok(SMatrix::from_fn(|r, c| {
+            g[r].eps.unwrap_generic(Const::<NS>, U1)[c]
+        }))
+    }
+
+    /// The weight matrix `W` of Eqs. 25–30 built from contribution ratios (see
+    /// [`contributions::weight_matrix`]).
+    fn weight_matrix(&self, c: &Contributions) -> Result<SMatrix<f64, NS, NS>, ModelError> {
+        let k0 = self.k0_qs()?;
+        let w = contributions::weight_matrix(
+            &DMatrix::from_column_slice(NX, NS, k0.as_slice()),
+            self.shape_sets(),
+            c,
+        )?;
+        Ok(SMatrix::from_column_slice(w.as_slice()))
+    }
+
+    /// K⁰_qx: Eq. 19 (`(K⁰_qs)⁻¹`) when `n_s = n_x`, else the weighted pseudo-inverse
+    /// `W (K⁰_qs W)^#` of Eq. 24 with `W` from the contribution ratios.
+    fn k0_qx(&self, c: &Contributions) -> Result<SMatrix<f64, NS, NX>, ModelError> {
+        let k0 = self.k0_qs()?;
+        let k0d = DMatrix::from_column_slice(NX, NS, k0.as_slice());
+        let w = contributions::weight_matrix(&k0d, self.shape_sets(), c)?;
+        let k = contributions::weighted_pseudo_inverse(&k0d, &w)?;
+        Ok(SMatrix::from_column_slice(k.as_slice()))
+    }
+}

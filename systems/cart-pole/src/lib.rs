@@ -1,0 +1,194 @@
+//! # shapeplan-cart-pole
+//!
+//! The planar cart-pole as a shape-accelerated balancing system: `q = [x, φ]`, the cart
+//! position `x` actuated (a force on the cart), the pole angle `φ` (from vertical, positive
+//! tipping towards +x) unactuated. The pole's centre of mass is at `(x + ℓ_p sin φ, ℓ_p cos φ)`.
+//!
+//! ```
+//! use nalgebra::SVector;
+//! use shapeplan_cart_pole::CartPole;
+//! use shapeplan_core::ShapeAcceleratedSystem;
+//!
+//! let sys = CartPole::default();
+//! // K⁰_qs (Eq. 16) of a cart-pole is g, whatever the masses: Γ'(φ) = g tan φ.
+//! let k0 = sys.k0_qs().unwrap();
+//! assert!((k0[(0, 0)] - 9.81).abs() < 1e-12);
+//! let g = sys.gamma_static(&SVector::<f64, 1>::new(0.2)).unwrap();
+//! assert!((g[0] - 9.81 * 0.2_f64.tan()).abs() < 1e-12);
+//! ```
+
+#![warn(missing_docs)]
+
+use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::{
+    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y,
+};
+
+/// Cart-pole parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Cart mass `m_c`, kg.
+    pub m_c: f64,
+    /// Pole mass `m_p`, kg.
+    pub m_p: f64,
+    /// Distance from the pivot to the pole's centre of mass `ℓ_p`, m.
+    pub l_p: f64,
+    /// Pole inertia about its centre of mass `I_p`, kg·m² (0: a point mass).
+    pub i_p: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+}
+
+impl ParameterSet for Params {
+    const SYSTEM: &'static str = "cart-pole";
+    const SPECS: &'static [ParamSpec] = &[
+        ParamSpec { name: "m_c", unit: "kg", doc: "cart mass", constraint: Constraint::Positive },
+        ParamSpec { name: "m_p", unit: "kg", doc: "pole mass", constraint: Constraint::Positive },
+        ParamSpec { name: "l_p", unit: "m", doc: "pivot to pole CoM", constraint: Constraint::Positive },
+        ParamSpec { name: "I_p", unit: "kg m^2", doc: "pole inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+    ];
+    const PRESETS: &'static [&'static str] = &["default"];
+    const DEFAULT_PRESET: &'static str = "default";
+
+    fn preset(name: &str) -> Result<Self, ModelError> {
+        match name {
+            "default" => Ok(Self { m_c: 1.0, m_p: 1.0, l_p: 0.5, i_p: 0.0, g: paper::G }),
+            _ => Err(Self::unknown_preset(name)),
+        }
+    }
+    fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "m_c" => self.m_c,
+            "m_p" => self.m_p,
+            "l_p" => self.l_p,
+            "I_p" => self.i_p,
+            "g" => self.g,
+            _ => return None,
+        })
+    }
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "m_c" => &mut self.m_c,
+            "m_p" => &mut self.m_p,
+            "l_p" => &mut self.l_p,
+            "I_p" => &mut self.i_p,
+            "g" => &mut self.g,
+            _ => return None,
+        })
+    }
+}
+
+/// The planar cart-pole, `q = [x, φ]`.
+#[derive(Clone, Debug)]
+pub struct CartPole {
+    params: Params,
+}
+
+impl Default for CartPole {
+    /// Default parameters: `m_c = m_p = 1 kg`, `ℓ_p = 0.5 m`, `I_p = 0`.
+    fn default() -> Self {
+        Self { params: Params::default_preset() }
+    }
+}
+
+impl CartPole {
+    /// A cart-pole with validated parameters.
+    pub fn new(params: Params) -> Result<Self, ModelError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+}
+
+impl Mechanism<2> for CartPole {
+    fn gravity(&self) -> f64 {
+        self.params.g
+    }
+
+    fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
+        let p = &self.params;
+        let cart = Vector3::new(q[0], S::zero(), S::zero());
+        visit(Body::Point { mass: p.m_c, position: cart });
+        // Ry(φ)·[0, 0, ℓ_p] = (ℓ_p sin φ, 0, ℓ_p cos φ).
+        let r = rot_y(q[1]);
+        visit(Body::Rigid {
+            mass: p.m_p,
+            inertia: Matrix3::from_diagonal(&Vector3::new(p.i_p, p.i_p, 0.0)),
+            position: cart + r * Vector3::new(S::zero(), S::zero(), lit(p.l_p)),
+            rotation: r,
+        });
+    }
+}
+
+impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
+    type Params = Params;
+
+    fn name(&self) -> &'static str {
+        "cart-pole"
+    }
+    fn coordinates(&self) -> [Coordinate; 2] {
+        [
+            Coordinate { name: "x", unit: "m", role: Role::Position },
+            Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape },
+        ]
+    }
+    fn shape_sets(&self) -> &'static [ShapeSet] {
+        &[ShapeSet { name: "body", indices: &[0], actuated: false }]
+    }
+    fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+    use proptest::prelude::*;
+
+    shapeplan_conformance::conformance_tests!(CartPole::new(Params {
+        i_p: 0.02,
+        ..Params::default_preset()
+    })
+    .unwrap());
+
+    // Textbook cart-pole (independent closed form): M = [[m_c+m_p, m_p l cos φ],
+    // [m_p l cos φ, m_p l² + I_p]], C q̇ = [−m_p l sin φ φ̇², 0], G = [0, −m_p g l sin φ].
+    proptest! {
+        #[test]
+        fn closed_form(phi in -1.0..1.0f64, x in -5.0..5.0f64, xd in -2.0..2.0f64, phid in -3.0..3.0f64, ip in 0.0..0.1f64) {
+            let sys = CartPole::new(Params { i_p: ip, ..Params::default_preset() }).unwrap();
+            let p = sys.params().clone();
+            let q = Vector2::new(x, phi);
+            let qd = Vector2::new(xd, phid);
+            let (s, c) = phi.sin_cos();
+            let ml = p.m_p * p.l_p;
+            let m = Matrix2::new(p.m_c + p.m_p, ml * c, ml * c, p.m_p * p.l_p * p.l_p + ip);
+            prop_assert!((sys.mass_matrix(&q) - m).abs().max() < 1e-12);
+            let cq = Vector2::new(-ml * s * phid * phid, 0.0);
+            prop_assert!((sys.coriolis(&q, &qd) - cq).abs().max() < 1e-12);
+            let g = Vector2::new(0.0, -ml * p.g * s);
+            prop_assert!((sys.gravity_forces(&q) - g).abs().max() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn gamma_static_is_g_tan_phi() {
+        let sys = CartPole::default();
+        for phi in [-0.5, -0.1, 0.0, 0.3, 0.7] {
+            let g = sys.gamma_static(&SVector::<f64, 1>::new(phi)).unwrap()[0];
+            assert!((g - 9.81 * f64::tan(phi)).abs() < 1e-12, "φ = {phi}: {g}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let mut p = Params::default_preset();
+        assert!(matches!(p.set("m_c", -1.0), Err(ModelError::InvalidParameter { .. })));
+        assert!(matches!(p.set("m_c", f64::NAN), Err(ModelError::NonFinite { .. })));
+        assert!(matches!(p.set("m_b", 1.0), Err(ModelError::UnknownParameter { .. })));
+        assert!(p.set("I_p", 0.0).is_ok());
+        assert!(matches!(Params::preset("ijrr2013"), Err(ModelError::UnknownPreset { .. })));
+    }
+}
