@@ -15,7 +15,7 @@
 //! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
 //! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
 //!   for random valid contributions; K⁰_qx's output minimises ‖W⁻¹ q_s‖ among all solutions;
-//! - passive energy conservation over 2 s (RK4, 1 kHz), relative drift < 1e-6.
+//! - passive energy conservation over 2 s (RK4, 2 kHz), relative drift < 1e-6.
 //!
 //! Random cases come from proptest with a deterministic generator, so CI is reproducible and
 //! a failure prints the (shrunk) case.
@@ -28,7 +28,7 @@
 //! #   const SYSTEM: &'static str = "pendulum-cart"; const SPECS: &'static [ParamSpec] = &[];
 //! #   const PRESETS: &'static [&'static str] = &["default"]; const DEFAULT_PRESET: &'static str = "default";
 //! #   fn preset(_: &str) -> Result<Self, ModelError> { Ok(P) }
-//! #   fn get(&self, _: &str) -> Option<f64> { None } fn slot(&mut self, _: &str) -> Option<&mut f64> { None } }
+//! #   fn slot(&mut self, _: &str) -> Option<&mut f64> { None } }
 //! struct CartPole(P);
 //! impl Mechanism<2> for CartPole {
 //!     fn gravity(&self) -> f64 { 9.81 }
@@ -82,7 +82,7 @@ pub struct Settings {
     pub tolerance: f64,
     /// Passive-motion duration for the energy check, s. Default 2.
     pub energy_duration: f64,
-    /// RK4 step for the energy check, s. Default 1e-3.
+    /// RK4 step for the energy check, s. Default 5e-4 (2 kHz).
     pub energy_dt: f64,
     /// Initial states for the energy check. Default 4.
     pub energy_cases: u32,
@@ -99,7 +99,7 @@ impl Default for Settings {
             accel_range: 2.0,
             tolerance: 1e-9,
             energy_duration: 2.0,
-            energy_dt: 1e-3,
+            energy_dt: 5e-4,
             energy_cases: 4,
             energy_drift: 1e-6,
         }

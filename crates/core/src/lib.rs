@@ -32,9 +32,6 @@
 //!         match name { "default" => Ok(P { m_c: 1.0, m_p: 1.0, l_p: 0.5 }),
 //!                      _ => Err(Self::unknown_preset(name)) }
 //!     }
-//!     fn get(&self, n: &str) -> Option<f64> {
-//!         match n { "m_c" => Some(self.m_c), "m_p" => Some(self.m_p), "l_p" => Some(self.l_p), _ => None }
-//!     }
 //!     fn slot(&mut self, n: &str) -> Option<&mut f64> {
 //!         match n { "m_c" => Some(&mut self.m_c), "m_p" => Some(&mut self.m_p),
 //!                   "l_p" => Some(&mut self.l_p), _ => None }

@@ -49,11 +49,14 @@ pub trait ParameterSet: Clone + std::fmt::Debug + Send + Sync + 'static {
     /// The parameters of a named preset.
     fn preset(name: &str) -> Result<Self, ModelError>;
 
-    /// The value of a parameter by name.
-    fn get(&self, name: &str) -> Option<f64>;
-
-    /// Mutable access to a parameter by name.
+    /// Mutable access to a parameter by name (one `match` over the field names).
     fn slot(&mut self, name: &str) -> Option<&mut f64>;
+
+    /// The value of a parameter by name.
+    fn get(&self, name: &str) -> Option<f64> {
+        // Parameter sets are a handful of f64s: a clone keeps implementors to one name table.
+        self.clone().slot(name).map(|v| *v)
+    }
 
     /// The parameters of the default preset.
     fn default_preset() -> Self {

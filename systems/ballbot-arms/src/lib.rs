@@ -1,0 +1,354 @@
+//! # shapeplan-ballbot-arms
+//!
+//! The 3D ballbot with two 2-DOF arms (Sec. III-C, Fig. 3, Table I):
+//! `q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]`, so `q_s = [α^l, α^r, φ]` in the column
+//! order of Eq. 26. Ball and body as in `shapeplan-ballbot`. The left arm's joint is at
+//! `(0, +d^y_a, d^z_a)`, the right's at `(0, −d^y_a, d^z_a)`, in the body frame from the ball
+//! centre; arm frame `R_b·Ry(α_y)·Rx(α_x)`; massless link with the arm mass `m_a` a point at
+//! `joint + R_arm·[0, 0, −ℓ_a]` (hanging down at α = 0) carrying the Table I arm inertias in
+//! the arm frame. So `α_y > 0` swings the hand backwards, and "arm raised forward 90°" is
+//! `α_y = −π/2`.
+//!
+//! ```
+//! use shapeplan_ballbot_arms::BallbotArms;
+//! use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
+//!
+//! let sys = BallbotArms::default(); // Table I
+//! let k0 = sys.k0_qs().unwrap();    // 2 × 6, Eq. 26
+//! assert_eq!(k0.shape(), (2, 6));
+//! // Equal shares of body, left arm and right arm (Eqs. 27–30):
+//! let c = Contributions::parse("body=0.3333333333333333,left-arm=0.3333333333333333,right-arm=0.3333333333333334").unwrap();
+//! let kx = sys.k0_qx(&c).unwrap();  // 6 × 2, Eq. 24
+//! assert!((k0 * kx - nalgebra::Matrix2::identity()).abs().max() < 1e-12);
+//! ```
+
+#![warn(missing_docs)]
+
+use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::{
+    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_x, rot_y,
+};
+
+/// Parameters of the ballbot with arms (Table I).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Ball radius `r_w`, m.
+    pub r_w: f64,
+    /// Ball mass `m_w`, kg.
+    pub m_w: f64,
+    /// Ball moment of inertia `I_w`, kg·m².
+    pub i_w: f64,
+    /// Body mass `m_b`, kg.
+    pub m_b: f64,
+    /// Body CoM height above the ball centre `ℓ_b`, m.
+    pub l_b: f64,
+    /// Body roll inertia about its CoM, kg·m².
+    pub ixx_b: f64,
+    /// Body pitch inertia about its CoM, kg·m².
+    pub iyy_b: f64,
+    /// Body yaw inertia about its CoM, kg·m².
+    pub izz_b: f64,
+    /// Arm mass `m_a` (each arm), kg.
+    pub m_a: f64,
+    /// Arm length `ℓ_a`, m.
+    pub l_a: f64,
+    /// Arm joint offset along body y `d^y_a`, m.
+    pub d_ay: f64,
+    /// Arm joint height above the ball centre `d^z_a`, m.
+    pub d_az: f64,
+    /// Arm roll inertia about its CoM, kg·m².
+    pub ixx_a: f64,
+    /// Arm pitch inertia about its CoM, kg·m².
+    pub iyy_a: f64,
+    /// Arm yaw inertia about its CoM, kg·m².
+    pub izz_a: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+}
+
+impl ParameterSet for Params {
+    const SYSTEM: &'static str = "ballbot-arms";
+    const SPECS: &'static [ParamSpec] = &[
+        ParamSpec { name: "r_w", unit: "m", doc: "ball radius", constraint: Constraint::Positive },
+        ParamSpec { name: "m_w", unit: "kg", doc: "ball mass", constraint: Constraint::Positive },
+        ParamSpec { name: "I_w", unit: "kg m^2", doc: "ball moment of inertia", constraint: Constraint::NonNegative },
+        ParamSpec { name: "m_b", unit: "kg", doc: "body mass", constraint: Constraint::Positive },
+        ParamSpec { name: "l_b", unit: "m", doc: "body CoM height above ball centre", constraint: Constraint::Positive },
+        ParamSpec { name: "Ixx_b", unit: "kg m^2", doc: "body roll inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "Iyy_b", unit: "kg m^2", doc: "body pitch inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "Izz_b", unit: "kg m^2", doc: "body yaw inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "m_a", unit: "kg", doc: "arm mass (each)", constraint: Constraint::Positive },
+        ParamSpec { name: "l_a", unit: "m", doc: "arm length", constraint: Constraint::Positive },
+        ParamSpec { name: "d_ay", unit: "m", doc: "arm joint offset along body y", constraint: Constraint::NonNegative },
+        ParamSpec { name: "d_az", unit: "m", doc: "arm joint height above ball centre", constraint: Constraint::Positive },
+        ParamSpec { name: "Ixx_a", unit: "kg m^2", doc: "arm roll inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "Iyy_a", unit: "kg m^2", doc: "arm pitch inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "Izz_a", unit: "kg m^2", doc: "arm yaw inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+    ];
+    const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
+    const DEFAULT_PRESET: &'static str = "ijrr2013";
+
+    /// `ijrr2013`: Table I. `ijrr2014`: the IJRR 2014 ball and body with Table I's arms (that
+    /// paper's robot had no arms).
+    fn preset(name: &str) -> Result<Self, ModelError> {
+        let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
+        let a = paper::IJRR2013_ARMS;
+        Ok(Self {
+            r_w: b.r_w,
+            m_w: b.m_w,
+            i_w: b.i_w,
+            m_b: b.m_b,
+            l_b: b.l_b,
+            ixx_b: b.ixx_b,
+            iyy_b: b.iyy_b,
+            izz_b: b.izz_b,
+            m_a: a.m_a,
+            l_a: a.l_a,
+            d_ay: a.d_ay,
+            d_az: a.d_az,
+            ixx_a: a.ixx_a,
+            iyy_a: a.iyy_a,
+            izz_a: a.izz_a,
+            g: paper::G,
+        })
+    }
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "r_w" => &mut self.r_w,
+            "m_w" => &mut self.m_w,
+            "I_w" => &mut self.i_w,
+            "m_b" => &mut self.m_b,
+            "l_b" => &mut self.l_b,
+            "Ixx_b" => &mut self.ixx_b,
+            "Iyy_b" => &mut self.iyy_b,
+            "Izz_b" => &mut self.izz_b,
+            "m_a" => &mut self.m_a,
+            "l_a" => &mut self.l_a,
+            "d_ay" => &mut self.d_ay,
+            "d_az" => &mut self.d_az,
+            "Ixx_a" => &mut self.ixx_a,
+            "Iyy_a" => &mut self.iyy_a,
+            "Izz_a" => &mut self.izz_a,
+            "g" => &mut self.g,
+            _ => return None,
+        })
+    }
+}
+
+/// The ballbot with two 2-DOF arms, `q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]`.
+#[derive(Clone, Debug)]
+pub struct BallbotArms {
+    params: Params,
+}
+
+impl Default for BallbotArms {
+    /// Preset `ijrr2013` (Table I).
+    fn default() -> Self {
+        Self { params: Params::default_preset() }
+    }
+}
+
+impl BallbotArms {
+    /// A ballbot with arms and validated parameters.
+    pub fn new(params: Params) -> Result<Self, ModelError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+}
+
+impl Mechanism<8> for BallbotArms {
+    fn gravity(&self) -> f64 {
+        self.params.g
+    }
+
+    fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 8>, mut visit: F) {
+        let p = &self.params;
+        let (tx, ty, px, py) = (q[0], q[1], q[6], q[7]);
+        let r = lit::<S>(p.r_w);
+        let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
+        visit(Body::RollingBall { mass: p.m_w, inertia: p.i_w, radius: p.r_w, center });
+        let rb = rot_y(py) * rot_x(px);
+        let z = S::zero();
+        visit(Body::Rigid {
+            mass: p.m_b,
+            inertia: Matrix3::from_diagonal(&Vector3::new(p.ixx_b, p.iyy_b, p.izz_b)),
+            position: center + rb * Vector3::new(z, z, lit(p.l_b)),
+            rotation: rb,
+        });
+        let arm_inertia = Matrix3::from_diagonal(&Vector3::new(p.ixx_a, p.iyy_a, p.izz_a));
+        // Left arm (α_lx, α_ly) at +d_ay, right arm (α_rx, α_ry) at −d_ay.
+        for (side, ax, ay) in [(1.0, q[2], q[3]), (-1.0, q[4], q[5])] {
+            let joint = center + rb * Vector3::new(z, lit(side * p.d_ay), lit(p.d_az));
+            let ra = rb * rot_y(ay) * rot_x(ax);
+            visit(Body::Rigid {
+                mass: p.m_a,
+                inertia: arm_inertia,
+                position: joint + ra * Vector3::new(z, z, lit(-p.l_a)),
+                rotation: ra,
+            });
+        }
+    }
+}
+
+impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
+    type Params = Params;
+
+    fn name(&self) -> &'static str {
+        "ballbot-arms"
+    }
+    fn coordinates(&self) -> [Coordinate; 8] {
+        let c = |name, role| Coordinate { name, unit: "rad", role };
+        [
+            c("theta_x", Role::Position),
+            c("theta_y", Role::Position),
+            c("alpha_lx", Role::ActuatedShape),
+            c("alpha_ly", Role::ActuatedShape),
+            c("alpha_rx", Role::ActuatedShape),
+            c("alpha_ry", Role::ActuatedShape),
+            c("phi_x", Role::UnactuatedShape),
+            c("phi_y", Role::UnactuatedShape),
+        ]
+    }
+    fn shape_sets(&self) -> &'static [ShapeSet] {
+        &[
+            ShapeSet { name: "left-arm", indices: &[0, 1], actuated: true },
+            ShapeSet { name: "right-arm", indices: &[2, 3], actuated: true },
+            ShapeSet { name: "body", indices: &[4, 5], actuated: false },
+        ]
+    }
+    fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+/// `(χ1, χ2, χ3)` of Eq. 26.
+pub fn chis(p: &Params) -> (f64, f64, f64) {
+    let h = p.d_az - p.l_a;
+    (
+        p.m_a * p.g * p.l_a,
+        p.m_b * p.g * p.l_b + 2.0 * p.m_a * p.g * h,
+        p.i_w
+            + (2.0 * p.m_a + p.m_b + p.m_w) * p.r_w * p.r_w
+            + p.m_b * p.l_b * p.r_w
+            + 2.0 * p.m_a * h * p.r_w,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix2;
+    use shapeplan_core::Contributions;
+
+    shapeplan_conformance::conformance_tests!(BallbotArms::default());
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn k0_qs_is_eq26_entry_by_entry() {
+        for preset in ["ijrr2013", "ijrr2014"] {
+            let sys = BallbotArms::new(Params::preset(preset).unwrap()).unwrap();
+            let (c1, c2, c3) = chis(sys.params());
+            #[rustfmt::skip]
+            let want = [
+                [0.0, -c1, 0.0, -c1, 0.0, c2],
+                [c1, 0.0, c1, 0.0, -c2, 0.0],
+            ];
+            let k0 = sys.k0_qs().unwrap();
+            for (r, row) in want.iter().enumerate() {
+                for (c, w) in row.iter().enumerate() {
+                    let w = w / c3;
+                    if w == 0.0 {
+                        assert!(k0[(r, c)].abs() < 1e-15, "[{r},{c}] {k0}");
+                    } else {
+                        assert!(rel(k0[(r, c)], w) < 1e-9, "[{r},{c}]: {} vs {w}", k0[(r, c)]);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn weight_matrix_is_eqs_28_to_30() {
+        let sys = BallbotArms::default();
+        let (c1, c2, c3) = chis(sys.params());
+        let (cl, cr, cb) = (0.2, 0.3, 0.5);
+        let c = Contributions::new([("left-arm", cl), ("right-arm", cr), ("body", cb)]);
+        let w = sys.weight_matrix(&c).unwrap();
+        let diag = [
+            c3 / c1 * f64::sqrt(cl),
+            c3 / c1 * f64::sqrt(cl),
+            c3 / c1 * f64::sqrt(cr),
+            c3 / c1 * f64::sqrt(cr),
+            c3 / c2 * f64::sqrt(cb),
+            c3 / c2 * f64::sqrt(cb),
+        ];
+        for i in 0..6 {
+            for j in 0..6 {
+                if i == j {
+                    assert!(rel(w[(i, j)], diag[i]) < 1e-9, "W[{i}] {} vs {}", w[(i, j)], diag[i]);
+                } else {
+                    assert_eq!(w[(i, j)], 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pure_body_and_pure_arm_contributions() {
+        let sys = BallbotArms::default();
+        let k0 = sys.k0_qs().unwrap();
+        let body = sys.k0_qx(&Contributions::body_only()).unwrap();
+        // Body only: arm rows are zero, body rows are the 3D ballbot's Eq. 23 with χ's.
+        for r in 0..4 {
+            assert_eq!(body.row(r).abs().max(), 0.0);
+        }
+        let (_, c2, c3) = chis(sys.params());
+        assert!(rel(body[(4, 1)], -c3 / c2) < 1e-9 && rel(body[(5, 0)], c3 / c2) < 1e-9);
+        let left = sys.k0_qx(&Contributions::new([("left-arm", 1.0)])).unwrap();
+        for r in 2..6 {
+            assert_eq!(left.row(r).abs().max(), 0.0);
+        }
+        assert!((k0 * left - Matrix2::identity()).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn arm_sign_conventions() {
+        // Raising the left arm forward (α_ly < 0) moves the arm mass to +x: the CoM shifts
+        // forward and, held still, the robot accelerates forward (+θx), as Eq. 26's −χ1 says.
+        let sys = BallbotArms::default();
+        let mut qs = SVector::<f64, 6>::zeros();
+        qs[1] = -0.3;
+        let a = sys.gamma_static(&qs).unwrap();
+        assert!(a[0] > 0.0 && a[1].abs() < 1e-3 * a[0], "{a}");
+    }
+
+    #[test]
+    fn contributions_rejected() {
+        let sys = BallbotArms::default();
+        let bad = [
+            ("body=0.5,left-arm=0.6", "sum"),
+            ("body=1.2,left-arm=-0.2", "negative"),
+            ("torso=1", "unknown"),
+            ("body=0.5,body=0.5", "duplicate"),
+            ("body=NaN", "finite"),
+        ];
+        for (text, why) in bad {
+            let c = Contributions::parse(text).unwrap();
+            let e = sys.k0_qx(&c).unwrap_err();
+            let ok = matches!(
+                (&e, why),
+                (ModelError::ContributionSum { .. }, "sum")
+                    | (ModelError::NegativeContribution { .. }, "negative")
+                    | (ModelError::UnknownShapeSet { .. }, "unknown")
+                    | (ModelError::DuplicateShapeSet { .. }, "duplicate")
+                    | (ModelError::NonFinite { .. }, "finite")
+            );
+            assert!(ok, "{text}: {e}");
+        }
+    }
+}

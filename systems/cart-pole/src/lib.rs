@@ -58,16 +58,6 @@ impl ParameterSet for Params {
             _ => Err(Self::unknown_preset(name)),
         }
     }
-    fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "m_c" => self.m_c,
-            "m_p" => self.m_p,
-            "l_p" => self.l_p,
-            "I_p" => self.i_p,
-            "g" => self.g,
-            _ => return None,
-        })
-    }
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
             "m_c" => &mut self.m_c,

@@ -1,0 +1,201 @@
+//! # shapeplan-planar-ballbot
+//!
+//! The planar ballbot (motion in the x–z plane): `q = [θ, φ]` with the ball position
+//! `x_w = r_w (θ + φ)` (θ is the ball angle relative to the body, as measured by the ball
+//! encoders), the body lean `φ` unactuated. Ball kinetic energy `½ m_w ẋ_w² + ½ I_w (ẋ_w/r_w)²`;
+//! body centre of mass at `x_w + ℓ_b sin φ`, `ℓ_b cos φ` above the ball centre; body pitch
+//! inertia `I^b_yy`.
+//!
+//! ```
+//! use shapeplan_planar_ballbot::{PlanarBallbot, Params};
+//! use shapeplan_core::{ParameterSet, ShapeAcceleratedSystem};
+//!
+//! let sys = PlanarBallbot::new(Params::preset("ijrr2014").unwrap()).unwrap();
+//! let p = sys.params();
+//! // Eq. 22 (planar): K⁰_qs = η3 / (η1 + η2).
+//! let (eta1, eta2, eta3) = (p.i_w + (p.m_b + p.m_w) * p.r_w.powi(2), p.m_b * p.l_b * p.r_w, p.m_b * p.g * p.l_b);
+//! assert!((sys.k0_qs().unwrap()[(0, 0)] - eta3 / (eta1 + eta2)).abs() < 1e-9);
+//! ```
+
+#![warn(missing_docs)]
+
+use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::{
+    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y,
+};
+
+/// Planar ballbot parameters (a subset of Table I).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Ball radius `r_w`, m.
+    pub r_w: f64,
+    /// Ball mass `m_w`, kg.
+    pub m_w: f64,
+    /// Ball moment of inertia `I_w`, kg·m².
+    pub i_w: f64,
+    /// Body mass `m_b`, kg.
+    pub m_b: f64,
+    /// Body CoM height above the ball centre `ℓ_b`, m.
+    pub l_b: f64,
+    /// Body pitch inertia about its CoM `I^b_yy`, kg·m².
+    pub iyy_b: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+}
+
+impl ParameterSet for Params {
+    const SYSTEM: &'static str = "planar-ballbot";
+    const SPECS: &'static [ParamSpec] = &[
+        ParamSpec { name: "r_w", unit: "m", doc: "ball radius", constraint: Constraint::Positive },
+        ParamSpec { name: "m_w", unit: "kg", doc: "ball mass", constraint: Constraint::Positive },
+        ParamSpec { name: "I_w", unit: "kg m^2", doc: "ball moment of inertia", constraint: Constraint::NonNegative },
+        ParamSpec { name: "m_b", unit: "kg", doc: "body mass", constraint: Constraint::Positive },
+        ParamSpec { name: "l_b", unit: "m", doc: "body CoM height above ball centre", constraint: Constraint::Positive },
+        ParamSpec { name: "Iyy_b", unit: "kg m^2", doc: "body pitch inertia about its CoM", constraint: Constraint::NonNegative },
+        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+    ];
+    const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
+    const DEFAULT_PRESET: &'static str = "ijrr2014";
+
+    fn preset(name: &str) -> Result<Self, ModelError> {
+        let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
+        Ok(Self { r_w: b.r_w, m_w: b.m_w, i_w: b.i_w, m_b: b.m_b, l_b: b.l_b, iyy_b: b.iyy_b, g: paper::G })
+    }
+    fn slot(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "r_w" => &mut self.r_w,
+            "m_w" => &mut self.m_w,
+            "I_w" => &mut self.i_w,
+            "m_b" => &mut self.m_b,
+            "l_b" => &mut self.l_b,
+            "Iyy_b" => &mut self.iyy_b,
+            "g" => &mut self.g,
+            _ => return None,
+        })
+    }
+}
+
+/// The planar ballbot, `q = [θ, φ]`.
+#[derive(Clone, Debug)]
+pub struct PlanarBallbot {
+    params: Params,
+}
+
+impl Default for PlanarBallbot {
+    /// Preset `ijrr2014`.
+    fn default() -> Self {
+        Self { params: Params::default_preset() }
+    }
+}
+
+impl PlanarBallbot {
+    /// A planar ballbot with validated parameters.
+    pub fn new(params: Params) -> Result<Self, ModelError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+}
+
+impl Mechanism<2> for PlanarBallbot {
+    fn gravity(&self) -> f64 {
+        self.params.g
+    }
+
+    fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
+        let p = &self.params;
+        let (theta, phi) = (q[0], q[1]);
+        let center = Vector3::new((theta + phi) * lit::<S>(p.r_w), S::zero(), S::zero());
+        visit(Body::RollingBall { mass: p.m_w, inertia: p.i_w, radius: p.r_w, center });
+        let r = rot_y(phi);
+        visit(Body::Rigid {
+            mass: p.m_b,
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, p.iyy_b, 0.0)),
+            position: center + r * Vector3::new(S::zero(), S::zero(), lit(p.l_b)),
+            rotation: r,
+        });
+    }
+}
+
+impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
+    type Params = Params;
+
+    fn name(&self) -> &'static str {
+        "planar-ballbot"
+    }
+    fn coordinates(&self) -> [Coordinate; 2] {
+        [
+            Coordinate { name: "theta", unit: "rad", role: Role::Position },
+            Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape },
+        ]
+    }
+    fn shape_sets(&self) -> &'static [ShapeSet] {
+        &[ShapeSet { name: "body", indices: &[0], actuated: false }]
+    }
+    fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+    use proptest::prelude::*;
+
+    shapeplan_conformance::conformance_tests!(PlanarBallbot::default());
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    // The published closed form: α = I_w + (m_w + m_b) r_w², β = m_b r_w ℓ_b,
+    // γ = I_yy + m_b ℓ_b².
+    proptest! {
+        #[test]
+        fn published_closed_form(phi in -0.8..0.8f64, theta in -20.0..20.0f64, td in -3.0..3.0f64, phid in -3.0..3.0f64, preset in prop::sample::select(vec!["ijrr2013", "ijrr2014"])) {
+            let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
+            let p = sys.params().clone();
+            let alpha = p.i_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
+            let beta = p.m_b * p.r_w * p.l_b;
+            let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
+            let (s, c) = phi.sin_cos();
+            let q = Vector2::new(theta, phi);
+            let qd = Vector2::new(td, phid);
+            let m = Matrix2::new(alpha, alpha + beta * c, alpha + beta * c, alpha + gamma + 2.0 * beta * c);
+            prop_assert!((sys.mass_matrix(&q) - m).abs().max() < 1e-12 * m.abs().max());
+            let cq = Vector2::new(-beta * s * phid * phid, -beta * s * phid * phid);
+            prop_assert!((sys.coriolis(&q, &qd) - cq).abs().max() < 1e-11);
+            let g = Vector2::new(0.0, -p.m_b * p.g * p.l_b * s);
+            prop_assert!((sys.gravity_forces(&q) - g).abs().max() < 1e-11);
+        }
+    }
+
+    #[test]
+    fn k0_and_gamma_static_closed_form() {
+        for preset in ["ijrr2013", "ijrr2014"] {
+            let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
+            let p = sys.params();
+            let eta1 = p.i_w + (p.m_b + p.m_w) * p.r_w * p.r_w;
+            let eta2 = p.m_b * p.l_b * p.r_w;
+            let eta3 = p.m_b * p.g * p.l_b;
+            // Eq. 22 in the plane: θ̈ = η3/(η1+η2) φ (positive lean, positive acceleration).
+            assert!(rel(sys.k0_qs().unwrap()[(0, 0)], eta3 / (eta1 + eta2)) < 1e-9);
+            for phi in [-0.4, 0.1, 0.3] {
+                let g = sys.gamma_static(&SVector::<f64, 1>::new(phi)).unwrap()[0];
+                let want = eta3 * f64::sin(phi) / (eta1 + eta2 * f64::cos(phi));
+                assert!(rel(g, want) < 1e-12, "φ = {phi}: {g} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn presets() {
+        let p13 = Params::preset("ijrr2013").unwrap();
+        let p14 = Params::preset("ijrr2014").unwrap();
+        assert_eq!((p13.m_b, p13.l_b), (70.3, 0.87));
+        assert_eq!((p14.m_b, p14.l_b), (51.66, 0.69));
+        assert_eq!(PlanarBallbot::default().params(), &p14);
+        assert!(matches!(Params::preset("x"), Err(ModelError::UnknownPreset { .. })));
+    }
+}
