@@ -1,1 +1,286 @@
-fn main() {}
+//! `shapeplan`: the command-line front end.
+//!
+//! ```text
+//! shapeplan systems [--json]
+//! shapeplan inspect --system NAME [--preset P] [--set name=value]... [--contributions ..]
+//!                   [--qs v,..] [--qs-dot v,..] [--qs-ddot v,..] [--json]
+//! ```
+
+mod registry;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use nalgebra::DMatrix;
+use serde_json::{Value, json};
+use shapeplan_core::{Contributions, DynSystem, ModelError, Role, check_finite};
+
+/// Shape-space trajectory planning for shape-accelerated balancing robots
+/// (Nagarajan & Hollis, IJRR 2013).
+#[derive(Parser)]
+#[command(name = "shapeplan", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the systems with their dimensions, coordinates, shape sets and presets.
+    Systems {
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a system's K⁰_qs (Eq. 16), K⁰_qx (Eqs. 19/24) and, given a state, Γ (Eq. 9) and Γ' (Eq. 15).
+    Inspect(InspectArgs),
+}
+
+#[derive(clap::Args)]
+struct InspectArgs {
+    /// System name (see `shapeplan systems`).
+    #[arg(long)]
+    system: String,
+    /// Parameter preset (default: the system's own).
+    #[arg(long)]
+    preset: Option<String>,
+    /// Override a parameter, e.g. `--set m_b=60`. Repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    sets: Vec<String>,
+    /// Contribution ratios per shape set, e.g. `body=0.5,left-arm=0.25,right-arm=0.25`
+    /// (default: body=1).
+    #[arg(long, allow_hyphen_values = true)]
+    contributions: Option<String>,
+    /// Shape configuration q_s, comma-separated (rad).
+    #[arg(long, allow_hyphen_values = true)]
+    qs: Option<String>,
+    /// Shape velocities q̇_s (rad/s).
+    #[arg(long = "qs-dot", allow_hyphen_values = true)]
+    qs_dot: Option<String>,
+    /// Shape accelerations q̈_s (rad/s²).
+    #[arg(long = "qs-ddot", allow_hyphen_values = true)]
+    qs_ddot: Option<String>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Systems { json } => systems(json),
+        Command::Inspect(args) => inspect(&args),
+    };
+    match outcome {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn names(sys: &dyn DynSystem, pick: impl Fn(Role) -> bool) -> Vec<&'static str> {
+    sys.coordinates()
+        .iter()
+        .filter(|c| pick(c.role))
+        .map(|c| c.name)
+        .collect()
+}
+
+fn systems(json: bool) -> Result<()> {
+    let mut out = Vec::new();
+    for e in registry::SYSTEMS {
+        let sys = (e.build)(None, &[]).with_context(|| format!("building {}", e.name))?;
+        let d = sys.dims();
+        out.push(json!({
+            "name": e.name,
+            "about": e.about,
+            "n": d.n, "n_x": d.nx, "n_s": d.ns, "n_sa": d.nsa,
+            "coordinates": sys.coordinates().iter().map(|c| json!({
+                "name": c.name, "unit": c.unit, "role": format!("{:?}", c.role),
+            })).collect::<Vec<_>>(),
+            "shape_sets": sys.shape_sets().iter().map(|s| json!({
+                "name": s.name, "indices": s.indices, "actuated": s.actuated,
+            })).collect::<Vec<_>>(),
+            "presets": e.presets,
+            "default_preset": e.default_preset,
+            "parameters": e.params.iter().map(|p| p.name).collect::<Vec<_>>(),
+        }));
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&json!({ "systems": out }))?);
+        return Ok(());
+    }
+    for (e, v) in registry::SYSTEMS.iter().zip(&out) {
+        println!("{}  ({})", e.name, e.about);
+        println!(
+            "  n = {}, n_x = {}, n_s = {} (n_sa = {})",
+            v["n"], v["n_x"], v["n_s"], v["n_sa"]
+        );
+        let sys = (e.build)(None, &[])?;
+        let coords: Vec<String> = sys
+            .coordinates()
+            .iter()
+            .map(|c| format!("{} [{}]", c.name, c.unit))
+            .collect();
+        println!("  coordinates: {}", coords.join(", "));
+        let sets: Vec<String> = sys
+            .shape_sets()
+            .iter()
+            .map(|s| format!("{}{}", s.name, if s.actuated { "" } else { " (unactuated)" }))
+            .collect();
+        println!("  shape sets:  {}", sets.join(", "));
+        println!(
+            "  presets:     {} (default {})",
+            e.presets.join(", "),
+            e.default_preset
+        );
+        println!(
+            "  parameters:  {}",
+            e.params.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+        );
+        println!();
+    }
+    Ok(())
+}
+
+fn parse_vector(field: &str, text: &str) -> Result<Vec<f64>, ModelError> {
+    let values = text
+        .split(',')
+        .map(str::trim)
+        .enumerate()
+        .map(|(i, t)| {
+            t.parse::<f64>().map_err(|_| ModelError::Parse {
+                field: format!("{field}[{i}]"),
+                reason: format!("`{t}` is not a number"),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    check_finite(field, &values)?;
+    Ok(values)
+}
+
+fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
+    let (name, value) = text.split_once('=').ok_or_else(|| ModelError::Parse {
+        field: "--set".into(),
+        reason: format!("`{text}` is not of the form name=value"),
+    })?;
+    let v: f64 = value.trim().parse().map_err(|_| ModelError::Parse {
+        field: format!("--set {}", name.trim()),
+        reason: format!("`{}` is not a number", value.trim()),
+    })?;
+    Ok((name.trim().to_string(), v))
+}
+
+fn rows(m: &DMatrix<f64>) -> Value {
+    json!(m.row_iter().map(|r| r.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>())
+}
+
+fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix<f64>) {
+    println!("{title}");
+    print!("{:>12}", "");
+    for c in col_names {
+        print!("{c:>14}");
+    }
+    println!();
+    for (r, name) in m.row_iter().zip(row_names) {
+        print!("{name:>12}");
+        for &v in r.iter() {
+            // Print an exact zero as 0, not -0 (AD yields signed zeros).
+            let v = if v == 0.0 { 0.0 } else { v };
+            print!("{v:>14.6}");
+        }
+        println!();
+    }
+    println!();
+}
+
+fn inspect(a: &InspectArgs) -> Result<()> {
+    let entry = registry::find(&a.system)?;
+    let sets = a
+        .sets
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sys = (entry.build)(a.preset.as_deref(), &sets)?;
+    let contributions = match &a.contributions {
+        Some(text) => Contributions::parse(text)?,
+        None => Contributions::body_only(),
+    };
+    let k0_qs = sys.k0_qs()?;
+    let k0_qx = sys.k0_qx(&contributions)?;
+    let d = sys.dims();
+    let state = if a.qs.is_some() || a.qs_dot.is_some() || a.qs_ddot.is_some() {
+        let get = |field: &str, v: &Option<String>| -> Result<Vec<f64>, ModelError> {
+            v.as_deref()
+                .map_or_else(|| Ok(vec![0.0; d.ns]), |t| parse_vector(field, t))
+        };
+        let qs = get("qs", &a.qs)?;
+        let qsd = get("qs_dot", &a.qs_dot)?;
+        let qsdd = get("qs_ddot", &a.qs_ddot)?;
+        let gamma = sys.gamma(&qs, &qsd, &qsdd)?;
+        let gamma_static = sys.gamma_static(&qs)?;
+        Some((qs, qsd, qsdd, gamma, gamma_static))
+    } else {
+        None
+    };
+    let position = names(sys.as_ref(), |r| r == Role::Position);
+    let shape = names(sys.as_ref(), |r| r != Role::Position);
+    if a.json {
+        let mut obj = json!({
+            "system": sys.name(),
+            "preset": a.preset.as_deref().unwrap_or(entry.default_preset),
+            "parameters": sys.parameters().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "position": position,
+            "shape": shape,
+            "contributions": contributions.pairs().iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "k0_qs": rows(&k0_qs),
+            "k0_qx": rows(&k0_qx),
+        });
+        if let Some((qs, qsd, qsdd, gamma, gamma_static)) = &state {
+            obj["qs"] = json!(qs);
+            obj["qs_dot"] = json!(qsd);
+            obj["qs_ddot"] = json!(qsdd);
+            obj["gamma"] = json!(gamma.as_slice());
+            obj["gamma_static"] = json!(gamma_static.as_slice());
+        }
+        println!("{}", serde_json::to_string_pretty(&obj)?);
+        return Ok(());
+    }
+    println!(
+        "system {} (preset {})",
+        sys.name(),
+        a.preset.as_deref().unwrap_or(entry.default_preset)
+    );
+    let params: Vec<String> = sys
+        .parameters()
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect();
+    println!("parameters: {}\n", params.join(", "));
+    print_matrix("K0_qs (Eq. 16): q̈_x = K0_qs q_s", &position, &shape, &k0_qs);
+    let contrib: Vec<String> = contributions
+        .pairs()
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    print_matrix(
+        &format!("K0_qx (Eqs. 19/24), contributions {}: q_s = K0_qx q̈_x", contrib.join(",")),
+        &shape,
+        &position,
+        &k0_qx,
+    );
+    if let Some((qs, qsd, qsdd, gamma, gamma_static)) = &state {
+        println!("at q_s = {qs:?}, q̇_s = {qsd:?}, q̈_s = {qsdd:?}:");
+        for (i, name) in position.iter().enumerate() {
+            println!(
+                "  Γ[{name}] = {:.9} rad/s²   Γ'[{name}] = {:.9} rad/s²",
+                gamma[i], gamma_static[i]
+            );
+        }
+    }
+    if sys.dims().ns == 0 {
+        bail!("system has no shape variables");
+    }
+    Ok(())
+}

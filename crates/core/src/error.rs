@@ -25,6 +25,14 @@ pub enum ModelError {
         /// The value given.
         value: f64,
     },
+    /// A system name that is not registered.
+    #[error("unknown system `{name}`; allowed: {allowed}")]
+    UnknownSystem {
+        /// The name given.
+        name: String,
+        /// The systems allowed, comma-separated.
+        allowed: String,
+    },
     /// A parameter name the system does not have.
     #[error("unknown parameter `{name}` for {system}; allowed: {allowed}")]
     UnknownParameter {

@@ -1,0 +1,75 @@
+//! The systems the CLI knows, by name.
+
+use shapeplan_core::{DynSystem, Erased, ModelError, ParamSpec, ParameterSet, build_params};
+
+/// One registered system.
+pub struct Entry {
+    /// CLI name.
+    pub name: &'static str,
+    /// One-line description.
+    pub about: &'static str,
+    /// Preset names.
+    pub presets: &'static [&'static str],
+    /// Preset used when none is named.
+    pub default_preset: &'static str,
+    /// Parameter specs.
+    pub params: &'static [ParamSpec],
+    /// Builds the system from a preset and `name=value` overrides.
+    pub build: fn(Option<&str>, &[(String, f64)]) -> Result<Box<dyn DynSystem>, ModelError>,
+}
+
+macro_rules! entry {
+    ($name:literal, $about:literal, $krate:ident :: $ty:ident, $nx:literal, $ns:literal, $n:literal) => {
+        Entry {
+            name: $name,
+            about: $about,
+            presets: <$krate::Params as ParameterSet>::PRESETS,
+            default_preset: <$krate::Params as ParameterSet>::DEFAULT_PRESET,
+            params: <$krate::Params as ParameterSet>::SPECS,
+            build: |preset, overrides| {
+                let p = build_params::<$krate::Params>(preset, overrides)?;
+                Ok(Erased::<_, $nx, $ns, $n>::boxed($krate::$ty::new(p)?))
+            },
+        }
+    };
+}
+
+/// Every system, in display order.
+pub const SYSTEMS: &[Entry] = &[
+    entry!("cart-pole", "planar cart-pole, q = [x, phi]", shapeplan_cart_pole::CartPole, 1, 1, 2),
+    entry!(
+        "planar-ballbot",
+        "planar ballbot, q = [theta, phi]",
+        shapeplan_planar_ballbot::PlanarBallbot,
+        1,
+        1,
+        2
+    ),
+    entry!(
+        "ballbot",
+        "3D ballbot without arms, q = [theta_x, theta_y, phi_x, phi_y]",
+        shapeplan_ballbot::Ballbot,
+        2,
+        2,
+        4
+    ),
+    entry!(
+        "ballbot-arms",
+        "3D ballbot with two 2-DOF arms, q = [theta, alpha_l, alpha_r, phi]",
+        shapeplan_ballbot_arms::BallbotArms,
+        2,
+        6,
+        8
+    ),
+];
+
+/// The entry called `name`.
+pub fn find(name: &str) -> Result<&'static Entry, ModelError> {
+    SYSTEMS
+        .iter()
+        .find(|e| e.name == name)
+        .ok_or_else(|| ModelError::UnknownSystem {
+            name: name.to_string(),
+            allowed: SYSTEMS.iter().map(|e| e.name).collect::<Vec<_>>().join(", "),
+        })
+}

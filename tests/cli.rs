@@ -1,0 +1,145 @@
+//! The CLI, run as a process.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .collect()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn inspect_ballbot_json_is_eq22_and_eq23() {
+    let v = json(&["inspect", "--system", "ballbot", "--json"]);
+    assert_eq!(v["system"], "ballbot");
+    assert_eq!(v["position"], serde_json::json!(["theta_x", "theta_y"]));
+    assert_eq!(v["shape"], serde_json::json!(["phi_x", "phi_y"]));
+    // ijrr2014: η1 = I_w + (m_b + m_w) r_w², η2 = m_b ℓ_b r_w, η3 = m_b g ℓ_b.
+    let (r, mw, iw, mb, lb, g) = (0.1058, 2.44, 0.0174, 51.66, 0.69, 9.81);
+    let k = mb * g * lb / (iw + (mb + mw) * r * r + mb * lb * r);
+    let k0 = matrix(&v["k0_qs"]);
+    assert!(k0[0][0] == 0.0 && k0[1][1] == 0.0);
+    assert!(rel(k0[0][1], k) < 1e-9 && rel(k0[1][0], -k) < 1e-9, "{k0:?}");
+    let kx = matrix(&v["k0_qx"]);
+    assert!(rel(kx[0][1], -1.0 / k) < 1e-9 && rel(kx[1][0], 1.0 / k) < 1e-9, "{kx:?}");
+    assert!(v.get("gamma").is_none(), "no state given, no gamma");
+}
+
+#[test]
+fn inspect_arms_json_shapes_and_gamma() {
+    let v = json(&[
+        "inspect",
+        "--system",
+        "ballbot-arms",
+        "--contributions",
+        "body=0.5,left-arm=0.25,right-arm=0.25",
+        "--qs",
+        "0,-0.2,0,-0.2,0.01,0.02",
+        "--qs-dot",
+        "0,0.1,0,0.1,0,0",
+        "--json",
+    ]);
+    let k0 = matrix(&v["k0_qs"]);
+    let kx = matrix(&v["k0_qx"]);
+    assert_eq!((k0.len(), k0[0].len()), (2, 6));
+    assert_eq!((kx.len(), kx[0].len()), (6, 2), "one row per shape variable");
+    for i in 0..2 {
+        for j in 0..2 {
+            let p: f64 = (0..6).map(|k| k0[i][k] * kx[k][j]).sum();
+            assert!((p - if i == j { 1.0 } else { 0.0 }).abs() < 1e-12);
+        }
+    }
+    assert_eq!(v["gamma"].as_array().unwrap().len(), 2);
+    assert_eq!(v["gamma_static"].as_array().unwrap().len(), 2);
+    assert_ne!(v["gamma"], v["gamma_static"], "velocity terms matter");
+}
+
+#[test]
+fn inspect_set_overrides_parameters() {
+    let v = json(&["inspect", "--system", "cart-pole", "--set", "g=3", "--json"]);
+    assert!((matrix(&v["k0_qs"])[0][0] - 3.0).abs() < 1e-12);
+    let v = json(&["inspect", "--system", "planar-ballbot", "--preset", "ijrr2013", "--set", "m_b=60", "--json"]);
+    assert_eq!(v["parameters"]["m_b"], 60.0);
+    assert_eq!(v["parameters"]["l_b"], 0.87);
+}
+
+#[test]
+fn systems_lists_all_four() {
+    let v = json(&["systems", "--json"]);
+    let names: Vec<&str> = v["systems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["cart-pole", "planar-ballbot", "ballbot", "ballbot-arms"]);
+    let arms = &v["systems"][3];
+    assert_eq!((arms["n"].as_u64(), arms["n_x"].as_u64(), arms["n_s"].as_u64()), (Some(8), Some(2), Some(6)));
+    let text = run(&["systems"]);
+    assert!(text.status.success());
+    assert!(String::from_utf8_lossy(&text.stdout).contains("alpha_ly"));
+}
+
+#[test]
+fn human_readable_inspect() {
+    let out = run(&["inspect", "--system", "ballbot-arms", "--qs", "0,0,0,0,0,0.1"]);
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("K0_qs") && s.contains("K0_qx") && s.contains("Γ[theta_x]"), "{s}");
+}
+
+/// Bad input: a clear message naming the field, a non-zero exit, never a panic.
+#[test]
+fn bad_input_is_a_clear_error() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["inspect", "--system", "segway"], "unknown system `segway`"),
+        (&["inspect", "--system", "ballbot", "--preset", "ijrr2099"], "unknown preset `ijrr2099`"),
+        (&["inspect", "--system", "ballbot", "--set", "m_a=1"], "unknown parameter `m_a`"),
+        (&["inspect", "--system", "ballbot", "--set", "m_b=-3"], "`m_b` = -3: must be > 0"),
+        (&["inspect", "--system", "ballbot", "--set", "m_b=inf"], "m_b: value inf is not finite"),
+        (&["inspect", "--system", "ballbot", "--set", "m_b"], "not of the form name=value"),
+        (&["inspect", "--system", "ballbot", "--set", "m_b=heavy"], "`heavy` is not a number"),
+        (&["inspect", "--system", "ballbot", "--qs", "0.1"], "qs: expected 2 values, got 1"),
+        (&["inspect", "--system", "ballbot", "--qs", "0.1,NaN"], "qs[1]: value NaN is not finite"),
+        (&["inspect", "--system", "ballbot", "--qs", "0.1,x"], "qs[1]: `x` is not a number"),
+        (&["inspect", "--system", "ballbot", "--qs-dot", "1,2,3"], "qs_dot: expected 2 values, got 3"),
+        (&["inspect", "--system", "ballbot-arms", "--contributions", "body=0.5,left-arm=0.4"], "sum to 0.9"),
+        (&["inspect", "--system", "ballbot-arms", "--contributions", "body=1.5,left-arm=-0.5"], "`left-arm` is -0.5; ratios must be >= 0"),
+        (&["inspect", "--system", "ballbot-arms", "--contributions", "legs=1"], "unknown shape set `legs`"),
+        (&["inspect", "--system", "ballbot", "--contributions", "left-arm=1"], "unknown shape set `left-arm`"),
+        (&["inspect", "--system", "cart-pole", "--contributions", "body"], "not of the form set=ratio"),
+    ];
+    for (args, want) in cases {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: expected `{want}` in `{err}`");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+    // A usage error (missing --system) is clap's, with exit code 2.
+    assert_eq!(run(&["inspect"]).status.code(), Some(2));
+}
