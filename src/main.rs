@@ -108,7 +108,10 @@ fn systems(json: bool) -> Result<()> {
         }));
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&json!({ "systems": out }))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "systems": out }))?
+        );
         return Ok(());
     }
     for (e, v) in registry::SYSTEMS.iter().zip(&out) {
@@ -127,7 +130,13 @@ fn systems(json: bool) -> Result<()> {
         let sets: Vec<String> = sys
             .shape_sets()
             .iter()
-            .map(|s| format!("{}{}", s.name, if s.actuated { "" } else { " (unactuated)" }))
+            .map(|s| {
+                format!(
+                    "{}{}",
+                    s.name,
+                    if s.actuated { "" } else { " (unactuated)" }
+                )
+            })
             .collect();
         println!("  shape sets:  {}", sets.join(", "));
         println!(
@@ -137,7 +146,11 @@ fn systems(json: bool) -> Result<()> {
         );
         println!(
             "  parameters:  {}",
-            e.params.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+            e.params
+                .iter()
+                .map(|p| p.name)
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         println!();
     }
@@ -173,7 +186,11 @@ fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
 }
 
 fn rows(m: &DMatrix<f64>) -> Value {
-    json!(m.row_iter().map(|r| r.iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>())
+    json!(
+        m.row_iter()
+            .map(|r| r.iter().copied().collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
 }
 
 fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix<f64>) {
@@ -265,7 +282,10 @@ fn inspect(a: &InspectArgs) -> Result<()> {
         .map(|(k, v)| format!("{k}={v}"))
         .collect();
     print_matrix(
-        &format!("K0_qx (Eqs. 19/24), contributions {}: q_s = K0_qx q̈_x", contrib.join(",")),
+        &format!(
+            "K0_qx (Eqs. 19/24), contributions {}: q_s = K0_qx q̈_x",
+            contrib.join(",")
+        ),
         &shape,
         &position,
         &k0_qx,

@@ -2,6 +2,9 @@
 
 use shapeplan_core::{DynSystem, Erased, ModelError, ParamSpec, ParameterSet, build_params};
 
+/// Builds a system from an optional preset name and `name=value` overrides.
+pub type Builder = fn(Option<&str>, &[(String, f64)]) -> Result<Box<dyn DynSystem>, ModelError>;
+
 /// One registered system.
 pub struct Entry {
     /// CLI name.
@@ -15,7 +18,7 @@ pub struct Entry {
     /// Parameter specs.
     pub params: &'static [ParamSpec],
     /// Builds the system from a preset and `name=value` overrides.
-    pub build: fn(Option<&str>, &[(String, f64)]) -> Result<Box<dyn DynSystem>, ModelError>,
+    pub build: Builder,
 }
 
 macro_rules! entry {
@@ -36,7 +39,14 @@ macro_rules! entry {
 
 /// Every system, in display order.
 pub const SYSTEMS: &[Entry] = &[
-    entry!("cart-pole", "planar cart-pole, q = [x, phi]", shapeplan_cart_pole::CartPole, 1, 1, 2),
+    entry!(
+        "cart-pole",
+        "planar cart-pole, q = [x, phi]",
+        shapeplan_cart_pole::CartPole,
+        1,
+        1,
+        2
+    ),
     entry!(
         "planar-ballbot",
         "planar ballbot, q = [theta, phi]",
@@ -70,6 +80,10 @@ pub fn find(name: &str) -> Result<&'static Entry, ModelError> {
         .find(|e| e.name == name)
         .ok_or_else(|| ModelError::UnknownSystem {
             name: name.to_string(),
-            allowed: SYSTEMS.iter().map(|e| e.name).collect::<Vec<_>>().join(", "),
+            allowed: SYSTEMS
+                .iter()
+                .map(|e| e.name)
+                .collect::<Vec<_>>()
+                .join(", "),
         })
 }

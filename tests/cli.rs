@@ -24,7 +24,13 @@ fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array()
         .unwrap()
         .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
         .collect()
 }
 
@@ -43,9 +49,15 @@ fn inspect_ballbot_json_is_eq22_and_eq23() {
     let k = mb * g * lb / (iw + (mb + mw) * r * r + mb * lb * r);
     let k0 = matrix(&v["k0_qs"]);
     assert!(k0[0][0] == 0.0 && k0[1][1] == 0.0);
-    assert!(rel(k0[0][1], k) < 1e-9 && rel(k0[1][0], -k) < 1e-9, "{k0:?}");
+    assert!(
+        rel(k0[0][1], k) < 1e-9 && rel(k0[1][0], -k) < 1e-9,
+        "{k0:?}"
+    );
     let kx = matrix(&v["k0_qx"]);
-    assert!(rel(kx[0][1], -1.0 / k) < 1e-9 && rel(kx[1][0], 1.0 / k) < 1e-9, "{kx:?}");
+    assert!(
+        rel(kx[0][1], -1.0 / k) < 1e-9 && rel(kx[1][0], 1.0 / k) < 1e-9,
+        "{kx:?}"
+    );
     assert!(v.get("gamma").is_none(), "no state given, no gamma");
 }
 
@@ -66,7 +78,11 @@ fn inspect_arms_json_shapes_and_gamma() {
     let k0 = matrix(&v["k0_qs"]);
     let kx = matrix(&v["k0_qx"]);
     assert_eq!((k0.len(), k0[0].len()), (2, 6));
-    assert_eq!((kx.len(), kx[0].len()), (6, 2), "one row per shape variable");
+    assert_eq!(
+        (kx.len(), kx[0].len()),
+        (6, 2),
+        "one row per shape variable"
+    );
     for i in 0..2 {
         for j in 0..2 {
             let p: f64 = (0..6).map(|k| k0[i][k] * kx[k][j]).sum();
@@ -82,7 +98,16 @@ fn inspect_arms_json_shapes_and_gamma() {
 fn inspect_set_overrides_parameters() {
     let v = json(&["inspect", "--system", "cart-pole", "--set", "g=3", "--json"]);
     assert!((matrix(&v["k0_qs"])[0][0] - 3.0).abs() < 1e-12);
-    let v = json(&["inspect", "--system", "planar-ballbot", "--preset", "ijrr2013", "--set", "m_b=60", "--json"]);
+    let v = json(&[
+        "inspect",
+        "--system",
+        "planar-ballbot",
+        "--preset",
+        "ijrr2013",
+        "--set",
+        "m_b=60",
+        "--json",
+    ]);
     assert_eq!(v["parameters"]["m_b"], 60.0);
     assert_eq!(v["parameters"]["l_b"], 0.87);
 }
@@ -96,9 +121,19 @@ fn systems_lists_all_four() {
         .iter()
         .map(|s| s["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["cart-pole", "planar-ballbot", "ballbot", "ballbot-arms"]);
+    assert_eq!(
+        names,
+        ["cart-pole", "planar-ballbot", "ballbot", "ballbot-arms"]
+    );
     let arms = &v["systems"][3];
-    assert_eq!((arms["n"].as_u64(), arms["n_x"].as_u64(), arms["n_s"].as_u64()), (Some(8), Some(2), Some(6)));
+    assert_eq!(
+        (
+            arms["n"].as_u64(),
+            arms["n_x"].as_u64(),
+            arms["n_s"].as_u64()
+        ),
+        (Some(8), Some(2), Some(6))
+    );
     let text = run(&["systems"]);
     assert!(text.status.success());
     assert!(String::from_utf8_lossy(&text.stdout).contains("alpha_ly"));
@@ -106,32 +141,119 @@ fn systems_lists_all_four() {
 
 #[test]
 fn human_readable_inspect() {
-    let out = run(&["inspect", "--system", "ballbot-arms", "--qs", "0,0,0,0,0,0.1"]);
+    let out = run(&[
+        "inspect",
+        "--system",
+        "ballbot-arms",
+        "--qs",
+        "0,0,0,0,0,0.1",
+    ]);
     assert!(out.status.success());
     let s = String::from_utf8_lossy(&out.stdout);
-    assert!(s.contains("K0_qs") && s.contains("K0_qx") && s.contains("Γ[theta_x]"), "{s}");
+    assert!(
+        s.contains("K0_qs") && s.contains("K0_qx") && s.contains("Γ[theta_x]"),
+        "{s}"
+    );
 }
 
 /// Bad input: a clear message naming the field, a non-zero exit, never a panic.
 #[test]
 fn bad_input_is_a_clear_error() {
     let cases: &[(&[&str], &str)] = &[
-        (&["inspect", "--system", "segway"], "unknown system `segway`"),
-        (&["inspect", "--system", "ballbot", "--preset", "ijrr2099"], "unknown preset `ijrr2099`"),
-        (&["inspect", "--system", "ballbot", "--set", "m_a=1"], "unknown parameter `m_a`"),
-        (&["inspect", "--system", "ballbot", "--set", "m_b=-3"], "`m_b` = -3: must be > 0"),
-        (&["inspect", "--system", "ballbot", "--set", "m_b=inf"], "m_b: value inf is not finite"),
-        (&["inspect", "--system", "ballbot", "--set", "m_b"], "not of the form name=value"),
-        (&["inspect", "--system", "ballbot", "--set", "m_b=heavy"], "`heavy` is not a number"),
-        (&["inspect", "--system", "ballbot", "--qs", "0.1"], "qs: expected 2 values, got 1"),
-        (&["inspect", "--system", "ballbot", "--qs", "0.1,NaN"], "qs[1]: value NaN is not finite"),
-        (&["inspect", "--system", "ballbot", "--qs", "0.1,x"], "qs[1]: `x` is not a number"),
-        (&["inspect", "--system", "ballbot", "--qs-dot", "1,2,3"], "qs_dot: expected 2 values, got 3"),
-        (&["inspect", "--system", "ballbot-arms", "--contributions", "body=0.5,left-arm=0.4"], "sum to 0.9"),
-        (&["inspect", "--system", "ballbot-arms", "--contributions", "body=1.5,left-arm=-0.5"], "`left-arm` is -0.5; ratios must be >= 0"),
-        (&["inspect", "--system", "ballbot-arms", "--contributions", "legs=1"], "unknown shape set `legs`"),
-        (&["inspect", "--system", "ballbot", "--contributions", "left-arm=1"], "unknown shape set `left-arm`"),
-        (&["inspect", "--system", "cart-pole", "--contributions", "body"], "not of the form set=ratio"),
+        (
+            &["inspect", "--system", "segway"],
+            "unknown system `segway`",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--preset", "ijrr2099"],
+            "unknown preset `ijrr2099`",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--set", "m_a=1"],
+            "unknown parameter `m_a`",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--set", "m_b=-3"],
+            "`m_b` = -3: must be > 0",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--set", "m_b=inf"],
+            "m_b: value inf is not finite",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--set", "m_b"],
+            "not of the form name=value",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--set", "m_b=heavy"],
+            "`heavy` is not a number",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--qs", "0.1"],
+            "qs: expected 2 values, got 1",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--qs", "0.1,NaN"],
+            "qs[1]: value NaN is not finite",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--qs", "0.1,x"],
+            "qs[1]: `x` is not a number",
+        ),
+        (
+            &["inspect", "--system", "ballbot", "--qs-dot", "1,2,3"],
+            "qs_dot: expected 2 values, got 3",
+        ),
+        (
+            &[
+                "inspect",
+                "--system",
+                "ballbot-arms",
+                "--contributions",
+                "body=0.5,left-arm=0.4",
+            ],
+            "sum to 0.9",
+        ),
+        (
+            &[
+                "inspect",
+                "--system",
+                "ballbot-arms",
+                "--contributions",
+                "body=1.5,left-arm=-0.5",
+            ],
+            "`left-arm` is -0.5; ratios must be >= 0",
+        ),
+        (
+            &[
+                "inspect",
+                "--system",
+                "ballbot-arms",
+                "--contributions",
+                "legs=1",
+            ],
+            "unknown shape set `legs`",
+        ),
+        (
+            &[
+                "inspect",
+                "--system",
+                "ballbot",
+                "--contributions",
+                "left-arm=1",
+            ],
+            "unknown shape set `left-arm`",
+        ),
+        (
+            &[
+                "inspect",
+                "--system",
+                "cart-pole",
+                "--contributions",
+                "body",
+            ],
+            "not of the form set=ratio",
+        ),
     ];
     for (args, want) in cases {
         let out = run(args);

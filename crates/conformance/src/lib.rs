@@ -159,7 +159,11 @@ where
         );
         let eig = DMatrix::from_column_slice(N, N, m.as_slice()).symmetric_eigen();
         let min = eig.eigenvalues.min();
-        prop_assert!(min > 1e-12 * scale, "M not positive definite at q = {q:?}: eigenvalues {:?}", eig.eigenvalues);
+        prop_assert!(
+            min > 1e-12 * scale,
+            "M not positive definite at q = {q:?}: eigenvalues {:?}",
+            eig.eigenvalues
+        );
         Ok(())
     })
 }
@@ -189,11 +193,24 @@ where
         let (c1, c2) = (sys.coriolis(&q, &qd), sys.coriolis(&q2, &qd2));
         let (g1, g2) = (sys.gravity_forces(&q), sys.gravity_forces(&q2));
         let scale = max_abs(&m1) + max_abs(&c1) + max_abs(&g1);
-        prop_assert!(max_abs(&(m1 - m2)) <= s.tolerance * scale, "M depends on q_x: {m1} vs {m2}");
-        prop_assert!(max_abs(&(c1 - c2)) <= s.tolerance * scale, "C q̇ depends on q_x or q̇_x: {c1} vs {c2}");
-        prop_assert!(max_abs(&(g1 - g2)) <= s.tolerance * scale, "G depends on q_x: {g1} vs {g2}");
+        prop_assert!(
+            max_abs(&(m1 - m2)) <= s.tolerance * scale,
+            "M depends on q_x: {m1} vs {m2}"
+        );
+        prop_assert!(
+            max_abs(&(c1 - c2)) <= s.tolerance * scale,
+            "C q̇ depends on q_x or q̇_x: {c1} vs {c2}"
+        );
+        prop_assert!(
+            max_abs(&(g1 - g2)) <= s.tolerance * scale,
+            "G depends on q_x: {g1} vs {g2}"
+        );
         for i in 0..NX {
-            prop_assert!(g1[i].abs() <= s.tolerance * scale, "G[{i}] = {} ≠ 0 (a q_x row, Eq. 5)", g1[i]);
+            prop_assert!(
+                g1[i].abs() <= s.tolerance * scale,
+                "G[{i}] = {} ≠ 0 (a q_x row, Eq. 5)",
+                g1[i]
+            );
         }
         Ok(())
     })
@@ -256,7 +273,8 @@ where
             qdd[i] = g[i];
         }
         let r = lagrange::residual(sys, &q, &qd, &qdd);
-        let scale = max_abs(&sys.mass_matrix(&q)) * (1.0 + max_abs(&qdd)) + max_abs(&sys.gravity_forces(&q));
+        let scale = max_abs(&sys.mass_matrix(&q)) * (1.0 + max_abs(&qdd))
+            + max_abs(&sys.gravity_forces(&q));
         for i in N - NX..N {
             prop_assert!(
                 r[i].abs() <= s.tolerance * scale,
@@ -292,10 +310,20 @@ where
         let su = N - NX;
         for r in 0..NX {
             for k in 0..NX {
-                prop_assert!(close(rows.m_sux[(r, k)], m[(su + r, k)], scale, s.tolerance));
+                prop_assert!(close(
+                    rows.m_sux[(r, k)],
+                    m[(su + r, k)],
+                    scale,
+                    s.tolerance
+                ));
             }
             for k in 0..NS {
-                prop_assert!(close(rows.m_sus[(r, k)], m[(su + r, NX + k)], scale, s.tolerance));
+                prop_assert!(close(
+                    rows.m_sus[(r, k)],
+                    m[(su + r, NX + k)],
+                    scale,
+                    s.tolerance
+                ));
             }
             prop_assert!(close(rows.c_su[r], c[su + r], scale, s.tolerance));
             prop_assert!(close(rows.g_su[r], g[su + r], scale, s.tolerance));
@@ -304,15 +332,16 @@ where
             .gamma(&qs, &qsd, &qsdd)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         let phi = rows.m_sux * gamma + rows.m_sus * qsdd + rows.c_su + rows.g_su;
-        prop_assert!(max_abs(&phi) <= s.tolerance * scale * (1.0 + max_abs(&gamma)), "Φ = {phi:?} ≠ 0 (Eq. 7)");
+        prop_assert!(
+            max_abs(&phi) <= s.tolerance * scale * (1.0 + max_abs(&gamma)),
+            "Φ = {phi:?} ≠ 0 (Eq. 7)"
+        );
         Ok(())
     })
 }
 
 /// K⁰_qs by automatic differentiation equals central finite differences of Γ' at the origin.
-pub fn check_k0_qs<Sys, const NX: usize, const NS: usize, const N: usize>(
-    sys: &Sys,
-) -> CheckResult
+pub fn check_k0_qs<Sys, const NX: usize, const NS: usize, const N: usize>(sys: &Sys) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
@@ -365,25 +394,39 @@ where
     run(s.cases, strat, |(raw, a, z)| {
         let total: f64 = raw.iter().sum();
         let c = Contributions::new(sets.iter().zip(&raw).map(|(set, r)| (set.name, r / total)));
-        let k = sys.k0_qx(&c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let k = sys
+            .k0_qx(&c)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
         let id = k0 * k;
         prop_assert!(
             max_abs(&(id - SMatrix::<f64, NX, NX>::identity())) <= 1e-10,
             "K0_qs K0_qx = {id} ≠ I for contributions {c:?}"
         );
         // Minimum weighted norm: any other solution q* + n, K0 n = 0, has a larger ‖W⁻¹ q‖.
-        let w = sys.weight_matrix(&c).map_err(|e| TestCaseError::fail(e.to_string()))?;
-        let winv = w.try_inverse().ok_or_else(|| TestCaseError::fail("W singular"))?;
+        let w = sys
+            .weight_matrix(&c)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let winv = w
+            .try_inverse()
+            .ok_or_else(|| TestCaseError::fail("W singular"))?;
         let qstar = k * a;
         let pinv = DMatrix::from_column_slice(NX, NS, k0.as_slice())
             .pseudo_inverse(1e-12)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         let proj = DMatrix::identity(NS, NS) - &pinv * &k0d;
-        let n = SVector::<f64, NS>::from_column_slice((proj * DMatrix::from_column_slice(NS, 1, z.as_slice())).as_slice());
-        prop_assert!(max_abs(&(k0 * n)) <= 1e-10, "null-space vector not in the null space");
+        let n = SVector::<f64, NS>::from_column_slice(
+            (proj * DMatrix::from_column_slice(NS, 1, z.as_slice())).as_slice(),
+        );
+        prop_assert!(
+            max_abs(&(k0 * n)) <= 1e-10,
+            "null-space vector not in the null space"
+        );
         let best = (winv * qstar).norm();
         let other = (winv * (qstar + n)).norm();
-        prop_assert!(other >= best * (1.0 - 1e-12), "‖W⁻¹(q*+n)‖ = {other} < ‖W⁻¹q*‖ = {best}");
+        prop_assert!(
+            other >= best * (1.0 - 1e-12),
+            "‖W⁻¹(q*+n)‖ = {other} < ‖W⁻¹q*‖ = {best}"
+        );
         Ok(())
     })
 }
@@ -401,7 +444,10 @@ where
     run(s.energy_cases, strat, |(q0, qd0)| {
         let drift = energy_drift(sys, &q0, &qd0, s.energy_duration, s.energy_dt)
             .map_err(TestCaseError::fail)?;
-        prop_assert!(drift < s.energy_drift, "relative energy drift {drift:e} from q0 = {q0:?}");
+        prop_assert!(
+            drift < s.energy_drift,
+            "relative energy drift {drift:e} from q0 = {q0:?}"
+        );
         Ok(())
     })
 }
@@ -492,7 +538,10 @@ macro_rules! conformance_tests {
             }
             #[test]
             fn mass_matrix_symmetric_positive_definite() {
-                $crate::assert_ok("mass_matrix", $crate::check_mass_matrix(&$make, &settings()));
+                $crate::assert_ok(
+                    "mass_matrix",
+                    $crate::check_mass_matrix(&$make, &settings()),
+                );
             }
             #[test]
             fn dynamics_independent_of_position() {
@@ -503,7 +552,10 @@ macro_rules! conformance_tests {
             }
             #[test]
             fn engine_matches_energy_based_lagrangian() {
-                $crate::assert_ok("against_lagrange", $crate::check_against_lagrange(&$make, &settings()));
+                $crate::assert_ok(
+                    "against_lagrange",
+                    $crate::check_against_lagrange(&$make, &settings()),
+                );
             }
             #[test]
             fn theorem1_unactuated_rows_vanish_under_gamma() {
@@ -511,7 +563,10 @@ macro_rules! conformance_tests {
             }
             #[test]
             fn unactuated_row_blocks_consistent() {
-                $crate::assert_ok("unactuated_rows", $crate::check_unactuated_rows(&$make, &settings()));
+                $crate::assert_ok(
+                    "unactuated_rows",
+                    $crate::check_unactuated_rows(&$make, &settings()),
+                );
             }
             #[test]
             fn k0_qs_matches_finite_differences() {

@@ -46,9 +46,9 @@ impl<S> Body<S> {
     /// Mass of the body in kg.
     pub fn mass(&self) -> f64 {
         match self {
-            Body::Point { mass, .. } | Body::Rigid { mass, .. } | Body::RollingBall { mass, .. } => {
-                *mass
-            }
+            Body::Point { mass, .. }
+            | Body::Rigid { mass, .. }
+            | Body::RollingBall { mass, .. } => *mass,
         }
     }
 

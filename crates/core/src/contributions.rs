@@ -141,11 +141,14 @@ pub fn weight_matrix(
             continue;
         }
         let g = set_gain(k0_qs, set);
-        if !(g > 0.0) {
+        if g.is_nan() || g <= 0.0 {
             return Err(ModelError::RankDeficient {
                 rank: 0,
                 needed: k0_qs.nrows(),
-                reason: format!("shape set `{}` has no effect on q_x at the origin", set.name),
+                reason: format!(
+                    "shape set `{}` has no effect on q_x at the origin",
+                    set.name
+                ),
             });
         }
         for &j in set.indices {
@@ -170,7 +173,7 @@ pub fn weighted_pseudo_inverse(
         .iter()
         .filter(|&&s| s > RANK_TOLERANCE * smax.max(f64::MIN_POSITIVE))
         .count();
-    if rank < nx || !(smax > 0.0) {
+    if rank < nx || smax.is_nan() || smax <= 0.0 {
         let weighted: Vec<usize> = (0..w.ncols()).filter(|&j| w[(j, j)] != 0.0).collect();
         return Err(ModelError::RankDeficient {
             rank,
@@ -189,12 +192,86 @@ pub fn weighted_pseudo_inverse(
                 reason: "K0_qs is singular".into(),
             });
     }
-    let pinv = svd
-        .pseudo_inverse(RANK_TOLERANCE * smax)
-        .map_err(|e| ModelError::RankDeficient {
-            rank,
-            needed: nx,
-            reason: e.to_string(),
-        })?;
+    let pinv =
+        svd.pseudo_inverse(RANK_TOLERANCE * smax)
+            .map_err(|e| ModelError::RankDeficient {
+                rank,
+                needed: nx,
+                reason: e.to_string(),
+            })?;
     Ok(w * pinv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SETS: &[ShapeSet] = &[
+        ShapeSet {
+            name: "arm",
+            indices: &[0],
+            actuated: true,
+        },
+        ShapeSet {
+            name: "body",
+            indices: &[1],
+            actuated: false,
+        },
+    ];
+
+    #[test]
+    fn parse_and_validate() {
+        let c = Contributions::parse(" body = 0.75 , arm=0.25 ").unwrap();
+        assert_eq!(c.ratios_for(SETS).unwrap(), vec![0.25, 0.75]);
+        assert!(matches!(
+            Contributions::parse(""),
+            Err(ModelError::Parse { .. })
+        ));
+        assert!(matches!(
+            Contributions::parse("body"),
+            Err(ModelError::Parse { .. })
+        ));
+        let e = Contributions::parse("body=x").unwrap_err();
+        assert_eq!(e.to_string(), "contributions.body: `x` is not a number");
+        let e = Contributions::new([("body", 0.7)])
+            .ratios_for(SETS)
+            .unwrap_err();
+        assert!(matches!(e, ModelError::ContributionSum { sum } if (sum - 0.7).abs() < 1e-15));
+        let e = Contributions::new([("body", f64::INFINITY)])
+            .ratios_for(SETS)
+            .unwrap_err();
+        assert_eq!(e.to_string(), "contributions.body: value inf is not finite");
+    }
+
+    #[test]
+    fn rank_deficient_weights_are_refused() {
+        // A set with no effect on q_x (zero column) cannot carry the whole motion.
+        let k0 = DMatrix::from_row_slice(1, 2, &[0.0, 3.0]);
+        let e = weight_matrix(&k0, SETS, &Contributions::new([("arm", 1.0)])).unwrap_err();
+        assert!(matches!(e, ModelError::RankDeficient { .. }), "{e}");
+        // With the effective set it is fine, and equals 1/3 on the body.
+        let w = weight_matrix(&k0, SETS, &Contributions::body_only()).unwrap();
+        let k = weighted_pseudo_inverse(&k0, &w).unwrap();
+        assert!((k[(1, 0)] - 1.0 / 3.0).abs() < 1e-15 && k[(0, 0)] == 0.0);
+        // Two sets reaching the same single direction of a 2-D position space: rank 1 < 2.
+        let k0 = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 0.0]);
+        let sets: &[ShapeSet] = &[ShapeSet {
+            name: "body",
+            indices: &[0, 1],
+            actuated: false,
+        }];
+        let w = weight_matrix(&k0, sets, &Contributions::body_only()).unwrap();
+        let e = weighted_pseudo_inverse(&k0, &w).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ModelError::RankDeficient {
+                    rank: 1,
+                    needed: 2,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
 }

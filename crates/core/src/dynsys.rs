@@ -114,11 +114,15 @@ where
     }
     fn coriolis(&self, q: &[f64], qd: &[f64]) -> Result<DVector<f64>, ModelError> {
         let (q, qd) = (vec_n::<N>("q", q)?, vec_n::<N>("q_dot", qd)?);
-        Ok(DVector::from_column_slice(self.inner.coriolis(&q, &qd).as_slice()))
+        Ok(DVector::from_column_slice(
+            self.inner.coriolis(&q, &qd).as_slice(),
+        ))
     }
     fn gravity_forces(&self, q: &[f64]) -> Result<DVector<f64>, ModelError> {
         let q = vec_n::<N>("q", q)?;
-        Ok(DVector::from_column_slice(self.inner.gravity_forces(&q).as_slice()))
+        Ok(DVector::from_column_slice(
+            self.inner.gravity_forces(&q).as_slice(),
+        ))
     }
     fn gamma(&self, qs: &[f64], qsd: &[f64], qsdd: &[f64]) -> Result<DVector<f64>, ModelError> {
         let a = vec_n::<NS>("qs", qs)?;

@@ -62,12 +62,15 @@ fn loads<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
     qd: &SVector<S, N>,
     qdd: &SVector<S, N>,
     out: &mut [Load<S>; MAX_BODIES],
-) -> usize {
+) {
     let gz = Vector3::new(S::zero(), S::zero(), lit::<S>(mech.gravity()));
     let jet: SVector<Dual2<S, f64>, N> = SVector::from_fn(|i, _| Dual2::new(q[i], qd[i], qdd[i]));
     let mut count = 0;
     mech.for_each_body(&jet, |body| {
-        assert!(count < MAX_BODIES, "a mechanism may have at most {MAX_BODIES} bodies");
+        assert!(
+            count < MAX_BODIES,
+            "a mechanism may have at most {MAX_BODIES} bodies"
+        );
         let acc = |p: &Vector3<Dual2<S, f64>>| p.map(|x| x.v2);
         out[count] = match body {
             Body::Point { mass, position } => Load {
@@ -107,58 +110,75 @@ fn loads<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
         };
         count += 1;
     });
-    count
 }
 
-/// First-derivative pass: Jacobians of every body, accumulated into `M` (if asked) and into
-/// the generalised force of `loads` (if given).
-fn assemble<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
+/// One body's Jacobians over `K` contiguous coordinate directions, with its inertia.
+struct BodyJacobian<S, const K: usize> {
+    /// `∂p/∂q` over the directions (3 × K).
+    j_v: SMatrix<S, 3, K>,
+    /// Body-frame `∂ω/∂q̇` over the directions (3 × K); `None` for points and the ball.
+    j_w: Option<SMatrix<S, 3, K>>,
+    /// Translational inertia (`m I`, or `m I + (I_w/r²) diag(1, 1, 0)` for the rolling ball).
+    lin: Matrix3<S>,
+    /// Rotational inertia in the body frame, with `j_w`.
+    rot: Matrix3<S>,
+}
+
+/// First-derivative pass: calls `visit(body index, Jacobians)` for every body, over the
+/// directions `offset .. offset + K` of `q`, from one forward-mode evaluation of the kinematics.
+fn for_each_jacobian<M, S, const N: usize, const K: usize>(
     mech: &M,
     q: &SVector<S, N>,
-    body_loads: Option<(&[Load<S>; MAX_BODIES], usize)>,
-    mass: Option<&mut SMatrix<S, N, N>>,
-) -> SVector<S, N> {
-    let seeded: SVector<Partial<S, N>, N> = SVector::from_fn(|i, _| {
-        Partial::new(q[i], Derivative::derivative_generic(Const::<N>, U1, i))
+    offset: usize,
+    mut visit: impl FnMut(usize, BodyJacobian<S, K>),
+) where
+    M: Mechanism<N> + ?Sized,
+    S: Scalar,
+{
+    let seeded: SVector<Partial<S, K>, N> = SVector::from_fn(|i, _| {
+        if (offset..offset + K).contains(&i) {
+            Partial::new(
+                q[i],
+                Derivative::derivative_generic(Const::<K>, U1, i - offset),
+            )
+        } else {
+            Partial::from_re(q[i])
+        }
     });
-    let mut force = SVector::<S, N>::zeros();
-    let mut mass = mass;
+    let jv = |p: &Vector3<Partial<S, K>>| -> SMatrix<S, 3, K> {
+        SMatrix::from_rows(&[
+            grad(&p.x).transpose(),
+            grad(&p.y).transpose(),
+            grad(&p.z).transpose(),
+        ])
+    };
     let mut k = 0;
     mech.for_each_body(&seeded, |body| {
-        let jv = |p: &Vector3<Partial<S, N>>| -> SMatrix<S, 3, N> {
-            SMatrix::from_rows(&[
-                grad(&p.x).transpose(),
-                grad(&p.y).transpose(),
-                grad(&p.z).transpose(),
-            ])
-        };
-        let (j_v, j_w, m_lin, inertia) = match body {
-            Body::Point { mass, position } => (
-                jv(&position),
-                None,
-                Matrix3::from_diagonal_element(lit::<S>(mass)),
-                None,
-            ),
+        let jac = match body {
+            Body::Point { mass, position } => BodyJacobian {
+                j_v: jv(&position),
+                j_w: None,
+                lin: Matrix3::from_diagonal_element(lit::<S>(mass)),
+                rot: Matrix3::zeros(),
+            },
             Body::Rigid {
                 mass,
                 inertia,
                 position,
                 rotation,
             } => {
-                let r = rotation.map(|x| x.re);
-                let dr: [[SVector<S, N>; 3]; 3] =
+                let rt = rotation.map(|x| x.re).transpose();
+                let dr: [[SVector<S, K>; 3]; 3] =
                     std::array::from_fn(|a| std::array::from_fn(|b| grad(&rotation[(a, b)])));
-                let rt = r.transpose();
-                let cols: [Vector3<S>; N] = std::array::from_fn(|i| {
-                    let dri = Matrix3::from_fn(|a, b| dr[a][b][i]);
-                    vee(&(rt * dri))
-                });
-                (
-                    jv(&position),
-                    Some(SMatrix::<S, 3, N>::from_columns(&cols)),
-                    Matrix3::from_diagonal_element(lit::<S>(mass)),
-                    Some(inertia.map(lit::<S>)),
-                )
+                // Column i: vee(Rᵀ ∂R/∂q_i), the body-frame angular velocity per unit q̇_i.
+                let cols: [Vector3<S>; K] =
+                    std::array::from_fn(|i| vee(&(rt * Matrix3::from_fn(|a, b| dr[a][b][i]))));
+                BodyJacobian {
+                    j_v: jv(&position),
+                    j_w: Some(SMatrix::from_columns(&cols)),
+                    lin: Matrix3::from_diagonal_element(lit::<S>(mass)),
+                    rot: inertia.map(lit::<S>),
+                }
             }
             Body::RollingBall {
                 mass,
@@ -166,36 +186,99 @@ fn assemble<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
                 radius,
                 center,
             } => {
-                let k = inertia / (radius * radius);
-                (
-                    jv(&center),
-                    None,
-                    Matrix3::from_diagonal(&Vector3::new(
-                        lit::<S>(mass + k),
-                        lit::<S>(mass + k),
+                let spin = inertia / (radius * radius);
+                BodyJacobian {
+                    j_v: jv(&center),
+                    j_w: None,
+                    lin: Matrix3::from_diagonal(&Vector3::new(
+                        lit::<S>(mass + spin),
+                        lit::<S>(mass + spin),
                         lit::<S>(mass),
                     )),
-                    None,
-                )
+                    rot: Matrix3::zeros(),
+                }
             }
         };
-        if let Some((loads, n)) = body_loads {
-            debug_assert!(k < n, "kinematics visited a different number of bodies");
-            let l = &loads[k];
-            force += j_v.tr_mul(&l.force);
-            if let Some(j_w) = &j_w {
-                force += j_w.tr_mul(&l.torque);
+        visit(k, jac);
+        k += 1;
+    });
+}
+
+/// All-directions pass: accumulates `M` (if asked) and `Σ Jᵀ load` (if loads are given).
+fn assemble<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
+    mech: &M,
+    q: &SVector<S, N>,
+    body_loads: Option<&[Load<S>; MAX_BODIES]>,
+    mut mass: Option<&mut SMatrix<S, N, N>>,
+) -> SVector<S, N> {
+    let mut force = SVector::<S, N>::zeros();
+    for_each_jacobian::<M, S, N, N>(mech, q, 0, |k, b| {
+        if let Some(loads) = body_loads {
+            force += b.j_v.tr_mul(&loads[k].force);
+            if let Some(j_w) = &b.j_w {
+                force += j_w.tr_mul(&loads[k].torque);
             }
         }
         if let Some(m) = mass.as_deref_mut() {
-            *m += j_v.tr_mul(&(m_lin * j_v));
-            if let (Some(j_w), Some(i)) = (&j_w, &inertia) {
-                *m += j_w.tr_mul(&(i * j_w));
+            *m += b.j_v.tr_mul(&(b.lin * b.j_v));
+            if let Some(j_w) = &b.j_w {
+                *m += j_w.tr_mul(&(b.rot * j_w));
             }
         }
-        k += 1;
     });
     force
+}
+
+/// What Γ (Eq. 9) needs and nothing more: `M_sux` and the unactuated rows of
+/// `M q̈ + C q̇ + G`, from one time-jet pass and Jacobian passes over only the `q_x` and `q_su`
+/// directions (two passes of width `n_x`, or one of width `n` when `n = 2 n_x`) instead of a
+/// full `n × n` mass matrix.
+pub fn unactuated_block<M, S, const NX: usize, const N: usize>(
+    mech: &M,
+    q: &SVector<S, N>,
+    qd: &SVector<S, N>,
+    qdd: &SVector<S, N>,
+) -> (SMatrix<S, NX, NX>, SVector<S, NX>)
+where
+    M: Mechanism<N> + ?Sized,
+    S: Scalar,
+{
+    let mut l = [Load {
+        force: Vector3::zeros(),
+        torque: Vector3::zeros(),
+    }; MAX_BODIES];
+    loads(mech, q, qd, qdd, &mut l);
+    let mut m_sux = SMatrix::<S, NX, NX>::zeros();
+    let mut r_su = SVector::<S, NX>::zeros();
+    let su = N - NX;
+    if 2 * NX >= N {
+        // Square shape space (n_s = n_x): one pass over all n = 2 n_x directions is cheaper
+        // than two passes of width n_x (measured by `cargo bench --bench gamma`).
+        for_each_jacobian::<M, S, N, N>(mech, q, 0, |k, b| {
+            let (jx, jsu) = (b.j_v.fixed_columns::<NX>(0), b.j_v.fixed_columns::<NX>(su));
+            m_sux += jsu.tr_mul(&(b.lin * jx));
+            r_su += jsu.tr_mul(&l[k].force);
+            if let Some(j_w) = &b.j_w {
+                let (wx, wsu) = (j_w.fixed_columns::<NX>(0), j_w.fixed_columns::<NX>(su));
+                m_sux += wsu.tr_mul(&(b.rot * wx));
+                r_su += wsu.tr_mul(&l[k].torque);
+            }
+        });
+        return (m_sux, r_su);
+    }
+    let mut jx = [(SMatrix::<S, 3, NX>::zeros(), SMatrix::<S, 3, NX>::zeros()); MAX_BODIES];
+    for_each_jacobian::<M, S, N, NX>(mech, q, 0, |k, b| {
+        jx[k] = (b.lin * b.j_v, b.j_w.map_or_else(SMatrix::zeros, |j| b.rot * j));
+    });
+    for_each_jacobian::<M, S, N, NX>(mech, q, su, |k, b| {
+        m_sux += b.j_v.tr_mul(&jx[k].0);
+        r_su += b.j_v.tr_mul(&l[k].force);
+        if let Some(j_w) = &b.j_w {
+            m_sux += j_w.tr_mul(&jx[k].1);
+            r_su += j_w.tr_mul(&l[k].torque);
+        }
+    });
+    (m_sux, r_su)
 }
 
 /// Mass matrix `M(q)` (Eq. 2).
@@ -219,8 +302,8 @@ pub fn residual<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
         force: Vector3::zeros(),
         torque: Vector3::zeros(),
     }; MAX_BODIES];
-    let n = loads(mech, q, qd, qdd, &mut l);
-    assemble(mech, q, Some((&l, n)), None)
+    loads(mech, q, qd, qdd, &mut l);
+    assemble(mech, q, Some(&l), None)
 }
 
 /// `M(q)` and `M(q) q̈ + C(q, q̇) q̇ + G(q)` from one Jacobian pass.
@@ -234,9 +317,9 @@ pub fn mass_and_residual<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
         force: Vector3::zeros(),
         torque: Vector3::zeros(),
     }; MAX_BODIES];
-    let n = loads(mech, q, qd, qdd, &mut l);
+    loads(mech, q, qd, qdd, &mut l);
     let mut m = SMatrix::zeros();
-    let r = assemble(mech, q, Some((&l, n)), Some(&mut m));
+    let r = assemble(mech, q, Some(&l), Some(&mut m));
     (m, r)
 }
 
@@ -283,4 +366,27 @@ pub fn solve<S: Scalar, const K: usize>(
         x[row] = s / a[(row, row)];
     }
     Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Vector3};
+    use num_dual::Dual64;
+
+    #[test]
+    fn solve_matches_lu_and_carries_derivatives() {
+        let a = Matrix3::new(0.1, 2.0, -1.0, 3.0, 0.5, 0.2, -1.0, 1.0, 4.0);
+        let b = Vector3::new(1.0, -2.0, 0.5);
+        let x = solve(&a, &b).unwrap();
+        assert!((a * x - b).amax() < 1e-14);
+        // d/dt of x(t) for a(t) = a + t I: −a⁻¹ x.
+        let ad = a.map(Dual64::from) + Matrix3::from_diagonal_element(Dual64::new(0.0, 1.0));
+        let xd = solve(&ad, &b.map(Dual64::from)).unwrap();
+        let want = -a.try_inverse().unwrap() * x;
+        assert!((xd.map(|v| v.eps) - want).amax() < 1e-13);
+        assert!(solve(&Matrix3::<f64>::zeros(), &b).is_none());
+        let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert!(solve(&singular, &b).is_none());
+    }
 }

@@ -65,10 +65,8 @@ pub trait ParameterSet: Clone + std::fmt::Debug + Send + Sync + 'static {
 
     /// Sets a parameter, refusing unknown names, non-finite values and values physics forbids.
     fn set(&mut self, name: &str, value: f64) -> Result<(), ModelError> {
-        let spec = Self::SPECS
-            .iter()
-            .find(|s| s.name == name)
-            .ok_or_else(|| ModelError::UnknownParameter {
+        let spec = Self::SPECS.iter().find(|s| s.name == name).ok_or_else(|| {
+            ModelError::UnknownParameter {
                 name: name.to_string(),
                 system: Self::SYSTEM.to_string(),
                 allowed: Self::SPECS
@@ -76,7 +74,8 @@ pub trait ParameterSet: Clone + std::fmt::Debug + Send + Sync + 'static {
                     .map(|s| s.name)
                     .collect::<Vec<_>>()
                     .join(", "),
-            })?;
+            }
+        })?;
         check_value(spec, value)?;
         *self.slot(name).expect("every spec has a slot") = value;
         Ok(())
@@ -122,4 +121,80 @@ fn check_value(spec: &ParamSpec, value: f64) -> Result<(), ModelError> {
             value,
             reason: reason.to_string(),
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Clone, Debug)]
+    struct P {
+        m: f64,
+        i: f64,
+    }
+    impl ParameterSet for P {
+        const SYSTEM: &'static str = "toy";
+        const SPECS: &'static [ParamSpec] = &[
+            ParamSpec {
+                name: "m",
+                unit: "kg",
+                doc: "mass",
+                constraint: Constraint::Positive,
+            },
+            ParamSpec {
+                name: "I",
+                unit: "kg m^2",
+                doc: "inertia",
+                constraint: Constraint::NonNegative,
+            },
+        ];
+        const PRESETS: &'static [&'static str] = &["a"];
+        const DEFAULT_PRESET: &'static str = "a";
+        fn preset(name: &str) -> Result<Self, ModelError> {
+            match name {
+                "a" => Ok(P { m: 1.0, i: 0.0 }),
+                _ => Err(Self::unknown_preset(name)),
+            }
+        }
+        fn slot(&mut self, name: &str) -> Option<&mut f64> {
+            match name {
+                "m" => Some(&mut self.m),
+                "I" => Some(&mut self.i),
+                _ => None,
+            }
+        }
+    }
+
+    #[test]
+    fn set_validates_and_names_the_field() {
+        let mut p = P::default_preset();
+        assert_eq!(
+            p.set("m", 0.0).unwrap_err().to_string(),
+            "parameter `m` = 0: must be > 0"
+        );
+        assert_eq!(
+            p.set("I", -1.0).unwrap_err().to_string(),
+            "parameter `I` = -1: must be >= 0"
+        );
+        assert_eq!(
+            p.set("q", 1.0).unwrap_err().to_string(),
+            "unknown parameter `q` for toy; allowed: m, I"
+        );
+        assert_eq!(
+            p.set("m", f64::NAN).unwrap_err().to_string(),
+            "m: value NaN is not finite"
+        );
+        p.set("m", 2.5).unwrap();
+        assert_eq!(p.get("m"), Some(2.5));
+        assert_eq!(p.values(), vec![("m", 2.5), ("I", 0.0)]);
+        p.m = -1.0;
+        assert!(
+            p.validate().is_err(),
+            "validate catches fields set directly"
+        );
+        assert_eq!(
+            P::preset("b").unwrap_err().to_string(),
+            "unknown preset `b` for toy; allowed: a"
+        );
+    }
 }

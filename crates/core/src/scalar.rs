@@ -10,22 +10,12 @@ use num_dual::DualNum;
 /// caller's Jacobian of Γ). `DualNum<f64>` is closed under nesting, and together with the
 /// nalgebra operator bounds it gives matrix algebra on every level.
 pub trait Scalar:
-    DualNum<f64>
-    + Copy
-    + nalgebra::Scalar
-    + ClosedAddAssign
-    + ClosedSubAssign
-    + ClosedMulAssign
+    DualNum<f64> + Copy + nalgebra::Scalar + ClosedAddAssign + ClosedSubAssign + ClosedMulAssign
 {
 }
 
 impl<T> Scalar for T where
-    T: DualNum<f64>
-        + Copy
-        + nalgebra::Scalar
-        + ClosedAddAssign
-        + ClosedSubAssign
-        + ClosedMulAssign
+    T: DualNum<f64> + Copy + nalgebra::Scalar + ClosedAddAssign + ClosedSubAssign + ClosedMulAssign
 {
 }
 

@@ -162,16 +162,14 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
         qsd: &SVector<S, NS>,
         qsdd: &SVector<S, NS>,
     ) -> Result<SVector<S, NX>, ModelError> {
-        let (m, r) = engine::mass_and_residual(
+        // With q̈_x = 0 the unactuated rows are M_sus q̈_s + c_su + G_su; Eq. 9 solves for q̈_x.
+        let (m_sux, r_su) = engine::unactuated_block::<Self, S, NX, N>(
             self,
             &lift::<S, NX, NS, N>(qs),
             &lift::<S, NX, NS, N>(qsd),
             &lift::<S, NX, NS, N>(qsdd),
         );
-        let su = N - NX;
-        // With q̈_x = 0 the residual rows are M_sus q̈_s + c_su + G_su; Eq. 9 solves for q̈_x.
-        let m_sux: SMatrix<S, NX, NX> = m.fixed_view::<NX, NX>(su, 0).into_owned();
-        let rhs: SVector<S, NX> = -r.fixed_rows::<NX>(su).into_owned();
+        let rhs = -r_su;
         engine::solve(&m_sux, &rhs).ok_or_else(|| ModelError::SingularMsux {
             at: qs.iter().map(|x| re(*x)).collect(),
         })

@@ -70,22 +70,102 @@ pub struct Params {
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "ballbot-arms";
     const SPECS: &'static [ParamSpec] = &[
-        ParamSpec { name: "r_w", unit: "m", doc: "ball radius", constraint: Constraint::Positive },
-        ParamSpec { name: "m_w", unit: "kg", doc: "ball mass", constraint: Constraint::Positive },
-        ParamSpec { name: "I_w", unit: "kg m^2", doc: "ball moment of inertia", constraint: Constraint::NonNegative },
-        ParamSpec { name: "m_b", unit: "kg", doc: "body mass", constraint: Constraint::Positive },
-        ParamSpec { name: "l_b", unit: "m", doc: "body CoM height above ball centre", constraint: Constraint::Positive },
-        ParamSpec { name: "Ixx_b", unit: "kg m^2", doc: "body roll inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Iyy_b", unit: "kg m^2", doc: "body pitch inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Izz_b", unit: "kg m^2", doc: "body yaw inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "m_a", unit: "kg", doc: "arm mass (each)", constraint: Constraint::Positive },
-        ParamSpec { name: "l_a", unit: "m", doc: "arm length", constraint: Constraint::Positive },
-        ParamSpec { name: "d_ay", unit: "m", doc: "arm joint offset along body y", constraint: Constraint::NonNegative },
-        ParamSpec { name: "d_az", unit: "m", doc: "arm joint height above ball centre", constraint: Constraint::Positive },
-        ParamSpec { name: "Ixx_a", unit: "kg m^2", doc: "arm roll inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Iyy_a", unit: "kg m^2", doc: "arm pitch inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Izz_a", unit: "kg m^2", doc: "arm yaw inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+        ParamSpec {
+            name: "r_w",
+            unit: "m",
+            doc: "ball radius",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "m_w",
+            unit: "kg",
+            doc: "ball mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "I_w",
+            unit: "kg m^2",
+            doc: "ball moment of inertia",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "m_b",
+            unit: "kg",
+            doc: "body mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "l_b",
+            unit: "m",
+            doc: "body CoM height above ball centre",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "Ixx_b",
+            unit: "kg m^2",
+            doc: "body roll inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Iyy_b",
+            unit: "kg m^2",
+            doc: "body pitch inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Izz_b",
+            unit: "kg m^2",
+            doc: "body yaw inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "m_a",
+            unit: "kg",
+            doc: "arm mass (each)",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "l_a",
+            unit: "m",
+            doc: "arm length",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "d_ay",
+            unit: "m",
+            doc: "arm joint offset along body y",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "d_az",
+            unit: "m",
+            doc: "arm joint height above ball centre",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "Ixx_a",
+            unit: "kg m^2",
+            doc: "arm roll inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Iyy_a",
+            unit: "kg m^2",
+            doc: "arm pitch inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Izz_a",
+            unit: "kg m^2",
+            doc: "arm yaw inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "g",
+            unit: "m/s^2",
+            doc: "gravity",
+            constraint: Constraint::Positive,
+        },
     ];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2013";
@@ -146,7 +226,9 @@ pub struct BallbotArms {
 impl Default for BallbotArms {
     /// Preset `ijrr2013` (Table I).
     fn default() -> Self {
-        Self { params: Params::default_preset() }
+        Self {
+            params: Params::default_preset(),
+        }
     }
 }
 
@@ -168,7 +250,12 @@ impl Mechanism<8> for BallbotArms {
         let (tx, ty, px, py) = (q[0], q[1], q[6], q[7]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
-        visit(Body::RollingBall { mass: p.m_w, inertia: p.i_w, radius: p.r_w, center });
+        visit(Body::RollingBall {
+            mass: p.m_w,
+            inertia: p.i_w,
+            radius: p.r_w,
+            center,
+        });
         let rb = rot_y(py) * rot_x(px);
         let z = S::zero();
         visit(Body::Rigid {
@@ -199,7 +286,11 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
         "ballbot-arms"
     }
     fn coordinates(&self) -> [Coordinate; 8] {
-        let c = |name, role| Coordinate { name, unit: "rad", role };
+        let c = |name, role| Coordinate {
+            name,
+            unit: "rad",
+            role,
+        };
         [
             c("theta_x", Role::Position),
             c("theta_y", Role::Position),
@@ -213,9 +304,21 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     }
     fn shape_sets(&self) -> &'static [ShapeSet] {
         &[
-            ShapeSet { name: "left-arm", indices: &[0, 1], actuated: true },
-            ShapeSet { name: "right-arm", indices: &[2, 3], actuated: true },
-            ShapeSet { name: "body", indices: &[4, 5], actuated: false },
+            ShapeSet {
+                name: "left-arm",
+                indices: &[0, 1],
+                actuated: true,
+            },
+            ShapeSet {
+                name: "right-arm",
+                indices: &[2, 3],
+                actuated: true,
+            },
+            ShapeSet {
+                name: "body",
+                indices: &[4, 5],
+                actuated: false,
+            },
         ]
     }
     fn params(&self) -> &Params {
@@ -265,7 +368,11 @@ mod tests {
                     if w == 0.0 {
                         assert!(k0[(r, c)].abs() < 1e-15, "[{r},{c}] {k0}");
                     } else {
-                        assert!(rel(k0[(r, c)], w) < 1e-9, "[{r},{c}]: {} vs {w}", k0[(r, c)]);
+                        assert!(
+                            rel(k0[(r, c)], w) < 1e-9,
+                            "[{r},{c}]: {} vs {w}",
+                            k0[(r, c)]
+                        );
                     }
                 }
             }
@@ -290,7 +397,12 @@ mod tests {
         for i in 0..6 {
             for j in 0..6 {
                 if i == j {
-                    assert!(rel(w[(i, j)], diag[i]) < 1e-9, "W[{i}] {} vs {}", w[(i, j)], diag[i]);
+                    assert!(
+                        rel(w[(i, j)], diag[i]) < 1e-9,
+                        "W[{i}] {} vs {}",
+                        w[(i, j)],
+                        diag[i]
+                    );
                 } else {
                     assert_eq!(w[(i, j)], 0.0);
                 }

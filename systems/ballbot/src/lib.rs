@@ -54,15 +54,60 @@ pub struct Params {
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "ballbot";
     const SPECS: &'static [ParamSpec] = &[
-        ParamSpec { name: "r_w", unit: "m", doc: "ball radius", constraint: Constraint::Positive },
-        ParamSpec { name: "m_w", unit: "kg", doc: "ball mass", constraint: Constraint::Positive },
-        ParamSpec { name: "I_w", unit: "kg m^2", doc: "ball moment of inertia", constraint: Constraint::NonNegative },
-        ParamSpec { name: "m_b", unit: "kg", doc: "body mass", constraint: Constraint::Positive },
-        ParamSpec { name: "l_b", unit: "m", doc: "body CoM height above ball centre", constraint: Constraint::Positive },
-        ParamSpec { name: "Ixx_b", unit: "kg m^2", doc: "body roll inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Iyy_b", unit: "kg m^2", doc: "body pitch inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "Izz_b", unit: "kg m^2", doc: "body yaw inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+        ParamSpec {
+            name: "r_w",
+            unit: "m",
+            doc: "ball radius",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "m_w",
+            unit: "kg",
+            doc: "ball mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "I_w",
+            unit: "kg m^2",
+            doc: "ball moment of inertia",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "m_b",
+            unit: "kg",
+            doc: "body mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "l_b",
+            unit: "m",
+            doc: "body CoM height above ball centre",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "Ixx_b",
+            unit: "kg m^2",
+            doc: "body roll inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Iyy_b",
+            unit: "kg m^2",
+            doc: "body pitch inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "Izz_b",
+            unit: "kg m^2",
+            doc: "body yaw inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "g",
+            unit: "m/s^2",
+            doc: "gravity",
+            constraint: Constraint::Positive,
+        },
     ];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2014";
@@ -106,7 +151,9 @@ pub struct Ballbot {
 impl Default for Ballbot {
     /// Preset `ijrr2014`.
     fn default() -> Self {
-        Self { params: Params::default_preset() }
+        Self {
+            params: Params::default_preset(),
+        }
     }
 }
 
@@ -128,7 +175,12 @@ impl Mechanism<4> for Ballbot {
         let (tx, ty, px, py) = (q[0], q[1], q[2], q[3]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
-        visit(Body::RollingBall { mass: p.m_w, inertia: p.i_w, radius: p.r_w, center });
+        visit(Body::RollingBall {
+            mass: p.m_w,
+            inertia: p.i_w,
+            radius: p.r_w,
+            center,
+        });
         let rb = rot_y(py) * rot_x(px);
         visit(Body::Rigid {
             mass: p.m_b,
@@ -147,14 +199,34 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     }
     fn coordinates(&self) -> [Coordinate; 4] {
         [
-            Coordinate { name: "theta_x", unit: "rad", role: Role::Position },
-            Coordinate { name: "theta_y", unit: "rad", role: Role::Position },
-            Coordinate { name: "phi_x", unit: "rad", role: Role::UnactuatedShape },
-            Coordinate { name: "phi_y", unit: "rad", role: Role::UnactuatedShape },
+            Coordinate {
+                name: "theta_x",
+                unit: "rad",
+                role: Role::Position,
+            },
+            Coordinate {
+                name: "theta_y",
+                unit: "rad",
+                role: Role::Position,
+            },
+            Coordinate {
+                name: "phi_x",
+                unit: "rad",
+                role: Role::UnactuatedShape,
+            },
+            Coordinate {
+                name: "phi_y",
+                unit: "rad",
+                role: Role::UnactuatedShape,
+            },
         ]
     }
     fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet { name: "body", indices: &[0, 1], actuated: false }]
+        &[ShapeSet {
+            name: "body",
+            indices: &[0, 1],
+            actuated: false,
+        }]
     }
     fn params(&self) -> &Params {
         &self.params
@@ -215,7 +287,10 @@ mod tests {
             assert!(rel(k0[(1, 0)], -k) < 1e-9, "{k0}");
             // Eq. 23: K⁰_qx = (η1+η2)/η3 [[0, −1], [1, 0]].
             let kx = sys.k0_qx(&Default::default()).unwrap();
-            assert!(rel(kx[(0, 1)], -1.0 / k) < 1e-9 && rel(kx[(1, 0)], 1.0 / k) < 1e-9, "{kx}");
+            assert!(
+                rel(kx[(0, 1)], -1.0 / k) < 1e-9 && rel(kx[(1, 0)], 1.0 / k) < 1e-9,
+                "{kx}"
+            );
             assert!(kx[(0, 0)].abs() < 1e-15 && kx[(1, 1)].abs() < 1e-15);
         }
     }
@@ -241,7 +316,10 @@ mod tests {
         let (px, py) = (0.35, 0.1);
         let g = sys.gamma_static(&Vector2::new(px, py)).unwrap();
         let printed = gamma_static_eq21_as_printed(sys.params(), px, py);
-        assert!(rel(printed[1], g[1]) > 1.0, "printed {printed:?} vs derived {g}");
+        assert!(
+            rel(printed[1], g[1]) > 1.0,
+            "printed {printed:?} vs derived {g}"
+        );
         assert!(rel(printed[0], g[0]) < 1e-12);
     }
 }

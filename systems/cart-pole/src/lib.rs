@@ -43,18 +43,49 @@ pub struct Params {
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "cart-pole";
     const SPECS: &'static [ParamSpec] = &[
-        ParamSpec { name: "m_c", unit: "kg", doc: "cart mass", constraint: Constraint::Positive },
-        ParamSpec { name: "m_p", unit: "kg", doc: "pole mass", constraint: Constraint::Positive },
-        ParamSpec { name: "l_p", unit: "m", doc: "pivot to pole CoM", constraint: Constraint::Positive },
-        ParamSpec { name: "I_p", unit: "kg m^2", doc: "pole inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+        ParamSpec {
+            name: "m_c",
+            unit: "kg",
+            doc: "cart mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "m_p",
+            unit: "kg",
+            doc: "pole mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "l_p",
+            unit: "m",
+            doc: "pivot to pole CoM",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "I_p",
+            unit: "kg m^2",
+            doc: "pole inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "g",
+            unit: "m/s^2",
+            doc: "gravity",
+            constraint: Constraint::Positive,
+        },
     ];
     const PRESETS: &'static [&'static str] = &["default"];
     const DEFAULT_PRESET: &'static str = "default";
 
     fn preset(name: &str) -> Result<Self, ModelError> {
         match name {
-            "default" => Ok(Self { m_c: 1.0, m_p: 1.0, l_p: 0.5, i_p: 0.0, g: paper::G }),
+            "default" => Ok(Self {
+                m_c: 1.0,
+                m_p: 1.0,
+                l_p: 0.5,
+                i_p: 0.0,
+                g: paper::G,
+            }),
             _ => Err(Self::unknown_preset(name)),
         }
     }
@@ -79,7 +110,9 @@ pub struct CartPole {
 impl Default for CartPole {
     /// Default parameters: `m_c = m_p = 1 kg`, `ℓ_p = 0.5 m`, `I_p = 0`.
     fn default() -> Self {
-        Self { params: Params::default_preset() }
+        Self {
+            params: Params::default_preset(),
+        }
     }
 }
 
@@ -99,7 +132,10 @@ impl Mechanism<2> for CartPole {
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
         let p = &self.params;
         let cart = Vector3::new(q[0], S::zero(), S::zero());
-        visit(Body::Point { mass: p.m_c, position: cart });
+        visit(Body::Point {
+            mass: p.m_c,
+            position: cart,
+        });
         // Ry(φ)·[0, 0, ℓ_p] = (ℓ_p sin φ, 0, ℓ_p cos φ).
         let r = rot_y(q[1]);
         visit(Body::Rigid {
@@ -119,12 +155,24 @@ impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
     }
     fn coordinates(&self) -> [Coordinate; 2] {
         [
-            Coordinate { name: "x", unit: "m", role: Role::Position },
-            Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape },
+            Coordinate {
+                name: "x",
+                unit: "m",
+                role: Role::Position,
+            },
+            Coordinate {
+                name: "phi",
+                unit: "rad",
+                role: Role::UnactuatedShape,
+            },
         ]
     }
     fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet { name: "body", indices: &[0], actuated: false }]
+        &[ShapeSet {
+            name: "body",
+            indices: &[0],
+            actuated: false,
+        }]
     }
     fn params(&self) -> &Params {
         &self.params
@@ -137,11 +185,13 @@ mod tests {
     use nalgebra::{Matrix2, Vector2};
     use proptest::prelude::*;
 
-    shapeplan_conformance::conformance_tests!(CartPole::new(Params {
-        i_p: 0.02,
-        ..Params::default_preset()
-    })
-    .unwrap());
+    shapeplan_conformance::conformance_tests!(
+        CartPole::new(Params {
+            i_p: 0.02,
+            ..Params::default_preset()
+        })
+        .unwrap()
+    );
 
     // Textbook cart-pole (independent closed form): M = [[m_c+m_p, m_p l cos φ],
     // [m_p l cos φ, m_p l² + I_p]], C q̇ = [−m_p l sin φ φ̇², 0], G = [0, −m_p g l sin φ].
@@ -175,10 +225,22 @@ mod tests {
     #[test]
     fn rejects_bad_parameters() {
         let mut p = Params::default_preset();
-        assert!(matches!(p.set("m_c", -1.0), Err(ModelError::InvalidParameter { .. })));
-        assert!(matches!(p.set("m_c", f64::NAN), Err(ModelError::NonFinite { .. })));
-        assert!(matches!(p.set("m_b", 1.0), Err(ModelError::UnknownParameter { .. })));
+        assert!(matches!(
+            p.set("m_c", -1.0),
+            Err(ModelError::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            p.set("m_c", f64::NAN),
+            Err(ModelError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            p.set("m_b", 1.0),
+            Err(ModelError::UnknownParameter { .. })
+        ));
         assert!(p.set("I_p", 0.0).is_ok());
-        assert!(matches!(Params::preset("ijrr2013"), Err(ModelError::UnknownPreset { .. })));
+        assert!(matches!(
+            Params::preset("ijrr2013"),
+            Err(ModelError::UnknownPreset { .. })
+        ));
     }
 }

@@ -47,20 +47,63 @@ pub struct Params {
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "planar-ballbot";
     const SPECS: &'static [ParamSpec] = &[
-        ParamSpec { name: "r_w", unit: "m", doc: "ball radius", constraint: Constraint::Positive },
-        ParamSpec { name: "m_w", unit: "kg", doc: "ball mass", constraint: Constraint::Positive },
-        ParamSpec { name: "I_w", unit: "kg m^2", doc: "ball moment of inertia", constraint: Constraint::NonNegative },
-        ParamSpec { name: "m_b", unit: "kg", doc: "body mass", constraint: Constraint::Positive },
-        ParamSpec { name: "l_b", unit: "m", doc: "body CoM height above ball centre", constraint: Constraint::Positive },
-        ParamSpec { name: "Iyy_b", unit: "kg m^2", doc: "body pitch inertia about its CoM", constraint: Constraint::NonNegative },
-        ParamSpec { name: "g", unit: "m/s^2", doc: "gravity", constraint: Constraint::Positive },
+        ParamSpec {
+            name: "r_w",
+            unit: "m",
+            doc: "ball radius",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "m_w",
+            unit: "kg",
+            doc: "ball mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "I_w",
+            unit: "kg m^2",
+            doc: "ball moment of inertia",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "m_b",
+            unit: "kg",
+            doc: "body mass",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "l_b",
+            unit: "m",
+            doc: "body CoM height above ball centre",
+            constraint: Constraint::Positive,
+        },
+        ParamSpec {
+            name: "Iyy_b",
+            unit: "kg m^2",
+            doc: "body pitch inertia about its CoM",
+            constraint: Constraint::NonNegative,
+        },
+        ParamSpec {
+            name: "g",
+            unit: "m/s^2",
+            doc: "gravity",
+            constraint: Constraint::Positive,
+        },
     ];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2014";
 
     fn preset(name: &str) -> Result<Self, ModelError> {
         let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self { r_w: b.r_w, m_w: b.m_w, i_w: b.i_w, m_b: b.m_b, l_b: b.l_b, iyy_b: b.iyy_b, g: paper::G })
+        Ok(Self {
+            r_w: b.r_w,
+            m_w: b.m_w,
+            i_w: b.i_w,
+            m_b: b.m_b,
+            l_b: b.l_b,
+            iyy_b: b.iyy_b,
+            g: paper::G,
+        })
     }
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
@@ -85,7 +128,9 @@ pub struct PlanarBallbot {
 impl Default for PlanarBallbot {
     /// Preset `ijrr2014`.
     fn default() -> Self {
-        Self { params: Params::default_preset() }
+        Self {
+            params: Params::default_preset(),
+        }
     }
 }
 
@@ -106,7 +151,12 @@ impl Mechanism<2> for PlanarBallbot {
         let p = &self.params;
         let (theta, phi) = (q[0], q[1]);
         let center = Vector3::new((theta + phi) * lit::<S>(p.r_w), S::zero(), S::zero());
-        visit(Body::RollingBall { mass: p.m_w, inertia: p.i_w, radius: p.r_w, center });
+        visit(Body::RollingBall {
+            mass: p.m_w,
+            inertia: p.i_w,
+            radius: p.r_w,
+            center,
+        });
         let r = rot_y(phi);
         visit(Body::Rigid {
             mass: p.m_b,
@@ -125,12 +175,24 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     }
     fn coordinates(&self) -> [Coordinate; 2] {
         [
-            Coordinate { name: "theta", unit: "rad", role: Role::Position },
-            Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape },
+            Coordinate {
+                name: "theta",
+                unit: "rad",
+                role: Role::Position,
+            },
+            Coordinate {
+                name: "phi",
+                unit: "rad",
+                role: Role::UnactuatedShape,
+            },
         ]
     }
     fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet { name: "body", indices: &[0], actuated: false }]
+        &[ShapeSet {
+            name: "body",
+            indices: &[0],
+            actuated: false,
+        }]
     }
     fn params(&self) -> &Params {
         &self.params
@@ -196,6 +258,9 @@ mod tests {
         assert_eq!((p13.m_b, p13.l_b), (70.3, 0.87));
         assert_eq!((p14.m_b, p14.l_b), (51.66, 0.69));
         assert_eq!(PlanarBallbot::default().params(), &p14);
-        assert!(matches!(Params::preset("x"), Err(ModelError::UnknownPreset { .. })));
+        assert!(matches!(
+            Params::preset("x"),
+            Err(ModelError::UnknownPreset { .. })
+        ));
     }
 }
