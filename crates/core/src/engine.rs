@@ -268,7 +268,10 @@ where
     }
     let mut jx = [(SMatrix::<S, 3, NX>::zeros(), SMatrix::<S, 3, NX>::zeros()); MAX_BODIES];
     for_each_jacobian::<M, S, N, NX>(mech, q, 0, |k, b| {
-        jx[k] = (b.lin * b.j_v, b.j_w.map_or_else(SMatrix::zeros, |j| b.rot * j));
+        jx[k] = (
+            b.lin * b.j_v,
+            b.j_w.map_or_else(SMatrix::zeros, |j| b.rot * j),
+        );
     });
     for_each_jacobian::<M, S, N, NX>(mech, q, su, |k, b| {
         m_sux += b.j_v.tr_mul(&jx[k].0);
