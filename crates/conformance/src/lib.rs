@@ -134,6 +134,11 @@ fn run<T: std::fmt::Debug>(
         .map_err(|e| e.to_string())
 }
 
+/// Relative error `|a − b| / |b|` (for comparing against a closed form `b`).
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
 fn close(a: f64, b: f64, scale: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * scale.max(1.0)
 }

@@ -25,147 +25,28 @@
 #![warn(missing_docs)]
 
 use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
     ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_x, rot_y,
 };
 
-/// Parameters of the ballbot with arms (Table I).
+/// Parameters of the ballbot with arms (Table I) and gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
-    /// Ball radius `r_w`, m.
-    pub r_w: f64,
-    /// Ball mass `m_w`, kg.
-    pub m_w: f64,
-    /// Ball moment of inertia `I_w`, kg·m².
-    pub i_w: f64,
-    /// Body mass `m_b`, kg.
-    pub m_b: f64,
-    /// Body CoM height above the ball centre `ℓ_b`, m.
-    pub l_b: f64,
-    /// Body roll inertia about its CoM, kg·m².
-    pub ixx_b: f64,
-    /// Body pitch inertia about its CoM, kg·m².
-    pub iyy_b: f64,
-    /// Body yaw inertia about its CoM, kg·m².
-    pub izz_b: f64,
-    /// Arm mass `m_a` (each arm), kg.
-    pub m_a: f64,
-    /// Arm length `ℓ_a`, m.
-    pub l_a: f64,
-    /// Arm joint offset along body y `d^y_a`, m.
-    pub d_ay: f64,
-    /// Arm joint height above the ball centre `d^z_a`, m.
-    pub d_az: f64,
-    /// Arm roll inertia about its CoM, kg·m².
-    pub ixx_a: f64,
-    /// Arm pitch inertia about its CoM, kg·m².
-    pub iyy_a: f64,
-    /// Arm yaw inertia about its CoM, kg·m².
-    pub izz_a: f64,
+    /// Ball and body.
+    pub body: paper::BallbotBody,
+    /// The arms (both alike).
+    pub arms: paper::BallbotArms,
     /// Gravity, m/s².
     pub g: f64,
 }
 
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "ballbot-arms";
+    #[rustfmt::skip]
     const SPECS: &'static [ParamSpec] = &[
-        ParamSpec {
-            name: "r_w",
-            unit: "m",
-            doc: "ball radius",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "m_w",
-            unit: "kg",
-            doc: "ball mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "I_w",
-            unit: "kg m^2",
-            doc: "ball moment of inertia",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "m_b",
-            unit: "kg",
-            doc: "body mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "l_b",
-            unit: "m",
-            doc: "body CoM height above ball centre",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "Ixx_b",
-            unit: "kg m^2",
-            doc: "body roll inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Iyy_b",
-            unit: "kg m^2",
-            doc: "body pitch inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Izz_b",
-            unit: "kg m^2",
-            doc: "body yaw inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "m_a",
-            unit: "kg",
-            doc: "arm mass (each)",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "l_a",
-            unit: "m",
-            doc: "arm length",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "d_ay",
-            unit: "m",
-            doc: "arm joint offset along body y",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "d_az",
-            unit: "m",
-            doc: "arm joint height above ball centre",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "Ixx_a",
-            unit: "kg m^2",
-            doc: "arm roll inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Iyy_a",
-            unit: "kg m^2",
-            doc: "arm pitch inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Izz_a",
-            unit: "kg m^2",
-            doc: "arm yaw inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "g",
-            unit: "m/s^2",
-            doc: "gravity",
-            constraint: Constraint::Positive,
-        },
+        R_W, M_W, I_W, M_B, L_B, IXX_B, IYY_B, IZZ_B, M_A, L_A, D_AY, D_AZ, IXX_A, IYY_A, IZZ_A, G,
     ];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2013";
@@ -173,47 +54,18 @@ impl ParameterSet for Params {
     /// `ijrr2013`: Table I. `ijrr2014`: the IJRR 2014 ball and body with Table I's arms (that
     /// paper's robot had no arms).
     fn preset(name: &str) -> Result<Self, ModelError> {
-        let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        let a = paper::IJRR2013_ARMS;
+        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
         Ok(Self {
-            r_w: b.r_w,
-            m_w: b.m_w,
-            i_w: b.i_w,
-            m_b: b.m_b,
-            l_b: b.l_b,
-            ixx_b: b.ixx_b,
-            iyy_b: b.iyy_b,
-            izz_b: b.izz_b,
-            m_a: a.m_a,
-            l_a: a.l_a,
-            d_ay: a.d_ay,
-            d_az: a.d_az,
-            ixx_a: a.ixx_a,
-            iyy_a: a.iyy_a,
-            izz_a: a.izz_a,
+            body,
+            arms: paper::IJRR2013_ARMS,
             g: paper::G,
         })
     }
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "r_w" => &mut self.r_w,
-            "m_w" => &mut self.m_w,
-            "I_w" => &mut self.i_w,
-            "m_b" => &mut self.m_b,
-            "l_b" => &mut self.l_b,
-            "Ixx_b" => &mut self.ixx_b,
-            "Iyy_b" => &mut self.iyy_b,
-            "Izz_b" => &mut self.izz_b,
-            "m_a" => &mut self.m_a,
-            "l_a" => &mut self.l_a,
-            "d_ay" => &mut self.d_ay,
-            "d_az" => &mut self.d_az,
-            "Ixx_a" => &mut self.ixx_a,
-            "Iyy_a" => &mut self.iyy_a,
-            "Izz_a" => &mut self.izz_a,
-            "g" => &mut self.g,
-            _ => return None,
-        })
+        match name {
+            "g" => Some(&mut self.g),
+            _ => self.body.slot(name).or_else(|| self.arms.slot(name)),
+        }
     }
 }
 
@@ -246,7 +98,7 @@ impl Mechanism<8> for BallbotArms {
     }
 
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 8>, mut visit: F) {
-        let p = &self.params;
+        let (p, a) = (&self.params.body, &self.params.arms);
         let (tx, ty, px, py) = (q[0], q[1], q[6], q[7]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
@@ -264,15 +116,15 @@ impl Mechanism<8> for BallbotArms {
             position: center + rb * Vector3::new(z, z, lit(p.l_b)),
             rotation: rb,
         });
-        let arm_inertia = Matrix3::from_diagonal(&Vector3::new(p.ixx_a, p.iyy_a, p.izz_a));
+        let arm_inertia = Matrix3::from_diagonal(&Vector3::new(a.ixx_a, a.iyy_a, a.izz_a));
         // Left arm (α_lx, α_ly) at +d_ay, right arm (α_rx, α_ry) at −d_ay.
         for (side, ax, ay) in [(1.0, q[2], q[3]), (-1.0, q[4], q[5])] {
-            let joint = center + rb * Vector3::new(z, lit(side * p.d_ay), lit(p.d_az));
+            let joint = center + rb * Vector3::new(z, lit(side * a.d_ay), lit(a.d_az));
             let ra = rb * rot_y(ay) * rot_x(ax);
             visit(Body::Rigid {
-                mass: p.m_a,
+                mass: a.m_a,
                 inertia: arm_inertia,
-                position: joint + ra * Vector3::new(z, z, lit(-p.l_a)),
+                position: joint + ra * Vector3::new(z, z, lit(-a.l_a)),
                 rotation: ra,
             });
         }
@@ -328,14 +180,15 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
 
 /// `(χ1, χ2, χ3)` of Eq. 26.
 pub fn chis(p: &Params) -> (f64, f64, f64) {
-    let h = p.d_az - p.l_a;
+    let (b, a, g) = (&p.body, &p.arms, p.g);
+    let h = a.d_az - a.l_a;
     (
-        p.m_a * p.g * p.l_a,
-        p.m_b * p.g * p.l_b + 2.0 * p.m_a * p.g * h,
-        p.i_w
-            + (2.0 * p.m_a + p.m_b + p.m_w) * p.r_w * p.r_w
-            + p.m_b * p.l_b * p.r_w
-            + 2.0 * p.m_a * h * p.r_w,
+        a.m_a * g * a.l_a,
+        b.m_b * g * b.l_b + 2.0 * a.m_a * g * h,
+        b.i_w
+            + (2.0 * a.m_a + b.m_b + b.m_w) * b.r_w * b.r_w
+            + b.m_b * b.l_b * b.r_w
+            + 2.0 * a.m_a * h * b.r_w,
     )
 }
 
@@ -343,13 +196,10 @@ pub fn chis(p: &Params) -> (f64, f64, f64) {
 mod tests {
     use super::*;
     use nalgebra::Matrix2;
+    use shapeplan_conformance::rel;
     use shapeplan_core::Contributions;
 
     shapeplan_conformance::conformance_tests!(BallbotArms::default());
-
-    fn rel(a: f64, b: f64) -> f64 {
-        (a - b).abs() / b.abs().max(1e-300)
-    }
 
     #[test]
     fn k0_qs_is_eq26_entry_by_entry() {

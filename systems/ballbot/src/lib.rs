@@ -23,122 +23,36 @@
 #![warn(missing_docs)]
 
 use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
     ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_x, rot_y,
 };
 
-/// 3D ballbot parameters (the ball and body rows of Table I).
+/// 3D ballbot parameters: the ball and body rows of Table I, and gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
-    /// Ball radius `r_w`, m.
-    pub r_w: f64,
-    /// Ball mass `m_w`, kg.
-    pub m_w: f64,
-    /// Ball moment of inertia `I_w`, kg·m².
-    pub i_w: f64,
-    /// Body mass `m_b`, kg.
-    pub m_b: f64,
-    /// Body CoM height above the ball centre `ℓ_b`, m.
-    pub l_b: f64,
-    /// Body roll inertia about its CoM, kg·m².
-    pub ixx_b: f64,
-    /// Body pitch inertia about its CoM, kg·m².
-    pub iyy_b: f64,
-    /// Body yaw inertia about its CoM, kg·m².
-    pub izz_b: f64,
+    /// Ball and body.
+    pub body: paper::BallbotBody,
     /// Gravity, m/s².
     pub g: f64,
 }
 
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "ballbot";
-    const SPECS: &'static [ParamSpec] = &[
-        ParamSpec {
-            name: "r_w",
-            unit: "m",
-            doc: "ball radius",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "m_w",
-            unit: "kg",
-            doc: "ball mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "I_w",
-            unit: "kg m^2",
-            doc: "ball moment of inertia",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "m_b",
-            unit: "kg",
-            doc: "body mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "l_b",
-            unit: "m",
-            doc: "body CoM height above ball centre",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "Ixx_b",
-            unit: "kg m^2",
-            doc: "body roll inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Iyy_b",
-            unit: "kg m^2",
-            doc: "body pitch inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "Izz_b",
-            unit: "kg m^2",
-            doc: "body yaw inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "g",
-            unit: "m/s^2",
-            doc: "gravity",
-            constraint: Constraint::Positive,
-        },
-    ];
+    const SPECS: &'static [ParamSpec] = &[R_W, M_W, I_W, M_B, L_B, IXX_B, IYY_B, IZZ_B, G];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2014";
 
     fn preset(name: &str) -> Result<Self, ModelError> {
-        let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self {
-            r_w: b.r_w,
-            m_w: b.m_w,
-            i_w: b.i_w,
-            m_b: b.m_b,
-            l_b: b.l_b,
-            ixx_b: b.ixx_b,
-            iyy_b: b.iyy_b,
-            izz_b: b.izz_b,
-            g: paper::G,
-        })
+        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
+        Ok(Self { body, g: paper::G })
     }
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "r_w" => &mut self.r_w,
-            "m_w" => &mut self.m_w,
-            "I_w" => &mut self.i_w,
-            "m_b" => &mut self.m_b,
-            "l_b" => &mut self.l_b,
-            "Ixx_b" => &mut self.ixx_b,
-            "Iyy_b" => &mut self.iyy_b,
-            "Izz_b" => &mut self.izz_b,
-            "g" => &mut self.g,
-            _ => return None,
-        })
+        match name {
+            "g" => Some(&mut self.g),
+            _ => self.body.slot(name),
+        }
     }
 }
 
@@ -171,7 +85,7 @@ impl Mechanism<4> for Ballbot {
     }
 
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 4>, mut visit: F) {
-        let p = &self.params;
+        let p = &self.params.body;
         let (tx, ty, px, py) = (q[0], q[1], q[2], q[3]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
@@ -236,10 +150,11 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
 /// `(η1, η2, η3)` of Eqs. 21–23: `η1 = I_w + (m_b + m_w) r_w²`, `η2 = m_b ℓ_b r_w`,
 /// `η3 = m_b g ℓ_b`.
 pub fn etas(p: &Params) -> (f64, f64, f64) {
+    let b = &p.body;
     (
-        p.i_w + (p.m_b + p.m_w) * p.r_w * p.r_w,
-        p.m_b * p.l_b * p.r_w,
-        p.m_b * p.g * p.l_b,
+        b.i_w + (b.m_b + b.m_w) * b.r_w * b.r_w,
+        b.m_b * b.l_b * b.r_w,
+        b.m_b * p.g * b.l_b,
     )
 }
 
@@ -267,12 +182,9 @@ mod tests {
     use super::*;
     use nalgebra::Vector2;
     use proptest::prelude::*;
+    use shapeplan_conformance::rel;
 
     shapeplan_conformance::conformance_tests!(Ballbot::default());
-
-    fn rel(a: f64, b: f64) -> f64 {
-        (a - b).abs() / b.abs().max(1e-300)
-    }
 
     #[test]
     fn k0_qs_is_eq22_entry_by_entry() {

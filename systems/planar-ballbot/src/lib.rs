@@ -20,8 +20,9 @@
 #![warn(missing_docs)]
 
 use nalgebra::{Matrix3, SVector, Vector3};
+use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
+    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
     ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y,
 };
 
@@ -46,50 +47,7 @@ pub struct Params {
 
 impl ParameterSet for Params {
     const SYSTEM: &'static str = "planar-ballbot";
-    const SPECS: &'static [ParamSpec] = &[
-        ParamSpec {
-            name: "r_w",
-            unit: "m",
-            doc: "ball radius",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "m_w",
-            unit: "kg",
-            doc: "ball mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "I_w",
-            unit: "kg m^2",
-            doc: "ball moment of inertia",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "m_b",
-            unit: "kg",
-            doc: "body mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "l_b",
-            unit: "m",
-            doc: "body CoM height above ball centre",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "Iyy_b",
-            unit: "kg m^2",
-            doc: "body pitch inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "g",
-            unit: "m/s^2",
-            doc: "gravity",
-            constraint: Constraint::Positive,
-        },
-    ];
+    const SPECS: &'static [ParamSpec] = &[R_W, M_W, I_W, M_B, L_B, IYY_B, G];
     const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
     const DEFAULT_PRESET: &'static str = "ijrr2014";
 
@@ -204,12 +162,9 @@ mod tests {
     use super::*;
     use nalgebra::{Matrix2, Vector2};
     use proptest::prelude::*;
+    use shapeplan_conformance::rel;
 
     shapeplan_conformance::conformance_tests!(PlanarBallbot::default());
-
-    fn rel(a: f64, b: f64) -> f64 {
-        (a - b).abs() / b.abs().max(1e-300)
-    }
 
     // The published closed form: α = I_w + (m_w + m_b) r_w², β = m_b r_w ℓ_b,
     // γ = I_yy + m_b ℓ_b².
