@@ -100,6 +100,22 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
     /// The parameters in use.
     fn params(&self) -> &Self::Params;
 
+    /// World-frame position (m) of the robot's ground reference at `(q_x, q_s)`: the ball's
+    /// contact point for a ballbot (`x_w = r_w(θx + φy)`, `y_w = r_w(θy − φx)`, Fig. 3), the
+    /// cart for a cart-pole. Default: `q_x` itself. Must be linear in `(q_x, q_s)`.
+    fn world_position(&self, qx: &SVector<f64, NX>, qs: &SVector<f64, NS>) -> SVector<f64, NX> {
+        let _ = qs;
+        *qx
+    }
+
+    /// The `q_x` that puts the robot at world position `p` with `q_s = 0`, the inverse of
+    /// [`Self::world_position`] at rest (ballbots: `θ = x_w / r_w`). Default: `p`. Linear, so it
+    /// also maps derivatives of a desired world trajectory to `q_x` derivatives (exact at rest,
+    /// where `φ = 0`).
+    fn position_at_rest(&self, p: &SVector<f64, NX>) -> SVector<f64, NX> {
+        *p
+    }
+
     /// Mass/inertia matrix `M(q)` (Eqs. 2, 3). Depends on `q_s` only.
     fn mass_matrix<S: Scalar>(&self, q: &SVector<S, N>) -> SMatrix<S, N, N> {
         engine::mass_matrix(self, q)

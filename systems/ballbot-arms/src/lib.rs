@@ -176,6 +176,14 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     fn params(&self) -> &Params {
         &self.params
     }
+    /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3); the arms do not move the ball.
+    fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 6>) -> SVector<f64, 2> {
+        SVector::<f64, 2>::new(qx[0] + qs[5], qx[1] - qs[4]) * self.params.body.r_w
+    }
+    /// `θ = x_w / r_w`.
+    fn position_at_rest(&self, p: &SVector<f64, 2>) -> SVector<f64, 2> {
+        p / self.params.body.r_w
+    }
 }
 
 /// `(χ1, χ2, χ3)` of Eq. 26.

@@ -145,6 +145,14 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     fn params(&self) -> &Params {
         &self.params
     }
+    /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3).
+    fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 2>) -> SVector<f64, 2> {
+        SVector::<f64, 2>::new(qx[0] + qs[1], qx[1] - qs[0]) * self.params.body.r_w
+    }
+    /// `θ = x_w / r_w`.
+    fn position_at_rest(&self, p: &SVector<f64, 2>) -> SVector<f64, 2> {
+        p / self.params.body.r_w
+    }
 }
 
 /// `(η1, η2, η3)` of Eqs. 21–23: `η1 = I_w + (m_b + m_w) r_w²`, `η2 = m_b ℓ_b r_w`,

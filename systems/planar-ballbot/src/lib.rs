@@ -155,6 +155,14 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     fn params(&self) -> &Params {
         &self.params
     }
+    /// `x_w = r_w (θ + φ)`.
+    fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
+        (qx + qs) * self.params.r_w
+    }
+    /// `θ = x_w / r_w`.
+    fn position_at_rest(&self, p: &SVector<f64, 1>) -> SVector<f64, 1> {
+        p / self.params.r_w
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,252 @@
+//! The least-squares problem of Algorithm 1: residuals and their exact Jacobian with respect to
+//! the free entries of `K`.
+
+use argmin::core::{CostFunction, Error, Jacobian, Operator};
+use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector, U1};
+use num_dual::{Derivative, DualVec};
+use shapeplan_core::ShapeAcceleratedSystem;
+
+/// Which sum of squares is minimised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Objective {
+    /// Eq. 33 as printed: `Σ_t ‖q̈_x^p − q̈_x^d‖²` (scaled to m/s² for ballbots).
+    Acceleration,
+    /// `Σ_t ‖q_x^p − q_x^d‖²`, `q_x^p` the double integral of `q̈_x^p` from the desired initial
+    /// conditions (scaled to m). The default: Table II states its cost in m².
+    #[default]
+    Position,
+}
+
+/// Per-sample data of a prepared plan, in `q_x` units.
+#[derive(Clone, Debug)]
+pub struct Prepared<const NX: usize, const NS: usize> {
+    /// Step, s.
+    pub dt: f64,
+    /// `q̈_x^net`, `q⃛_x^net`, `q⁗_x^net` per sample (Eq. 35 and its time derivatives).
+    pub net: Vec<[SVector<f64, NX>; 3]>,
+    /// Constrained shapes' `(q, q̇, q̈)` per sample, zero in the other rows (Eq. 34).
+    pub constrained: Vec<[SVector<f64, NS>; 3]>,
+    /// Desired `q̈_x^d` per sample.
+    pub acc_desired: Vec<SVector<f64, NX>>,
+    /// Desired `q_x^d` per sample.
+    pub pos_desired: Vec<SVector<f64, NX>>,
+    /// Desired `q̇_x^d(0)`.
+    pub vel0: SVector<f64, NX>,
+    /// Metres per unit of each `q_x` (r_w for ballbots, 1 for a cart).
+    pub scale: SVector<f64, NX>,
+    /// Shape indices whose rows of `K` are parameters.
+    pub free: Vec<usize>,
+    /// The objective.
+    pub objective: Objective,
+}
+
+impl<const NX: usize, const NS: usize> Prepared<NX, NS> {
+    /// Number of parameters (free shapes × n_x).
+    pub fn n_params(&self) -> usize {
+        self.free.len() * NX
+    }
+
+    /// `K` from the parameter vector (row-major over the free rows; other rows zero).
+    pub fn k_from(&self, p: &DVector<f64>) -> SMatrix<f64, NS, NX> {
+        let mut k = SMatrix::zeros();
+        for (fi, &f) in self.free.iter().enumerate() {
+            for c in 0..NX {
+                k[(f, c)] = p[fi * NX + c];
+            }
+        }
+        k
+    }
+
+    /// The parameter vector of `K` (its free rows).
+    pub fn params_from(&self, k: &SMatrix<f64, NS, NX>) -> DVector<f64> {
+        DVector::from_fn(self.n_params(), |i, _| k[(self.free[i / NX], i % NX)])
+    }
+
+    /// Planned shape trajectory at sample `i`: `q_s = K q̈_net + q_ac` and its two derivatives.
+    pub fn shapes(&self, k: &SMatrix<f64, NS, NX>, i: usize) -> [SVector<f64, NS>; 3] {
+        let [a, j, s] = &self.net[i];
+        let [c0, c1, c2] = &self.constrained[i];
+        [k * a + c0, k * j + c1, k * s + c2]
+    }
+}
+
+/// Double integration of accelerations (exact for accelerations linear between samples):
+/// `v ← v + dt/2 (a_prev + a)`, `x ← x + dt v_prev + dt²/6 (2 a_prev + a)`.
+pub fn integrate<const NX: usize>(
+    acc: &[SVector<f64, NX>],
+    x0: SVector<f64, NX>,
+    v0: SVector<f64, NX>,
+    dt: f64,
+) -> Vec<SVector<f64, NX>> {
+    let mut out = Vec::with_capacity(acc.len());
+    let (mut x, mut v) = (x0, v0);
+    out.push(x);
+    for w in acc.windows(2) {
+        x += v * dt + (w[0] * 2.0 + w[1]) * (dt * dt / 6.0);
+        v += (w[0] + w[1]) * (dt / 2.0);
+        out.push(x);
+    }
+    out
+}
+
+/// The planner's least-squares problem for a system.
+pub struct PlanProblem<'a, Sys, const NX: usize, const NS: usize> {
+    /// The system.
+    pub sys: &'a Sys,
+    /// Its prepared data.
+    pub prep: &'a Prepared<NX, NS>,
+}
+
+impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
+    /// `q̈_x^p` per sample for `K` (Γ on the combined trajectory). `None` where Γ is undefined.
+    pub fn accelerations<const N: usize>(
+        &self,
+        k: &SMatrix<f64, NS, NX>,
+    ) -> Option<Vec<SVector<f64, NX>>>
+    where
+        Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        (0..self.prep.net.len())
+            .map(|i| {
+                let [q, qd, qdd] = self.prep.shapes(k, i);
+                self.sys.gamma(&q, &qd, &qdd).ok()
+            })
+            .collect()
+    }
+
+    fn residuals_for<const N: usize>(&self, p: &DVector<f64>) -> DVector<f64>
+    where
+        Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let m = self.prep.net.len();
+        let Some(acc) = self.accelerations(&self.prep.k_from(p)) else {
+            // Γ undefined somewhere: an infinitely bad point, which LM rejects.
+            return DVector::from_element(m * NX, f64::INFINITY);
+        };
+        let err: Vec<SVector<f64, NX>> = match self.prep.objective {
+            Objective::Acceleration => acc
+                .iter()
+                .zip(&self.prep.acc_desired)
+                .map(|(a, d)| a - d)
+                .collect(),
+            Objective::Position => {
+                let x = integrate(&acc, self.prep.pos_desired[0], self.prep.vel0, self.prep.dt);
+                x.iter()
+                    .zip(&self.prep.pos_desired)
+                    .map(|(a, d)| a - d)
+                    .collect()
+            }
+        };
+        DVector::from_fn(m * NX, |r, _| err[r / NX][r % NX] * self.prep.scale[r % NX])
+    }
+
+    fn jacobian_for<const N: usize>(&self, p: &DVector<f64>) -> DMatrix<f64>
+    where
+        Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        type D<const K: usize> = DualVec<f64, f64, Const<K>>;
+        let prep = self.prep;
+        let m = prep.net.len();
+        let k = prep.k_from(p);
+        let mut jac = DMatrix::<f64>::zeros(m * NX, prep.n_params());
+        for i in 0..m {
+            let [q, qd, qdd] = prep.shapes(&k, i);
+            let [a, j, s] = &prep.net[i];
+            for (fi, &f) in prep.free.iter().enumerate() {
+                // ∂q_s[f]/∂K[f, c] = q̈_net[c]; likewise for the rates with q⃛ and q⁗ (chain rule
+                // through q_s = K a(t)). One forward pass gives all n_x columns of this row of K.
+                let seed = |v: &SVector<f64, NS>, d: &SVector<f64, NX>| -> SVector<D<NX>, NS> {
+                    SVector::from_fn(|r, _| {
+                        if r == f {
+                            D::<NX>::new(v[r], Derivative::some(*d))
+                        } else {
+                            D::<NX>::from_re(v[r])
+                        }
+                    })
+                };
+                let Ok(g) = self.sys.gamma(&seed(&q, a), &seed(&qd, j), &seed(&qdd, s)) else {
+                    continue;
+                };
+                for r in 0..NX {
+                    let eps = g[r].eps.unwrap_generic(Const::<NX>, U1);
+                    for c in 0..NX {
+                        jac[(i * NX + r, fi * NX + c)] = eps[c] * prep.scale[r];
+                    }
+                }
+            }
+        }
+        if prep.objective == Objective::Position {
+            // The integration is linear: apply it to every column (zero initial conditions).
+            let dt = prep.dt;
+            for col in 0..jac.ncols() {
+                for r in 0..NX {
+                    let (mut x, mut v) = (0.0, 0.0);
+                    let mut a_prev = jac[(r, col)];
+                    jac[(r, col)] = 0.0;
+                    for i in 1..m {
+                        let a = jac[(i * NX + r, col)];
+                        x += v * dt + (2.0 * a_prev + a) * (dt * dt / 6.0);
+                        v += (a_prev + a) * (dt / 2.0);
+                        a_prev = a;
+                        jac[(i * NX + r, col)] = x;
+                    }
+                }
+            }
+        }
+        jac
+    }
+}
+
+/// Binds the problem to a system's full dimension `N` for argmin.
+pub struct Bound<'a, Sys, const NX: usize, const NS: usize, const N: usize>(
+    pub PlanProblem<'a, Sys, NX, NS>,
+);
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Bound<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    /// Residuals at `p`.
+    pub fn residuals(&self, p: &DVector<f64>) -> DVector<f64> {
+        self.0.residuals_for::<N>(p)
+    }
+    /// Jacobian at `p`.
+    pub fn jacobian_at(&self, p: &DVector<f64>) -> DMatrix<f64> {
+        self.0.jacobian_for::<N>(p)
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator for Bound<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, p: &Self::Param) -> Result<Self::Output, Error> {
+        Ok(self.residuals(p))
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Jacobian for Bound<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(&self, p: &Self::Param) -> Result<Self::Jacobian, Error> {
+        Ok(self.jacobian_at(p))
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
+    for Bound<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Self::Param) -> Result<f64, Error> {
+        let c = self.residuals(p).norm_squared();
+        Ok(if c.is_finite() { c } else { f64::MAX })
+    }
+}
