@@ -4,8 +4,12 @@
 //! shapeplan systems [--json]
 //! shapeplan inspect --system NAME [--preset P] [--set name=value]... [--contributions ..]
 //!                   [--qs v,..] [--qs-dot v,..] [--qs-ddot v,..] [--json]
+//! shapeplan plan [--system NAME] [--trajectory line|bezier43|hold] [--to X[,Y]] [--duration T]
+//!                [--dt DT] [--objective position|acceleration] [--method lm|nelder-mead|k0]
+//!                [--contributions ..] [--constrain SHAPE=PROFILE].. [--out DIR] [--json]
 //! ```
 
+mod plan_cmd;
 mod registry;
 
 use anyhow::{Context, Result, bail};
@@ -33,6 +37,9 @@ enum Command {
     },
     /// Print a system's K⁰_qs (Eq. 16), K⁰_qx (Eqs. 19/24) and, given a state, Γ (Eq. 9) and Γ' (Eq. 15).
     Inspect(InspectArgs),
+    /// Plan shape trajectories for a desired motion (Algorithm 1). With no arguments: Table II's
+    /// problem (2 m in 5 s, nonic) on the ballbot.
+    Plan(plan_cmd::PlanArgs),
 }
 
 #[derive(clap::Args)]
@@ -69,6 +76,7 @@ fn main() -> std::process::ExitCode {
     let outcome = match cli.command {
         Command::Systems { json } => systems(json),
         Command::Inspect(args) => inspect(&args),
+        Command::Plan(args) => plan_cmd::run(&args),
     };
     match outcome {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -157,7 +165,7 @@ fn systems(json: bool) -> Result<()> {
     Ok(())
 }
 
-fn parse_vector(field: &str, text: &str) -> Result<Vec<f64>, ModelError> {
+pub(crate) fn parse_vector(field: &str, text: &str) -> Result<Vec<f64>, ModelError> {
     let values = text
         .split(',')
         .map(str::trim)
@@ -173,7 +181,7 @@ fn parse_vector(field: &str, text: &str) -> Result<Vec<f64>, ModelError> {
     Ok(values)
 }
 
-fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
+pub(crate) fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
     let (name, value) = text.split_once('=').ok_or_else(|| ModelError::Parse {
         field: "--set".into(),
         reason: format!("`{text}` is not of the form name=value"),

@@ -1,9 +1,15 @@
 //! The systems the CLI knows, by name.
 
 use shapeplan_core::{DynSystem, Erased, ModelError, ParamSpec, ParameterSet, build_params};
+use shapeplan_planner::{Plan, Request};
+use shapeplan_trajectory::Trajectory;
 
 /// Builds a system from an optional preset name and `name=value` overrides.
 pub type Builder = fn(Option<&str>, &[(String, f64)]) -> Result<Box<dyn DynSystem>, ModelError>;
+
+/// Plans on a system built from a preset and overrides.
+pub type Planner =
+    fn(Option<&str>, &[(String, f64)], &Trajectory, &Request) -> anyhow::Result<Plan>;
 
 /// One registered system.
 pub struct Entry {
@@ -19,6 +25,8 @@ pub struct Entry {
     pub params: &'static [ParamSpec],
     /// Builds the system from a preset and `name=value` overrides.
     pub build: Builder,
+    /// Runs the shape trajectory planner on the system.
+    pub plan: Planner,
 }
 
 macro_rules! entry {
@@ -32,6 +40,13 @@ macro_rules! entry {
             build: |preset, overrides| {
                 let p = build_params::<$krate::Params>(preset, overrides)?;
                 Ok(Erased::<_, $nx, $ns, $n>::boxed($krate::$ty::new(p)?))
+            },
+            plan: |preset, overrides, trajectory, request| {
+                let p = build_params::<$krate::Params>(preset, overrides)?;
+                let sys = $krate::$ty::new(p)?;
+                Ok(shapeplan_planner::plan::<_, $nx, $ns, $n>(
+                    &sys, trajectory, request,
+                )?)
             },
         }
     };

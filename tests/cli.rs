@@ -265,3 +265,151 @@ fn bad_input_is_a_clear_error() {
     // A usage error (missing --system) is clap's, with exit code 2.
     assert_eq!(run(&["inspect"]).status.code(), Some(2));
 }
+
+#[test]
+fn plan_defaults_to_table2_on_the_ballbot() {
+    let v = json(&["plan", "--json"]);
+    for key in [
+        "status",
+        "iterations",
+        "objective",
+        "j",
+        "rmse_world",
+        "rmse_theta",
+        "wall_time_s",
+        "k",
+        "peak_shape_deg",
+    ] {
+        assert!(v.get(key).is_some(), "missing `{key}`");
+    }
+    assert_eq!(v["system"], "ballbot");
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["objective"], "position");
+    let rmse = v["rmse_world"].as_f64().unwrap();
+    assert!((rmse - 0.0478).abs() < 0.0478 * 0.02, "{rmse}");
+    let k = matrix(&v["k"]);
+    assert_eq!((k.len(), k[0].len()), (2, 2), "rows = shape variables");
+    assert_eq!(v["samples"]["t"].as_array().unwrap().len(), 501);
+}
+
+#[test]
+fn plan_cart_pole_rmse_theta_equals_world_and_writes_files() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-cli-{}", std::process::id()));
+    let v = json(&[
+        "plan",
+        "--system",
+        "cart-pole",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["rmse_world"], v["rmse_theta"]);
+    let csv = std::fs::read_to_string(dir.join("plan.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 502, "header + one row per sample");
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .starts_with("t,world_x_desired,world_x,x_desired,x,x_ddot,phi")
+    );
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(j["j"], v["j"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn plan_with_constrained_arms() {
+    let v = json(&[
+        "plan",
+        "--system",
+        "ballbot-arms",
+        "--trajectory",
+        "hold",
+        "--duration",
+        "8",
+        "--constrain",
+        "alpha_ly=pulse:-90:1:2:2:2",
+        "--constrain",
+        "alpha_ry=pulse:-90:1:2:2:2",
+        "--json",
+    ]);
+    let world = matrix(&v["samples"]["world"]);
+    let drift = world.iter().map(|r| r[0].abs()).fold(0.0, f64::max);
+    assert!(drift < 0.05, "{drift}");
+}
+
+#[test]
+fn plan_bad_input_is_a_clear_error() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["plan", "--dt", "0.03"], "does not divide the duration"),
+        (&["plan", "--duration", "0"], "duration: 0 s, must be > 0"),
+        (&["plan", "--duration", "-2"], "must be > 0"),
+        (&["plan", "--to", "nan"], "--to[0]: value NaN is not finite"),
+        (
+            &["plan", "--system", "cart-pole", "--to", "1,1"],
+            "moves along y",
+        ),
+        (&["plan", "--trajectory", "spiral"], "unknown `spiral`"),
+        (&["plan", "--objective", "speed"], "unknown `speed`"),
+        (
+            &[
+                "plan",
+                "--system",
+                "ballbot-arms",
+                "--contributions",
+                "body=0.5",
+            ],
+            "sum to 0.5",
+        ),
+        (
+            &[
+                "plan",
+                "--system",
+                "ballbot-arms",
+                "--contributions",
+                "body=0.3333333333333333,left-arm=0.3333333333333333,right-arm=0.3333333333333334",
+            ],
+            "beyond its linear region",
+        ),
+        (
+            &[
+                "plan",
+                "--system",
+                "ballbot-arms",
+                "--constrain",
+                "alpha_ly=wave:3",
+            ],
+            "not understood",
+        ),
+        (
+            &[
+                "plan",
+                "--system",
+                "ballbot-arms",
+                "--constrain",
+                "elbow=hold:3",
+            ],
+            "unknown shape `elbow`",
+        ),
+        (
+            &[
+                "plan",
+                "--system",
+                "ballbot",
+                "--constrain",
+                "phi_x=hold:0",
+                "--constrain",
+                "phi_y=hold:0",
+            ],
+            "at least one whole shape set must stay free",
+        ),
+    ];
+    for (args, want) in cases {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: expected `{want}` in `{err}`");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
