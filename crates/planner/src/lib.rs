@@ -517,7 +517,6 @@ where
                     field: "tolerance",
                     reason: e.to_string(),
                 })?;
-            let mut costs = vec![j0];
             let res = Executor::new(problem, solver)
                 .configure(|s| {
                     s.param(p0.clone())
@@ -528,8 +527,8 @@ where
             match res {
                 Ok(r) => {
                     let st = r.state();
-                    costs.push(st.get_best_cost());
                     let p = st.get_best_param().cloned().unwrap_or(p0.clone());
+                    let costs = r.solver().history().to_vec();
                     (
                         p,
                         st.get_iter(),
@@ -537,7 +536,7 @@ where
                         status_of(st.get_termination_reason()),
                     )
                 }
-                Err(e) => (p0.clone(), 0, costs, Status::Failed(e.to_string())),
+                Err(e) => (p0.clone(), 0, vec![j0], Status::Failed(e.to_string())),
             }
         }
         Method::NelderMead => {

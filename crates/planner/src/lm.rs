@@ -28,7 +28,9 @@ pub struct LevenbergMarquardt {
     pub step_tolerance: f64,
     /// Stop when `‖Jᵀ r‖∞ ≤ gradient_tolerance · max(J, 1)`. Default 1e-14.
     pub gradient_tolerance: f64,
-    /// Initial damping relative to `max diag(JᵀJ)`. Default 1e-3.
+    /// Initial damping relative to `max diag(JᵀJ)`. Default 1e-9: close to a Gauss–Newton first
+    /// step. Measured on Table II: 1e-3 crawls for 8 of 14 iterations, 1e-6 takes 8, 1e-9 takes 3
+    /// to the same optimum (docs/planner.md).
     pub tau: f64,
     lambda: Option<f64>,
     nu: f64,
@@ -36,6 +38,7 @@ pub struct LevenbergMarquardt {
     last_decrease: f64,
     last_param_norm: f64,
     exit: Option<&'static str>,
+    history: Vec<f64>,
 }
 
 impl Default for LevenbergMarquardt {
@@ -44,13 +47,14 @@ impl Default for LevenbergMarquardt {
             j_tolerance: 1e-10,
             step_tolerance: 1e-10,
             gradient_tolerance: 1e-14,
-            tau: 1e-3,
+            tau: 1e-9,
             lambda: None,
             nu: 2.0,
             last_step: f64::INFINITY,
             last_decrease: f64::INFINITY,
             last_param_norm: 0.0,
             exit: None,
+            history: Vec::new(),
         }
     }
 }
@@ -59,6 +63,11 @@ impl LevenbergMarquardt {
     /// Default settings.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// J at the start and after every accepted step.
+    pub fn history(&self) -> &[f64] {
+        &self.history
     }
 
     /// Sets the J tolerance (must be ≥ 0 and finite).
@@ -114,6 +123,7 @@ where
             })?;
         let r = problem.apply(&p)?;
         let cost = r.norm_squared();
+        self.history = vec![cost];
         Ok((state.param(p).residuals(r).cost(cost), None))
     }
 
@@ -157,6 +167,7 @@ where
                 self.last_step = delta.norm();
                 self.last_param_norm = trial.norm();
                 self.last_decrease = (cost - cost_new) / cost.max(f64::MIN_POSITIVE);
+                self.history.push(cost_new);
                 let kv = argmin::kv!("lambda" => lambda; "step" => self.last_step;);
                 return Ok((
                     state
