@@ -12,38 +12,44 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `shapeplan plan`. With none, it plans Table II's problem on the ballbot.
+/// Every option can also come from a TOML scenario file (`--scenario`), with the same names;
+/// options on the command line override the file.
 #[derive(clap::Args)]
 pub struct PlanArgs {
-    /// System name (see `shapeplan systems`).
-    #[arg(long, default_value = "ballbot")]
-    system: String,
+    /// Read the options from a TOML file (same names as the flags; see docs/planner.md).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// System name (see `shapeplan systems`). Default `ballbot`.
+    #[arg(long)]
+    system: Option<String>,
     /// Parameter preset (default: the system's own).
     #[arg(long)]
     preset: Option<String>,
     /// Override a parameter, e.g. `--set m_b=60`. Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     sets: Vec<String>,
-    /// Desired trajectory: `line` (nonic, rest to rest), `bezier43` (Eq. 37, 10 s) or `hold`.
-    #[arg(long, default_value = "line")]
-    trajectory: String,
-    /// Start of the line, `X[,Y]` in metres.
-    #[arg(long, default_value = "0", allow_hyphen_values = true)]
-    from: String,
-    /// End of the line, `X[,Y]` in metres.
-    #[arg(long, default_value = "2", allow_hyphen_values = true)]
-    to: String,
-    /// Duration of the line or hold, s.
-    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
-    duration: f64,
-    /// Sampling step, s (must divide the duration).
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
-    dt: f64,
+    /// Desired trajectory: `line` (nonic, rest to rest; default), `bezier43` (Eq. 37, 10 s) or
+    /// `hold`.
+    #[arg(long)]
+    trajectory: Option<String>,
+    /// Start of the line (or the hold position), `X[,Y]` in metres. Default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    from: Option<String>,
+    /// End of the line, `X[,Y]` in metres. Default 2.
+    #[arg(long, allow_hyphen_values = true)]
+    to: Option<String>,
+    /// Duration of the line or hold, s. Default 5.
+    #[arg(long, allow_hyphen_values = true)]
+    duration: Option<f64>,
+    /// Sampling step, s (must divide the duration). Default 0.01.
+    #[arg(long, allow_hyphen_values = true)]
+    dt: Option<f64>,
     /// `position` (Σ‖q_x^p − q_x^d‖², default) or `acceleration` (Eq. 33).
-    #[arg(long, default_value = "position")]
-    objective: String,
+    #[arg(long)]
+    objective: Option<String>,
     /// `lm` (Levenberg–Marquardt, default), `nelder-mead`, or `k0` (no optimisation).
-    #[arg(long, default_value = "lm")]
-    method: String,
+    #[arg(long)]
+    method: Option<String>,
     /// Contribution ratios, e.g. `body=0.5,left-arm=0.25,right-arm=0.25` (default body=1).
     #[arg(long, allow_hyphen_values = true)]
     contributions: Option<String>,
@@ -59,9 +65,9 @@ pub struct PlanArgs {
     /// Plan even if the initial plan leaves the linear region (Sec. IV-E).
     #[arg(long)]
     allow_nonlinear: bool,
-    /// Iteration limit.
-    #[arg(long, default_value_t = 100)]
-    max_iters: u64,
+    /// Iteration limit. Default 100.
+    #[arg(long)]
+    max_iters: Option<u64>,
     /// Write plan.csv (one row per sample) and plan.json (everything) into this folder.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -70,20 +76,130 @@ pub struct PlanArgs {
     json: bool,
 }
 
-fn point(field: &str, text: &str) -> Result<Vector2<f64>> {
-    let v = parse_vector(field, text)?;
-    match v.as_slice() {
+/// A scenario file: the options of `shapeplan plan` as TOML. Unknown keys are errors.
+#[derive(serde::Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct Scenario {
+    system: Option<String>,
+    preset: Option<String>,
+    /// Parameter overrides, e.g. `[set]` / `m_b = 60.0`.
+    set: Option<std::collections::BTreeMap<String, f64>>,
+    trajectory: Option<String>,
+    from: Option<Vec<f64>>,
+    to: Option<Vec<f64>>,
+    duration: Option<f64>,
+    dt: Option<f64>,
+    objective: Option<String>,
+    method: Option<String>,
+    /// Ratios by set, e.g. `[contributions]` / `body = 1.0`.
+    contributions: Option<std::collections::BTreeMap<String, f64>>,
+    /// `["alpha_ly=pulse:-90:1:2:2:2", …]`.
+    constrain: Option<Vec<String>>,
+    allow_nonlinear: Option<bool>,
+    max_iters: Option<u64>,
+    out: Option<PathBuf>,
+}
+
+/// The options after merging the command line over the scenario file over the defaults.
+struct Options {
+    system: String,
+    preset: Option<String>,
+    sets: Vec<(String, f64)>,
+    trajectory: String,
+    from: Vector2<f64>,
+    to: Vector2<f64>,
+    duration: f64,
+    dt: f64,
+    objective: String,
+    method: String,
+    contributions: Contributions,
+    constrain: Vec<String>,
+    allow_nonlinear: bool,
+    max_iters: u64,
+    out: Option<PathBuf>,
+}
+
+fn xy(field: &str, v: &[f64]) -> Result<Vector2<f64>> {
+    shapeplan_core::check_finite(field, v)?;
+    match v {
         [x] => Ok(Vector2::new(*x, 0.0)),
         [x, y] => Ok(Vector2::new(*x, *y)),
         _ => bail!("{field}: expected X or X,Y, got {} values", v.len()),
     }
 }
 
-fn desired(a: &PlanArgs) -> Result<Trajectory> {
+fn merge(a: &PlanArgs) -> Result<Options> {
+    let file = match &a.scenario {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            toml::from_str::<Scenario>(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
+        }
+        None => Scenario::default(),
+    };
+    let mut sets: Vec<(String, f64)> = file.set.unwrap_or_default().into_iter().collect();
+    for s in &a.sets {
+        sets.push(parse_set(s)?);
+    }
+    let point = |cli: &Option<String>,
+                 file: Option<Vec<f64>>,
+                 field: &str,
+                 default: f64|
+     -> Result<Vector2<f64>> {
+        match (cli, file) {
+            (Some(t), _) => xy(field, &parse_vector(field, t)?),
+            (None, Some(v)) => xy(field, &v),
+            (None, None) => Ok(Vector2::new(default, 0.0)),
+        }
+    };
+    let contributions = match (&a.contributions, file.contributions) {
+        (Some(t), _) => Contributions::parse(t)?,
+        (None, Some(m)) => Contributions::new(m),
+        (None, None) => Contributions::body_only(),
+    };
+    let mut constrain = file.constrain.unwrap_or_default();
+    constrain.extend(a.constrain.iter().cloned());
+    Ok(Options {
+        system: a
+            .system
+            .clone()
+            .or(file.system)
+            .unwrap_or_else(|| "ballbot".into()),
+        preset: a.preset.clone().or(file.preset),
+        sets,
+        trajectory: a
+            .trajectory
+            .clone()
+            .or(file.trajectory)
+            .unwrap_or_else(|| "line".into()),
+        from: point(&a.from, file.from, "--from", 0.0)?,
+        to: point(&a.to, file.to, "--to", 2.0)?,
+        duration: a.duration.or(file.duration).unwrap_or(5.0),
+        dt: a.dt.or(file.dt).unwrap_or(shapeplan_trajectory::DEFAULT_DT),
+        objective: a
+            .objective
+            .clone()
+            .or(file.objective)
+            .unwrap_or_else(|| "position".into()),
+        method: a
+            .method
+            .clone()
+            .or(file.method)
+            .unwrap_or_else(|| "lm".into()),
+        contributions,
+        constrain,
+        allow_nonlinear: a.allow_nonlinear || file.allow_nonlinear.unwrap_or(false),
+        max_iters: a.max_iters.or(file.max_iters).unwrap_or(100),
+        out: a.out.clone().or(file.out),
+    })
+}
+
+fn desired(a: &Options) -> Result<Trajectory> {
     Ok(match a.trajectory.as_str() {
-        "line" => Trajectory::line(point("--from", &a.from)?, point("--to", &a.to)?, a.duration)?,
+        "line" => Trajectory::line(a.from, a.to, a.duration)?,
         "bezier43" => Trajectory::bezier43(),
-        "hold" => Trajectory::hold(point("--from", &a.from)?, a.duration)?,
+        "hold" => Trajectory::hold(a.from, a.duration)?,
         other => bail!("--trajectory: unknown `{other}`; allowed: line, bezier43, hold"),
     })
 }
@@ -152,13 +268,10 @@ fn column(m: &DMatrix<f64>, c: usize) -> Vec<f64> {
 }
 
 /// Runs `shapeplan plan`.
-pub fn run(a: &PlanArgs) -> Result<()> {
+pub fn run(args: &PlanArgs) -> Result<()> {
+    let a = &merge(args)?;
     let entry = registry::find(&a.system)?;
-    let sets = a
-        .sets
-        .iter()
-        .map(|s| parse_set(s))
-        .collect::<Result<Vec<_>, _>>()?;
+    let sets = a.sets.clone();
     let sys = (entry.build)(a.preset.as_deref(), &sets)?;
     let traj = desired(a)?;
     let coords = sys.coordinates();
@@ -205,10 +318,7 @@ pub fn run(a: &PlanArgs) -> Result<()> {
             "k0" => Method::InitialGuess,
             m => bail!("--method: unknown `{m}`; allowed: lm, nelder-mead, k0"),
         },
-        contributions: match &a.contributions {
-            Some(t) => Contributions::parse(t)?,
-            None => Contributions::body_only(),
-        },
+        contributions: a.contributions.clone(),
         constraints,
         max_iters: a.max_iters,
         allow_nonlinear: a.allow_nonlinear,
@@ -225,7 +335,7 @@ pub fn run(a: &PlanArgs) -> Result<()> {
         std::fs::write(dir.join("plan.json"), serde_json::to_string_pretty(&doc)?)
             .with_context(|| format!("writing {}", dir.join("plan.json").display()))?;
     }
-    if a.json {
+    if args.json {
         println!("{}", serde_json::to_string_pretty(&doc)?);
         return Ok(());
     }

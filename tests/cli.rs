@@ -413,3 +413,69 @@ fn plan_bad_input_is_a_clear_error() {
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
 }
+
+#[test]
+fn plan_from_scenario_files() {
+    let v = json(&[
+        "plan",
+        "--scenario",
+        "examples/scenarios/table2-ballbot.toml",
+        "--json",
+    ]);
+    assert!((v["rmse_world"].as_f64().unwrap() - 0.0478).abs() < 0.0478 * 0.02);
+    // The command line overrides the file.
+    let v = json(&[
+        "plan",
+        "--scenario",
+        "examples/scenarios/table2-ballbot.toml",
+        "--system",
+        "planar-ballbot",
+        "--json",
+    ]);
+    assert_eq!(v["system"], "planar-ballbot");
+    assert_eq!(v["preset"], "ijrr2014");
+    let v = json(&[
+        "plan",
+        "--scenario",
+        "examples/scenarios/arms-raised.toml",
+        "--json",
+    ]);
+    let world = matrix(&v["samples"]["world"]);
+    assert!(world.iter().all(|r| r[0].abs() < 0.05));
+}
+
+#[test]
+fn malformed_scenarios_name_file_line_and_field() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-scn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (
+            "unknown.toml",
+            "system = \"ballbot\"\nspeed = 3\n",
+            "unknown field `speed`",
+        ),
+        (
+            "type.toml",
+            "system = \"ballbot\"\nduration = \"five\"\n",
+            "line 2",
+        ),
+        ("syntax.toml", "system = \n", "line 1"),
+        (
+            "ratio.toml",
+            "system = \"ballbot-arms\"\n[contributions]\nbody = 0.4\n",
+            "sum to 0.4",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = run(&["plan", "--scenario", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains(want), "{name}: expected `{want}` in `{err}`");
+        if name != "ratio.toml" {
+            assert!(err.contains(name), "{name}: the file is named in `{err}`");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
