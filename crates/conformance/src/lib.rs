@@ -12,6 +12,7 @@
 //! - Theorem 1: with `q̈_x = Γ(q_s, q̇_s, q̈_s)` the unactuated rows vanish (checked on the
 //!   independent derivation);
 //! - Eq. 6 blocks ([`UnactuatedRows`](shapeplan_core::UnactuatedRows)) consistent with `M` and Γ;
+//! - a system's own Γ (a closed-form fast path) equal to the derived one, with its derivatives;
 //! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
 //! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
 //!   for random valid contributions; K⁰_qx's output minimises ‖W⁻¹ q_s‖ among all solutions;
@@ -63,9 +64,10 @@
 pub mod lagrange;
 
 use nalgebra::{DMatrix, SMatrix, SVector};
+use num_dual::Dual64;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
-use shapeplan_core::{Contributions, ShapeAcceleratedSystem, engine, lift};
+use shapeplan_core::{Contributions, ShapeAcceleratedSystem, derived_gamma, engine, lift};
 
 /// Ranges and sizes of the checks.
 #[derive(Clone, Debug)]
@@ -285,6 +287,54 @@ where
                 r[i].abs() <= s.tolerance * scale,
                 "unactuated row {i} = {} ≠ 0 with q̈_x = Γ = {g:?} at q_s = {qs:?}",
                 r[i]
+            );
+        }
+        Ok(())
+    })
+}
+
+/// The system's Γ (a closed-form fast path, if it has one) equals [`derived_gamma`], in value
+/// and in its derivative along a random direction (so AD through the fast path is right too).
+pub fn check_gamma_fast_path<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<NS>(s.shape_range),
+        vector::<NS>(s.rate_range),
+        vector::<NS>(s.accel_range),
+        vector::<NS>(1.0),
+        vector::<NS>(1.0),
+        vector::<NS>(1.0),
+    );
+    run(s.cases, strat, |(qs, qsd, qsdd, d0, d1, d2)| {
+        let fast = sys
+            .gamma(&qs, &qsd, &qsdd)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let slow =
+            derived_gamma(sys, &qs, &qsd, &qsdd).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let scale = max_abs(&slow).max(1.0);
+        prop_assert!(
+            max_abs(&(fast - slow)) <= s.tolerance * scale,
+            "Γ {fast:?} vs derived {slow:?}"
+        );
+        let dual = |v: &SVector<f64, NS>, d: &SVector<f64, NS>| -> SVector<Dual64, NS> {
+            SVector::from_fn(|i, _| Dual64::new(v[i], d[i]))
+        };
+        let (a, b, c) = (dual(&qs, &d0), dual(&qsd, &d1), dual(&qsdd, &d2));
+        let fd = sys
+            .gamma(&a, &b, &c)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let sd = derived_gamma(sys, &a, &b, &c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        for i in 0..NX {
+            prop_assert!(
+                close(fd[i].eps, sd[i].eps, scale, s.tolerance),
+                "dΓ[{i}] {} vs derived {}",
+                fd[i].eps,
+                sd[i].eps
             );
         }
         Ok(())
@@ -517,6 +567,7 @@ where
         ("against_lagrange", check_against_lagrange(sys, s)),
         ("theorem1", check_theorem1(sys, s)),
         ("unactuated_rows", check_unactuated_rows(sys, s)),
+        ("gamma_fast_path", check_gamma_fast_path(sys, s)),
         ("k0_qs", check_k0_qs(sys)),
         ("theorem2", check_theorem2(sys, s)),
         ("energy", check_energy(sys, s)),
@@ -571,6 +622,13 @@ macro_rules! conformance_tests {
                 $crate::assert_ok(
                     "unactuated_rows",
                     $crate::check_unactuated_rows(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn gamma_equals_the_derived_one() {
+                $crate::assert_ok(
+                    "gamma_fast_path",
+                    $crate::check_gamma_fast_path(&$make, &settings()),
                 );
             }
             #[test]

@@ -92,4 +92,7 @@ pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
 pub use params::{Constraint, ParamSpec, ParameterSet};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
-pub use system::{Coordinate, Role, ShapeAcceleratedSystem, ShapeSet, UnactuatedRows, join, lift};
+pub use system::{
+    Coordinate, Role, ShapeAcceleratedSystem, ShapeSet, UnactuatedRows, derived_gamma, join, lift,
+    singular,
+};

@@ -75,6 +75,35 @@ pub fn join<S: Scalar, const NX: usize, const NS: usize, const N: usize>(
     SVector::from_fn(|i, _| if i < NX { qx[i] } else { qs[i - NX] })
 }
 
+/// Γ (Eq. 9) derived from the body descriptions: `−M_sux⁻¹ (M_sus q̈_s + c_su + G_su)` at
+/// `q = [0, q_s]`, with only the `q_x` and `q_su` Jacobian directions computed.
+pub fn derived_gamma<Sys, S, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    qs: &SVector<S, NS>,
+    qsd: &SVector<S, NS>,
+    qsdd: &SVector<S, NS>,
+) -> Result<SVector<S, NX>, ModelError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N> + ?Sized,
+    S: Scalar,
+{
+    // With q̈_x = 0 the unactuated rows are M_sus q̈_s + c_su + G_su; Eq. 9 solves for q̈_x.
+    let (m_sux, r_su) = engine::unactuated_block::<Sys, S, NX, N>(
+        sys,
+        &lift::<S, NX, NS, N>(qs),
+        &lift::<S, NX, NS, N>(qsd),
+        &lift::<S, NX, NS, N>(qsdd),
+    );
+    engine::solve(&m_sux, &(-r_su)).ok_or_else(|| singular(qs))
+}
+
+/// The error for a singular `M_sux` at `qs`.
+pub fn singular<S: Scalar, const NS: usize>(qs: &SVector<S, NS>) -> ModelError {
+    ModelError::SingularMsux {
+        at: qs.iter().map(|x| re(*x)).collect(),
+    }
+}
+
 /// A shape-accelerated balancing system (Sec. III-B) with `n_x = NX` position variables,
 /// `n_s = NS` shape variables and `n = N = NX + NS` coordinates ordered `q = [q_x, q_sa, q_su]`,
 /// with `n_su = n_x`.
@@ -172,23 +201,17 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
 
     /// Γ(q_s, q̇_s, q̈_s) of Eq. 9: the position acceleration `q̈_x` for which the unactuated
     /// rows (Eq. 6) vanish.
+    ///
+    /// The default is [`derived_gamma`], from the body descriptions by AD. A system may override
+    /// it with a closed form as a fast path (generic over the scalar, so derivatives still come
+    /// from AD); the conformance kit then checks it against [`derived_gamma`].
     fn gamma<S: Scalar>(
         &self,
         qs: &SVector<S, NS>,
         qsd: &SVector<S, NS>,
         qsdd: &SVector<S, NS>,
     ) -> Result<SVector<S, NX>, ModelError> {
-        // With q̈_x = 0 the unactuated rows are M_sus q̈_s + c_su + G_su; Eq. 9 solves for q̈_x.
-        let (m_sux, r_su) = engine::unactuated_block::<Self, S, NX, N>(
-            self,
-            &lift::<S, NX, NS, N>(qs),
-            &lift::<S, NX, NS, N>(qsd),
-            &lift::<S, NX, NS, N>(qsdd),
-        );
-        let rhs = -r_su;
-        engine::solve(&m_sux, &rhs).ok_or_else(|| ModelError::SingularMsux {
-            at: qs.iter().map(|x| re(*x)).collect(),
-        })
+        derived_gamma(self, qs, qsd, qsdd)
     }
 
     /// Γ'(q_s) = −M_sux⁻¹ G_su of Eq. 15: the acceleration a constant shape holds.

@@ -22,7 +22,7 @@
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_core::{
     Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y,
+    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
 };
 
 /// Cart-pole parameters.
@@ -176,6 +176,25 @@ impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
     }
     fn params(&self) -> &Params {
         &self.params
+    }
+
+    /// Closed form of Eq. 9 (a fast path; the conformance kit checks it against the derived Γ):
+    /// the pole row `m_p ℓ_p cos φ ẍ + (m_p ℓ_p² + I_p) φ̈ − m_p g ℓ_p sin φ = 0` solved for ẍ.
+    fn gamma<S: Scalar>(
+        &self,
+        qs: &SVector<S, 1>,
+        _qsd: &SVector<S, 1>,
+        qsdd: &SVector<S, 1>,
+    ) -> Result<SVector<S, 1>, ModelError> {
+        let p = &self.params;
+        let (s, c) = qs[0].sin_cos();
+        let den = c * lit::<S>(p.m_p * p.l_p);
+        if den.re().abs() < 1e-12 * p.m_p * p.l_p {
+            return Err(singular(qs));
+        }
+        let num =
+            s * lit::<S>(p.m_p * p.g * p.l_p) - qsdd[0] * lit::<S>(p.m_p * p.l_p * p.l_p + p.i_p);
+        Ok(SVector::<S, 1>::new(num / den))
     }
 }
 

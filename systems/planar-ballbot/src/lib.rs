@@ -23,7 +23,7 @@ use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
     Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y,
+    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
 };
 
 /// Planar ballbot parameters (a subset of Table I).
@@ -162,6 +162,29 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     /// `θ = x_w / r_w`.
     fn position_at_rest(&self, p: &SVector<f64, 1>) -> SVector<f64, 1> {
         p / self.params.r_w
+    }
+
+    /// Closed form of Eq. 9 (a fast path; the conformance kit checks it against the derived Γ):
+    /// the body row `(α + β cos φ) θ̈ + (α + γ + 2β cos φ) φ̈ − β sin φ φ̇² − m_b g ℓ_b sin φ = 0`
+    /// solved for θ̈, with `α = I_w + (m_w + m_b) r_w²`, `β = m_b r_w ℓ_b`, `γ = I_yy + m_b ℓ_b²`.
+    fn gamma<S: Scalar>(
+        &self,
+        qs: &SVector<S, 1>,
+        qsd: &SVector<S, 1>,
+        qsdd: &SVector<S, 1>,
+    ) -> Result<SVector<S, 1>, ModelError> {
+        let p = &self.params;
+        let alpha = p.i_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
+        let beta = p.m_b * p.r_w * p.l_b;
+        let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
+        let (s, c) = qs[0].sin_cos();
+        let den = c * lit::<S>(beta) + lit::<S>(alpha);
+        if den.re().abs() < 1e-12 * alpha {
+            return Err(singular(qs));
+        }
+        let num = s * (lit::<S>(p.m_b * p.g * p.l_b) + qsd[0] * qsd[0] * lit::<S>(beta))
+            - qsdd[0] * (c * lit::<S>(2.0 * beta) + lit::<S>(alpha + gamma));
+        Ok(SVector::<S, 1>::new(num / den))
     }
 }
 
