@@ -1,6 +1,9 @@
 //! `gamma/<system>/…`: one evaluation of Γ (Eq. 9) per system.
 //!
-//! - `value`: Γ on `f64` through the production (statically sized) engine.
+//! - `value`: Γ on `f64` as the system provides it (a closed-form fast path where the system has
+//!   one: cart-pole, planar ballbot, 3D ballbot).
+//! - `derived-value`: Γ on `f64` derived by the core's statically sized AD engine
+//!   (`derived_gamma`), whatever the system overrides.
 //! - `jacobian`: Γ together with its exact Jacobian with respect to `(q_s, q̇_s, q̈_s)`
 //!   (3 n_s forward-mode directions), which is what the planner's Levenberg–Marquardt needs.
 //! - `dynamic-value`: the same algorithm with run-time dimensions (heap `DMatrix`/`DVector`
@@ -16,7 +19,7 @@ use num_dual::{Dual2_64, Dual64, DualVec};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_cart_pole::CartPole;
-use shapeplan_core::{Body, Mechanism, ShapeAcceleratedSystem, vee};
+use shapeplan_core::{Body, Mechanism, ShapeAcceleratedSystem, derived_gamma, vee};
 use shapeplan_planar_ballbot::PlanarBallbot;
 use std::hint::black_box;
 
@@ -45,6 +48,9 @@ fn bench_system<Sys, const NX: usize, const NS: usize, const N: usize, const D: 
                 .unwrap()
         })
     });
+    g.bench_function("derived-value", |b| {
+        b.iter(|| derived_gamma(sys, black_box(&qs), black_box(&qsd), black_box(&qsdd)).unwrap())
+    });
     g.bench_function("jacobian", |b| {
         b.iter(|| {
             let seed =
@@ -63,7 +69,7 @@ fn bench_system<Sys, const NX: usize, const NS: usize, const N: usize, const D: 
         DVector::from_column_slice(qsdd.as_slice()),
     );
     // The dynamic variant must agree with the static one before it is timed.
-    let want = sys.gamma(&qs, &qsd, &qsdd).unwrap();
+    let want = derived_gamma(sys, &qs, &qsd, &qsdd).unwrap();
     let got = dynamic::gamma(sys, NX, &qs_d, &qsd_d, &qsdd_d);
     assert!(
         (got - DVector::from_column_slice(want.as_slice())).amax() < 1e-9 * want.amax().max(1.0)
