@@ -106,13 +106,14 @@ pub fn singular<S: Scalar, const NS: usize>(qs: &SVector<S, NS>) -> ModelError {
 
 /// A shape-accelerated balancing system (Sec. III-B) with `n_x = NX` position variables,
 /// `n_s = NS` shape variables and `n = N = NX + NS` coordinates ordered `q = [q_x, q_sa, q_su]`,
-/// with `n_su = n_x`.
+/// with `n_su = n_x`. Systems are `Sync` (they are parameter sets), so the planner may split
+/// its samples across threads.
 ///
 /// Implementors describe their bodies once ([`Mechanism`]); every quantity of the paper is
 /// derived from that description by the provided methods. All physics methods are generic
 /// over the [`Scalar`], so they run on `f64` and give exact derivatives on dual numbers.
 pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usize>:
-    Mechanism<N>
+    Mechanism<N> + Sync
 {
     /// The system's parameter set.
     type Params: ParameterSet;

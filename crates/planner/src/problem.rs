@@ -6,6 +6,9 @@ use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector, U1};
 use num_dual::{Derivative, DualVec};
 use shapeplan_core::ShapeAcceleratedSystem;
 
+/// Jacobian work (samples × parameters × shapes) from which it is split across threads.
+pub const PARALLEL_MIN_WORK: usize = 10_000;
+
 /// Which sum of squares is minimised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Objective {
@@ -140,17 +143,21 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
         DVector::from_fn(m * NX, |r, _| err[r / NX][r % NX] * self.prep.scale[r % NX])
     }
 
-    fn jacobian_for<const N: usize>(&self, p: &DVector<f64>) -> DMatrix<f64>
-    where
+    /// Rows of `∂(q̈_x^p scaled)/∂θ` for the samples in `range`, row-major into `out`
+    /// (`range.len() · n_x` rows × n_params).
+    fn acceleration_jacobian_rows<const N: usize>(
+        &self,
+        k: &SMatrix<f64, NS, NX>,
+        range: std::ops::Range<usize>,
+        out: &mut [f64],
+    ) where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
         type D<const K: usize> = DualVec<f64, f64, Const<K>>;
         let prep = self.prep;
-        let m = prep.net.len();
-        let k = prep.k_from(p);
-        let mut jac = DMatrix::<f64>::zeros(m * NX, prep.n_params());
-        for i in 0..m {
-            let [q, qd, qdd] = prep.shapes(&k, i);
+        let np = prep.n_params();
+        for (local, i) in range.enumerate() {
+            let [q, qd, qdd] = prep.shapes(k, i);
             let [a, j, s] = &prep.net[i];
             for (fi, &f) in prep.free.iter().enumerate() {
                 // ∂q_s[f]/∂K[f, c] = q̈_net[c]; likewise for the rates with q⃛ and q⁗ (chain rule
@@ -170,11 +177,54 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
                 for r in 0..NX {
                     let eps = g[r].eps.unwrap_generic(Const::<NX>, U1);
                     for c in 0..NX {
-                        jac[(i * NX + r, fi * NX + c)] = eps[c] * prep.scale[r];
+                        out[(local * NX + r) * np + fi * NX + c] = eps[c] * prep.scale[r];
                     }
                 }
             }
         }
+    }
+
+    fn jacobian_for<const N: usize>(&self, p: &DVector<f64>) -> DMatrix<f64>
+    where
+        Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let prep = self.prep;
+        let m = prep.net.len();
+        let np = prep.n_params();
+        let k = prep.k_from(p);
+        // The samples are independent: split them across the cores when there is enough work
+        // to pay for the threads. Work ~ samples × parameters × shapes; measured on Table II with
+        // `cargo bench --bench planner`: the 3D ballbot (4008) is slower with two threads, the
+        // ballbot with arms (12024) faster (9.1 → 6.7 ms).
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(8);
+        let threads = if m * np * NS >= PARALLEL_MIN_WORK {
+            threads
+        } else {
+            1
+        };
+        let mut buf = vec![0.0; m * NX * np];
+        if threads == 1 {
+            self.acceleration_jacobian_rows::<N>(&k, 0..m, &mut buf);
+        } else {
+            let chunk = m.div_ceil(threads);
+            std::thread::scope(|scope| {
+                let mut parts = buf.chunks_mut(chunk * NX * np).enumerate();
+                let first = parts.next();
+                for (ci, out) in parts {
+                    let k = &k;
+                    scope.spawn(move || {
+                        let start = ci * chunk;
+                        self.acceleration_jacobian_rows::<N>(k, start..(start + chunk).min(m), out)
+                    });
+                }
+                if let Some((_, out)) = first {
+                    self.acceleration_jacobian_rows::<N>(&k, 0..chunk.min(m), out);
+                }
+            });
+        }
+        let mut jac = DMatrix::from_row_slice(m * NX, np, &buf);
         if prep.objective == Objective::Position {
             // The integration is linear: apply it to every column (zero initial conditions).
             let dt = prep.dt;
