@@ -326,6 +326,22 @@ pub fn mass_and_residual<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
     (m, r)
 }
 
+/// Solves the 2×2 system `[[a00, a01], [a10, a11]] x = b` by Cramer's rule (the fast paths'
+/// `M_sux` solve). `None` when the determinant is negligible relative to the entries.
+#[inline]
+pub fn solve2<S: Scalar>(a: [[S; 2]; 2], b: [S; 2]) -> Option<[S; 2]> {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let scale = a.iter().flatten().fold(0.0_f64, |m, x| m.max(x.re().abs()));
+    if !(det.re().abs() > 1e-13 * scale * scale) {
+        return None;
+    }
+    let inv = det.recip();
+    Some([
+        (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+        (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+    ])
+}
+
 /// Solves `a x = b` by Gaussian elimination with partial pivoting (pivots chosen on the real
 /// parts, so derivatives flow through unchanged). `None` when `a` is numerically singular.
 pub fn solve<S: Scalar, const K: usize>(
@@ -389,6 +405,11 @@ mod tests {
         let want = -a.try_inverse().unwrap() * x;
         assert!((xd.map(|v| v.eps) - want).amax() < 1e-13);
         assert!(solve(&Matrix3::<f64>::zeros(), &b).is_none());
+        let x2 = solve2([[2.0, 1.0], [-1.0, 3.0]], [1.0, 2.0]).unwrap();
+        assert!(
+            (2.0 * x2[0] + x2[1] - 1.0).abs() < 1e-15 && (-x2[0] + 3.0 * x2[1] - 2.0).abs() < 1e-15
+        );
+        assert!(solve2([[1.0, 2.0], [2.0, 4.0]], [1.0, 2.0]).is_none());
         let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
         assert!(solve(&singular, &b).is_none());
     }

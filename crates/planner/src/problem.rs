@@ -69,7 +69,11 @@ impl<const NX: usize, const NS: usize> Prepared<NX, NS> {
     pub fn shapes(&self, k: &SMatrix<f64, NS, NX>, i: usize) -> [SVector<f64, NS>; 3] {
         let [a, j, s] = &self.net[i];
         let [c0, c1, c2] = &self.constrained[i];
-        [k * a + c0, k * j + c1, k * s + c2]
+        // Written out: nalgebra's generic product costs more than this at these sizes.
+        let mul = |v: &SVector<f64, NX>, c: &SVector<f64, NS>| {
+            SVector::<f64, NS>::from_fn(|r, _| (0..NX).fold(c[r], |acc, q| acc + k[(r, q)] * v[q]))
+        };
+        [mul(a, c0), mul(j, c1), mul(s, c2)]
     }
 }
 

@@ -10,7 +10,7 @@
 // Generated code: lints about its shape do not apply.
 #![allow(clippy::all, unused_variables)]
 
-use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
+use nalgebra::{SVector, Vector2};
 use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [α_lx, α_ly, α_rx, α_ry, φx, φy]`.
@@ -583,10 +583,16 @@ pub(crate) fn gamma<S: Scalar>(
         + x31 * x55 * (x187 + x285)
         + x34 * x59 * (x189 + x285)
         + x88 * (d3 * iyy_a - d3 * izz_a + d5 * iyy_a - d5 * izz_a - x191 - x192);
-    let m_sux = Matrix2::new(m0_0, m0_1, m1_0, m1_1);
-    let m_sus = SMatrix::<S, 2, 6>::new(
-        m0_2, m0_3, m0_4, m0_5, m0_6, m0_7, m1_2, m1_3, m1_4, m1_5, m1_6, m1_7,
-    );
-    let rhs = -(m_sus * qsdd + Vector2::new(m0_h, m1_h));
-    engine::solve(&m_sux, &rhs).ok_or_else(|| singular(qs))
+    // Γ = −M_sux⁻¹ (M_sus q̈_s + h), written out (cheaper than nalgebra's generic small products
+    // on dual numbers).
+    let row0 = [m0_2, m0_3, m0_4, m0_5, m0_6, m0_7];
+    let row1 = [m1_2, m1_3, m1_4, m1_5, m1_6, m1_7];
+    let (mut b0, mut b1) = (-m0_h, -m1_h);
+    for i in 0..6 {
+        b0 -= row0[i] * qsdd[i];
+        b1 -= row1[i] * qsdd[i];
+    }
+    let [x0, x1] =
+        engine::solve2([[m0_0, m0_1], [m1_0, m1_1]], [b0, b1]).ok_or_else(|| singular(qs))?;
+    Ok(Vector2::new(x0, x1))
 }

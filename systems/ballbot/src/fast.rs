@@ -6,7 +6,7 @@
 //! hand. The conformance kit (`gamma_equals_the_derived_one`) checks this Γ against the one the
 //! core derives by AD, in value and in its derivatives.
 
-use nalgebra::{Matrix2, SVector, Vector2};
+use nalgebra::{SVector, Vector2};
 use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [φx, φy]`.
@@ -50,8 +50,11 @@ pub(crate) fn gamma<S: Scalar>(
     let h1 = -k(2.0) * cx * dpx * dpy * sx * x11
         - cx * sy * x0 * (g + x9 + r_w * x10)
         - k(2.0) * cy * dpx * dpy * x2;
-    let m_sux = Matrix2::new(m_sux00, m_sux01, m_sux10, m_sux11);
-    let m_sus = Matrix2::new(m_sus00, m_sus01, m_sus10, m_sus11);
-    let rhs = -(m_sus * qsdd + Vector2::new(h0, h1));
-    engine::solve(&m_sux, &rhs).ok_or_else(|| singular(qs))
+    // Γ = −M_sux⁻¹ (M_sus q̈_s + h), written out (nalgebra's generic small products on dual
+    // numbers cost more than the formula; measured with `cargo bench --bench planner`).
+    let b0 = -(m_sus00 * qsdd[0] + m_sus01 * qsdd[1] + h0);
+    let b1 = -(m_sus10 * qsdd[0] + m_sus11 * qsdd[1] + h1);
+    let [x0, x1] = engine::solve2([[m_sux00, m_sux01], [m_sux10, m_sux11]], [b0, b1])
+        .ok_or_else(|| singular(qs))?;
+    Ok(Vector2::new(x0, x1))
 }
