@@ -332,7 +332,8 @@ pub fn mass_and_residual<M: Mechanism<N> + ?Sized, S: Scalar, const N: usize>(
 pub fn solve2<S: Scalar>(a: [[S; 2]; 2], b: [S; 2]) -> Option<[S; 2]> {
     let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
     let scale = a.iter().flatten().fold(0.0_f64, |m, x| m.max(x.re().abs()));
-    if !(det.re().abs() > 1e-13 * scale * scale) {
+    let d = det.re().abs();
+    if d.is_nan() || d <= 1e-13 * scale * scale {
         return None;
     }
     let inv = det.recip();
