@@ -13,6 +13,8 @@
 //!   independent derivation);
 //! - Eq. 6 blocks ([`UnactuatedRows`](shapeplan_core::UnactuatedRows)) consistent with `M` and Γ;
 //! - a system's own Γ (a closed-form fast path) equal to the derived one, with its derivatives;
+//! - `world_position` equal to the first body's horizontal position (the ground reference) and
+//!   inverted by `position_at_rest`;
 //! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
 //! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
 //!   for random valid contributions; K⁰_qx's output minimises ‖W⁻¹ q_s‖ among all solutions;
@@ -341,6 +343,53 @@ where
     })
 }
 
+/// `world_position` is the horizontal position of the first body (the ground reference: the
+/// cart, the ball) at any `(q_x, q_s)`, and `position_at_rest` inverts it at `q_s = 0`.
+pub fn check_world_position<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    run(
+        s.cases,
+        (
+            vector::<NX>(20.0),
+            vector::<NS>(s.shape_range),
+            vector::<NX>(5.0),
+        ),
+        |(qx, qs, p)| {
+            let mut q = lift::<f64, NX, NS, N>(&qs);
+            for i in 0..NX {
+                q[i] = qx[i];
+            }
+            let mut first = None;
+            sys.for_each_body(&q, |b| {
+                if first.is_none() {
+                    first = Some(*b.position());
+                }
+            });
+            let first = first.ok_or_else(|| TestCaseError::fail("no bodies"))?;
+            let w = sys.world_position(&qx, &qs);
+            for i in 0..NX {
+                prop_assert!(
+                    (w[i] - first[i]).abs() < 1e-12 * (1.0 + first[i].abs()),
+                    "world[{i}] {} vs first body {}",
+                    w[i],
+                    first[i]
+                );
+            }
+            let back = sys.world_position(&sys.position_at_rest(&p), &SVector::zeros());
+            prop_assert!(
+                (back - p).amax() < 1e-12 * (1.0 + p.amax()),
+                "position_at_rest does not invert world_position"
+            );
+            Ok(())
+        },
+    )
+}
+
 /// The Eq. 6 blocks agree with `M`, `C q̇`, `G` and with Γ.
 pub fn check_unactuated_rows<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
@@ -568,6 +617,7 @@ where
         ("theorem1", check_theorem1(sys, s)),
         ("unactuated_rows", check_unactuated_rows(sys, s)),
         ("gamma_fast_path", check_gamma_fast_path(sys, s)),
+        ("world_position", check_world_position(sys, s)),
         ("k0_qs", check_k0_qs(sys)),
         ("theorem2", check_theorem2(sys, s)),
         ("energy", check_energy(sys, s)),
@@ -629,6 +679,13 @@ macro_rules! conformance_tests {
                 $crate::assert_ok(
                     "gamma_fast_path",
                     $crate::check_gamma_fast_path(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn world_position_is_the_first_body() {
+                $crate::assert_ok(
+                    "world_position",
+                    $crate::check_world_position(&$make, &settings()),
                 );
             }
             #[test]

@@ -132,7 +132,8 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
 
     /// World-frame position (m) of the robot's ground reference at `(q_x, q_s)`: the ball's
     /// contact point for a ballbot (`x_w = r_w(θx + φy)`, `y_w = r_w(θy − φx)`, Fig. 3), the
-    /// cart for a cart-pole. Default: `q_x` itself. Must be linear in `(q_x, q_s)`.
+    /// cart for a cart-pole. Default: `q_x` itself. Must be linear in `(q_x, q_s)` and equal the
+    /// horizontal position of the first body visited (checked by the conformance kit).
     fn world_position(&self, qx: &SVector<f64, NX>, qs: &SVector<f64, NS>) -> SVector<f64, NX> {
         let _ = qs;
         *qx
