@@ -12,7 +12,7 @@
 mod plan_cmd;
 mod registry;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
@@ -193,7 +193,7 @@ pub(crate) fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
     Ok((name.trim().to_string(), v))
 }
 
-fn rows(m: &DMatrix<f64>) -> Value {
+pub(crate) fn rows(m: &DMatrix<f64>) -> Value {
     json!(
         m.row_iter()
             .map(|r| r.iter().copied().collect::<Vec<_>>())
@@ -306,9 +306,6 @@ fn inspect(a: &InspectArgs) -> Result<()> {
                 gamma[i], gamma_static[i]
             );
         }
-    }
-    if sys.dims().ns == 0 {
-        bail!("system has no shape variables");
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `shapeplan plan`: the shape trajectory planner from the command line.
 
 use crate::registry;
-use crate::{parse_set, parse_vector};
+use crate::{parse_set, parse_vector, rows};
 use anyhow::{Context, Result, bail};
 use nalgebra::{DMatrix, Vector2};
 use serde_json::{Value, json};
@@ -253,14 +253,6 @@ fn profile(text: &str, total: f64) -> Result<Trajectory> {
         ),
     }
     Ok(Trajectory::sequence(segs)?)
-}
-
-fn rows(m: &DMatrix<f64>) -> Value {
-    json!(
-        m.row_iter()
-            .map(|r| r.iter().copied().collect::<Vec<_>>())
-            .collect::<Vec<_>>()
-    )
 }
 
 fn column(m: &DMatrix<f64>, c: usize) -> Vec<f64> {

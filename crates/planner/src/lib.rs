@@ -334,12 +334,13 @@ fn world_vec<const NX: usize>(v: &Vector2<f64>) -> SVector<f64, NX> {
     SVector::from_fn(|i, _| v[i])
 }
 
-/// Prepares the per-sample data (Algorithm 1 steps 1–5) and the initial gain.
+/// Prepares the per-sample data (Algorithm 1 steps 1–5) and the initial gain, refusing an
+/// initial plan outside the linear region.
 pub fn prepare<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     desired: &Trajectory,
     req: &Request,
-) -> Result<(Prepared<NX, NS>, SMatrix<f64, NS, NX>, Vec<f64>), PlanError>
+) -> Result<(Prepared<NX, NS>, SMatrix<f64, NS, NX>), PlanError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
@@ -482,7 +483,7 @@ where
             }
         }
     }
-    Ok((prep, k0, peak.to_vec()))
+    Ok((prep, k0))
 }
 
 /// Plans shape trajectories for `desired` (Algorithm 1).
@@ -495,7 +496,7 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let start = Instant::now();
-    let (prep, k0, _) = prepare::<Sys, NX, NS, N>(sys, desired, req)?;
+    let (prep, k0) = prepare::<Sys, NX, NS, N>(sys, desired, req)?;
     let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep });
     let p0 = prep.params_from(&k0);
     let j0 = problem.residuals(&p0).norm_squared();
@@ -590,9 +591,6 @@ where
 fn status_of(reason: Option<&TerminationReason>) -> Status {
     match reason {
         Some(TerminationReason::MaxItersReached) => Status::MaxIterations,
-        Some(TerminationReason::SolverExit(why)) if why.starts_with("no decrease") => {
-            Status::Converged(why.clone())
-        }
         Some(TerminationReason::SolverExit(why)) => Status::Converged(why.clone()),
         Some(TerminationReason::SolverConverged) => Status::Converged("converged".into()),
         Some(TerminationReason::TargetCostReached) => Status::Converged("target J reached".into()),

@@ -82,7 +82,7 @@ where
 {
     let req = Request::default();
     let p = plan(sys, &table2(), &req).unwrap();
-    let (prep, _, _) = prepare::<Sys, NX, NS, N>(sys, &table2(), &req).unwrap();
+    let (prep, _) = prepare::<Sys, NX, NS, N>(sys, &table2(), &req).unwrap();
     let (j0, g0) = cost_and_gradient::<Sys, NX, NS, N>(sys, &prep, &p.k0);
     let (j, g) = cost_and_gradient::<Sys, NX, NS, N>(sys, &prep, &p.k);
     assert!(
@@ -140,7 +140,7 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let ours = plan(sys, &table2(), req).unwrap();
-    let (prep, k0, _) = prepare::<Sys, NX, NS, N>(sys, &table2(), req).unwrap();
+    let (prep, k0) = prepare::<Sys, NX, NS, N>(sys, &table2(), req).unwrap();
     let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep });
     let start = Minpack {
         p: prep.params_from(&k0),
@@ -193,7 +193,7 @@ fn ad_jacobian_matches_finite_differences() {
             ]),
             ..Request::default()
         };
-        let (prep, k0, _) = prepare::<_, 2, 6, 8>(&sys, &table2(), &req).unwrap();
+        let (prep, k0) = prepare::<_, 2, 6, 8>(&sys, &table2(), &req).unwrap();
         let problem = Bound::<_, 2, 6, 8>(PlanProblem {
             sys: &sys,
             prep: &prep,
