@@ -287,7 +287,7 @@ fn acceleration_objective_shrinks_k_and_tracks_position_worse() {
         },
     )
     .unwrap();
-    let (prep, _, _) =
+    let (prep, _) =
         prepare::<_, 1, 1, 2>(&CartPole::default(), &table2(), &Request::default()).unwrap();
     let (j_pos_at_k0, _) = cost_and_gradient::<_, 1, 1, 2>(&CartPole::default(), &prep, &acc.k0);
     let (j_pos_at_kacc, _) = cost_and_gradient::<_, 1, 1, 2>(&CartPole::default(), &prep, &acc.k);
