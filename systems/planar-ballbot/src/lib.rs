@@ -13,7 +13,8 @@
 //! let sys = PlanarBallbot::new(Params::preset("ijrr2014").unwrap()).unwrap();
 //! let p = sys.params();
 //! // Eq. 22 (planar): K⁰_qs = η3 / (η1 + η2).
-//! let (eta1, eta2, eta3) = (p.i_w + (p.m_b + p.m_w) * p.r_w.powi(2), p.m_b * p.l_b * p.r_w, p.m_b * p.g * p.l_b);
+//! let b = &p.body;
+//! let (eta1, eta2, eta3) = (b.i_w + (b.m_b + b.m_w) * b.r_w.powi(2), b.m_b * b.l_b * b.r_w, b.m_b * p.g * b.l_b);
 //! assert!((sys.k0_qs().unwrap()[(0, 0)] - eta3 / (eta1 + eta2)).abs() < 1e-9);
 //! ```
 
@@ -26,21 +27,12 @@ use shapeplan_core::{
     ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
 };
 
-/// Planar ballbot parameters (a subset of Table I).
+/// Planar ballbot parameters: the ball and body of a ballbot preset, of which the planar model
+/// uses all but the roll and yaw inertias, and gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
-    /// Ball radius `r_w`, m.
-    pub r_w: f64,
-    /// Ball mass `m_w`, kg.
-    pub m_w: f64,
-    /// Ball moment of inertia `I_w`, kg·m².
-    pub i_w: f64,
-    /// Body mass `m_b`, kg.
-    pub m_b: f64,
-    /// Body CoM height above the ball centre `ℓ_b`, m.
-    pub l_b: f64,
-    /// Body pitch inertia about its CoM `I^b_yy`, kg·m².
-    pub iyy_b: f64,
+    /// Ball and body (`ixx_b`, `izz_b` are not used by the planar model and cannot be set).
+    pub body: paper::BallbotBody,
     /// Gravity, m/s².
     pub g: f64,
 }
@@ -52,28 +44,16 @@ impl ParameterSet for Params {
     const DEFAULT_PRESET: &'static str = "ijrr2014";
 
     fn preset(name: &str) -> Result<Self, ModelError> {
-        let b = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self {
-            r_w: b.r_w,
-            m_w: b.m_w,
-            i_w: b.i_w,
-            m_b: b.m_b,
-            l_b: b.l_b,
-            iyy_b: b.iyy_b,
-            g: paper::G,
-        })
+        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
+        Ok(Self { body, g: paper::G })
     }
     fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "r_w" => &mut self.r_w,
-            "m_w" => &mut self.m_w,
-            "I_w" => &mut self.i_w,
-            "m_b" => &mut self.m_b,
-            "l_b" => &mut self.l_b,
-            "Iyy_b" => &mut self.iyy_b,
-            "g" => &mut self.g,
-            _ => return None,
-        })
+        match name {
+            "g" => Some(&mut self.g),
+            // Motion in the x–z plane: roll and yaw inertias play no part.
+            "Ixx_b" | "Izz_b" => None,
+            _ => self.body.slot(name),
+        }
     }
 }
 
@@ -108,18 +88,18 @@ impl Mechanism<2> for PlanarBallbot {
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
         let p = &self.params;
         let (theta, phi) = (q[0], q[1]);
-        let center = Vector3::new((theta + phi) * lit::<S>(p.r_w), S::zero(), S::zero());
+        let center = Vector3::new((theta + phi) * lit::<S>(p.body.r_w), S::zero(), S::zero());
         visit(Body::RollingBall {
-            mass: p.m_w,
-            inertia: p.i_w,
-            radius: p.r_w,
+            mass: p.body.m_w,
+            inertia: p.body.i_w,
+            radius: p.body.r_w,
             center,
         });
         let r = rot_y(phi);
         visit(Body::Rigid {
-            mass: p.m_b,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, p.iyy_b, 0.0)),
-            position: center + r * Vector3::new(S::zero(), S::zero(), lit(p.l_b)),
+            mass: p.body.m_b,
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, p.body.iyy_b, 0.0)),
+            position: center + r * Vector3::new(S::zero(), S::zero(), lit(p.body.l_b)),
             rotation: r,
         });
     }
@@ -157,11 +137,11 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     }
     /// `x_w = r_w (θ + φ)`.
     fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
-        (qx + qs) * self.params.r_w
+        (qx + qs) * self.params.body.r_w
     }
     /// `θ = x_w / r_w`.
     fn position_at_rest(&self, p: &SVector<f64, 1>) -> SVector<f64, 1> {
-        p / self.params.r_w
+        p / self.params.body.r_w
     }
 
     /// Closed form of Eq. 9 (a fast path; the conformance kit checks it against the derived Γ):
@@ -174,15 +154,15 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
         qsdd: &SVector<S, 1>,
     ) -> Result<SVector<S, 1>, ModelError> {
         let p = &self.params;
-        let alpha = p.i_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
-        let beta = p.m_b * p.r_w * p.l_b;
-        let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
+        let alpha = p.body.i_w + (p.body.m_w + p.body.m_b) * p.body.r_w * p.body.r_w;
+        let beta = p.body.m_b * p.body.r_w * p.body.l_b;
+        let gamma = p.body.iyy_b + p.body.m_b * p.body.l_b * p.body.l_b;
         let (s, c) = qs[0].sin_cos();
         let den = c * lit::<S>(beta) + lit::<S>(alpha);
         if den.re().abs() < 1e-12 * alpha {
             return Err(singular(qs));
         }
-        let num = s * (lit::<S>(p.m_b * p.g * p.l_b) + qsd[0] * qsd[0] * lit::<S>(beta))
+        let num = s * (lit::<S>(p.body.m_b * p.g * p.body.l_b) + qsd[0] * qsd[0] * lit::<S>(beta))
             - qsdd[0] * (c * lit::<S>(2.0 * beta) + lit::<S>(alpha + gamma));
         Ok(SVector::<S, 1>::new(num / den))
     }
@@ -204,9 +184,9 @@ mod tests {
         fn published_closed_form(phi in -0.8..0.8f64, theta in -20.0..20.0f64, td in -3.0..3.0f64, phid in -3.0..3.0f64, preset in prop::sample::select(vec!["ijrr2013", "ijrr2014"])) {
             let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
             let p = sys.params().clone();
-            let alpha = p.i_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
-            let beta = p.m_b * p.r_w * p.l_b;
-            let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
+            let alpha = p.body.i_w + (p.body.m_w + p.body.m_b) * p.body.r_w * p.body.r_w;
+            let beta = p.body.m_b * p.body.r_w * p.body.l_b;
+            let gamma = p.body.iyy_b + p.body.m_b * p.body.l_b * p.body.l_b;
             let (s, c) = phi.sin_cos();
             let q = Vector2::new(theta, phi);
             let qd = Vector2::new(td, phid);
@@ -214,7 +194,7 @@ mod tests {
             prop_assert!((sys.mass_matrix(&q) - m).abs().max() < 1e-12 * m.abs().max());
             let cq = Vector2::new(-beta * s * phid * phid, -beta * s * phid * phid);
             prop_assert!((sys.coriolis(&q, &qd) - cq).abs().max() < 1e-11);
-            let g = Vector2::new(0.0, -p.m_b * p.g * p.l_b * s);
+            let g = Vector2::new(0.0, -p.body.m_b * p.g * p.body.l_b * s);
             prop_assert!((sys.gravity_forces(&q) - g).abs().max() < 1e-11);
         }
     }
@@ -224,9 +204,9 @@ mod tests {
         for preset in ["ijrr2013", "ijrr2014"] {
             let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
             let p = sys.params();
-            let eta1 = p.i_w + (p.m_b + p.m_w) * p.r_w * p.r_w;
-            let eta2 = p.m_b * p.l_b * p.r_w;
-            let eta3 = p.m_b * p.g * p.l_b;
+            let eta1 = p.body.i_w + (p.body.m_b + p.body.m_w) * p.body.r_w * p.body.r_w;
+            let eta2 = p.body.m_b * p.body.l_b * p.body.r_w;
+            let eta3 = p.body.m_b * p.g * p.body.l_b;
             // Eq. 22 in the plane: θ̈ = η3/(η1+η2) φ (positive lean, positive acceleration).
             assert!(rel(sys.k0_qs().unwrap()[(0, 0)], eta3 / (eta1 + eta2)) < 1e-9);
             for phi in [-0.4, 0.1, 0.3] {
@@ -241,8 +221,8 @@ mod tests {
     fn presets() {
         let p13 = Params::preset("ijrr2013").unwrap();
         let p14 = Params::preset("ijrr2014").unwrap();
-        assert_eq!((p13.m_b, p13.l_b), (70.3, 0.87));
-        assert_eq!((p14.m_b, p14.l_b), (51.66, 0.69));
+        assert_eq!((p13.body.m_b, p13.body.l_b), (70.3, 0.87));
+        assert_eq!((p14.body.m_b, p14.body.l_b), (51.66, 0.69));
         assert_eq!(PlanarBallbot::default().params(), &p14);
         assert!(matches!(
             Params::preset("x"),
