@@ -116,6 +116,8 @@ pub struct Request {
     pub step_tolerance: f64,
     /// Stop once J ≤ this (the paper's `J_thres`), in the objective's units. Default 0 (off).
     pub target_j: f64,
+    /// LM initial damping relative to `max diag(JᵀJ)`. Default 1e-9 (see docs/planner.md).
+    pub lm_damping: f64,
     /// Linear-region limits.
     pub limits: LinearLimits,
     /// Plan even when the initial plan leaves the linear region. Default false.
@@ -136,6 +138,7 @@ impl Default for Request {
             j_tolerance: 1e-10,
             step_tolerance: 1e-10,
             target_j: 0.0,
+            lm_damping: 1e-9,
             limits: LinearLimits::default(),
             allow_nonlinear: false,
             net_sign: NetSign::Eq35,
@@ -308,6 +311,7 @@ impl Request {
         nonneg("j_tolerance", self.j_tolerance)?;
         nonneg("step_tolerance", self.step_tolerance)?;
         nonneg("target_j", self.target_j)?;
+        pos("lm_damping", self.lm_damping)?;
         pos("limits.body_deg", self.limits.body_deg)?;
         pos("limits.arm_deg", self.limits.arm_deg)?;
         pos("limits.floor_contact_deg", self.limits.floor_contact_deg)?;
@@ -512,7 +516,8 @@ where
         ),
         Method::LevenbergMarquardt => {
             let solver = LevenbergMarquardt::new()
-                .with_j_tolerance(req.j_tolerance)
+                .with_tau(req.lm_damping)
+                .and_then(|s| s.with_j_tolerance(req.j_tolerance))
                 .and_then(|s| s.with_step_tolerance(req.step_tolerance))
                 .map_err(|e| PlanError::Setting {
                     field: "tolerance",

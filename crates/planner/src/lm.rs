@@ -70,6 +70,18 @@ impl LevenbergMarquardt {
         &self.history
     }
 
+    /// Sets the initial damping τ (must be finite and > 0).
+    pub fn with_tau(mut self, tau: f64) -> Result<Self, Error> {
+        if !tau.is_finite() || tau <= 0.0 {
+            return Err(argmin::core::ArgminError::InvalidParameter {
+                text: format!("Levenberg-Marquardt: tau must be finite and > 0, got {tau}"),
+            }
+            .into());
+        }
+        self.tau = tau;
+        Ok(self)
+    }
+
     /// Sets the J tolerance (must be ≥ 0 and finite).
     pub fn with_j_tolerance(mut self, tol: f64) -> Result<Self, Error> {
         check_tol("j_tolerance", tol)?;

@@ -244,6 +244,48 @@ fn arms_pushed_out_of_their_linear_region_are_flagged() {
     );
 }
 
+/// The figures behind the default initial damping (docs/planner.md): τ = 1e-3 crawls, 1e-9
+/// converges in 3 iterations, both to the same optimum.
+#[test]
+fn initial_damping_figures() {
+    let run = |tau: f64| {
+        plan(
+            &Ballbot::default(),
+            &table2(),
+            &Request {
+                lm_damping: tau,
+                ..Request::default()
+            },
+        )
+        .unwrap()
+    };
+    let (slow, mid, fast) = (run(1e-3), run(1e-6), run(1e-9));
+    assert_eq!(
+        (slow.iterations, mid.iterations, fast.iterations),
+        (14, 8, 3)
+    );
+    assert!(within(slow.j, fast.j, 1e-9) && within(mid.j, fast.j, 1e-9));
+    let e = plan(
+        &Ballbot::default(),
+        &table2(),
+        &Request {
+            lm_damping: 0.0,
+            ..Request::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Setting {
+                field: "lm_damping",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
 #[test]
 fn nelder_mead_alternative_reaches_the_optimum() {
     let lm = plan(&CartPole::default(), &table2(), &Request::default()).unwrap();
