@@ -193,7 +193,7 @@ fn to_json(s: &Solution, system: &str, preset: &str, init: &str, names: &[&str])
         "coordinates": names,
         "history": s.history.iter().map(|h| json!({
             "iteration": h.iteration, "objective": h.objective, "violation": h.violation,
-            "kkt": h.kkt, "step": h.step,
+            "worst_time": h.worst_time, "kkt": h.kkt, "step": h.step,
         })).collect::<Vec<_>>(),
         "samples": {
             "t": s.t,

@@ -28,6 +28,10 @@ pub struct Table2Args {
     /// Where to write the Markdown table.
     #[arg(long, default_value = "docs/results/table2.md")]
     out: PathBuf,
+    /// Also require rest at the end of the path in the collocation problem (`q̇(T) = 0`, shapes
+    /// upright, `p(T) = p^d(T)`), as the planner's plans end. Default: free end, as Table II.
+    #[arg(long)]
+    rest_at_end: bool,
     /// Do not write the Markdown file.
     #[arg(long)]
     no_write: bool,
@@ -123,6 +127,7 @@ pub fn run(a: &Table2Args) -> Result<()> {
     let settings = Settings {
         points: a.points,
         transcription,
+        rest_at_end: a.rest_at_end,
         ..Settings::default()
     };
     settings.validate()?;
@@ -193,6 +198,7 @@ pub fn run(a: &Table2Args) -> Result<()> {
             "{}",
             serde_json::to_string_pretty(&json!({
                 "transcription": transcription.as_str(), "points": a.points, "runs": a.runs,
+                "rest_at_end": a.rest_at_end,
                 "rows": out,
             }))?
         );
@@ -224,9 +230,14 @@ fn table(rows: &[Row], tr: Transcription, a: &Table2Args) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "Table II: 2 m straight line in 5 s (nonic); collocation {} with {} points; median of {} runs",
+        "Table II: 2 m straight line in 5 s (nonic); collocation {} with {} points, {}; median of {} runs",
         tr.as_str(),
         a.points,
+        if a.rest_at_end {
+            "rest at the end"
+        } else {
+            "free end"
+        },
         a.runs
     );
     let _ = writeln!(
@@ -288,11 +299,16 @@ fn markdown(rows: &[Row], tr: Transcription, a: &Table2Args, command: &str) -> S
     let _ = writeln!(
         o,
         "- problem: 2 m straight line along x in 5 s, nonic; planner dt = 0.01 s, position \
-         objective, body only; collocation {} with {} points, ε = {}, |φ| ≤ 30°; times are the \
-         median of {} runs, one process, release build\n",
+         objective, body only; collocation {} with {} points, ε = {}, |φ| ≤ 30°, {}; times are \
+         the median of {} runs, one process, release build\n",
         tr.as_str(),
         a.points,
         Settings::default().epsilon,
+        if a.rest_at_end {
+            "at rest at the end (`--rest-at-end`)"
+        } else {
+            "free end"
+        },
         a.runs
     );
     let _ = writeln!(

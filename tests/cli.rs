@@ -681,10 +681,29 @@ fn table2_runs_planner_and_collocation_and_writes_markdown() {
         "command: `",
         "table2",
         "| ballbot-arms (ijrr2013, 16) |",
+        "free end",
     ] {
         assert!(text.contains(needle), "missing `{needle}` in\n{text}");
     }
     let _ = std::fs::remove_file(&md);
+    // --rest-at-end: the same table for the rest-to-rest problem (the planner's plans end at
+    // rest), recorded in the output.
+    let v = json(&[
+        "table2",
+        "--runs",
+        "1",
+        "--points",
+        "26",
+        "--rest-at-end",
+        "--json",
+        "--no-write",
+    ]);
+    assert_eq!(v["rest_at_end"], true);
+    for r in v["rows"].as_array().unwrap() {
+        for k in ["collocation_zero", "collocation_seeded"] {
+            assert_eq!(r[k]["status"], "solved", "{} {k}", r["system"]);
+        }
+    }
     // Bad input: exit code 1 with a message naming the option.
     for (args, what) in [
         (&["table2", "--runs", "0", "--no-write"][..], "--runs"),
@@ -718,6 +737,16 @@ fn collocate_from_flags_and_from_a_scenario_file() {
     assert!(v["violation"].as_f64().unwrap() <= 1e-6);
     assert!(v["rmse_world"].as_f64().unwrap() < 0.02);
     assert_eq!(matrix(&v["samples"]["world"]).len(), 41);
+    // Each iteration says where its largest violation is: zeros violate nothing (t = 0); after
+    // the first step it is a dynamic defect, reported at its interval's midpoint (h = 0.125 s).
+    let h = v["history"].as_array().unwrap();
+    assert_eq!(h[0]["worst_time"], 0.0);
+    let k = h[1]["worst_time"].as_f64().unwrap() / 0.125 - 0.5;
+    assert!(
+        (k - k.round()).abs() < 1e-9 && (0.0..40.0).contains(&k),
+        "{}",
+        h[1]
+    );
     // --plot: the four figures, titled and labelled, beside the CSV and JSON.
     let dir = std::env::temp_dir().join(format!("shapeplan-colplot-{}", std::process::id()));
     let out = run(&[

@@ -88,6 +88,10 @@ pub struct Iteration {
     pub objective: f64,
     /// `‖c‖∞` at the iterate.
     pub violation: f64,
+    /// Where `‖c‖∞` is attained, s: 0 for the initial state, the midpoint of the interval for
+    /// a dynamic defect, `T` for the end-rest rows. Shows which part of the horizon gates
+    /// convergence (on Table II's problem: the free end, docs/collocation.md).
+    pub worst_time: f64,
     /// Scaled KKT stationarity residual at the iterate.
     pub kkt: f64,
     /// Accepted step length.

@@ -134,6 +134,20 @@ where
         2 * N + (self.points - 1) * 2 * N
     }
 
+    /// The time an equality row belongs to: 0 for the initial-state rows, the interval's
+    /// midpoint `(t_k + t_{k+1})/2` for interval `k`'s defects, `T` for the end-rest rows.
+    /// Reported with every iteration so a user can see *where* a solve is still infeasible.
+    pub fn row_time(&self, row: usize) -> f64 {
+        if row < self.defect_row0() {
+            0.0
+        } else if row < self.rest_row0() {
+            let k = (row - self.defect_row0()) / (2 * N);
+            (self.t[k] + self.t[k + 1]) / 2.0
+        } else {
+            self.t[self.points - 1]
+        }
+    }
+
     /// Number of equality rows.
     pub fn n_eq(&self) -> usize {
         self.rest_row0() + if self.rest { N + NS + NX } else { 0 }

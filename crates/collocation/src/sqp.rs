@@ -192,6 +192,15 @@ where
         }
         let (f, _) = prob.objective(&x);
         let viol = inf_norm(&c);
+        // Where the largest violation sits (first row attaining it): see `Iteration::worst_time`.
+        let worst_row = c
+            .iter()
+            .enumerate()
+            .fold((0, -1.0), |(bi, bv), (i, v)| {
+                if v.abs() > bv { (i, v.abs()) } else { (bi, bv) }
+            })
+            .0;
+        let worst_time = prob.row_time(worst_row);
         let feasible = viol <= st.violation_tol;
         let better = match &best {
             None => true,
@@ -356,6 +365,7 @@ where
             iteration: iterations,
             objective: f,
             violation: viol,
+            worst_time,
             kkt,
             step: alpha,
             qp_iterations: qp.iterations,
@@ -363,8 +373,8 @@ where
         };
         if st.verbose {
             eprintln!(
-                "collocation {:>3}  objective {:.6e}  violation {:.3e}  kkt {:.3e}  step {:.3e}",
-                it.iteration, it.objective, it.violation, it.kkt, it.step
+                "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
+                it.iteration, it.objective, it.violation, it.worst_time, it.kkt, it.step
             );
         }
         history.push(it);

@@ -129,6 +129,89 @@ fn table2_ballbot_arms() {
     table2_row(&BallbotArms::default(), 0.0489);
 }
 
+/// Why the planner's seed does not save SQP iterations on Table II's problem (issue 4's
+/// target, docs/collocation.md "The warm start"), pinned on the planar ballbot at N = 101:
+///
+/// - free end: both starts take 3 steps; after the first step both iterates are equally
+///   infeasible, and the worst defect sits in the last tenth of the horizon, where the
+///   collocation optimum lets the body fall (≈ 8°, 37°/s at T) while the plan, like zeros, is
+///   at rest, so the seed carries no information where convergence is decided;
+/// - rest at the end (that region gone): both take 2 steps; the seed's first iterate is closer
+///   (violation ~3× lower), but still hundreds of times above the tolerance, so the second,
+///   correcting step is needed from both;
+/// - a damped model (δ = 1e-3, linear convergence) does not favour the seed either.
+#[test]
+fn the_seed_does_not_save_iterations_and_why() {
+    let sys = PlanarBallbot::default();
+    let p = plan(&sys, &table2(), &Request::default()).unwrap();
+    let seed = seed::<1, 1, 2>(&p);
+    let run = |g: &InitialGuess, st: &Settings| {
+        let s = collocate(&sys, &table2(), g, st).unwrap();
+        assert_eq!(s.status, Status::Solved);
+        s
+    };
+    let (h, t_end) = (0.05, 5.0);
+
+    let free = Settings::default();
+    let (zero, seeded) = (run(&InitialGuess::Zero, &free), run(&seed, &free));
+    eprintln!(
+        "free end: zero {} it, seeded {} it; after step 1: violation {:.3e} at t = {:.3} s vs \
+         {:.3e} at t = {:.3} s",
+        zero.iterations,
+        seeded.iterations,
+        zero.history[1].violation,
+        zero.history[1].worst_time,
+        seeded.history[1].violation,
+        seeded.history[1].worst_time
+    );
+    assert_eq!((zero.iterations, seeded.iterations), (3, 3));
+    // The seed starts far closer ...
+    assert!(seeded.history[0].objective < 0.01 * zero.history[0].objective);
+    // ... zeros are a feasible rest state, so no row is violated (reported at t = 0) ...
+    assert_eq!(zero.history[0].violation, 0.0);
+    assert_eq!(zero.history[0].worst_time, 0.0);
+    for s in [&zero, &seeded] {
+        let w = s.history[1].worst_time;
+        // ... the worst defect after the first step is an interval's midpoint near the end ...
+        assert!(w >= 0.9 * t_end, "worst defect at {w} s");
+        let k = w / h - 0.5;
+        assert!((k - k.round()).abs() < 1e-9, "{w} s is not a midpoint");
+    }
+    // ... and equally large from both starts.
+    let (v0, v1) = (zero.history[1].violation, seeded.history[1].violation);
+    assert!((v0 - v1).abs() <= 0.1 * v0, "{v0} vs {v1}");
+    // The collocation optimum ends leaning and falling; the plan ends upright at rest.
+    let last = zero.t.len() - 1;
+    assert!(zero.q[(last, 1)].to_degrees() > 5.0 && zero.qd[(last, 1)].to_degrees() > 20.0);
+    assert!(p.qs[0][(p.t.len() - 1, 0)].abs() < 1e-9);
+
+    let rest = Settings {
+        rest_at_end: true,
+        ..Settings::default()
+    };
+    let (zero, seeded) = (run(&InitialGuess::Zero, &rest), run(&seed, &rest));
+    eprintln!(
+        "rest at end: zero {} it, seeded {} it; after step 1: violation {:.3e} vs {:.3e}",
+        zero.iterations, seeded.iterations, zero.history[1].violation, seeded.history[1].violation
+    );
+    assert_eq!((zero.iterations, seeded.iterations), (2, 2));
+    // From zeros the end position (2 m away) is the worst row, reported at T.
+    assert_eq!(zero.history[0].worst_time, t_end);
+    assert!(seeded.history[1].violation < 0.5 * zero.history[1].violation);
+    assert!(seeded.history[1].violation > 100.0 * rest.violation_tol);
+
+    let damped = Settings {
+        regularization: 1e-3,
+        ..Settings::default()
+    };
+    let (zero, seeded) = (run(&InitialGuess::Zero, &damped), run(&seed, &damped));
+    eprintln!(
+        "damped (δ = 1e-3): zero {} it, seeded {} it",
+        zero.iterations, seeded.iterations
+    );
+    assert!(seeded.iterations >= zero.iterations);
+}
+
 /// Σ_k (τ_{k+1} − τ_k)², the roughness of the inputs.
 fn roughness(tau: &DMatrix<f64>) -> f64 {
     (1..tau.nrows())
