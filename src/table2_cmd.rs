@@ -226,6 +226,15 @@ fn sol_json(s: &Solution, time_s: f64) -> serde_json::Value {
     })
 }
 
+/// The collocation problem's end condition, as the table and the Markdown name it.
+fn end_condition(a: &Table2Args) -> &'static str {
+    if a.rest_at_end {
+        "at rest at the end (`--rest-at-end`)"
+    } else {
+        "free end"
+    }
+}
+
 fn table(rows: &[Row], tr: Transcription, a: &Table2Args) -> String {
     let mut o = String::new();
     let _ = writeln!(
@@ -233,11 +242,7 @@ fn table(rows: &[Row], tr: Transcription, a: &Table2Args) -> String {
         "Table II: 2 m straight line in 5 s (nonic); collocation {} with {} points, {}; median of {} runs",
         tr.as_str(),
         a.points,
-        if a.rest_at_end {
-            "rest at the end"
-        } else {
-            "free end"
-        },
+        end_condition(a),
         a.runs
     );
     let _ = writeln!(
@@ -304,11 +309,7 @@ fn markdown(rows: &[Row], tr: Transcription, a: &Table2Args, command: &str) -> S
         tr.as_str(),
         a.points,
         Settings::default().epsilon,
-        if a.rest_at_end {
-            "at rest at the end (`--rest-at-end`)"
-        } else {
-            "free end"
-        },
+        end_condition(a),
         a.runs
     );
     let _ = writeln!(

@@ -64,6 +64,16 @@ fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// `‖v‖∞` and the first index attaining it (0 for an empty or all-zero `v`).
+fn inf_norm_at(v: &[f64]) -> (f64, usize) {
+    v.iter().enumerate().fold(
+        (0.0, 0),
+        |(m, at), (i, x)| {
+            if x.abs() > m { (x.abs(), i) } else { (m, at) }
+        },
+    )
+}
+
 fn l1_norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x.abs()).sum()
 }
@@ -191,15 +201,8 @@ where
             ));
         }
         let (f, _) = prob.objective(&x);
-        let viol = inf_norm(&c);
-        // Where the largest violation sits (first row attaining it): see `Iteration::worst_time`.
-        let worst_row = c
-            .iter()
-            .enumerate()
-            .fold((0, -1.0), |(bi, bv), (i, v)| {
-                if v.abs() > bv { (i, v.abs()) } else { (bi, bv) }
-            })
-            .0;
+        // The violation and where it sits (see `Iteration::worst_time`).
+        let (viol, worst_row) = inf_norm_at(&c);
         let worst_time = prob.row_time(worst_row);
         let feasible = viol <= st.violation_tol;
         let better = match &best {
