@@ -4,6 +4,7 @@
 mod bad_input;
 mod cli;
 mod cross_system;
+mod golden;
 mod plot;
 mod sweep;
 mod tutorial;
