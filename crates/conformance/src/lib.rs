@@ -54,6 +54,7 @@
 //!         &[ShapeSet { name: "body", indices: &[0], actuated: false }]
 //!     }
 //!     fn params(&self) -> &P { &self.0 }
+//!     fn from_params(p: P) -> Result<Self, ModelError> { Ok(CartPole(p)) }
 //! }
 //! let settings = shapeplan_conformance::Settings { cases: 8, ..Default::default() };
 //! for (name, outcome) in shapeplan_conformance::check_all(&CartPole(P), &settings) {

@@ -62,6 +62,7 @@
 //!         &[ShapeSet { name: "body", indices: &[0], actuated: false }]
 //!     }
 //!     fn params(&self) -> &P { &self.0 }
+//!     fn from_params(p: P) -> Result<Self, ModelError> { Ok(CartPole(p)) }
 //! }
 //!
 //! let sys = CartPole(P::default_preset());

@@ -130,6 +130,19 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
     /// The parameters in use.
     fn params(&self) -> &Self::Params;
 
+    /// The system with `params` (validated): how generic code builds a variant of a system,
+    /// e.g. the simulator's plant with mismatched parameters.
+    fn from_params(params: Self::Params) -> Result<Self, ModelError>
+    where
+        Self: Sized;
+
+    /// Index, in the order [`Mechanism::for_each_body`] visits them, of the body whose lean the
+    /// unactuated shapes `q_su` measure (the ballbot's body, the cart-pole's pole). External
+    /// pushes act at its centre of mass. Default 1 (the body after the ground reference).
+    fn lean_body(&self) -> usize {
+        1
+    }
+
     /// World-frame position (m) of the robot's ground reference at `(q_x, q_s)`: the ball's
     /// contact point for a ballbot (`x_w = r_w(θx + φy)`, `y_w = r_w(θy − φx)`, Fig. 3), the
     /// cart for a cart-pole. Default: `q_x` itself. Must be linear in `(q_x, q_s)` and equal the

@@ -178,6 +178,9 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     fn params(&self) -> &Params {
         &self.params
     }
+    fn from_params(params: Params) -> Result<Self, ModelError> {
+        Self::new(params)
+    }
     /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3); the arms do not move the ball.
     fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 6>) -> SVector<f64, 2> {
         SVector::<f64, 2>::new(qx[0] + qs[5], qx[1] - qs[4]) * self.params.body.r_w

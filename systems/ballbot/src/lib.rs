@@ -147,6 +147,9 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     fn params(&self) -> &Params {
         &self.params
     }
+    fn from_params(params: Params) -> Result<Self, ModelError> {
+        Self::new(params)
+    }
     /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3).
     fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 2>) -> SVector<f64, 2> {
         SVector::<f64, 2>::new(qx[0] + qs[1], qx[1] - qs[0]) * self.params.body.r_w

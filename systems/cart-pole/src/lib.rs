@@ -177,6 +177,9 @@ impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
     fn params(&self) -> &Params {
         &self.params
     }
+    fn from_params(params: Params) -> Result<Self, ModelError> {
+        Self::new(params)
+    }
 
     /// Closed form of Eq. 9 (a fast path; the conformance kit checks it against the derived Γ):
     /// the pole row `m_p ℓ_p cos φ ẍ + (m_p ℓ_p² + I_p) φ̈ − m_p g ℓ_p sin φ = 0` solved for ẍ.

@@ -135,6 +135,9 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     fn params(&self) -> &Params {
         &self.params
     }
+    fn from_params(params: Params) -> Result<Self, ModelError> {
+        Self::new(params)
+    }
     /// `x_w = r_w (θ + φ)`.
     fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
         (qx + qs) * self.params.body.r_w

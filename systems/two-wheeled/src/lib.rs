@@ -233,6 +233,13 @@ impl ShapeAcceleratedSystem<1, 1, 2> for TwoWheeled {
     fn params(&self) -> &Params {
         &self.params
     }
+    fn from_params(params: Params) -> Result<Self, ModelError> {
+        Self::new(params)
+    }
+    /// Bodies are visited wheel, rotor, wheel, rotor, body.
+    fn lean_body(&self) -> usize {
+        4
+    }
     /// The axle: `x_w = r_w (θ + φ)`.
     fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
         (qx + qs) * self.params.r_w
