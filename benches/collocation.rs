@@ -5,9 +5,6 @@
 //!
 //! Run: `cargo bench --bench collocation -- --warm-up-time 1 --measurement-time 3`.
 
-#[path = "../src/seed.rs"]
-mod seed;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
 use shapeplan_ballbot::Ballbot;
@@ -17,6 +14,7 @@ use shapeplan_collocation::{InitialGuess, Settings, Status, collocate};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
+use shapeplan_problem::seed;
 use shapeplan_trajectory::Trajectory;
 use std::hint::black_box;
 

@@ -1,13 +1,11 @@
 //! `shapeplan collocate`: the direct-collocation baseline on one problem, from the same options
 //! (and scenario files) as `shapeplan plan`.
 
-use crate::plan_cmd::{self, ProblemArgs};
-use crate::{rows, seed};
-use anyhow::{Context, Result, bail};
-use serde_json::{Value, json};
-use shapeplan_collocation::{InitialGuess, Settings, Solution, Status, Transcription};
-use shapeplan_scenario::{InitSpec, TranscriptionSpec};
-use std::fmt::Write as _;
+use crate::args::ProblemArgs;
+use anyhow::{Result, bail};
+use shapeplan_collocation::{Status, Transcription};
+use shapeplan_problem::Init;
+use shapeplan_report::{collocation as report, write_files};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -58,92 +56,67 @@ pub struct CollocateArgs {
 
 /// Runs `shapeplan collocate`.
 pub fn run(a: &CollocateArgs) -> Result<()> {
-    let r = plan_cmd::resolve(&a.problem)?;
-    let file = a
-        .problem
-        .scenario
-        .as_deref()
-        .map(shapeplan_scenario::Scenario::read)
-        .transpose()?;
-    let spec = file.map(|f| f.spec.collocation).unwrap_or_default();
-    let mut s = Settings::default();
-    if let Some(n) = a.points.or(spec.points) {
+    let mut problem = a.problem.problem()?;
+    let s = &mut problem.collocation;
+    if let Some(n) = a.points {
         s.points = n;
     }
-    s.transcription = match (a.transcription.as_deref(), spec.transcription) {
-        (Some("trapezoidal"), _) | (None, Some(TranscriptionSpec::Trapezoidal)) => {
-            Transcription::Trapezoidal
-        }
-        (Some("hermite-simpson"), _) | (None, Some(TranscriptionSpec::HermiteSimpson)) => {
-            Transcription::HermiteSimpson
-        }
-        (Some(other), _) => {
+    match a.transcription.as_deref() {
+        Some("trapezoidal") => s.transcription = Transcription::Trapezoidal,
+        Some("hermite-simpson") => s.transcription = Transcription::HermiteSimpson,
+        Some(other) => {
             bail!("--transcription: unknown `{other}`; allowed: trapezoidal, hermite-simpson")
         }
-        (None, None) => s.transcription,
-    };
-    if let Some(e) = a.epsilon.or(spec.epsilon) {
+        None => {}
+    }
+    if let Some(e) = a.epsilon {
         s.epsilon = e;
     }
-    if let Some(l) = a.lean_limit_deg.or(spec.lean_limit_deg) {
+    if let Some(l) = a.lean_limit_deg {
         s.lean_limit_deg = l;
     }
-    if let Some(t) = a.torque_limit.or(spec.torque_limit) {
+    if let Some(t) = a.torque_limit {
         s.torque_limit = Some(t);
     }
-    s.rest_at_end = a.rest_at_end || spec.rest_at_end.unwrap_or(false);
-    if let Some(n) = a.sqp_iters.or(spec.max_iters) {
+    s.rest_at_end |= a.rest_at_end;
+    if let Some(n) = a.sqp_iters {
         s.max_iters = n;
     }
     // Progress (iteration, objective, violation) on a terminal, never with --json.
     s.verbose = !a.json && std::io::stderr().is_terminal();
     s.validate()?;
-    let init = match (a.init.as_deref(), spec.init) {
-        (Some("plan"), _) | (None, Some(InitSpec::Plan)) => "plan",
-        (Some("zeros"), _) | (None, Some(InitSpec::Zeros)) | (None, None) => "zeros",
-        (Some(other), _) => bail!("--init: unknown `{other}`; allowed: zeros, plan"),
-    };
-    let guess = if init == "plan" {
-        let p = (r.entry.plan)(r.preset.as_deref(), &r.sets, &r.desired, &r.request)
-            .context("planning the warm start")?;
-        seed::from_plan(&p)
-    } else {
-        InitialGuess::Zero
-    };
-    let sol = (r.entry.collocate)(r.preset.as_deref(), &r.sets, &r.desired, &guess, &s)?;
-    let preset = r.preset.as_deref().unwrap_or(r.entry.default_preset);
-    let names: Vec<&str> = r.sys.coordinates().iter().map(|c| c.name).collect();
-    let doc = to_json(&sol, r.sys.name(), preset, init, &names);
-    let plot = a.plot || r.plot;
+    match a.init.as_deref() {
+        Some("plan") => problem.init = Init::Plan,
+        Some("zeros") => problem.init = Init::Zeros,
+        Some(other) => bail!("--init: unknown `{other}`; allowed: zeros, plan"),
+        None => {}
+    }
+    let c = problem.collocate()?;
+    let (sol, sys) = (&c.solution, &c.system);
+    let plot = a.plot || problem.output.plot;
     let out_dir = a
         .out
         .clone()
-        .or(r.out.clone())
+        .or(problem.output.dir.clone())
         .or_else(|| plot.then(|| PathBuf::from("out")));
     if let Some(dir) = &out_dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let csv = dir.join("collocation.csv");
-        std::fs::write(&csv, to_csv(&sol, &names))
-            .with_context(|| format!("writing {}", csv.display()))?;
-        let js = dir.join("collocation.json");
-        std::fs::write(&js, serde_json::to_string_pretty(&doc)?)
-            .with_context(|| format!("writing {}", js.display()))?;
-        if plot {
-            for f in crate::figures::collocation_figures(&sol, &r, s.lean_limit_deg, dir)? {
-                if !a.json {
-                    eprintln!("wrote {}", f.display());
-                }
+        let written = write_files(dir, &report::files(&c, plot)?)?;
+        if !a.json {
+            for f in &written[2..] {
+                eprintln!("wrote {}", f.display());
             }
         }
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        println!("{}", serde_json::to_string_pretty(&report::json(&c))?);
     } else {
         println!(
-            "system {} (preset {preset}), {} points, {}, init {init}",
-            r.sys.name(),
+            "system {} (preset {}), {} points, {}, init {}",
+            sys.name,
+            sys.preset,
             sol.t.len(),
-            sol.transcription.as_str()
+            sol.transcription.as_str(),
+            c.init.as_str()
         );
         let detail = match &sol.status {
             Status::Failed(why) => format!(" ({why})"),
@@ -172,68 +145,4 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         Status::Solved => Ok(()),
         _ => bail!("collocation ended with status {}", sol.status.as_str()),
     }
-}
-
-fn to_json(s: &Solution, system: &str, preset: &str, init: &str, names: &[&str]) -> Value {
-    json!({
-        "system": system,
-        "preset": preset,
-        "init": init,
-        "status": s.status.as_str(),
-        "status_detail": format!("{:?}", s.status),
-        "iterations": s.iterations,
-        "objective": s.objective,
-        "tracking": s.tracking,
-        "violation": s.violation,
-        "kkt": s.kkt,
-        "rmse_world": s.rmse_world,
-        "peak_lean_deg": s.peak_lean_deg,
-        "wall_time_s": s.wall_time.as_secs_f64(),
-        "transcription": s.transcription.as_str(),
-        "coordinates": names,
-        "history": s.history.iter().map(|h| json!({
-            "iteration": h.iteration, "objective": h.objective, "violation": h.violation,
-            "worst_time": h.worst_time, "kkt": h.kkt, "step": h.step,
-        })).collect::<Vec<_>>(),
-        "samples": {
-            "t": s.t,
-            "q": rows(&s.q),
-            "qd": rows(&s.qd),
-            "tau": rows(&s.tau),
-            "world": rows(&s.world),
-            "world_desired": rows(&s.world_desired),
-        },
-    })
-}
-
-fn to_csv(s: &Solution, names: &[&str]) -> String {
-    let axes = ["x", "y"];
-    let mut head = vec!["t".to_string()];
-    for a in &axes[..s.world.ncols()] {
-        head.push(format!("world_{a}_desired"));
-        head.push(format!("world_{a}"));
-    }
-    for n in names {
-        head.push(n.to_string());
-        head.push(format!("{n}_dot"));
-    }
-    for c in 0..s.tau.ncols() {
-        head.push(format!("tau_{}", names.get(c).copied().unwrap_or("u")));
-    }
-    let mut out = head.join(",");
-    out.push('\n');
-    for (k, t) in s.t.iter().enumerate() {
-        let _ = write!(out, "{t}");
-        for c in 0..s.world.ncols() {
-            let _ = write!(out, ",{},{}", s.world_desired[(k, c)], s.world[(k, c)]);
-        }
-        for c in 0..s.q.ncols() {
-            let _ = write!(out, ",{},{}", s.q[(k, c)], s.qd[(k, c)]);
-        }
-        for c in 0..s.tau.ncols() {
-            let _ = write!(out, ",{}", s.tau[(k, c)]);
-        }
-        out.push('\n');
-    }
-    out
 }

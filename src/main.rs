@@ -20,20 +20,20 @@
 //!                  [--out FILE.md] [--no-write] [--json]
 //! ```
 
+mod args;
 mod collocate_cmd;
-mod figures;
 mod plan_cmd;
-mod registry;
-mod seed;
 mod sim_cmd;
 mod sweep_cmd;
 mod table2_cmd;
 
 use anyhow::{Context, Result};
+use args::{parse_set, parse_vector};
 use clap::{Parser, Subcommand};
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
-use shapeplan_core::{Contributions, DynSystem, ModelError, Role, check_finite};
+use shapeplan_core::Contributions;
+use shapeplan_problem::{ShapeState, SystemChoice, registry};
 
 /// Shape-space trajectory planning for shape-accelerated balancing robots
 /// (Nagarajan & Hollis, IJRR 2013).
@@ -136,56 +136,43 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-pub(crate) fn names(sys: &dyn DynSystem, pick: impl Fn(Role) -> bool) -> Vec<&'static str> {
-    sys.coordinates()
-        .iter()
-        .filter(|c| pick(c.role))
-        .map(|c| c.name)
-        .collect()
-}
-
 fn systems(json: bool) -> Result<()> {
     let mut out = Vec::new();
     for e in registry::SYSTEMS {
-        let sys = (e.build)(None, &[]).with_context(|| format!("building {}", e.name))?;
-        let d = sys.dims();
+        let info = SystemChoice::new(e)
+            .info()
+            .with_context(|| format!("building {}", e.name))?;
+        let d = e.dims;
         out.push(json!({
             "name": e.name,
             "about": e.about,
             "n": d.n, "n_x": d.nx, "n_s": d.ns, "n_sa": d.nsa,
-            "coordinates": sys.coordinates().iter().map(|c| json!({
+            "coordinates": info.coordinates.iter().map(|c| json!({
                 "name": c.name, "unit": c.unit, "role": format!("{:?}", c.role),
             })).collect::<Vec<_>>(),
-            "shape_sets": sys.shape_sets().iter().map(|s| json!({
+            "shape_sets": info.shape_sets.iter().map(|s| json!({
                 "name": s.name, "indices": s.indices, "actuated": s.actuated,
             })).collect::<Vec<_>>(),
             "presets": e.presets,
             "default_preset": e.default_preset,
             "parameters": e.params.iter().map(|p| p.name).collect::<Vec<_>>(),
         }));
-    }
-    if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({ "systems": out }))?
-        );
-        return Ok(());
-    }
-    for (e, v) in registry::SYSTEMS.iter().zip(&out) {
+        if json {
+            continue;
+        }
         println!("{}  ({})", e.name, e.about);
         println!(
             "  n = {}, n_x = {}, n_s = {} (n_sa = {})",
-            v["n"], v["n_x"], v["n_s"], v["n_sa"]
+            d.n, d.nx, d.ns, d.nsa
         );
-        let sys = (e.build)(None, &[])?;
-        let coords: Vec<String> = sys
-            .coordinates()
+        let coords: Vec<String> = info
+            .coordinates
             .iter()
             .map(|c| format!("{} [{}]", c.name, c.unit))
             .collect();
         println!("  coordinates: {}", coords.join(", "));
-        let sets: Vec<String> = sys
-            .shape_sets()
+        let sets: Vec<String> = info
+            .shape_sets
             .iter()
             .map(|s| {
                 format!(
@@ -211,35 +198,13 @@ fn systems(json: bool) -> Result<()> {
         );
         println!();
     }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "systems": out }))?
+        );
+    }
     Ok(())
-}
-
-pub(crate) fn parse_vector(field: &str, text: &str) -> Result<Vec<f64>, ModelError> {
-    let values = text
-        .split(',')
-        .map(str::trim)
-        .enumerate()
-        .map(|(i, t)| {
-            t.parse::<f64>().map_err(|_| ModelError::Parse {
-                field: format!("{field}[{i}]"),
-                reason: format!("`{t}` is not a number"),
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    check_finite(field, &values)?;
-    Ok(values)
-}
-
-pub(crate) fn parse_set(text: &str) -> Result<(String, f64), ModelError> {
-    let (name, value) = text.split_once('=').ok_or_else(|| ModelError::Parse {
-        field: "--set".into(),
-        reason: format!("`{text}` is not of the form name=value"),
-    })?;
-    let v: f64 = value.trim().parse().map_err(|_| ModelError::Parse {
-        field: format!("--set {}", name.trim()),
-        reason: format!("`{}` is not a number", value.trim()),
-    })?;
-    Ok((name.trim().to_string(), v))
 }
 
 pub(crate) fn rows(m: &DMatrix<f64>) -> Value {
@@ -270,69 +235,70 @@ fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix
 }
 
 fn inspect(a: &InspectArgs) -> Result<()> {
-    let entry = registry::find(&a.system)?;
-    let sets = a
-        .sets
-        .iter()
-        .map(|s| parse_set(s))
-        .collect::<Result<Vec<_>, _>>()?;
-    let sys = (entry.build)(a.preset.as_deref(), &sets)?;
+    let choice = SystemChoice {
+        entry: registry::find(&a.system)?,
+        preset: a.preset.clone(),
+        overrides: a
+            .sets
+            .iter()
+            .map(|s| parse_set(s))
+            .collect::<Result<Vec<_>, _>>()?,
+    };
     let contributions = match &a.contributions {
         Some(text) => Contributions::parse(text)?,
         None => Contributions::body_only(),
     };
-    let k0_qs = sys.k0_qs()?;
-    let k0_qx = sys.k0_qx(&contributions)?;
-    let d = sys.dims();
+    let ns = choice.entry.dims.ns;
     let state = if a.qs.is_some() || a.qs_dot.is_some() || a.qs_ddot.is_some() {
-        let get = |field: &str, v: &Option<String>| -> Result<Vec<f64>, ModelError> {
-            v.as_deref()
-                .map_or_else(|| Ok(vec![0.0; d.ns]), |t| parse_vector(field, t))
+        let get = |field: &str, v: &Option<String>| -> Result<Vec<f64>> {
+            Ok(v.as_deref()
+                .map_or_else(|| Ok(vec![0.0; ns]), |t| parse_vector(field, t))?)
         };
-        let qs = get("qs", &a.qs)?;
-        let qsd = get("qs_dot", &a.qs_dot)?;
-        let qsdd = get("qs_ddot", &a.qs_ddot)?;
-        let gamma = sys.gamma(&qs, &qsd, &qsdd)?;
-        let gamma_static = sys.gamma_static(&qs)?;
-        Some((qs, qsd, qsdd, gamma, gamma_static))
+        Some(ShapeState {
+            qs: get("qs", &a.qs)?,
+            qs_dot: get("qs_dot", &a.qs_dot)?,
+            qs_ddot: get("qs_ddot", &a.qs_ddot)?,
+        })
     } else {
         None
     };
-    let position = names(sys.as_ref(), |r| r == Role::Position);
-    let shape = names(sys.as_ref(), |r| r != Role::Position);
+    let r = choice.inspect(&contributions, state.as_ref())?;
+    let sys = &r.system;
+    let (position, shape) = (sys.positions(), sys.shapes());
     if a.json {
         let mut obj = json!({
-            "system": sys.name(),
-            "preset": a.preset.as_deref().unwrap_or(entry.default_preset),
-            "parameters": sys.parameters().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "system": sys.name,
+            "preset": sys.preset,
+            "parameters": sys.parameters.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
             "position": position,
             "shape": shape,
             "contributions": contributions.pairs().iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
-            "k0_qs": rows(&k0_qs),
-            "k0_qx": rows(&k0_qx),
+            "k0_qs": rows(&r.k0_qs),
+            "k0_qx": rows(&r.k0_qx),
         });
-        if let Some((qs, qsd, qsdd, gamma, gamma_static)) = &state {
-            obj["qs"] = json!(qs);
-            obj["qs_dot"] = json!(qsd);
-            obj["qs_ddot"] = json!(qsdd);
+        if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
+            obj["qs"] = json!(st.qs);
+            obj["qs_dot"] = json!(st.qs_dot);
+            obj["qs_ddot"] = json!(st.qs_ddot);
             obj["gamma"] = json!(gamma.as_slice());
             obj["gamma_static"] = json!(gamma_static.as_slice());
         }
         println!("{}", serde_json::to_string_pretty(&obj)?);
         return Ok(());
     }
-    println!(
-        "system {} (preset {})",
-        sys.name(),
-        a.preset.as_deref().unwrap_or(entry.default_preset)
-    );
+    println!("system {} (preset {})", sys.name, sys.preset);
     let params: Vec<String> = sys
-        .parameters()
+        .parameters
         .iter()
         .map(|(k, v)| format!("{k} = {v}"))
         .collect();
     println!("parameters: {}\n", params.join(", "));
-    print_matrix("K0_qs (Eq. 16): q̈_x = K0_qs q_s", &position, &shape, &k0_qs);
+    print_matrix(
+        "K0_qs (Eq. 16): q̈_x = K0_qs q_s",
+        &position,
+        &shape,
+        &r.k0_qs,
+    );
     let contrib: Vec<String> = contributions
         .pairs()
         .iter()
@@ -345,10 +311,13 @@ fn inspect(a: &InspectArgs) -> Result<()> {
         ),
         &shape,
         &position,
-        &k0_qx,
+        &r.k0_qx,
     );
-    if let Some((qs, qsd, qsdd, gamma, gamma_static)) = &state {
-        println!("at q_s = {qs:?}, q̇_s = {qsd:?}, q̈_s = {qsdd:?}:");
+    if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
+        println!(
+            "at q_s = {:?}, q̇_s = {:?}, q̈_s = {:?}:",
+            st.qs, st.qs_dot, st.qs_ddot
+        );
         for (i, name) in position.iter().enumerate() {
             println!(
                 "  Γ[{name}] = {:.9} rad/s²   Γ'[{name}] = {:.9} rad/s²",

@@ -1,15 +1,14 @@
 //! `shapeplan sweep`: plans over a grid of one or two settings, in parallel, into a CSV table
 //! and a figure (docs/sweeps.md).
 
-use crate::plan_cmd::{ProblemArgs, resolve};
-use crate::{parse_vector, registry};
-use anyhow::{Result, bail};
+use crate::args::{ProblemArgs, parse_vector};
+use anyhow::Result;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use shapeplan_core::ModelError;
+use shapeplan_core::{Contributions, ModelError};
 use shapeplan_planner::LinearLimits;
 use shapeplan_plot::{Chart, Figure, HLine, LegendPosition, Series, Style};
-use std::fmt::Write as _;
+use shapeplan_problem::{Entry, Problem, TrajectorySpec, registry};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -72,14 +71,14 @@ impl Setting {
 #[derive(Clone, Debug)]
 enum Value1 {
     Number(f64),
-    Name(String),
+    System(&'static Entry),
 }
 
 impl std::fmt::Display for Value1 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Value1::Number(v) => write!(f, "{v}"),
-            Value1::Name(n) => f.write_str(n),
+            Value1::System(e) => f.write_str(e.name),
         }
     }
 }
@@ -101,7 +100,7 @@ fn bad(field: &str, reason: String) -> anyhow::Error {
 
 /// Parses `SETTING=GRID`. `systems` are the systems the sweep plans on (to check parameter
 /// names).
-fn parse_axis(text: &str, systems: &[&str]) -> Result<Axis> {
+fn parse_axis(text: &str, systems: &[&'static Entry]) -> Result<Axis> {
     let field = format!("--vary {text}");
     let (name, grid) = text
         .split_once('=')
@@ -113,22 +112,19 @@ fn parse_axis(text: &str, systems: &[&str]) -> Result<Axis> {
         "body-share" => Setting::BodyShare,
         "system" => Setting::System,
         p => {
-            let known = |s: &&str| {
-                registry::find(s).is_ok_and(|e| e.params.iter().any(|spec| spec.name == p))
-            };
-            if systems.iter().all(known) {
+            if systems.iter().all(|e| e.has_parameter(p)) {
                 Setting::Parameter(p.to_string())
             } else {
+                let names: Vec<&str> = systems.iter().map(|e| e.name).collect();
                 let params: Vec<&str> = systems
                     .iter()
-                    .filter_map(|s| registry::find(s).ok())
                     .flat_map(|e| e.params.iter().map(|spec| spec.name))
                     .collect();
                 return Err(bad(
                     &field,
                     format!(
                         "unknown setting `{p}`; allowed: duration, distance, body-share, system, or a parameter of {} ({})",
-                        systems.join(", "),
+                        names.join(", "),
                         params.join(", ")
                     ),
                 ));
@@ -141,9 +137,8 @@ fn parse_axis(text: &str, systems: &[&str]) -> Result<Axis> {
     let values = if setting == Setting::System {
         grid.split(',')
             .map(|s| {
-                let s = s.trim();
-                registry::find(s).map_err(|e| bad(&field, e.to_string()))?;
-                Ok(Value1::Name(s.to_string()))
+                let e = registry::find(s.trim()).map_err(|e| bad(&field, e.to_string()))?;
+                Ok(Value1::System(e))
             })
             .collect::<Result<Vec<_>>>()?
     } else if let [a, b, n] = grid.split(':').collect::<Vec<_>>()[..] {
@@ -190,68 +185,61 @@ struct Row {
     wall_time_s: Option<f64>,
 }
 
-fn parse_xy(text: &Option<String>, field: &str, default: [f64; 2]) -> Result<[f64; 2]> {
-    Ok(match text {
-        None => default,
-        Some(t) => match parse_vector(field, t)?[..] {
-            [x] => [x, 0.0],
-            [x, y] => [x, y],
-            _ => bail!("{field}: expected X or X,Y"),
-        },
-    })
-}
-
-/// The problem at one grid point.
-fn point_args(base: &ProblemArgs, axes: &[Axis], point: &[&Value1]) -> Result<ProblemArgs> {
-    let mut a = base.clone();
+/// The problem at one grid point: `base` with the varied settings set, as typed fields.
+fn point_problem(base: &Problem, axes: &[Axis], point: &[&Value1]) -> Result<Problem> {
+    let mut p = base.clone();
     for (axis, v) in axes.iter().zip(point) {
         match (&axis.setting, v) {
-            (Setting::System, Value1::Name(n)) => a.system = Some(n.clone()),
-            (Setting::Duration, Value1::Number(x)) => a.duration = Some(*x),
-            (Setting::Parameter(p), Value1::Number(x)) => a.sets.push(format!("{p}={x}")),
+            (Setting::System, Value1::System(e)) => p.system.entry = e,
+            (Setting::Duration, Value1::Number(x)) => p.trajectory.set_duration(*x)?,
+            (Setting::Parameter(name), Value1::Number(x)) => {
+                p.system.overrides.push((name.clone(), *x));
+            }
             _ => {}
         }
     }
     for (axis, v) in axes.iter().zip(point) {
         match (&axis.setting, v) {
             (Setting::Distance, Value1::Number(d)) => {
-                let from = parse_xy(&base.from, "--from", [0.0, 0.0])?;
-                let to = parse_xy(&base.to, "--to", [from[0] + 2.0, from[1]])?;
-                let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
-                let len = dx.hypot(dy);
-                let (ux, uy) = if len > 0.0 {
-                    (dx / len, dy / len)
-                } else {
-                    (1.0, 0.0)
-                };
-                a.to = Some(format!("{},{}", from[0] + d * ux, from[1] + d * uy));
+                if let TrajectorySpec::Line { from, to, .. } = &mut p.trajectory {
+                    let f = from
+                        .as_deref()
+                        .map_or([0.0, 0.0], |f| [f[0], f.get(1).copied().unwrap_or(0.0)]);
+                    let (dx, dy) = (to[0] - f[0], to.get(1).copied().unwrap_or(0.0) - f[1]);
+                    let len = dx.hypot(dy);
+                    let (ux, uy) = if len > 0.0 {
+                        (dx / len, dy / len)
+                    } else {
+                        (1.0, 0.0)
+                    };
+                    *to = vec![f[0] + d * ux, f[1] + d * uy];
+                }
             }
             (Setting::BodyShare, Value1::Number(s)) => {
-                let system = a.system.clone().unwrap_or_else(|| "ballbot".into());
-                let sys = (registry::find(&system)?.build)(None, &[])?;
-                let others: Vec<&str> = sys
-                    .shape_sets()
+                let info = p.system.info()?;
+                let others: Vec<&str> = info
+                    .shape_sets
                     .iter()
                     .map(|s| s.name)
                     .filter(|n| *n != "body")
                     .collect();
-                let mut c = format!("body={s}");
+                let mut pairs = vec![("body".to_string(), *s)];
                 for o in &others {
-                    let _ = write!(c, ",{o}={}", (1.0 - s) / others.len() as f64);
+                    pairs.push((o.to_string(), (1.0 - s) / others.len() as f64));
                 }
-                a.contributions = Some(c);
+                p.planner.contributions = Contributions::new(pairs);
             }
             _ => {}
         }
     }
-    Ok(a)
+    Ok(p)
 }
 
 /// Plans one grid point; every failure becomes the row's error.
-fn run_point(base: &ProblemArgs, axes: &[Axis], point: &[&Value1]) -> Row {
+fn run_point(base: &Problem, axes: &[Axis], point: &[&Value1]) -> Row {
     let mut row = Row {
         settings: point.iter().map(|v| v.to_string()).collect(),
-        system: base.system.clone().unwrap_or_else(|| "ballbot".into()),
+        system: base.system.entry.name.to_string(),
         ..Row::default()
     };
     let fail = |mut row: Row, e: anyhow::Error| {
@@ -259,28 +247,25 @@ fn run_point(base: &ProblemArgs, axes: &[Axis], point: &[&Value1]) -> Row {
         row.error = format!("{e:#}");
         row
     };
-    let args = match point_args(base, axes, point) {
-        Ok(a) => a,
-        Err(e) => return fail(row, e),
-    };
-    if let Some(s) = &args.system {
-        row.system = s.clone();
-    }
-    let r = match resolve(&args) {
-        Ok(r) => r,
-        Err(e) => return fail(row, e),
-    };
-    row.system = r.sys.name().to_string();
-    let dur = r.desired.duration();
-    row.duration = Some(dur);
-    row.distance = Some((r.desired.eval(dur).d[0] - r.desired.eval(0.0).d[0]).norm());
-    let plan = match (r.entry.plan)(r.preset.as_deref(), &r.sets, &r.desired, &r.request) {
+    let problem = match point_problem(base, axes, point) {
         Ok(p) => p,
         Err(e) => return fail(row, e),
     };
+    row.system = problem.system.entry.name.to_string();
+    if let Ok(desired) = problem.desired() {
+        let dur = desired.duration();
+        row.duration = Some(dur);
+        row.distance = Some((desired.eval(dur).d[0] - desired.eval(0.0).d[0]).norm());
+    }
+    let planned = match problem.plan() {
+        Ok(p) => p,
+        Err(e) => return fail(row, e.into()),
+    };
+    let plan = &planned.plan;
     let peak = |actuated: bool| {
-        r.sys
-            .shape_sets()
+        planned
+            .system
+            .shape_sets
             .iter()
             .filter(|s| s.actuated == actuated)
             .flat_map(|s| s.indices.iter())
@@ -484,22 +469,25 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         ));
     }
     // Check the base problem first, so a wrong flag is one error rather than a table of them.
-    let base = resolve(&args.problem)?;
-    let mut systems: Vec<String> = vec![base.sys.name().to_string()];
+    let base = args.problem.problem()?;
+    let mut systems = vec![base.system.entry];
     for v in &args.vary {
         if let Some(list) = v.trim().strip_prefix("system=") {
-            systems = list.split(',').map(|s| s.trim().to_string()).collect();
+            systems = list
+                .split(',')
+                .map(|s| registry::find(s.trim()))
+                .collect::<Result<_, _>>()
+                .map_err(|e| bad(&format!("--vary {v}"), e.to_string()))?;
         }
     }
-    let system_refs: Vec<&str> = systems.iter().map(String::as_str).collect();
     let axes = args
         .vary
         .iter()
-        .map(|v| parse_axis(v, &system_refs))
+        .map(|v| parse_axis(v, &systems))
         .collect::<Result<Vec<_>>>()?;
     // Duration and distance change the line (duration also a hold); any other trajectory
     // would ignore them and the sweep would repeat one plan.
-    let kind = args.problem.trajectory.as_deref().unwrap_or("line");
+    let kind = base.trajectory.kind();
     for a in &axes {
         let fits = match a.setting {
             Setting::Duration => kind == "line" || kind == "hold",
@@ -563,7 +551,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .par_iter()
         .map(|g| {
             let point: Vec<&Value1> = axes.iter().zip(g).map(|(a, &i)| &a.values[i]).collect();
-            let row = run_point(&args.problem, &axes, &point);
+            let row = run_point(&base, &axes, &point);
             progress(&row);
             row
         })

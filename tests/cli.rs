@@ -627,19 +627,30 @@ fn simulate_a_scenario_file_closed_and_open_loop() {
     let open = json(&["simulate", "--scenario", file, "--open-loop", "--json"]);
     let final_open = open["final_error_m"].as_f64().unwrap();
     assert!(final_open > 0.2, "{final_open}");
-    // A system the controllers are not designed for is a clear error.
-    let dir = std::env::temp_dir().join(format!("shapeplan-simfile-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("cart.toml");
-    std::fs::write(&path, "system = \"cart-pole\"\n").unwrap();
-    let out = run(&["simulate", "--scenario", path.to_str().unwrap()]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        err.contains("designed for ballbot and ballbot-arms"),
-        "{err}"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every system gets every command: the cart-pole and the two-wheeled robot simulate from
+/// their scenario files (controllers designed from their models), and the feedback of Fig. 4
+/// is what brings them back onto the plan after the mismatch and the push.
+#[test]
+fn simulate_cart_pole_and_two_wheeled_scenario_files() {
+    for (file, system) in [
+        ("examples/scenarios/cart-pole-pushed.toml", "cart-pole"),
+        ("examples/scenarios/two-wheeled-pushed.toml", "two-wheeled"),
+    ] {
+        let closed = json(&["simulate", "--scenario", file, "--json"]);
+        assert_eq!(closed["system"], system);
+        assert_eq!(closed["outcome"]["status"], "completed", "{file}");
+        assert_eq!(closed["inputs"].as_array().unwrap().len(), 1, "{file}");
+        let final_closed = closed["final_error_m"].as_f64().unwrap();
+        assert!(final_closed < 0.01, "{file}: {final_closed}");
+        let open = json(&["simulate", "--scenario", file, "--open-loop", "--json"]);
+        let final_open = open["final_error_m"].as_f64().unwrap();
+        assert!(
+            final_open > 50.0 * final_closed.max(1e-3),
+            "{file}: {final_open}"
+        );
+    }
 }
 
 #[test]

@@ -7,5 +7,6 @@ mod cross_system;
 mod golden;
 mod plot;
 mod sweep;
+mod tidy;
 mod tutorial;
 mod two_wheeled;

@@ -3,7 +3,7 @@
 //!
 //! Run: `cargo run --release -p shapeplan-collocation --example variants`.
 
-#[path = "../../../src/seed.rs"]
+#[path = "../../problem/src/seed.rs"]
 mod seed;
 
 use nalgebra::Vector2;

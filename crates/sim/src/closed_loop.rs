@@ -322,10 +322,11 @@ where
                     }
                 }
                 if let Some(p) = &push {
-                    let j = body_jacobian::<Sys, NX, NS, N>(plant, q, p.body).ok_or(
+                    let body = plant.lean_body();
+                    let j = body_jacobian::<Sys, NX, NS, N>(plant, q, body).ok_or(
                         SimError::Setting {
-                            field: "push.body",
-                            reason: format!("no body with index {}", p.body),
+                            field: "push",
+                            reason: format!("the system has no lean body with index {body}"),
                         },
                     )?;
                     f += j.transpose() * Vector3::new(p.force[0], p.force[1], 0.0);

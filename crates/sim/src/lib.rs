@@ -1,8 +1,9 @@
 //! # shapeplan-sim
 //!
 //! Closed-loop simulation of the control architecture of Nagarajan & Hollis (IJRR 2013,
-//! Fig. 4, Secs. III-C2 and IV-D) on the full nonlinear model, and the experiments of Section V
-//! as named scenarios.
+//! Fig. 4, Secs. III-C2 and IV-D) on the full nonlinear model, for any
+//! [`ShapeAcceleratedSystem`](shapeplan_core::ShapeAcceleratedSystem). (The Section V
+//! experiments, which run it on the ballbots, are in `shapeplan-paper`.)
 //!
 //! - [`dynamics`]: forward dynamics `q̈ = M⁻¹(τ_full − C q̇ − G)` of any
 //!   [`ShapeAcceleratedSystem`](shapeplan_core::ShapeAcceleratedSystem), energy, body Jacobians.
@@ -12,8 +13,8 @@
 //!   PD (compensation shapes, Eq. 36, saturated) and balancing controller; computed-torque +
 //!   PID arm controllers.
 //! - [`closed_loop`]: the loop itself ([`simulate`]), with logs and metrics.
-//! - [`scenarios`]: the Section V experiments (`body-line`, `arms-forward`, `carry`, …) with
-//!   CSV and SVG output.
+//! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
+//!   plant options and settings ([`Setup`]).
 //!
 //! ## Example: the ballbot follows a planned 1 m line, closed loop
 //!
@@ -42,7 +43,7 @@ pub mod control;
 pub mod dynamics;
 pub mod integrator;
 pub mod plant;
-pub mod scenarios;
+pub mod setup;
 
 pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimStatus, simulate};
 pub use control::{
@@ -50,6 +51,7 @@ pub use control::{
 };
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantOptions, Push, Rng};
+pub use setup::{Mismatch, Setup};
 
 use shapeplan_core::ModelError;
 use shapeplan_planner::PlanError;
@@ -88,31 +90,4 @@ pub enum SimError {
     /// A scenario trajectory is invalid.
     #[error("trajectory: {0}")]
     Trajectory(#[from] TrajectoryError),
-    /// The plan is not executable (its warnings say why).
-    #[error("scenario `{scenario}`: the plan is infeasible: {warnings}")]
-    Infeasible {
-        /// The scenario.
-        scenario: String,
-        /// The planner's warnings.
-        warnings: String,
-    },
-    /// No scenario by that name.
-    #[error("unknown scenario `{name}`; allowed: {allowed}")]
-    UnknownScenario {
-        /// Name given.
-        name: String,
-        /// The known names.
-        allowed: String,
-    },
-    /// Writing results failed.
-    #[error("writing {path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// Drawing a plot failed.
-    #[error(transparent)]
-    Plot(#[from] shapeplan_plot::PlotError),
 }

@@ -1,6 +1,6 @@
 //! Plant options: what the real robot has and the model does not (friction, pushes, sensor
 //! noise, initial offsets). Parameter mismatch is the plant being built from different
-//! parameters than the controller's model (see [`crate::scenarios::Mismatch`]).
+//! parameters than the controller's model (see [`crate::Mismatch`]).
 
 use crate::SimError;
 
@@ -40,7 +40,9 @@ impl Friction {
     }
 }
 
-/// A horizontal push on the centre of mass of one body, constant over `[start, start + duration)`.
+/// A horizontal push on the centre of mass of the system's lean body
+/// ([`ShapeAcceleratedSystem::lean_body`](shapeplan_core::ShapeAcceleratedSystem::lean_body):
+/// the ballbot's body, the cart-pole's pole), constant over `[start, start + duration)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Push {
     /// World force `(F_x, F_y)`, N.
@@ -49,8 +51,6 @@ pub struct Push {
     pub start: f64,
     /// Duration, s.
     pub duration: f64,
-    /// Index of the body pushed in the system's body order (1 = a ballbot's body). Default 1.
-    pub body: usize,
 }
 
 impl Push {

@@ -38,7 +38,6 @@ fn simulation_steps_do_not_allocate() {
             force: [10.0, 0.0],
             start: 0.5,
             duration: 0.5,
-            body: 1,
         }),
         noise: Some(shapeplan_sim::Noise {
             seed: 3,

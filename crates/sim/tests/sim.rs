@@ -3,11 +3,11 @@
 use nalgebra::{DMatrix, SVector};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_core::{ParameterSet, ShapeAcceleratedSystem};
 use shapeplan_sim::control::{design_balance, dlqr};
 use shapeplan_sim::dynamics::{body_jacobian, energy, forward_dynamics};
-use shapeplan_sim::scenarios::{self, Mismatch, RunOptions, Scenario};
 use shapeplan_sim::{
-    Friction, Integrator, LqrWeights, PlantOptions, Push, Rng, Settings, SimError, SimStatus,
+    Friction, Integrator, LqrWeights, Mismatch, PlantOptions, Push, Rng, Settings, SimError,
 };
 
 fn passive<const N: usize>(
@@ -180,7 +180,6 @@ fn friction_and_bad_settings() {
             force: [20.0, 0.0],
             start: 1.0,
             duration: -0.5,
-            body: 1,
         }),
         ..Default::default()
     };
@@ -191,22 +190,12 @@ fn friction_and_bad_settings() {
             ..
         })
     ));
-    assert!(matches!(
-        Scenario::parse("moonwalk"),
-        Err(SimError::UnknownScenario { .. })
-    ));
     let m = Mismatch {
         mass: -1.0,
-        com_height: 0.0,
+        ..Mismatch::default()
     };
     assert!(matches!(
-        scenarios::run(
-            Scenario::BodyLine,
-            &RunOptions {
-                mismatch: m,
-                ..Default::default()
-            }
-        ),
+        m.plant(&Ballbot::default()),
         Err(SimError::Setting {
             field: "mismatch.mass",
             ..
@@ -214,124 +203,29 @@ fn friction_and_bad_settings() {
     ));
 }
 
-/// The robustness requirement: ±10 % body mass and CoM height, 5 cm initial offset, a 20 N push
-/// for 0.5 s and CMU friction. The closed loop balances and finishes on the plan; the same plan
-/// replayed open loop (no outer loop) does not.
+/// The plant of a mismatch scales exactly the parameters the system marks as its body's mass,
+/// centre-of-mass height and inertias, and nothing else, on any system.
 #[test]
-fn feedback_is_what_makes_it_robust() {
-    for sign in [1.0, -1.0] {
-        let plant = PlantOptions {
-            friction: Some(Friction::CMU),
-            push: Some(Push {
-                force: [0.0, 20.0],
-                start: 1.0,
-                duration: 0.5,
-                body: 1,
-            }),
-            noise: None,
-            initial_offset: [0.05, 0.0],
-        };
-        let mut opts = RunOptions {
-            mismatch: Mismatch {
-                mass: 0.1 * sign,
-                com_height: 0.1 * sign,
-            },
-            plant,
-            settings: Settings::default(),
-        };
-        let closed = scenarios::run(Scenario::BodyLine, &opts).unwrap();
-        opts.settings.control.outer_loop = false;
-        let open = scenarios::run(Scenario::BodyLine, &opts).unwrap();
-        let (c, o) = (&closed.metrics, &open.metrics);
-        eprintln!(
-            "mismatch {:+.0} %: closed {} rmse {:.4} final {:.4} max {:.4} lean {:.2}° comp {:.2}°; open {} rmse {:.4} final {:.4}",
-            10.0 * sign,
-            closed.status.as_str(),
-            c.rmse_world,
-            c.final_error,
-            c.max_error,
-            c.max_lean_deg,
-            closed.peak_body_compensation_deg(),
-            open.status.as_str(),
-            o.rmse_world,
-            o.final_error
-        );
-        assert_eq!(closed.status, SimStatus::Completed);
-        assert!(
-            c.final_error < 0.03,
-            "closed loop final error {}",
-            c.final_error
-        );
-        assert!(
-            o.final_error > 0.2,
-            "open loop final error {}",
-            o.final_error
-        );
-    }
-}
-
-/// Carry (Sec. V-D): with both arms held forward the body leans back (φy < 0) over the move.
-#[test]
-fn carry_leans_back() {
-    let o = scenarios::run(Scenario::Carry, &RunOptions::default()).unwrap();
-    assert_eq!(o.status, SimStatus::Completed);
-    assert!(o.mean_lean_deg[1] < -0.5, "{:?}", o.mean_lean_deg);
-    assert!(o.metrics.final_error < 0.01, "{:?}", o.metrics);
-}
-
-/// On the ideal plant (plant = model) the simulated robot follows the plan to within
-/// integration and interpolation error: the plan is dynamically consistent with the full model
-/// and the controllers add nothing. A sign or index error anywhere in the loop breaks this.
-#[test]
-fn ideal_plant_follows_the_plan() {
-    for s in [Scenario::BodyLine, Scenario::ArmsForward] {
-        let o = scenarios::run(s, &RunOptions::default()).unwrap();
-        eprintln!("{}: ideal RMSE {:.3e} m", s.name(), o.metrics.rmse_world);
-        assert!(o.metrics.rmse_world < 1e-4, "{}: {:?}", s.name(), o.metrics);
-        assert_eq!(o.metrics.saturated_ticks, 0);
-    }
-}
-
-/// The arms' outer loop alone (arms-only plan, body kept upright) removes a 5 cm start offset;
-/// open loop keeps it.
-#[test]
-fn arms_feedback_removes_an_offset() {
-    let mut opts = RunOptions::default();
-    opts.plant.initial_offset = [0.05, 0.0];
-    let closed = scenarios::run(Scenario::ArmsForward, &opts).unwrap();
-    opts.settings.control.outer_loop = false;
-    let open = scenarios::run(Scenario::ArmsForward, &opts).unwrap();
-    eprintln!(
-        "arms-forward, 5 cm offset: closed final {:.4} m (peak arm comp {:.2}°, body {:.3}°), open final {:.4} m",
-        closed.metrics.final_error,
-        closed.peak_arm_compensation_deg(),
-        closed.peak_body_compensation_deg(),
-        open.metrics.final_error
-    );
-    assert!(closed.metrics.final_error < 0.005, "{:?}", closed.metrics);
-    assert!(open.metrics.final_error > 0.045, "{:?}", open.metrics);
-    assert!(closed.peak_body_compensation_deg() < 1e-9);
-}
-
-/// Arms-lateral (Sec. V-B): the right arm alone accelerates, the left arm alone decelerates, and
-/// the robot ends 1 m to its right.
-#[test]
-fn arms_lateral_uses_one_arm_per_phase() {
-    let o = scenarios::run(Scenario::ArmsLateral, &RunOptions::default()).unwrap();
-    let col = |n: &str| o.columns.iter().position(|c| c == n).unwrap();
-    let (l, r, t) = (col("alpha_lx_planned"), col("alpha_rx_planned"), col("t"));
-    let half = scenarios::ARMS_LATERAL_PHASE;
-    let peak = |c: usize, first: bool| {
-        o.rows
-            .iter()
-            .filter(|row| (row[t] < half) == first)
-            .fold(0.0_f64, |m, row| m.max(row[c].abs()))
+fn mismatch_scales_the_body_parameters_only() {
+    let m = Mismatch {
+        mass: 0.1,
+        com_height: -0.2,
+        inertia: 0.5,
     };
-    assert!(peak(r, true) > 0.2 && peak(l, true) < 1e-9);
-    assert!(peak(l, false) > 0.2 && peak(r, false) < 1e-9);
-    // Both arms swing outwards only: the right hand to −y (α_rx ≤ 0), the left to +y.
-    assert!(o.rows.iter().all(|row| row[r] <= 1e-12 && row[l] >= -1e-12));
-    let y = o.rows.last().unwrap()[col("y_sim")];
-    assert!((y + 1.0).abs() < 0.01, "{y}");
-    assert!(o.metrics.rmse_world < 1e-3, "{:?}", o.metrics);
+    let model = Ballbot::default();
+    let plant = m.plant(&model).unwrap();
+    for (name, v) in model.params().values() {
+        let got = plant.params().get(name).unwrap();
+        let want = match name {
+            "m_b" => v * 1.1,
+            "l_b" => v * 0.8,
+            "Ixx_b" | "Iyy_b" | "Izz_b" => v * 1.5,
+            _ => v,
+        };
+        assert_eq!(got, want, "{name}");
+    }
+    let cart = shapeplan_cart_pole::CartPole::default();
+    let plant = m.plant(&cart).unwrap();
+    assert_eq!(plant.params().get("m_p"), Some(1.1));
+    assert_eq!(plant.params().get("m_c"), cart.params().get("m_c"));
 }

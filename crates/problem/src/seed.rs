@@ -1,5 +1,6 @@
 //! The planner-seeded warm start for the collocation baseline, built from a plan's sampled
-//! states (the collocation crate does not know the planner). Shared by the CLI and the bench.
+//! states (the collocation crate does not know the planner). Used by `Problem::collocate`,
+//! Table II and the collocation bench.
 
 use nalgebra::DMatrix;
 use shapeplan_collocation::InitialGuess;

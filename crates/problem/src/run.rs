@@ -1,0 +1,248 @@
+//! Running a problem: plan, collocate, simulate. Each is a [`SystemVisitor`], so it is written
+//! once, generic over the system, and works on every registered system.
+
+use crate::choice::{SystemChoice, SystemInfo, info_of};
+use crate::error::ProblemError;
+use crate::problem::{Init, Problem};
+use crate::seed;
+use crate::simulation::{PlanSummary, Simulated};
+use crate::visitor::SystemVisitor;
+use shapeplan_collocation::{InitialGuess, Solution};
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::{Plan, Request};
+use shapeplan_sim::PlanReference;
+use shapeplan_trajectory::Trajectory;
+
+/// A plan of a problem, with what front ends print next to it.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    /// The system planned on.
+    pub system: SystemInfo,
+    /// The request as run (constraints resolved).
+    pub request: Request,
+    /// The desired trajectory.
+    pub desired: Trajectory,
+    /// The plan.
+    pub plan: Plan,
+}
+
+/// A collocation solve of a problem.
+#[derive(Clone, Debug)]
+pub struct Collocated {
+    /// The system solved on.
+    pub system: SystemInfo,
+    /// The initial guess used.
+    pub init: Init,
+    /// The settings solved with.
+    pub settings: shapeplan_collocation::Settings,
+    /// The desired trajectory.
+    pub desired: Trajectory,
+    /// The solution (its status says how the solve went).
+    pub solution: Solution,
+}
+
+impl Problem {
+    /// Plans the problem (Algorithm 1) on its system.
+    pub fn plan(&self) -> Result<Planned, ProblemError> {
+        let desired = self.desired()?;
+        self.system.visit(PlanOn {
+            problem: self,
+            desired,
+        })?
+    }
+
+    /// Solves the problem with the direct-collocation baseline, from zeros or from the plan
+    /// ([`Problem::init`]).
+    pub fn collocate(&self) -> Result<Collocated, ProblemError> {
+        let desired = self.desired()?;
+        self.system.visit(CollocateOn {
+            problem: self,
+            desired,
+        })?
+    }
+
+    /// Plans the problem on the nominal model and simulates the closed loop (Fig. 4) on a
+    /// plant with [`Problem::simulation`]'s mismatch, disturbances and settings.
+    pub fn simulate(&self) -> Result<Simulated, ProblemError> {
+        let desired = self.desired()?;
+        self.system.visit(SimulateOn {
+            problem: self,
+            desired,
+        })?
+    }
+}
+
+/// The system's info and the problem's request for it.
+fn prepare<S, const NX: usize, const NS: usize, const N: usize>(
+    problem: &Problem,
+    sys: &S,
+    desired: &Trajectory,
+) -> Result<(SystemInfo, Request), ProblemError>
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let info = info_of(sys, problem.system.preset_name().to_string());
+    let request = problem.request_for(&info.shapes(), desired.duration())?;
+    Ok((info, request))
+}
+
+struct PlanOn<'a> {
+    problem: &'a Problem,
+    desired: Trajectory,
+}
+
+impl SystemVisitor for PlanOn<'_> {
+    type Output = Result<Planned, ProblemError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let (system, request) = prepare(self.problem, sys, &self.desired)?;
+        let plan = shapeplan_planner::plan(sys, &self.desired, &request)?;
+        Ok(Planned {
+            system,
+            request,
+            desired: self.desired,
+            plan,
+        })
+    }
+}
+
+struct CollocateOn<'a> {
+    problem: &'a Problem,
+    desired: Trajectory,
+}
+
+impl SystemVisitor for CollocateOn<'_> {
+    type Output = Result<Collocated, ProblemError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let (system, request) = prepare(self.problem, sys, &self.desired)?;
+        let init = self.problem.init;
+        let guess = match init {
+            Init::Zeros => InitialGuess::Zero,
+            Init::Plan => seed::from_plan(&shapeplan_planner::plan(sys, &self.desired, &request)?),
+        };
+        let solution = shapeplan_collocation::collocate(
+            sys,
+            &self.desired,
+            &guess,
+            &self.problem.collocation,
+        )?;
+        Ok(Collocated {
+            system,
+            init,
+            settings: self.problem.collocation.clone(),
+            desired: self.desired,
+            solution,
+        })
+    }
+}
+
+struct SimulateOn<'a> {
+    problem: &'a Problem,
+    desired: Trajectory,
+}
+
+impl SystemVisitor for SimulateOn<'_> {
+    type Output = Result<Simulated, ProblemError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let (system, request) = prepare(self.problem, sys, &self.desired)?;
+        plan_and_simulate(
+            system,
+            sys,
+            &self.desired,
+            &request,
+            &self.problem.simulation,
+        )
+    }
+}
+
+/// Plans `desired` with `request` on `model`, checks the plan is executable and simulates it
+/// ([`simulate_reference`]).
+pub fn plan_and_simulate<S, const NX: usize, const NS: usize, const N: usize>(
+    system: SystemInfo,
+    model: &S,
+    desired: &Trajectory,
+    request: &Request,
+    setup: &shapeplan_sim::Setup,
+) -> Result<Simulated, ProblemError>
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    setup.mismatch.validate()?;
+    let plan = feasible(shapeplan_planner::plan(model, desired, request)?)?;
+    let reference = PlanReference::<NX, NS, N>::from_plan(&plan)?;
+    let summary = PlanSummary::of(&plan, desired.duration());
+    simulate_reference(system, model, desired, &reference, summary, request, setup)
+}
+
+/// [`plan_and_simulate`] on the system of `choice`, for callers that build the desired
+/// trajectory and the request themselves (the Section V experiments).
+pub fn simulate_plan(
+    choice: &SystemChoice,
+    desired: &Trajectory,
+    request: &Request,
+    setup: &shapeplan_sim::Setup,
+) -> Result<Simulated, ProblemError> {
+    struct On<'a> {
+        preset: String,
+        desired: &'a Trajectory,
+        request: &'a Request,
+        setup: &'a shapeplan_sim::Setup,
+    }
+    impl SystemVisitor for On<'_> {
+        type Output = Result<Simulated, ProblemError>;
+        fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+        where
+            S: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            let info = info_of(sys, self.preset);
+            plan_and_simulate(info, sys, self.desired, self.request, self.setup)
+        }
+    }
+    choice.visit(On {
+        preset: choice.preset_name().to_string(),
+        desired,
+        request,
+        setup,
+    })?
+}
+
+/// `plan` if it is executable, else why not.
+pub fn feasible(plan: Plan) -> Result<Plan, ProblemError> {
+    if plan.feasible {
+        Ok(plan)
+    } else {
+        Err(ProblemError::Infeasible {
+            warnings: plan.warnings.join("; "),
+        })
+    }
+}
+
+/// Simulates `reference` (planned on `model` with `request`) closed loop on the plant that
+/// `setup`'s mismatch makes of `model`, and logs it for front ends. The controllers share the
+/// compensation by the request's contribution ratios.
+pub fn simulate_reference<S, const NX: usize, const NS: usize, const N: usize>(
+    system: SystemInfo,
+    model: &S,
+    desired: &Trajectory,
+    reference: &PlanReference<NX, NS, N>,
+    plan: PlanSummary,
+    request: &Request,
+    setup: &shapeplan_sim::Setup,
+) -> Result<Simulated, ProblemError>
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let plant = setup.mismatch.plant(model)?;
+    let mut settings = setup.settings.clone();
+    settings.control.contributions = request.contributions.clone();
+    let run = shapeplan_sim::simulate(&plant, model, reference, &setup.plant, &settings)?;
+    Ok(Simulated::from_run(system, desired, plan, &run))
+}

@@ -1,0 +1,111 @@
+//! # shapeplan-report
+//!
+//! What shapeplan writes, for every front end: a plan ([`plan`]), a collocation solution
+//! ([`collocation`]) and a closed-loop simulation ([`simulation`]) as CSV tables, JSON
+//! documents and SVG figures. Each function returns [`File`]s (a name and its contents);
+//! [`write_files`] puts a set of them into a folder, so what is written and where stay
+//! separate.
+//!
+//! ```
+//! use shapeplan_problem::Problem;
+//!
+//! let planned = Problem::default().plan().unwrap(); // Table II on the ballbot
+//! let files = shapeplan_report::plan::files(&planned, true).unwrap();
+//! let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+//! assert_eq!(names, ["plan.csv", "plan.json", "position.svg", "shapes.svg", "j_history.svg"]);
+//! let doc = shapeplan_report::plan::json(&planned);
+//! assert_eq!(doc["system"], "ballbot");
+//! assert_eq!(doc["samples"]["t"].as_array().unwrap().len(), 501);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod collocation;
+mod figure;
+pub mod plan;
+pub mod simulation;
+mod table;
+
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a report could not be made or written.
+#[derive(Debug, Error)]
+pub enum ReportError {
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] shapeplan_plot::PlotError),
+    /// A document could not be serialised.
+    #[error("serialising {name}: {source}")]
+    Json {
+        /// The file.
+        name: String,
+        /// The cause.
+        source: serde_json::Error,
+    },
+    /// A file or folder could not be written.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// One output file: its name (relative to the output folder) and contents.
+#[derive(Clone, Debug, PartialEq)]
+pub struct File {
+    /// File name, e.g. `plan.csv`.
+    pub name: String,
+    /// The contents.
+    pub contents: String,
+}
+
+impl File {
+    /// A file called `name` holding `contents`.
+    pub fn new(name: impl Into<String>, contents: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            contents: contents.into(),
+        }
+    }
+
+    /// A JSON document, pretty-printed.
+    pub fn json(name: &str, doc: &serde_json::Value) -> Result<Self, ReportError> {
+        let contents = serde_json::to_string_pretty(doc).map_err(|source| ReportError::Json {
+            name: name.to_string(),
+            source,
+        })?;
+        Ok(Self::new(name, contents))
+    }
+}
+
+/// Writes `files` into `dir` (created if needed, as are the sub-folders that names like
+/// `body-line/signals.csv` give) and returns their paths, in order.
+pub fn write_files(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportError> {
+    let io = |path: &Path, source| ReportError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    files
+        .iter()
+        .map(|f| {
+            let path = dir.join(&f.name);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| io(parent, e))?;
+            }
+            std::fs::write(&path, &f.contents).map_err(|e| io(&path, e))?;
+            Ok(path)
+        })
+        .collect()
+}
+
+/// `files` with every name put under the folder `prefix` (`prefix/name`).
+pub fn under(prefix: &str, files: Vec<File>) -> Vec<File> {
+    files
+        .into_iter()
+        .map(|f| File::new(format!("{prefix}/{}", f.name), f.contents))
+        .collect()
+}

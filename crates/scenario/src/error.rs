@@ -1,0 +1,30 @@
+//! What is wrong with a scenario file.
+
+use thiserror::Error;
+
+/// What is wrong with a scenario file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ScenarioError {
+    /// An error at a place in the file.
+    #[error("{file}:{line}:{column}: {field}: {reason}")]
+    At {
+        /// File name as given.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The field (dotted path where known).
+        field: String,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
+    /// An error about the file as a whole (unreadable, or no place known).
+    #[error("{file}: {reason}")]
+    File {
+        /// File name as given.
+        file: String,
+        /// What is wrong.
+        reason: String,
+    },
+}

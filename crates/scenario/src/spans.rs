@@ -1,0 +1,116 @@
+//! Places in the file: line and column of a span, the key on a line, and errors that point
+//! at the value, the key in a settings table, or the system entry they are about.
+
+use crate::{Scenario, ScenarioError};
+use std::ops::Range;
+
+/// 1-based line and column of byte `offset` in `text`.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    // Spans from toml are on char boundaries; stay safe if one is not.
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// The key written at the start of the line containing `offset` (`a` in `a = 1`), if any.
+pub(crate) fn key_on_line(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text.get(..offset)?.rfind('\n').map_or(0, |i| i + 1);
+    let line = text.get(start..)?.lines().next()?;
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim();
+    (!key.is_empty() && !key.starts_with('[') && !key.starts_with('#')).then(|| key.to_string())
+}
+
+impl Scenario {
+    /// An error at `span` of this file.
+    pub fn error_at(
+        &self,
+        span: Range<usize>,
+        field: &str,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
+        let (line, column) = line_column(&self.text, span.start);
+        let reason = reason.into();
+        // Errors from the libraries often start with the field's name already.
+        let reason = match reason.strip_prefix(&format!("{field}: ")) {
+            Some(rest) => rest.to_string(),
+            None => reason,
+        };
+        ScenarioError::At {
+            file: self.file.clone(),
+            line,
+            column,
+            field: field.to_string(),
+            reason,
+        }
+    }
+
+    /// An error at the line where `key = …` is written inside the `[table]` section (found
+    /// in the text: plain settings tables carry no spans), or about the file if it is not
+    /// written there. The field is reported as `table.key`.
+    pub fn error_at_key(&self, table: &str, key: &str, reason: impl Into<String>) -> ScenarioError {
+        self.error_at_key_as(table, key, &format!("{table}.{key}"), reason)
+    }
+
+    /// As [`Scenario::error_at_key`], reporting the field as `field` (e.g.
+    /// `simulation.push.duration` at the line of `push = {…}`).
+    pub fn error_at_key_as(
+        &self,
+        table: &str,
+        key: &str,
+        field: &str,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
+        let header = format!("[{table}]");
+        let mut offset = 0;
+        let mut inside = false;
+        for l in self.text.split_inclusive('\n') {
+            let t = l.trim();
+            if t.starts_with('[') {
+                inside = t == header;
+            } else if inside && l.split_once('=').map(|(k, _)| k.trim()) == Some(key) {
+                return self.error_at(offset..offset, field, reason);
+            }
+            offset += l.len();
+        }
+        ScenarioError::File {
+            file: self.file.clone(),
+            reason: format!("{field}: {}", reason.into()),
+        }
+    }
+
+    /// Wraps an error found while building the system (unknown name, bad parameter) so that it
+    /// points at the `system`, `preset` or `[set]` entry it is about.
+    pub fn system_error(&self, err: impl std::fmt::Display) -> ScenarioError {
+        let msg = err.to_string();
+        let place = self
+            .spec
+            .set
+            .iter()
+            .find(|(k, _)| msg.contains(k.as_str()))
+            .map(|(k, v)| (v.span(), format!("set.{k}")))
+            .or_else(|| {
+                self.spec
+                    .preset
+                    .as_ref()
+                    .filter(|p| msg.contains(p.get_ref().as_str()))
+                    .map(|p| (p.span(), "preset".to_string()))
+            })
+            .or_else(|| {
+                self.spec
+                    .system
+                    .as_ref()
+                    .map(|s| (s.span(), "system".into()))
+            });
+        match place {
+            Some((span, field)) => self.error_at(span, &field, msg),
+            None => ScenarioError::File {
+                file: self.file.clone(),
+                reason: msg,
+            },
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! Invariants of the layout that the compiler does not check (docs/ARCHITECTURE.md), checked on
+//! the source text, as rust-analyzer's tidy tests do.
+
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every `.rs` file under `dir`, recursively.
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The library and CLI code of `path`: comments (doc examples included) and what follows the
+/// first `#[cfg(test)]` (test modules sit at the end of a file) left out.
+fn code_lines(path: &Path) -> Vec<(usize, String)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .enumerate()
+        .take_while(|(_, l)| l.trim() != "#[cfg(test)]")
+        .filter(|(_, l)| !l.trim_start().starts_with("//"))
+        .map(|(i, l)| (i + 1, l.to_string()))
+        .collect()
+}
+
+/// "Which system?" is answered in one place: no system name is written as a string literal in
+/// the CLI or a library crate, except in the registry (and in the system crates themselves).
+#[test]
+fn no_system_name_outside_the_registry() {
+    let names = shapeplan_problem::registry::names();
+    assert!(names.len() >= 5);
+    let registry = root().join("crates/problem/src/registry.rs");
+    let mut files = rust_files(&root().join("src"));
+    for krate in std::fs::read_dir(root().join("crates")).unwrap().flatten() {
+        files.extend(rust_files(&krate.path().join("src")));
+    }
+    let mut found = Vec::new();
+    for f in files.iter().filter(|f| **f != registry) {
+        // A file of tests is test code throughout.
+        if f.file_name().is_some_and(|n| n == "tests.rs") {
+            continue;
+        }
+        for (line, text) in code_lines(f) {
+            for n in &names {
+                if text.contains(&format!("\"{n}\"")) {
+                    found.push(format!("{}:{line}: \"{n}\"", f.display()));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "system names outside the registry (use registry::NAME or a visitor):\n{}",
+        found.join("\n")
+    );
+}
+
+/// The simulator's engine is generic: `shapeplan-sim` depends on the core, the planner and the
+/// trajectory crates only (systems are dev-dependencies of its tests).
+#[test]
+fn the_simulator_depends_on_no_system() {
+    let manifest = std::fs::read_to_string(root().join("crates/sim/Cargo.toml")).unwrap();
+    let deps = manifest
+        .split("[dependencies]")
+        .nth(1)
+        .unwrap()
+        .split("\n[")
+        .next()
+        .unwrap();
+    let internal: Vec<&str> = deps
+        .lines()
+        .filter_map(|l| l.split_once('.').map(|(k, _)| k.trim()))
+        .filter(|k| k.starts_with("shapeplan-"))
+        .collect();
+    assert_eq!(
+        internal,
+        [
+            "shapeplan-core",
+            "shapeplan-trajectory",
+            "shapeplan-planner"
+        ],
+        "{deps}"
+    );
+}
+
+/// The test checks what it says: a file naming a system is caught.
+#[test]
+fn the_name_check_catches_a_literal() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-tidy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("x.rs");
+    std::fs::write(
+        &f,
+        "/// \"ballbot\" in a doc is fine\nlet s = \"ballbot\";\n#[cfg(test)]\nlet t = \"ballbot\";\n",
+    )
+    .unwrap();
+    let lines = code_lines(&f);
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0].0, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
