@@ -24,10 +24,10 @@ fn kind_of(name: &str) -> ParamKind {
 }
 
 /// Relative parameter mismatch of the plant against the controller's (and planner's) model:
-/// every parameter the system marks as its lean body's mass ([`ParamKind::BodyMass`]) is
+/// every parameter the system marks as its lean body's mass (`ParamKind::BodyMass`) is
 /// `(1 + mass)` times the model's, every body centre-of-mass height
-/// ([`ParamKind::BodyComHeight`]) `(1 + com_height)` times, every body inertia
-/// ([`ParamKind::BodyInertia`]) `(1 + inertia)` times. On the ballbots these are `m_b`, `ℓ_b`
+/// (`ParamKind::BodyComHeight`) `(1 + com_height)` times, every body inertia
+/// (`ParamKind::BodyInertia`) `(1 + inertia)` times. On the ballbots these are `m_b`, `ℓ_b`
 /// and the body's `I^b`; on the cart-pole the pole's `m_p`, `ℓ_p`, `I_p`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Mismatch {
