@@ -19,10 +19,7 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let line = Trajectory::line(Vector2::zeros(), Vector2::new(0.5, 0.0), 1.0).unwrap();
-    let req = Request {
-        allow_nonlinear: true,
-        ..Request::default()
-    };
+    let req = Request::default().with_allow_nonlinear(true);
     let p = plan(sys, &line, &req).unwrap();
     let reference = PlanReference::<NX, NS, N>::from_plan(&p).unwrap();
     let plant = PlantOptions {

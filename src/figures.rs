@@ -128,7 +128,7 @@ pub fn plan_figures(plan: &Plan, r: &Resolved, dir: &Path) -> Result<Vec<PathBuf
     }
 
     // Shapes in degrees, one panel per kind of shape set, with that kind's bounds.
-    let limits = r.request.limits;
+    let limits = r.request.limits();
     let sets = r.sys.shape_sets();
     let mut panels = Vec::new();
     for actuated in [false, true] {

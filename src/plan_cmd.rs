@@ -195,31 +195,27 @@ pub fn resolve(a: &ProblemArgs) -> Result<Resolved> {
         Some(f) => f.request(&shapes, desired.duration())?,
         None => Request::default(),
     };
-    if let Some(dt) = a.dt {
-        request.dt = dt;
-    }
     if let Some(o) = &a.objective {
-        request.objective = match o.as_str() {
+        request = request.with_objective(match o.as_str() {
             "position" => Objective::Position,
             "acceleration" => Objective::Acceleration,
             o => bail!("--objective: unknown `{o}`; allowed: position, acceleration"),
-        };
+        });
     }
     if let Some(m) = &a.method {
-        request.method = match m.as_str() {
+        request = request.with_method(match m.as_str() {
             "lm" => Method::LevenbergMarquardt,
             "nelder-mead" => Method::NelderMead,
             "k0" => Method::InitialGuess,
             m => bail!("--method: unknown `{m}`; allowed: lm, nelder-mead, k0"),
-        };
+        });
     }
     if let Some(c) = &a.contributions {
-        request.contributions = Contributions::parse(c)?;
+        request = request.with_contributions(Contributions::parse(c)?);
     }
-    if let Some(n) = a.max_iters {
-        request.max_iters = n;
-    }
-    request.allow_nonlinear |= a.allow_nonlinear;
+    let allow_nonlinear = request.allow_nonlinear() || a.allow_nonlinear;
+    request = request.with_allow_nonlinear(allow_nonlinear);
+    let mut constraints = request.constraints().to_vec();
     for c in &a.constrain {
         let (name, prof) = c
             .split_once('=')
@@ -237,15 +233,22 @@ pub fn resolve(a: &ProblemArgs) -> Result<Resolved> {
         let profile = ShapeProfile::parse(prof)
             .and_then(|p| p.trajectory(desired.duration()))
             .map_err(|e| anyhow::anyhow!("--constrain {c}: {e}"))?;
-        request.constraints.push(ShapeConstraint { shape, profile });
+        constraints.push(ShapeConstraint { shape, profile });
     }
-    request.validate()?;
+    request = request.with_constraints(constraints);
+    // Range-checked settings last: a malformed flag or constraint above is reported first.
+    if let Some(dt) = a.dt {
+        request = request.with_dt(dt)?;
+    }
+    if let Some(n) = a.max_iters {
+        request = request.with_max_iters(n)?;
+    }
     // Contribution ratios from the file are checked here, so the error can point at them.
     if let (Some(f), None, Some(c)) = (
         &file,
         &a.contributions,
         file.as_ref().and_then(|f| f.spec.contributions.as_ref()),
-    ) && let Err(e) = request.contributions.ratios_for(sys.shape_sets())
+    ) && let Err(e) = request.contributions().ratios_for(sys.shape_sets())
     {
         return Err(f.error_at(c.span(), "contributions", e.to_string()).into());
     }
@@ -278,7 +281,7 @@ fn column(m: &DMatrix<f64>, c: usize) -> Vec<f64> {
 /// region, constrained sets) by planning with K⁰ only.
 pub fn validate(path: &std::path::Path) -> Result<()> {
     let mut r = resolve(&ProblemArgs::from_file(path))?;
-    r.request.method = Method::InitialGuess;
+    r.request = std::mem::take(&mut r.request).with_method(Method::InitialGuess);
     let plan = (r.entry.plan)(r.preset.as_deref(), &r.sets, &r.desired, &r.request)
         .with_context(|| format!("{}: the planner refuses the scenario", path.display()))?;
     println!(
@@ -286,7 +289,7 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
         path.display(),
         r.sys.name(),
         r.desired.duration(),
-        r.request.constraints.len(),
+        r.request.constraints().len(),
         plan.rmse_world,
         if plan.feasible {
             ""
@@ -334,7 +337,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         "system {} (preset {preset}), {} samples, dt = {} s",
         sys.name(),
         plan.t.len(),
-        r.request.dt
+        r.request.dt()
     );
     println!(
         "status      {} ({})",

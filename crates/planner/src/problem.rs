@@ -343,3 +343,20 @@ where
         Ok(if c.is_finite() { c } else { f64::MAX })
     }
 }
+
+/// `J` and its gradient `2 Jᵀ r` at `k` (for optimality checks).
+pub fn cost_and_gradient<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    prep: &Prepared<NX, NS>,
+    k: &DMatrix<f64>,
+) -> (f64, DVector<f64>)
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep });
+    let ks = SMatrix::<f64, NS, NX>::from_column_slice(k.as_slice());
+    let p = prep.params_from(&ks);
+    let r = problem.residuals(&p);
+    let jac = problem.jacobian_at(&p);
+    (r.norm_squared(), jac.tr_mul(&r) * 2.0)
+}

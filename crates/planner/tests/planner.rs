@@ -192,15 +192,13 @@ fn ad_jacobian_matches_finite_differences() {
         (Objective::Position, diagonal.clone()),
         (Objective::Acceleration, diagonal),
     ] {
-        let req = Request {
-            objective,
-            contributions: Contributions::new([
+        let req = Request::default()
+            .with_objective(objective)
+            .with_contributions(Contributions::new([
                 ("body", 0.9),
                 ("left-arm", 0.06),
                 ("right-arm", 0.04),
-            ]),
-            ..Request::default()
-        };
+            ]));
         let (prep, k0) = prepare::<_, 2, 6, 8>(&sys, &desired, &req).unwrap();
         let problem = Bound::<_, 2, 6, 8>(PlanProblem {
             sys: &sys,
@@ -236,14 +234,11 @@ fn ad_jacobian_matches_finite_differences() {
 fn arms_pushed_out_of_their_linear_region_are_flagged() {
     // A little arm contribution passes the K0 check, but the optimiser then uses the arms far
     // beyond 55°: the plan is returned, flagged infeasible with the reason.
-    let req = Request {
-        contributions: Contributions::new([
-            ("body", 0.98),
-            ("left-arm", 0.01),
-            ("right-arm", 0.01),
-        ]),
-        ..Request::default()
-    };
+    let req = Request::default().with_contributions(Contributions::new([
+        ("body", 0.98),
+        ("left-arm", 0.01),
+        ("right-arm", 0.01),
+    ]));
     let p = plan(&BallbotArms::default(), &table2(), &req).unwrap();
     let arm_peak = p.peak_shape[..4]
         .iter()
@@ -266,10 +261,7 @@ fn initial_damping_figures() {
         plan(
             &Ballbot::default(),
             &table2(),
-            &Request {
-                lm_damping: tau,
-                ..Request::default()
-            },
+            &Request::default().with_lm_damping(tau).unwrap(),
         )
         .unwrap()
     };
@@ -279,15 +271,7 @@ fn initial_damping_figures() {
         (14, 8, 3)
     );
     assert!(within(slow.j, fast.j, 1e-9) && within(mid.j, fast.j, 1e-9));
-    let e = plan(
-        &Ballbot::default(),
-        &table2(),
-        &Request {
-            lm_damping: 0.0,
-            ..Request::default()
-        },
-    )
-    .unwrap_err();
+    let e = Request::default().with_lm_damping(0.0).unwrap_err();
     assert!(
         matches!(
             e,
@@ -306,10 +290,7 @@ fn nelder_mead_alternative_reaches_the_optimum() {
     let nm = plan(
         &CartPole::default(),
         &table2(),
-        &Request {
-            method: Method::NelderMead,
-            ..Request::default()
-        },
+        &Request::default().with_method(Method::NelderMead),
     )
     .unwrap();
     assert!(within(nm.j, lm.j, 1e-6), "NM J {} vs LM J {}", nm.j, lm.j);
@@ -321,10 +302,7 @@ fn acceleration_objective_shrinks_k_and_tracks_position_worse() {
     let acc = plan(
         &CartPole::default(),
         &table2(),
-        &Request {
-            objective: Objective::Acceleration,
-            ..Request::default()
-        },
+        &Request::default().with_objective(Objective::Acceleration),
     )
     .unwrap();
     assert!(
@@ -336,11 +314,11 @@ fn acceleration_objective_shrinks_k_and_tracks_position_worse() {
     let k0_only = plan(
         &CartPole::default(),
         &table2(),
-        &Request {
-            max_iters: 1,
-            j_tolerance: 1e300,
-            ..Request::default()
-        },
+        &Request::default()
+            .with_max_iters(1)
+            .unwrap()
+            .with_j_tolerance(1e300)
+            .unwrap(),
     )
     .unwrap();
     let (prep, _) =
@@ -369,18 +347,16 @@ fn arms_raised(sign: NetSign, method: Method) -> Plan {
         hold(0.0, 1.0),
     ])
     .unwrap();
-    let req = Request {
-        constraints: vec![
+    let req = Request::default()
+        .with_constraints(vec![
             ShapeConstraint {
                 shape: 1,
                 profile: profile.clone(),
             },
             ShapeConstraint { shape: 3, profile },
-        ],
-        net_sign: sign,
-        method,
-        ..Request::default()
-    };
+        ])
+        .with_net_sign(sign)
+        .with_method(method);
     plan(
         &BallbotArms::default(),
         &Trajectory::hold(Vector2::zeros(), 8.0).unwrap(),
@@ -435,13 +411,12 @@ fn algorithm1_step4_plus_sign_drifts_metres() {
 
 #[test]
 fn equal_thirds_on_a_fast_move_are_caught_not_optimised() {
-    let req = Request {
-        contributions: Contributions::parse(
+    let req = Request::default().with_contributions(
+        Contributions::parse(
             "body=0.3333333333333333,left-arm=0.3333333333333333,right-arm=0.3333333333333334",
         )
         .unwrap(),
-        ..Request::default()
-    };
+    );
     let e = plan(&BallbotArms::default(), &table2(), &req).unwrap_err();
     match &e {
         PlanError::OutsideLinearRegion {
@@ -462,10 +437,7 @@ fn equal_thirds_on_a_fast_move_are_caught_not_optimised() {
 #[test]
 fn body_beyond_30_degrees_is_infeasible() {
     let fast = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 1.5).unwrap();
-    let req = Request {
-        allow_nonlinear: true,
-        ..Request::default()
-    };
+    let req = Request::default().with_allow_nonlinear(true);
     let p = plan(&Ballbot::default(), &fast, &req).unwrap();
     assert!(
         !p.feasible && p.warnings[0].contains("phi_y"),
@@ -484,33 +456,66 @@ fn body_beyond_30_degrees_is_infeasible() {
 fn bad_input_is_typed() {
     let sys = BallbotArms::default();
     let line = table2();
-    let e = plan(
-        &sys,
-        &line,
-        &Request {
-            dt: 0.03,
-            ..Request::default()
-        },
-    )
-    .unwrap_err();
+    let e = plan(&sys, &line, &Request::default().with_dt(0.03).unwrap()).unwrap_err();
     assert!(matches!(e, PlanError::Trajectory(_)), "{e}");
+    // Out-of-range settings are refused by their setters, naming the field as the message
+    // shows it.
+    let d = Request::default;
+    let refused = [
+        ("dt", d().with_dt(f64::NAN).unwrap_err()),
+        ("dt", d().with_dt(0.0).unwrap_err()),
+        ("max_iters", d().with_max_iters(0).unwrap_err()),
+        ("j_tolerance", d().with_j_tolerance(-1.0).unwrap_err()),
+        (
+            "step_tolerance",
+            d().with_step_tolerance(f64::INFINITY).unwrap_err(),
+        ),
+        ("target_j", d().with_target_j(-1e-3).unwrap_err()),
+        ("lm_damping", d().with_lm_damping(0.0).unwrap_err()),
+        (
+            "limits.body_deg",
+            d().with_limits(LinearLimits {
+                body_deg: -10.0,
+                ..LinearLimits::default()
+            })
+            .unwrap_err(),
+        ),
+        (
+            "limits.arm_deg",
+            d().with_limits(LinearLimits {
+                arm_deg: f64::NAN,
+                ..LinearLimits::default()
+            })
+            .unwrap_err(),
+        ),
+        (
+            "limits.floor_contact_deg",
+            d().with_limits(LinearLimits {
+                floor_contact_deg: 0.0,
+                ..LinearLimits::default()
+            })
+            .unwrap_err(),
+        ),
+    ];
+    for (want, e) in refused {
+        assert!(
+            matches!(e, PlanError::Setting { field, .. } if field == want)
+                && e.to_string().starts_with(&format!("setting `{want}`: ")),
+            "{want}: {e}"
+        );
+    }
+    assert_eq!(
+        d().with_dt(0.0).unwrap_err().to_string(),
+        "setting `dt`: 0 must be finite and > 0"
+    );
+    assert_eq!(
+        d().with_max_iters(0).unwrap_err().to_string(),
+        "setting `max_iters`: must be >= 1"
+    );
     let e = plan(
         &sys,
         &line,
-        &Request {
-            dt: f64::NAN,
-            ..Request::default()
-        },
-    )
-    .unwrap_err();
-    assert!(matches!(e, PlanError::Setting { field: "dt", .. }), "{e}");
-    let e = plan(
-        &sys,
-        &line,
-        &Request {
-            contributions: Contributions::new([("body", 0.5)]),
-            ..Request::default()
-        },
+        &Request::default().with_contributions(Contributions::new([("body", 0.5)])),
     )
     .unwrap_err();
     assert!(matches!(e, PlanError::Model(_)), "{e}");
@@ -521,20 +526,14 @@ fn bad_input_is_typed() {
     let e = plan(
         &sys,
         &line,
-        &Request {
-            constraints: (0..6).map(hold).collect(),
-            ..Request::default()
-        },
+        &Request::default().with_constraints((0..6).map(hold).collect()),
     )
     .unwrap_err();
     assert_eq!(e, PlanError::AllSetsConstrained);
     let e = plan(
         &sys,
         &line,
-        &Request {
-            constraints: vec![hold(4)],
-            ..Request::default()
-        },
+        &Request::default().with_constraints(vec![hold(4)]),
     )
     .unwrap_err();
     assert!(
@@ -544,10 +543,7 @@ fn bad_input_is_typed() {
     let e = plan(
         &sys,
         &line,
-        &Request {
-            constraints: vec![hold(7)],
-            ..Request::default()
-        },
+        &Request::default().with_constraints(vec![hold(7)]),
     )
     .unwrap_err();
     assert!(matches!(e, PlanError::Constraint { shape: 7, .. }), "{e}");

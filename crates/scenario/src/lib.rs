@@ -29,7 +29,7 @@
 //! let desired = s.desired().unwrap();
 //! assert_eq!(desired.duration(), 5.0);
 //! let request = s.request(&["phi_x", "phi_y"], desired.duration()).unwrap();
-//! assert_eq!(request.dt, 0.01);
+//! assert_eq!(request.dt(), 0.01);
 //!
 //! // A typo is an error naming file, line and field, with what is allowed.
 //! let bad = Scenario::parse("bad.toml", "sytem = \"ballbot\"\n").unwrap_err();
@@ -779,29 +779,29 @@ impl Scenario {
     /// and the constraints (see [`Scenario::constraints`]).
     pub fn request(&self, shapes: &[&str], total: f64) -> Result<Request, ScenarioError> {
         let p = &self.spec.planner;
-        let d = Request::default();
-        let req = Request {
-            dt: p.dt.unwrap_or(d.dt),
-            objective: match p.objective {
-                Some(ObjectiveSpec::Acceleration) => Objective::Acceleration,
-                Some(ObjectiveSpec::Position) => Objective::Position,
-                None => d.objective,
-            },
-            method: match p.method {
-                Some(MethodSpec::Lm) => Method::LevenbergMarquardt,
-                Some(MethodSpec::NelderMead) => Method::NelderMead,
-                Some(MethodSpec::K0) => Method::InitialGuess,
-                None => d.method,
-            },
-            contributions: self.contributions().unwrap_or(d.contributions),
-            constraints: self.constraints(shapes, total)?,
-            max_iters: p.max_iters.unwrap_or(d.max_iters),
-            j_tolerance: p.j_tolerance.unwrap_or(d.j_tolerance),
-            step_tolerance: p.step_tolerance.unwrap_or(d.step_tolerance),
-            allow_nonlinear: p.allow_nonlinear.unwrap_or(d.allow_nonlinear),
-            ..d
-        };
-        req.validate().map_err(|e| match &e {
+        let constraints = self.constraints(shapes, total)?;
+        let mut req = Request::default().with_constraints(constraints);
+        if let Some(a) = p.allow_nonlinear {
+            req = req.with_allow_nonlinear(a);
+        }
+        if let Some(o) = p.objective {
+            req = req.with_objective(match o {
+                ObjectiveSpec::Acceleration => Objective::Acceleration,
+                ObjectiveSpec::Position => Objective::Position,
+            });
+        }
+        if let Some(m) = p.method {
+            req = req.with_method(match m {
+                MethodSpec::Lm => Method::LevenbergMarquardt,
+                MethodSpec::NelderMead => Method::NelderMead,
+                MethodSpec::K0 => Method::InitialGuess,
+            });
+        }
+        if let Some(c) = self.contributions() {
+            req = req.with_contributions(c);
+        }
+        // The checked settings, each error pointing at its key.
+        let at = |e: shapeplan_planner::PlanError| match &e {
             shapeplan_planner::PlanError::Setting { field, reason } => {
                 self.error_at_key("planner", field, reason.clone())
             }
@@ -809,7 +809,19 @@ impl Scenario {
                 file: self.file.clone(),
                 reason: format!("[planner] {e}"),
             },
-        })?;
+        };
+        if let Some(dt) = p.dt {
+            req = req.with_dt(dt).map_err(at)?;
+        }
+        if let Some(t) = p.j_tolerance {
+            req = req.with_j_tolerance(t).map_err(at)?;
+        }
+        if let Some(t) = p.step_tolerance {
+            req = req.with_step_tolerance(t).map_err(at)?;
+        }
+        if let Some(n) = p.max_iters {
+            req = req.with_max_iters(n).map_err(at)?;
+        }
         Ok(req)
     }
 }
@@ -1104,7 +1116,7 @@ mod tests {
         .unwrap();
         let r = s.request(&[], 5.0).unwrap();
         assert_eq!(
-            (r.objective, r.method, r.max_iters),
+            (r.objective(), r.method(), r.max_iters()),
             (Objective::Acceleration, Method::InitialGuess, 7)
         );
         let s =

@@ -305,28 +305,19 @@ pub fn problem(s: Scenario) -> Result<(Trajectory, Request), SimError> {
                 Vector2::new(2.0, 0.0),
                 ARMS_FORWARD_DURATION,
             )?,
-            Request {
-                contributions: contributions(&[("left-arm", 0.5), ("right-arm", 0.5)]),
-                ..req
-            },
+            req.with_contributions(contributions(&[("left-arm", 0.5), ("right-arm", 0.5)])),
         ),
         Scenario::ArmsLateral => (
             Trajectory::sequence(lateral_phases()?.to_vec())?,
-            Request {
-                contributions: contributions(&[("left-arm", 0.5), ("right-arm", 0.5)]),
-                ..req
-            },
+            req.with_contributions(contributions(&[("left-arm", 0.5), ("right-arm", 0.5)])),
         ),
         Scenario::BodyArms => (
             Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), BODY_ARMS_DURATION)?,
-            Request {
-                contributions: contributions(&[
-                    ("body", 0.5),
-                    ("left-arm", 0.25),
-                    ("right-arm", 0.25),
-                ]),
-                ..req
-            },
+            req.with_contributions(contributions(&[
+                ("body", 0.5),
+                ("left-arm", 0.25),
+                ("right-arm", 0.25),
+            ])),
         ),
         Scenario::ArmsWaving => {
             // One row per arm shape (α_lx, α_ly, α_rx, α_ry): its angle at t = 0, 2, …, 10 s, so the
@@ -347,7 +338,7 @@ pub fn problem(s: Scenario) -> Result<(Trajectory, Request), SimError> {
             }
             (
                 Trajectory::hold(Vector2::zeros(), total)?,
-                Request { constraints, ..req },
+                req.with_constraints(constraints),
             )
         }
         Scenario::Custom => {
@@ -366,19 +357,16 @@ pub fn problem(s: Scenario) -> Result<(Trajectory, Request), SimError> {
             let arm = through(&[0.0, -90.0, -90.0, -90.0, -90.0, -90.0, 0.0], 2.0, 12.5)?;
             (
                 desired,
-                Request {
-                    constraints: vec![
-                        ShapeConstraint {
-                            shape: 1,
-                            profile: arm.clone(),
-                        },
-                        ShapeConstraint {
-                            shape: 3,
-                            profile: arm,
-                        },
-                    ],
-                    ..req
-                },
+                req.with_constraints(vec![
+                    ShapeConstraint {
+                        shape: 1,
+                        profile: arm.clone(),
+                    },
+                    ShapeConstraint {
+                        shape: 3,
+                        profile: arm,
+                    },
+                ]),
             )
         }
     })
@@ -461,7 +449,7 @@ where
     let p = checked(s, plan(model, desired, request)?)?;
     let reference = PlanReference::<NX, NS, N>::from_plan(&p)?;
     let mut settings = opts.settings.clone();
-    settings.control.contributions = request.contributions.clone();
+    settings.control.contributions = request.contributions().clone();
     let r = simulate(plant, model, &reference, &opts.plant, &settings)?;
     let summary = PlanSummary {
         duration: desired.duration(),
@@ -503,10 +491,7 @@ fn run_lateral(
     let s = Scenario::ArmsLateral;
     let [first, second] = lateral_phases()?;
     let phase = |seg: Segment, arm: &str| -> Result<Plan, SimError> {
-        let r = Request {
-            contributions: contributions(&[(arm, 1.0)]),
-            ..Request::default()
-        };
+        let r = Request::default().with_contributions(contributions(&[(arm, 1.0)]));
         checked(s, plan(model, &Trajectory::sequence(vec![seg])?, &r)?)
     };
     let v_join = second.eval(0.0).d[1];
@@ -516,7 +501,7 @@ fn run_lateral(
     let reference = PlanReference::<2, 6, 8>::from_plan(&p1)?
         .then(PlanReference::from_plan_moving(&p2, &v0)?)?;
     let mut settings = opts.settings.clone();
-    settings.control.contributions = request.contributions.clone();
+    settings.control.contributions = request.contributions().clone();
     let r = simulate(plant, model, &reference, &opts.plant, &settings)?;
     let n1 = p1.t.len() as f64;
     let n2 = p2.t.len() as f64;

@@ -1,0 +1,133 @@
+//! The driver of Algorithm 1: prepare, optimise the free entries of `K` from `K⁰_qx` under
+//! argmin's executor (LM, Nelder–Mead, or none), then build the [`Plan`].
+
+use crate::result::Outcome;
+use crate::{
+    Bound, LevenbergMarquardt, Method, Plan, PlanError, PlanProblem, Request, Status, prepare,
+};
+use argmin::core::{Executor, State, TerminationReason};
+use argmin::solver::neldermead::NelderMead;
+use nalgebra::DVector;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_trajectory::Trajectory;
+use std::time::Instant;
+
+/// Plans shape trajectories for `desired` (Algorithm 1).
+pub fn plan<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    desired: &Trajectory,
+    req: &Request,
+) -> Result<Plan, PlanError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let start = Instant::now();
+    let (prep, k0) = prepare::<Sys, NX, NS, N>(sys, desired, req)?;
+    let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep });
+    let p0 = prep.params_from(&k0);
+    let r0 = problem.residuals(&p0);
+    let j0 = r0.norm_squared();
+    if !j0.is_finite() {
+        return Err(PlanError::Singular);
+    }
+    // K⁰ and its J: what no optimisation, or a failed one, reports.
+    let at_k0 = |status: Status| {
+        let outcome = Outcome {
+            status,
+            iterations: 0,
+            j_history: vec![j0],
+            j: j0,
+        };
+        (p0.clone(), outcome)
+    };
+    let (p_best, mut outcome) = match req.method() {
+        Method::InitialGuess => at_k0(Status::Converged(
+            "initial guess K0 (no optimisation)".into(),
+        )),
+        Method::LevenbergMarquardt => {
+            let solver = LevenbergMarquardt::new()
+                .with_tau(req.lm_damping())
+                .and_then(|s| s.with_j_tolerance(req.j_tolerance()))
+                .and_then(|s| s.with_step_tolerance(req.step_tolerance()))
+                .map_err(|e| PlanError::setting("tolerance", e.to_string()))?;
+            let res = Executor::new(problem, solver)
+                .configure(|s| {
+                    s.param(p0.clone())
+                        .residuals(r0)
+                        .max_iters(req.max_iters())
+                        .target_cost(req.target_j())
+                })
+                .run();
+            match res {
+                Ok(r) => finished(r.state(), &p0, j0, |_| r.solver().history().to_vec()),
+                Err(e) => at_k0(Status::Failed(e.to_string())),
+            }
+        }
+        Method::NelderMead => {
+            let n = p0.len();
+            let mut simplex = vec![p0.clone()];
+            for i in 0..n {
+                let mut v = p0.clone();
+                v[i] *= 1.05;
+                if v[i] == 0.0 {
+                    v[i] = 1e-4;
+                }
+                simplex.push(v);
+            }
+            let solver = NelderMead::new(simplex)
+                .with_sd_tolerance(1e-14)
+                .map_err(|e| PlanError::setting("tolerance", e.to_string()))?;
+            let res = Executor::new(problem, solver)
+                .configure(|s| {
+                    s.max_iters(req.max_iters().saturating_mul(20))
+                        .target_cost(req.target_j())
+                })
+                .run();
+            match res {
+                Ok(r) => finished(r.state(), &p0, j0, |j| vec![j0, j]),
+                Err(e) => at_k0(Status::Failed(e.to_string())),
+            }
+        }
+    };
+    outcome.j_history.dedup();
+    let k = prep.k_from(&p_best);
+    Plan::assemble(sys, &prep, &k, &k0, req, outcome, start)
+}
+
+/// The best parameters of a finished run and its [`Outcome`]; `history` makes J's history from
+/// the best J. Without a best iterate the run reports `(p0, j0)`. The best cost is the
+/// residuals' squared norm at the best parameters as the solver computed it: no need to
+/// evaluate them again.
+fn finished<S>(
+    st: &S,
+    p0: &DVector<f64>,
+    j0: f64,
+    history: impl FnOnce(f64) -> Vec<f64>,
+) -> (DVector<f64>, Outcome)
+where
+    S: State<Param = DVector<f64>, Float = f64>,
+{
+    let (p, j) = match st.get_best_param() {
+        Some(p) => (p.clone(), st.get_best_cost()),
+        None => (p0.clone(), j0),
+    };
+    let outcome = Outcome {
+        status: status_of(st.get_termination_reason()),
+        iterations: st.get_iter(),
+        j_history: history(j),
+        j,
+    };
+    (p, outcome)
+}
+
+/// argmin's termination reason as a [`Status`].
+fn status_of(reason: Option<&TerminationReason>) -> Status {
+    match reason {
+        Some(TerminationReason::MaxItersReached) => Status::MaxIterations,
+        Some(TerminationReason::SolverExit(why)) => Status::Converged(why.clone()),
+        Some(TerminationReason::SolverConverged) => Status::Converged("converged".into()),
+        Some(TerminationReason::TargetCostReached) => Status::Converged("target J reached".into()),
+        Some(other) => Status::Failed(other.text().to_string()),
+        None => Status::Failed("no termination reason".into()),
+    }
+}
