@@ -24,6 +24,10 @@
 //! Layout: [`Request`] (settings, with validated `with_*` setters), [`LinearLimits`] (Sec. IV-E),
 //! [`prepare`] (steps 1–5), [`problem`] (residuals and exact Jacobian), [`lm`] (the optimiser),
 //! [`plan`] (the driver), [`Plan`] and [`Status`] (the result), [`PlanError`].
+//!
+//! Cargo feature `serde`: `Serialize`/`Deserialize` on [`Method`] (`lm`, `nelder-mead`, `k0`),
+//! [`Objective`] (`position`, `acceleration`) and [`NetSign`] (`eq35`,
+//! `as-printed-in-algorithm1`), the names scenario files use.
 
 #![warn(missing_docs)]
 
@@ -44,3 +48,37 @@ pub use problem::{Bound, Objective, PlanProblem, Prepared, cost_and_gradient, in
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Plan, Status};
 pub use solve::plan;
+
+#[cfg(all(test, feature = "serde"))]
+mod serde_names {
+    use super::{Method, NetSign, Objective};
+    use serde::{Deserialize, Serialize, de::DeserializeOwned};
+
+    #[derive(Serialize, Deserialize)]
+    struct Field<T> {
+        v: T,
+    }
+
+    /// `v = "name"` reads as `value` and `value` writes as `v = "name"`.
+    fn round_trip<T>(name: &str, value: T)
+    where
+        T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug + Copy,
+    {
+        let text = format!("v = \"{name}\"\n");
+        let read: Field<T> = toml::from_str(&text).unwrap();
+        assert_eq!(read.v, value, "{name}");
+        assert_eq!(toml::to_string(&Field { v: value }).unwrap(), text);
+    }
+
+    #[test]
+    fn names_match_the_scenario_files() {
+        round_trip("lm", Method::LevenbergMarquardt);
+        round_trip("nelder-mead", Method::NelderMead);
+        round_trip("k0", Method::InitialGuess);
+        round_trip("position", Objective::Position);
+        round_trip("acceleration", Objective::Acceleration);
+        round_trip("eq35", NetSign::Eq35);
+        round_trip("as-printed-in-algorithm1", NetSign::AsPrintedInAlgorithm1);
+        assert!(toml::from_str::<Field<Method>>("v = \"levenberg-marquardt\"").is_err());
+    }
+}

@@ -56,11 +56,14 @@ fn for_samples<T: Send>(
 
 /// Which sum of squares is minimised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Objective {
-    /// Eq. 33 as printed: `Σ_t ‖q̈_x^p − q̈_x^d‖²` (scaled to m/s² for ballbots).
+    /// Eq. 33 as printed: `Σ_t ‖q̈_x^p − q̈_x^d‖²` (scaled to m/s² for ballbots). Named
+    /// `acceleration`.
     Acceleration,
     /// `Σ_t ‖q_x^p − q_x^d‖²`, `q_x^p` the double integral of `q̈_x^p` from the desired initial
-    /// conditions (scaled to m). The default: Table II states its cost in m².
+    /// conditions (scaled to m). The default: Table II states its cost in m². Named `position`.
     #[default]
     Position,
 }

@@ -8,23 +8,32 @@ use shapeplan_trajectory::Trajectory;
 
 /// The optimiser.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Method {
     /// Levenberg–Marquardt with exact Jacobians (the paper used MATLAB's `lsqnonlin`, an LM).
+    /// Named `lm`.
     #[default]
+    #[cfg_attr(feature = "serde", serde(rename = "lm"))]
     LevenbergMarquardt,
-    /// argmin's Nelder–Mead simplex (the alternative the paper names); derivative-free.
+    /// argmin's Nelder–Mead simplex (the alternative the paper names); derivative-free. Named
+    /// `nelder-mead`.
     NelderMead,
-    /// No optimisation: `K = K⁰_qx` (the constant-shape special case of Sec. IV-A).
+    /// No optimisation: `K = K⁰_qx` (the constant-shape special case of Sec. IV-A). Named `k0`.
+    #[cfg_attr(feature = "serde", serde(rename = "k0"))]
     InitialGuess,
 }
 
 /// The sign of Algorithm 1, step 4.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum NetSign {
-    /// `q̈_net = q̈_d − q̈_ac` (Eq. 35). The default and the correct one.
+    /// `q̈_net = q̈_d − q̈_ac` (Eq. 35). The default and the correct one. Named `eq35`.
     #[default]
     Eq35,
     /// `q̈_net = q̈_d + q̈_ac`, as Algorithm 1 step 4 prints it (kept to demonstrate the typo).
+    /// Named `as-printed-in-algorithm1`.
     AsPrintedInAlgorithm1,
 }
 
