@@ -32,8 +32,8 @@ pub struct LevenbergMarquardt {
     /// Stop when `‖Jᵀ r‖∞ ≤ gradient_tolerance · max(J, 1)`. Default 1e-14.
     pub gradient_tolerance: f64,
     /// Initial damping relative to `max diag(JᵀJ)`. Default 1e-9: close to a Gauss–Newton first
-    /// step. Measured on Table II: 1e-3 crawls for 8 of 14 iterations, 1e-6 takes 8, 1e-9 takes 3
-    /// to the same optimum (docs/planner.md).
+    /// step, which on Table II reaches the same optimum in fewer iterations than larger values
+    /// (figures: docs/planner.md, "Solver").
     pub tau: f64,
     lambda: Option<f64>,
     nu: f64,

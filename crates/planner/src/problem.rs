@@ -8,10 +8,9 @@ use shapeplan_core::ShapeAcceleratedSystem;
 
 /// Work (samples × forward passes per sample × n_s²: Γ's cost grows about with the square of
 /// the number of shape variables) from which the samples are split across rayon's threads.
-/// Measured with `cargo bench --bench planner` on Table II (docs/planner.md): the 3D ballbot
-/// (2 004 for a residual, 4 008 for a Jacobian) is slower split (0.25 → 0.55 ms with a
-/// threshold of 2 000: waking the workers costs more than its ~40 µs Jacobian), the ballbot with
-/// arms (18 036 / 36 072) faster (2.05 ms serial → 1.54 ms).
+/// Below it, waking the workers costs more than the work saves: on Table II the 3D ballbot
+/// (2 004 for a residual, 4 008 for a Jacobian) stays serial and the ballbot with arms
+/// (18 036 / 36 072) is split. The measurements behind it: docs/planner.md, "Speed".
 pub const PARALLEL_MIN_WORK: usize = 10_000;
 
 /// The cores to use, read once (the query is a system call).
@@ -42,8 +41,8 @@ fn for_samples<T: Send>(
     if threads <= 1 || m < 2 {
         return f(0..m, out);
     }
-    // rayon's pool keeps its threads: a dispatch costs microseconds where spawning scoped
-    // threads cost tens (measured on the ballbot with arms, docs/planner.md).
+    // rayon's pool keeps its threads, so a dispatch is far cheaper than spawning scoped
+    // threads (docs/planner.md, "Speed").
     use rayon::prelude::*;
     let chunk = m.div_ceil(threads);
     out.par_chunks_mut(chunk * width)
@@ -228,9 +227,8 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
         // One scalar dual pass per parameter: num-dual's `Dual64` carries its tangent without
-        // the `Option` that `DualVec` wraps it in, and measured on the ballbot-with-arms Γ one
-        // `Dual64` pass costs 0.45 µs against 1.5 µs (`DualVec<1>`), 2.3 µs (`DualVec<2>`) and
-        // 2.2 µs (`DualVec<4>`): n `Dual64` passes beat one n-wide `DualVec` pass for n ≤ 4.
+        // the `Option` that `DualVec` wraps it in, which makes n `Dual64` passes cheaper than
+        // one n-wide `DualVec` pass at these sizes (docs/planner.md, "Speed", step 1).
         let prep = self.prep;
         let np = prep.n_params();
         for (local, i) in range.enumerate() {
