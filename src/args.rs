@@ -173,31 +173,30 @@ impl ProblemArgs {
             p.trajectory = self.trajectory_spec()?;
         }
         let duration = p.desired()?.duration();
-        if let Some(dt) = self.dt {
-            p.planner.dt = dt;
-        }
+        // The request checks each setting as it is set (builders), so take it out and put
+        // the updated one back.
+        let mut planner = std::mem::take(&mut p.planner);
         if let Some(o) = &self.objective {
-            p.planner.objective = match o.as_str() {
+            planner = planner.with_objective(match o.as_str() {
                 "position" => Objective::Position,
                 "acceleration" => Objective::Acceleration,
                 o => bail!("--objective: unknown `{o}`; allowed: position, acceleration"),
-            };
+            });
         }
         if let Some(m) = &self.method {
-            p.planner.method = match m.as_str() {
+            planner = planner.with_method(match m.as_str() {
                 "lm" => Method::LevenbergMarquardt,
                 "nelder-mead" => Method::NelderMead,
                 "k0" => Method::InitialGuess,
                 m => bail!("--method: unknown `{m}`; allowed: lm, nelder-mead, k0"),
-            };
+            });
         }
         if let Some(c) = &self.contributions {
-            p.planner.contributions = Contributions::parse(c)?;
+            planner = planner.with_contributions(Contributions::parse(c)?);
         }
-        if let Some(n) = self.max_iters {
-            p.planner.max_iters = n;
+        if self.allow_nonlinear {
+            planner = planner.with_allow_nonlinear(true);
         }
-        p.planner.allow_nonlinear |= self.allow_nonlinear;
         let shapes = info.shapes();
         for c in &self.constrain {
             let (name, prof) = c
@@ -218,6 +217,14 @@ impl ProblemArgs {
                 profile,
             });
         }
+        // The numeric settings last, as the planner checks them after the constraints.
+        if let Some(dt) = self.dt {
+            planner = planner.with_dt(dt)?;
+        }
+        if let Some(n) = self.max_iters {
+            planner = planner.with_max_iters(n)?;
+        }
+        p.planner = planner;
         p.request_for(&shapes, duration)?;
         Ok(p)
     }

@@ -34,7 +34,7 @@ pub struct PlanArgs {
 /// preparation (linear region, constrained sets) by planning with K⁰ only.
 pub fn validate(path: &std::path::Path) -> Result<()> {
     let mut problem = ProblemArgs::from_file(path).problem()?;
-    problem.planner.method = Method::InitialGuess;
+    problem.planner = std::mem::take(&mut problem.planner).with_method(Method::InitialGuess);
     let planned = problem
         .plan()
         .with_context(|| format!("{}: the planner refuses the scenario", path.display()))?;
@@ -44,7 +44,7 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
         path.display(),
         planned.system.name,
         planned.desired.duration(),
-        planned.request.constraints.len(),
+        planned.request.constraints().len(),
         plan.rmse_world,
         if plan.feasible {
             ""
@@ -84,7 +84,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         sys.name,
         sys.preset,
         plan.t.len(),
-        planned.request.dt
+        planned.request.dt()
     );
     println!(
         "status      {} ({})",

@@ -227,7 +227,8 @@ fn point_problem(base: &Problem, axes: &[Axis], point: &[&Value1]) -> Result<Pro
                 for o in &others {
                     pairs.push((o.to_string(), (1.0 - s) / others.len() as f64));
                 }
-                p.planner.contributions = Contributions::new(pairs);
+                p.planner =
+                    std::mem::take(&mut p.planner).with_contributions(Contributions::new(pairs));
             }
             _ => {}
         }

@@ -203,28 +203,19 @@ pub fn problem(s: Experiment) -> Result<(Trajectory, Request), PaperError> {
                 Vector2::new(2.0, 0.0),
                 ARMS_FORWARD_DURATION,
             )?,
-            Request {
-                contributions: contributions(&[("left-arm", 0.5), ("right-arm", 0.5)]),
-                ..req
-            },
+            req.with_contributions(contributions(&[("left-arm", 0.5), ("right-arm", 0.5)])),
         ),
         Experiment::ArmsLateral => (
             Trajectory::sequence(lateral_phases()?.to_vec())?,
-            Request {
-                contributions: contributions(&[("left-arm", 0.5), ("right-arm", 0.5)]),
-                ..req
-            },
+            req.with_contributions(contributions(&[("left-arm", 0.5), ("right-arm", 0.5)])),
         ),
         Experiment::BodyArms => (
             Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), BODY_ARMS_DURATION)?,
-            Request {
-                contributions: contributions(&[
-                    ("body", 0.5),
-                    ("left-arm", 0.25),
-                    ("right-arm", 0.25),
-                ]),
-                ..req
-            },
+            req.with_contributions(contributions(&[
+                ("body", 0.5),
+                ("left-arm", 0.25),
+                ("right-arm", 0.25),
+            ])),
         ),
         Experiment::ArmsWaving => {
             // One row per arm shape (α_lx, α_ly, α_rx, α_ry): its angle at t = 0, 2, …, 10 s, so the
@@ -245,7 +236,7 @@ pub fn problem(s: Experiment) -> Result<(Trajectory, Request), PaperError> {
             }
             (
                 Trajectory::hold(Vector2::zeros(), total)?,
-                Request { constraints, ..req },
+                req.with_constraints(constraints),
             )
         }
         Experiment::Carry => {
@@ -258,19 +249,16 @@ pub fn problem(s: Experiment) -> Result<(Trajectory, Request), PaperError> {
             let arm = through(&[0.0, -90.0, -90.0, -90.0, -90.0, -90.0, 0.0], 2.0, 12.5)?;
             (
                 desired,
-                Request {
-                    constraints: vec![
-                        ShapeConstraint {
-                            shape: 1,
-                            profile: arm.clone(),
-                        },
-                        ShapeConstraint {
-                            shape: 3,
-                            profile: arm,
-                        },
-                    ],
-                    ..req
-                },
+                req.with_constraints(vec![
+                    ShapeConstraint {
+                        shape: 1,
+                        profile: arm.clone(),
+                    },
+                    ShapeConstraint {
+                        shape: 3,
+                        profile: arm,
+                    },
+                ]),
             )
         }
     })
@@ -322,10 +310,7 @@ impl SystemVisitor for Lateral<'_> {
     {
         let [first, second] = lateral_phases()?;
         let phase = |seg: Segment, arm: &str| -> Result<Plan, PaperError> {
-            let r = Request {
-                contributions: contributions(&[(arm, 1.0)]),
-                ..Request::default()
-            };
+            let r = Request::default().with_contributions(contributions(&[(arm, 1.0)]));
             let p = shapeplan_planner::plan(model, &Trajectory::sequence(vec![seg])?, &r)?;
             Ok(feasible(p)?)
         };

@@ -95,9 +95,6 @@ impl Problem {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut request = self.planner.clone();
-        request.constraints = constraints;
-        request.validate()?;
-        Ok(request)
+        Ok(self.planner.clone().with_constraints(constraints))
     }
 }

@@ -242,7 +242,7 @@ where
 {
     let plant = setup.mismatch.plant(model)?;
     let mut settings = setup.settings.clone();
-    settings.control.contributions = request.contributions.clone();
+    settings.control.contributions = request.contributions().clone();
     let run = shapeplan_sim::simulate(&plant, model, reference, &setup.plant, &settings)?;
     Ok(Simulated::from_run(system, desired, plan, &run))
 }

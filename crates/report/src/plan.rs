@@ -194,7 +194,7 @@ pub fn figures(planned: &Planned) -> Result<Vec<File>, ReportError> {
     }
 
     // Shapes in degrees, one panel per kind of shape set, with that kind's bounds.
-    let limits = planned.request.limits;
+    let limits = planned.request.limits();
     let sets = sys.shape_sets;
     let mut panels = Vec::new();
     for actuated in [false, true] {

@@ -1,11 +1,11 @@
 //! From the file to the typed [`Problem`]: every check the run would make, each error pointing
 //! at the key it is about.
 
-use crate::schema::{MethodSpec, ObjectiveSpec, TranscriptionSpec};
+use crate::schema::TranscriptionSpec;
 use crate::{Scenario, ScenarioError};
 use shapeplan_collocation::{CollocationError, Settings, Transcription};
 use shapeplan_core::Contributions;
-use shapeplan_planner::{Method, Objective, PlanError, Request};
+use shapeplan_planner::{PlanError, Request};
 use shapeplan_problem::{Output, Problem, SystemChoice, TrajectorySpec, registry};
 use shapeplan_sim::{Friction, Mismatch, Noise, Push, SimError};
 
@@ -50,7 +50,7 @@ impl Scenario {
             .collect::<Result<Vec<_>, ScenarioError>>()?;
         let planner = self.planner()?;
         if let Some(c) = &self.spec.contributions
-            && let Err(e) = planner.contributions.ratios_for(info.shape_sets)
+            && let Err(e) = planner.contributions().ratios_for(info.shape_sets)
         {
             return Err(self.error_at(c.span(), "contributions", e.to_string()));
         }
@@ -90,36 +90,27 @@ impl Scenario {
         })
     }
 
-    /// The planner request: `[planner]` over `Request::default()`, and the contributions.
+    /// The planner request: `[planner]` over `Request::default()`, and the contributions,
+    /// each setting through the request's validating setter (in the order the planner checks
+    /// them), an error pointing at its key.
     fn planner(&self) -> Result<Request, ScenarioError> {
         let p = &self.spec.planner;
-        let d = Request::default();
-        let req = Request {
-            dt: p.dt.unwrap_or(d.dt),
-            objective: match p.objective {
-                Some(ObjectiveSpec::Acceleration) => Objective::Acceleration,
-                Some(ObjectiveSpec::Position) => Objective::Position,
-                None => d.objective,
-            },
-            method: match p.method {
-                Some(MethodSpec::Lm) => Method::LevenbergMarquardt,
-                Some(MethodSpec::NelderMead) => Method::NelderMead,
-                Some(MethodSpec::K0) => Method::InitialGuess,
-                None => d.method,
-            },
-            contributions: self
-                .spec
-                .contributions
-                .as_ref()
-                .map(|c| Contributions::new(c.get_ref().iter().map(|(k, v)| (k.clone(), *v))))
-                .unwrap_or(d.contributions.clone()),
-            max_iters: p.max_iters.unwrap_or(d.max_iters),
-            j_tolerance: p.j_tolerance.unwrap_or(d.j_tolerance),
-            step_tolerance: p.step_tolerance.unwrap_or(d.step_tolerance),
-            allow_nonlinear: p.allow_nonlinear.unwrap_or(d.allow_nonlinear),
-            ..d
-        };
-        req.validate().map_err(|e| match &e {
+        let mut req = Request::default();
+        if let Some(a) = p.allow_nonlinear {
+            req = req.with_allow_nonlinear(a);
+        }
+        if let Some(o) = p.objective {
+            req = req.with_objective(o);
+        }
+        if let Some(m) = p.method {
+            req = req.with_method(m);
+        }
+        if let Some(c) = &self.spec.contributions {
+            req = req.with_contributions(Contributions::new(
+                c.get_ref().iter().map(|(k, v)| (k.clone(), *v)),
+            ));
+        }
+        let at = |e: PlanError| match &e {
             PlanError::Setting { field, reason } => {
                 self.error_at_key("planner", field, reason.clone())
             }
@@ -127,7 +118,19 @@ impl Scenario {
                 file: self.file.clone(),
                 reason: format!("[planner] {e}"),
             },
-        })?;
+        };
+        if let Some(dt) = p.dt {
+            req = req.with_dt(dt).map_err(at)?;
+        }
+        if let Some(t) = p.j_tolerance {
+            req = req.with_j_tolerance(t).map_err(at)?;
+        }
+        if let Some(t) = p.step_tolerance {
+            req = req.with_step_tolerance(t).map_err(at)?;
+        }
+        if let Some(n) = p.max_iters {
+            req = req.with_max_iters(n).map_err(at)?;
+        }
         Ok(req)
     }
 

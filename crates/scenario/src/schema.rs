@@ -4,6 +4,7 @@
 //! libraries' defaults through their validating setters.
 
 use serde::Deserialize;
+use shapeplan_planner::{Method, Objective};
 use shapeplan_problem::{ConstraintSpec, Init, TrajectorySpec};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -48,9 +49,9 @@ pub struct PlannerTable {
     /// Sampling step, s (must divide the duration). Default 0.01.
     pub dt: Option<f64>,
     /// `position` (default) or `acceleration`.
-    pub objective: Option<ObjectiveSpec>,
+    pub objective: Option<Objective>,
     /// `lm` (default), `nelder-mead` or `k0`.
-    pub method: Option<MethodSpec>,
+    pub method: Option<Method>,
     /// Iteration limit. Default 100.
     pub max_iters: Option<u64>,
     /// Relative J decrease at which LM stops. Default 1e-10.
@@ -59,28 +60,6 @@ pub struct PlannerTable {
     pub step_tolerance: Option<f64>,
     /// Plan even if the initial plan leaves the linear region. Default false.
     pub allow_nonlinear: Option<bool>,
-}
-
-/// The planner objective by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ObjectiveSpec {
-    /// Σ‖q_x^p − q_x^d‖².
-    Position,
-    /// Eq. 33.
-    Acceleration,
-}
-
-/// The planner method by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MethodSpec {
-    /// Levenberg–Marquardt.
-    Lm,
-    /// Nelder–Mead.
-    NelderMead,
-    /// K⁰, no optimisation.
-    K0,
 }
 
 /// Direct-collocation settings (`[collocation]`); missing ones take the baseline's defaults

@@ -119,7 +119,7 @@ fn constraints_resolve_names_and_profiles() {
     assert_eq!(p.constraints.len(), 2);
     let shapes = p.system.info().unwrap().shapes();
     let r = p.request_for(&shapes, 8.0).unwrap();
-    let c = &r.constraints;
+    let c = r.constraints();
     assert_eq!((c[0].shape, c[1].shape), (1, 3));
     assert!((c[0].profile.eval(4.0).d[0].x - (-90f64).to_radians()).abs() < 1e-12);
     assert!(c[0].profile.eval(8.0).d[0].x.abs() < 1e-12);
@@ -158,7 +158,7 @@ fn the_planner_table_is_validated_and_points_at_its_key() {
     .unwrap();
     let r = s.problem().unwrap().planner;
     assert_eq!(
-        (r.objective, r.method, r.max_iters),
+        (r.objective(), r.method(), r.max_iters()),
         (Objective::Acceleration, Method::InitialGuess, 7)
     );
     let s = Scenario::parse("f.toml", "system = \"ballbot\"\n[planner]\nmax_iters = 0\n").unwrap();
