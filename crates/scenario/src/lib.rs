@@ -31,7 +31,7 @@
 //! let problem = Scenario::parse("table2.toml", text).unwrap().problem().unwrap();
 //! assert_eq!(problem.system.entry.name, "ballbot");
 //! assert_eq!(problem.desired().unwrap().duration(), 5.0);
-//! assert_eq!(problem.planner.dt, 0.01);
+//! assert_eq!(problem.planner.dt(), 0.01);
 //!
 //! // A typo is an error naming file, line and field, with what is allowed.
 //! let bad = Scenario::parse("bad.toml", "sytem = \"ballbot\"\n").unwrap_err();
