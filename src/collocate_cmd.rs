@@ -68,9 +68,9 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
     let spec = file.map(|f| f.spec.collocation).unwrap_or_default();
     let mut s = Settings::default();
     if let Some(n) = a.points.or(spec.points) {
-        s.points = n;
+        s = s.with_points(n)?;
     }
-    s.transcription = match (a.transcription.as_deref(), spec.transcription) {
+    let transcription = match (a.transcription.as_deref(), spec.transcription) {
         (Some("trapezoidal"), _) | (None, Some(TranscriptionSpec::Trapezoidal)) => {
             Transcription::Trapezoidal
         }
@@ -80,24 +80,24 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         (Some(other), _) => {
             bail!("--transcription: unknown `{other}`; allowed: trapezoidal, hermite-simpson")
         }
-        (None, None) => s.transcription,
+        (None, None) => s.transcription(),
     };
+    s = s.with_transcription(transcription);
     if let Some(e) = a.epsilon.or(spec.epsilon) {
-        s.epsilon = e;
+        s = s.with_epsilon(e)?;
     }
     if let Some(l) = a.lean_limit_deg.or(spec.lean_limit_deg) {
-        s.lean_limit_deg = l;
+        s = s.with_lean_limit_deg(l)?;
     }
     if let Some(t) = a.torque_limit.or(spec.torque_limit) {
-        s.torque_limit = Some(t);
+        s = s.with_torque_limit(Some(t))?;
     }
-    s.rest_at_end = a.rest_at_end || spec.rest_at_end.unwrap_or(false);
+    s = s.with_rest_at_end(a.rest_at_end || spec.rest_at_end.unwrap_or(false));
     if let Some(n) = a.sqp_iters.or(spec.max_iters) {
-        s.max_iters = n;
+        s = s.with_max_iters(n)?;
     }
     // Progress (iteration, objective, violation) on a terminal, never with --json.
-    s.verbose = !a.json && std::io::stderr().is_terminal();
-    s.validate()?;
+    s = s.with_verbose(!a.json && std::io::stderr().is_terminal());
     let init = match (a.init.as_deref(), spec.init) {
         (Some("plan"), _) | (None, Some(InitSpec::Plan)) => "plan",
         (Some("zeros"), _) | (None, Some(InitSpec::Zeros)) | (None, None) => "zeros",
@@ -129,7 +129,7 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         std::fs::write(&js, serde_json::to_string_pretty(&doc)?)
             .with_context(|| format!("writing {}", js.display()))?;
         if plot {
-            for f in crate::figures::collocation_figures(&sol, &r, s.lean_limit_deg, dir)? {
+            for f in crate::figures::collocation_figures(&sol, &r, s.lean_limit_deg(), dir)? {
                 if !a.json {
                     eprintln!("wrote {}", f.display());
                 }

@@ -124,13 +124,10 @@ pub fn run(a: &Table2Args) -> Result<()> {
         t => bail!("--transcription: unknown `{t}`; allowed: trapezoidal, hermite-simpson"),
     };
     let progress = !a.json && std::io::stderr().is_terminal();
-    let settings = Settings {
-        points: a.points,
-        transcription,
-        rest_at_end: a.rest_at_end,
-        ..Settings::default()
-    };
-    settings.validate()?;
+    let settings = Settings::default()
+        .with_points(a.points)?
+        .with_transcription(transcription)
+        .with_rest_at_end(a.rest_at_end);
     let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0)?;
     let request = Request::default();
     let mut rows = Vec::new();
@@ -145,10 +142,7 @@ pub fn run(a: &Table2Args) -> Result<()> {
         };
         let plan = (e.plan)(None, &[], &line, &request).with_context(|| format!("{name}: plan"))?;
         let plan_s = time_runs(&mut || Ok((e.plan)(None, &[], &line, &request)?.wall_time))?;
-        let verbose = Settings {
-            verbose: progress,
-            ..settings.clone()
-        };
+        let verbose = settings.clone().with_verbose(progress);
         if progress {
             eprintln!("{name}: collocation from zeros");
         }
@@ -308,7 +302,7 @@ fn markdown(rows: &[Row], tr: Transcription, a: &Table2Args, command: &str) -> S
          the median of {} runs, one process, release build\n",
         tr.as_str(),
         a.points,
-        Settings::default().epsilon,
+        Settings::default().epsilon(),
         end_condition(a),
         a.runs
     );

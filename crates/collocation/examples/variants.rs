@@ -22,12 +22,11 @@ where
         for gl in [Globalization::Filter, Globalization::L1Merit] {
             for delta in [1e-6, 1e-3] {
                 for (name, g) in [("zero", &InitialGuess::Zero), ("plan", &seeded)] {
-                    let st = Settings {
-                        transcription: tr,
-                        globalization: gl,
-                        regularization: delta,
-                        ..Settings::default()
-                    };
+                    let st = Settings::default()
+                        .with_transcription(tr)
+                        .with_globalization(gl)
+                        .with_regularization(delta)
+                        .unwrap();
                     let s = collocate(sys, &line, g, &st).unwrap();
                     let steps: Vec<String> =
                         s.history.iter().map(|h| format!("{}", h.step)).collect();

@@ -12,8 +12,12 @@
 //!   every unactuated shape, optional torque bounds.
 //! - Solver: SQP. Exact sparse constraint Jacobians by forward-mode AD (num-dual) assembled as
 //!   clarabel CSC matrices; a convex QP per iteration (the objective's exact Hessian plus
-//!   `δ I`, a constrained Gauss–Newton model) solved by clarabel; ℓ1-merit backtracking line
-//!   search; stops on the KKT residual and the violation (both ≤ 1e-6 by default).
+//!   `δ I`, a constrained Gauss–Newton model) solved by clarabel; a backtracking filter (or
+//!   ℓ1-merit) line search ([`Globalization`]); stops on the KKT residual and the violation
+//!   (both ≤ 1e-6 by default).
+//! - [`Settings`]: private fields with documented defaults, changed by validated `with_*`
+//!   methods, so a bad value is refused where it is set. With the `serde` feature the plain
+//!   enums ([`Transcription`], [`Globalization`]) (de)serialise under their kebab-case names.
 //!
 //! The crate does not know the planner: a planner-seeded start is an
 //! [`InitialGuess::States`] built by the caller from the plan's sampled states.
@@ -21,17 +25,18 @@
 //! ```
 //! use nalgebra::Vector2;
 //! use shapeplan_cart_pole::CartPole;
-//! use shapeplan_collocation::{collocate, InitialGuess, Settings, Status};
+//! use shapeplan_collocation::{collocate, CollocationError, InitialGuess, Settings, Status};
 //! use shapeplan_trajectory::Trajectory;
 //!
 //! // Table II's problem (2 m in 5 s, nonic) on a coarse grid of 21 points.
-//! let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap();
-//! let settings = Settings { points: 21, ..Settings::default() };
-//! let sol = collocate(&CartPole::default(), &line, &InitialGuess::Zero, &settings).unwrap();
+//! let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0)?;
+//! let settings = Settings::default().with_points(21)?;
+//! let sol = collocate(&CartPole::default(), &line, &InitialGuess::Zero, &settings)?;
 //! assert_eq!(sol.status, Status::Solved);
 //! assert!(sol.violation <= 1e-6);
 //! assert!(sol.rmse_world < 0.05);                       // tracks the line
 //! assert!(sol.peak_lean_deg <= 30.0 + 1e-9);            // within the floor-contact bound
+//! # Ok::<(), CollocationError>(())
 //! ```
 
 #![warn(missing_docs)]
@@ -144,8 +149,9 @@ pub struct Solution {
 
 /// Solves the tracking problem for `desired` on `sys` by direct collocation.
 ///
-/// Errors are for bad input only (settings, guess, a sideways path for a planar system);
-/// how the solve went is [`Solution::status`].
+/// Errors are for bad input only (a non-finite path or guess, a malformed guess, a sideways
+/// path for a planar system; settings are checked when they are set); how the solve went is
+/// [`Solution::status`].
 pub fn collocate<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     desired: &Trajectory,
@@ -156,9 +162,8 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let start = Instant::now();
-    settings.validate()?;
     let duration = desired.duration();
-    let pts = settings.points;
+    let pts = settings.points();
     let pd: Vec<SVector<f64, NX>> = (0..pts)
         .map(|k| {
             let p = desired.eval(duration * k as f64 / (pts - 1) as f64).d[0];
@@ -226,7 +231,7 @@ where
         violation,
         kkt: out.kkt,
         wall_time: start.elapsed(),
-        transcription: settings.transcription,
+        transcription: settings.transcription(),
         t: prob.t.clone(),
         q,
         qd,

@@ -53,7 +53,7 @@ where
 {
     /// Sets the problem up; `pd` holds the desired world positions at the `points` points.
     pub fn new(sys: &'s Sys, duration: f64, pd: Vec<SVector<f64, NX>>, st: &Settings) -> Self {
-        let points = st.points;
+        let points = st.points();
         let h = duration / (points - 1) as f64;
         let bd = sys.actuation_map();
         let b = SMatrix::<f64, N, NS>::from_fn(|r, c| bd[(r, c)]);
@@ -73,7 +73,7 @@ where
         }
         let w = 2 * N + NS;
         let mut bounded = Vec::new();
-        let lean = st.lean_limit_deg.to_radians();
+        let lean = st.lean_limit_deg().to_radians();
         let coords = sys.coordinates();
         for k in 0..points {
             for (j, c) in coords.iter().enumerate() {
@@ -85,7 +85,7 @@ where
                     });
                 }
             }
-            if let Some(tau) = st.torque_limit {
+            if let Some(tau) = st.torque_limit() {
                 for j in 0..NS {
                     bounded.push(Bounded {
                         var: k * w + 2 * N + j,
@@ -104,9 +104,9 @@ where
             t: (0..points).map(|k| k as f64 * h).collect(),
             pd,
             q0,
-            transcription: st.transcription,
-            epsilon: st.epsilon,
-            rest: st.rest_at_end,
+            transcription: st.transcription(),
+            epsilon: st.epsilon(),
+            rest: st.rest_at_end(),
             bounded,
             lin: vec![Lin::default(); points],
             mid: vec![Lin::default(); points - 1],
@@ -516,12 +516,11 @@ mod tests {
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
         for tr in [Transcription::Trapezoidal, Transcription::HermiteSimpson] {
-            let st = Settings {
-                points: 5,
-                transcription: tr,
-                rest_at_end: true,
-                ..Settings::default()
-            };
+            let st = Settings::default()
+                .with_points(5)
+                .unwrap()
+                .with_transcription(tr)
+                .with_rest_at_end(true);
             let pd = (0..5)
                 .map(|k| SVector::from_element(0.1 * k as f64))
                 .collect();

@@ -136,7 +136,7 @@ where
     let mut nz = vec![0.0; sources.len()];
 
     // P, constant.
-    let ht = prob.hessian_triplets(st.regularization);
+    let ht = prob.hessian_triplets(st.regularization());
     let hv: Vec<f64> = ht.iter().map(|t| t.2).collect();
     let hp = ht
         .iter()
@@ -204,7 +204,7 @@ where
         // The violation and where it sits (see `Iteration::worst_time`).
         let (viol, worst_row) = inf_norm_at(&c);
         let worst_time = prob.row_time(worst_row);
-        let feasible = viol <= st.violation_tol;
+        let feasible = viol <= st.violation_tol();
         let better = match &best {
             None => true,
             Some((bf, bobj, bviol, _)) => match (feasible, *bf) {
@@ -284,10 +284,10 @@ where
             stat[j] = s;
         }
         kkt = inf_norm(&stat) / inf_norm(&g).max(1.0);
-        if kkt <= st.kkt_tol && feasible {
+        if kkt <= st.kkt_tol() && feasible {
             return Ok(finish(Status::Solved, x, iterations, kkt, history));
         }
-        if iterations >= st.max_iters {
+        if iterations >= st.max_iters() {
             return Ok(finish(
                 Status::MaxIterations,
                 best.map_or(x, |b| b.3),
@@ -318,9 +318,9 @@ where
             if prob.constraints(&trial, &mut ctrial) {
                 let (ft, _) = prob.objective(&trial);
                 let th = l1_norm(&ctrial);
-                let ok = match st.globalization {
+                let ok = match st.globalization() {
                     Globalization::L1Merit => {
-                        ft + mu * th <= phi0 + st.armijo * alpha * slope.min(0.0)
+                        ft + mu * th <= phi0 + st.armijo() * alpha * slope.min(0.0)
                     }
                     Globalization::Filter => {
                         // Wächter & Biegler (2006), Sec. 2: γθ = γf = 1e-5, δ = 1, sθ = 1.1,
@@ -331,7 +331,7 @@ where
                         let in_filter = filter.iter().any(|&(tj, fj)| th >= tj && ft >= fj);
                         f_type = c1 <= theta_min && switching;
                         let decrease = if f_type {
-                            ft <= f + st.armijo * m
+                            ft <= f + st.armijo() * m
                         } else {
                             th <= (1.0 - 1e-5) * c1 || ft <= f - 1e-5 * c1
                         };
@@ -343,16 +343,16 @@ where
                 }
             }
             alpha *= 0.5;
-            if alpha < st.min_step {
+            if alpha < st.min_step() {
                 break false;
             }
         };
-        if accepted && st.globalization == Globalization::Filter && !f_type {
+        if accepted && st.globalization() == Globalization::Filter && !f_type {
             filter.push(((1.0 - 1e-5) * c1, f - 1e-5 * c1));
         }
         if !accepted {
             return Ok(finish(
-                Status::Failed(match st.globalization {
+                Status::Failed(match st.globalization() {
                     Globalization::L1Merit => "line search: no decrease of the l1 merit".into(),
                     Globalization::Filter => "line search: no step acceptable to the filter".into(),
                 }),
@@ -374,7 +374,7 @@ where
             qp_iterations: qp.iterations,
             qp_seconds: qp.solve_time,
         };
-        if st.verbose {
+        if st.verbose() {
             eprintln!(
                 "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
                 it.iteration, it.objective, it.violation, it.worst_time, it.kkt, it.step

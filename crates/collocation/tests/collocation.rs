@@ -67,10 +67,7 @@ where
     assert!(full.qd.row(0).amax() <= 1e-6 && full.world[(0, 0)].abs() <= 1e-6);
 
     let p = plan(sys, &table2(), &Request::default()).unwrap();
-    let coarse = Settings {
-        points: 26,
-        ..Settings::default()
-    };
+    let coarse = Settings::default().with_points(26).unwrap();
     let zero = collocate(sys, &table2(), &InitialGuess::Zero, &coarse).unwrap();
     let seeded = collocate(sys, &table2(), &seed::<NX, NS, N>(&p), &coarse).unwrap();
     assert_eq!(zero.status, Status::Solved);
@@ -92,10 +89,7 @@ where
         sys,
         &table2(),
         &seed::<NX, NS, N>(&p),
-        &Settings {
-            globalization: Globalization::L1Merit,
-            ..coarse
-        },
+        &coarse.with_globalization(Globalization::L1Merit),
     )
     .unwrap();
     eprintln!(
@@ -185,10 +179,7 @@ fn the_seed_does_not_save_iterations_and_why() {
     assert!(zero.q[(last, 1)].to_degrees() > 5.0 && zero.qd[(last, 1)].to_degrees() > 20.0);
     assert!(p.qs[0][(p.t.len() - 1, 0)].abs() < 1e-9);
 
-    let rest = Settings {
-        rest_at_end: true,
-        ..Settings::default()
-    };
+    let rest = Settings::default().with_rest_at_end(true);
     let (zero, seeded) = (run(&InitialGuess::Zero, &rest), run(&seed, &rest));
     eprintln!(
         "rest at end: zero {} it, seeded {} it; after step 1: violation {:.3e} vs {:.3e}",
@@ -198,12 +189,9 @@ fn the_seed_does_not_save_iterations_and_why() {
     // From zeros the end position (2 m away) is the worst row, reported at T.
     assert_eq!(zero.history[0].worst_time, t_end);
     assert!(seeded.history[1].violation < 0.5 * zero.history[1].violation);
-    assert!(seeded.history[1].violation > 100.0 * rest.violation_tol);
+    assert!(seeded.history[1].violation > 100.0 * rest.violation_tol());
 
-    let damped = Settings {
-        regularization: 1e-3,
-        ..Settings::default()
-    };
+    let damped = Settings::default().with_regularization(1e-3).unwrap();
     let (zero, seeded) = (run(&InitialGuess::Zero, &damped), run(&seed, &damped));
     eprintln!(
         "damped (δ = 1e-3): zero {} it, seeded {} it",
@@ -225,11 +213,10 @@ fn roughness(tau: &DMatrix<f64>) -> f64 {
 fn epsilon_smooths_the_inputs() {
     let sys = Ballbot::default();
     let run = |epsilon| {
-        let st = Settings {
-            points: 51,
-            epsilon,
-            ..Settings::default()
-        };
+        let st = Settings::default()
+            .with_points(51)
+            .and_then(|s| s.with_epsilon(epsilon))
+            .unwrap();
         let s = collocate(&sys, &table2(), &InitialGuess::Zero, &st).unwrap();
         assert_eq!(s.status, Status::Solved);
         s
@@ -248,19 +235,13 @@ fn epsilon_smooths_the_inputs() {
 #[test]
 fn lean_bound_is_active_and_respected() {
     let fast = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 2.0).unwrap();
-    let st = Settings {
-        points: 41,
-        ..Settings::default()
-    };
+    let st = Settings::default().with_points(41).unwrap();
     let free = collocate(&PlanarBallbot::default(), &fast, &InitialGuess::Zero, &st).unwrap();
     let bounded = collocate(
         &PlanarBallbot::default(),
         &fast,
         &InitialGuess::Zero,
-        &Settings {
-            lean_limit_deg: 10.0,
-            ..st.clone()
-        },
+        &st.clone().with_lean_limit_deg(10.0).unwrap(),
     )
     .unwrap();
     eprintln!(
@@ -277,22 +258,18 @@ fn lean_bound_is_active_and_respected() {
 /// Rest at the end: stops at the goal, upright; an active torque bound holds.
 #[test]
 fn rest_at_end_and_torque_bound() {
-    let st = Settings {
-        points: 26,
-        rest_at_end: true,
-        transcription: Transcription::HermiteSimpson,
-        ..Settings::default()
-    };
+    let st = Settings::default()
+        .with_points(26)
+        .unwrap()
+        .with_rest_at_end(true)
+        .with_transcription(Transcription::HermiteSimpson);
     let free = collocate(&Ballbot::default(), &table2(), &InitialGuess::Zero, &st).unwrap();
     let limit = 0.8 * free.tau.amax();
     let s = collocate(
         &Ballbot::default(),
         &table2(),
         &InitialGuess::Zero,
-        &Settings {
-            torque_limit: Some(limit),
-            ..st
-        },
+        &st.with_torque_limit(Some(limit)).unwrap(),
     )
     .unwrap();
     eprintln!(
@@ -317,12 +294,10 @@ fn rest_at_end_and_torque_bound() {
 /// Bounds that cannot be met (2 m at rest with a millinewton-metre of torque): `infeasible`.
 #[test]
 fn infeasible_bounds_are_a_status() {
-    let st = Settings {
-        points: 21,
-        rest_at_end: true,
-        torque_limit: Some(1e-3),
-        ..Settings::default()
-    };
+    let st = Settings::default()
+        .with_points(21)
+        .and_then(|s| s.with_rest_at_end(true).with_torque_limit(Some(1e-3)))
+        .unwrap();
     let s = collocate(
         &PlanarBallbot::default(),
         &table2(),
@@ -340,11 +315,10 @@ fn infeasible_bounds_are_a_status() {
 /// The iteration limit stops the solve and returns the best iterate seen.
 #[test]
 fn iteration_limit_returns_the_best_iterate() {
-    let st = Settings {
-        points: 21,
-        max_iters: 1,
-        ..Settings::default()
-    };
+    let st = Settings::default()
+        .with_points(21)
+        .and_then(|s| s.with_max_iters(1))
+        .unwrap();
     let s = collocate(&Ballbot::default(), &table2(), &InitialGuess::Zero, &st).unwrap();
     assert_eq!(s.status, Status::MaxIterations);
     assert_eq!(s.iterations, 1);
@@ -366,60 +340,20 @@ fn iteration_limit_returns_the_best_iterate() {
 #[test]
 fn bad_input_is_a_typed_error() {
     let sys = CartPole::default();
-    let bad = |st: Settings, field: &str| match collocate(&sys, &table2(), &InitialGuess::Zero, &st)
-    {
+    // A bad setting is refused where it is set, naming the field (every field and message:
+    // the settings module's unit tests).
+    let bad = |st: Result<Settings, CollocationError>, field: &str| match st {
         Err(CollocationError::Setting { field: f, .. }) => assert_eq!(f, field),
         other => panic!("{field}: {other:?}"),
     };
-    bad(
-        Settings {
-            points: 2,
-            ..Settings::default()
-        },
-        "points",
-    );
-    bad(
-        Settings {
-            epsilon: f64::NAN,
-            ..Settings::default()
-        },
-        "epsilon",
-    );
-    bad(
-        Settings {
-            lean_limit_deg: 95.0,
-            ..Settings::default()
-        },
-        "lean_limit_deg",
-    );
-    bad(
-        Settings {
-            torque_limit: Some(-1.0),
-            ..Settings::default()
-        },
-        "torque_limit",
-    );
-    bad(
-        Settings {
-            max_iters: 0,
-            ..Settings::default()
-        },
-        "max_iters",
-    );
-    bad(
-        Settings {
-            kkt_tol: 0.0,
-            ..Settings::default()
-        },
-        "kkt_tol",
-    );
-    bad(
-        Settings {
-            armijo: 0.7,
-            ..Settings::default()
-        },
-        "armijo",
-    );
+    let d = Settings::default;
+    bad(d().with_points(2), "points");
+    bad(d().with_epsilon(f64::NAN), "epsilon");
+    bad(d().with_lean_limit_deg(95.0), "lean_limit_deg");
+    bad(d().with_torque_limit(Some(-1.0)), "torque_limit");
+    bad(d().with_max_iters(0), "max_iters");
+    bad(d().with_kkt_tol(0.0), "kkt_tol");
+    bad(d().with_armijo(0.7), "armijo");
     // Non-finite guess.
     let mut q = DMatrix::zeros(3, 2);
     q[(1, 1)] = f64::NAN;
