@@ -44,6 +44,7 @@
 mod dynamics;
 pub mod error;
 mod guess;
+mod norms;
 mod problem;
 pub mod settings;
 mod sqp;

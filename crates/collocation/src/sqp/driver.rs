@@ -1,0 +1,77 @@
+//! The SQP driver: owns the loop, the log and the result; each iteration is
+//! [`SqpStep::next_iter`].
+
+use super::line_search::{Filter, L1Merit, LineSearch};
+use super::step::{Next, SqpState, SqpStep};
+use crate::error::CollocationError;
+use crate::problem::Transcribed;
+use crate::settings::{Globalization, Settings};
+use crate::{Iteration, Status};
+use shapeplan_core::ShapeAcceleratedSystem;
+
+/// What the loop hands back.
+pub(crate) struct Outcome {
+    /// How the solve ended.
+    pub status: Status,
+    /// The converged iterate if `Solved`, else the best one seen.
+    pub x: Vec<f64>,
+    /// Accepted steps.
+    pub iterations: usize,
+    /// KKT residual at the last QP solved.
+    pub kkt: f64,
+    /// One entry per accepted step.
+    pub history: Vec<Iteration>,
+}
+
+/// Runs SQP from `x` (already inside the bounds) with the line search `st` asks for.
+pub(crate) fn solve<Sys, const NX: usize, const NS: usize, const N: usize>(
+    prob: &mut Transcribed<'_, Sys, NX, NS, N>,
+    x: Vec<f64>,
+    st: &Settings,
+) -> Result<Outcome, CollocationError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    match st.globalization() {
+        Globalization::Filter => drive(SqpStep::new(prob, st, Filter::new(st.armijo())), x, st),
+        Globalization::L1Merit => drive(SqpStep::new(prob, st, L1Merit::new(st.armijo())), x, st),
+    }
+}
+
+fn drive<Sys, L, const NX: usize, const NS: usize, const N: usize>(
+    mut step: SqpStep<'_, '_, Sys, L, NX, NS, N>,
+    x: Vec<f64>,
+    st: &Settings,
+) -> Result<Outcome, CollocationError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    L: LineSearch,
+{
+    let mut state = SqpState::new(x);
+    let mut history = Vec::new();
+    let status = loop {
+        match step.next_iter(&mut state)? {
+            Next::Accepted(it) => {
+                if st.verbose() {
+                    eprintln!(
+                        "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
+                        it.iteration, it.objective, it.violation, it.worst_time, it.kkt, it.step
+                    );
+                }
+                history.push(it);
+            }
+            Next::Stop(status) => break status,
+        }
+    };
+    let x = match status {
+        Status::Solved => state.x,
+        _ => state.best.into_x_or(state.x),
+    };
+    Ok(Outcome {
+        status,
+        x,
+        iterations: state.iterations,
+        kkt: state.kkt,
+        history,
+    })
+}

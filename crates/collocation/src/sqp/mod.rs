@@ -1,0 +1,32 @@
+//! The SQP: one convex QP per iteration (clarabel), a backtracking line search (filter or
+//! ℓ1 merit), termination on the KKT residual and the constraint violation.
+//!
+//! The QP in the step `d` at the iterate `x`:
+//!
+//! ```text
+//! minimise   ½ dᵀ P d + ∇f(x)ᵀ d
+//! subject to J(x) d = −c(x)                  (defects, initial state, rest; ZeroCone)
+//!            lo − x ≤ d ≤ hi − x             (lean and torque bounds; NonnegativeCone)
+//! ```
+//!
+//! with `P` the objective's exact (constant) Hessian plus `δ I` (constraint curvature left out).
+//!
+//! One concept per file:
+//!
+//! - `driver`: the loop, the log, the result ([`solve`]);
+//! - `step`: one iteration and the state carried between iterations;
+//! - `assembly`: the QP's data on CSC patterns built once, values overwritten per iteration;
+//! - `qp`: clarabel, set up once and updated in place;
+//! - `line_search`: the shared backtracking, the filter and the ℓ1 merit;
+//! - `termination`: the KKT residual and the stopping tests;
+//! - `best`: the best iterate, returned when the solve stops early.
+
+mod assembly;
+mod best;
+mod driver;
+mod line_search;
+mod qp;
+mod step;
+mod termination;
+
+pub(crate) use driver::solve;
