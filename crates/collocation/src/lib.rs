@@ -38,115 +38,34 @@
 //! assert!(sol.peak_lean_deg <= 30.0 + 1e-9);            // within the floor-contact bound
 //! # Ok::<(), CollocationError>(())
 //! ```
+//!
+//! Code map, one concept per module: `settings` (what a solve is asked to do), `desired` (the
+//! path at the points), `guess` (where it starts), `dynamics` (forward dynamics and their
+//! exact Jacobian at one point), `problem` (the transcribed NLP: layout, objective,
+//! constraints, Jacobian structure, bounds), `sqp` (driver, one iteration, QP assembly and
+//! solver, line searches, termination, best iterate), `solution` (what comes back).
 
 #![warn(missing_docs)]
 
+mod desired;
 mod dynamics;
 pub mod error;
 mod guess;
 mod norms;
 mod problem;
 pub mod settings;
+mod solution;
 mod sqp;
 
 pub use error::CollocationError;
 pub use guess::InitialGuess;
 pub use settings::{Globalization, Settings, Transcription};
+pub use solution::{Iteration, Solution, Status};
 
-use nalgebra::{DMatrix, SMatrix, SVector};
 use problem::Transcribed;
-use shapeplan_core::{Role, ShapeAcceleratedSystem, check_finite};
+use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::Trajectory;
-use std::time::{Duration, Instant};
-
-/// How the SQP ended. Non-convergence is a status, not an error.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Status {
-    /// KKT residual and violation within tolerance.
-    Solved,
-    /// The iteration limit came first; the solution holds the best iterate.
-    MaxIterations,
-    /// A QP (the constraints linearised at an iterate, with the bounds) has no solution, e.g.
-    /// bounds that cannot be met; the solution holds the best iterate.
-    Infeasible,
-    /// Something else stopped the solve (the reason says what); best iterate returned.
-    Failed(String),
-}
-
-impl Status {
-    /// `solved`, `max_iterations`, `infeasible` or `failed`.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Status::Solved => "solved",
-            Status::MaxIterations => "max_iterations",
-            Status::Infeasible => "infeasible",
-            Status::Failed(_) => "failed",
-        }
-    }
-}
-
-/// One SQP iteration, as logged (values at the iterate the QP was built at).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Iteration {
-    /// 1-based iteration number.
-    pub iteration: usize,
-    /// Objective `f` at the iterate.
-    pub objective: f64,
-    /// `‖c‖∞` at the iterate.
-    pub violation: f64,
-    /// Where `‖c‖∞` is attained, s: 0 for the initial state, the midpoint of the interval for
-    /// a dynamic defect, `T` for the end-rest rows. Shows which part of the horizon gates
-    /// convergence (on Table II's problem: the free end, docs/collocation.md).
-    pub worst_time: f64,
-    /// Scaled KKT stationarity residual at the iterate.
-    pub kkt: f64,
-    /// Accepted step length.
-    pub step: f64,
-    /// Interior-point iterations clarabel took for the QP.
-    pub qp_iterations: u32,
-    /// Wall time of the QP solve (clarabel's own timer), s.
-    pub qp_seconds: f64,
-}
-
-/// The result of a collocation solve. Trajectories have one row per collocation point.
-#[derive(Clone, Debug)]
-pub struct Solution {
-    /// How the solve ended.
-    pub status: Status,
-    /// SQP iterations (accepted steps).
-    pub iterations: usize,
-    /// Objective `Σ ‖p − p^d‖² + ε Σ ‖τ‖²`.
-    pub objective: f64,
-    /// The tracking part `Σ ‖p − p^d‖²`, m².
-    pub tracking: f64,
-    /// Largest equality-constraint violation `‖c‖∞` of the returned iterate (bounds are
-    /// always met); NaN if the dynamics are undefined there.
-    pub violation: f64,
-    /// Scaled KKT residual at the last QP solved (of the returned iterate when solved).
-    pub kkt: f64,
-    /// Wall time, set-up included.
-    pub wall_time: Duration,
-    /// Transcription used.
-    pub transcription: Transcription,
-    /// Collocation times, s.
-    pub t: Vec<f64>,
-    /// `q` (points × n).
-    pub q: DMatrix<f64>,
-    /// `q̇` (points × n).
-    pub qd: DMatrix<f64>,
-    /// Inputs `τ` (points × n_s).
-    pub tau: DMatrix<f64>,
-    /// World position (points × n_x).
-    pub world: DMatrix<f64>,
-    /// Desired world position (points × n_x).
-    pub world_desired: DMatrix<f64>,
-    /// RMS of the world-position error at the collocation points, m.
-    pub rmse_world: f64,
-    /// Largest |unactuated shape| (body lean), degrees.
-    pub peak_lean_deg: f64,
-    /// Per-iteration log.
-    pub history: Vec<Iteration>,
-}
+use std::time::Instant;
 
 /// Solves the tracking problem for `desired` on `sys` by direct collocation.
 ///
@@ -163,84 +82,10 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let start = Instant::now();
-    let duration = desired.duration();
-    let pts = settings.points();
-    let pd: Vec<SVector<f64, NX>> = (0..pts)
-        .map(|k| {
-            let p = desired.eval(duration * k as f64 / (pts - 1) as f64).d[0];
-            SVector::from_fn(|i, _| p[i])
-        })
-        .collect();
-    for (k, p) in pd.iter().enumerate() {
-        check_finite(&format!("desired position at point {k}"), p.as_slice())?;
-    }
-    if NX == 1 {
-        let max_y = (0..pts)
-            .map(|k| {
-                desired.eval(duration * k as f64 / (pts - 1) as f64).d[0]
-                    .y
-                    .abs()
-            })
-            .fold(0.0, f64::max);
-        if max_y > 0.0 {
-            return Err(CollocationError::NotPlanar {
-                system: sys.name().into(),
-                max_y,
-            });
-        }
-    }
-    let mut prob = Transcribed::<Sys, NX, NS, N>::new(sys, duration, pd, settings);
+    let pd = desired::sample(sys, desired, settings.points())?;
+    let mut prob = Transcribed::<Sys, NX, NS, N>::new(sys, desired.duration(), pd, settings);
     let mut x0 = guess.variables::<Sys, NX, NS, N>(sys, &prob.b, &prob.t)?;
-    // Start inside the bounds (as interior-point NLP solvers do): the QP keeps every later
-    // iterate there, so the merit function only measures the equality constraints.
-    for bd in &prob.bounded {
-        x0[bd.var] = x0[bd.var].clamp(bd.lo, bd.hi);
-    }
+    problem::project(&prob.bounded, &mut x0);
     let out = sqp::solve(&mut prob, x0, settings)?;
-    let x = &out.x;
-    // The violation of the iterate returned (the best one when the solve did not converge).
-    let mut c = vec![0.0; prob.n_eq()];
-    let violation = if prob.constraints(x, &mut c) {
-        c.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-    } else {
-        f64::NAN
-    };
-    let (objective, tracking) = prob.objective(x);
-    let rows = |f: &dyn Fn(usize, usize) -> f64, cols: usize| DMatrix::from_fn(pts, cols, f);
-    let q = rows(&|k, j| x[k * prob.w() + j], N);
-    let qd = rows(&|k, j| x[k * prob.w() + N + j], N);
-    let tau = rows(&|k, j| x[k * prob.w() + 2 * N + j], NS);
-    let s: SMatrix<f64, NX, N> = prob.s;
-    let world = rows(&|k, r| (s * prob.q(x, k))[r], NX);
-    let world_desired = rows(&|k, r| prob.pd[k][r], NX);
-    let lean: Vec<usize> = sys
-        .coordinates()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.role == Role::UnactuatedShape)
-        .map(|(i, _)| i)
-        .collect();
-    let peak_lean_deg = (0..pts)
-        .flat_map(|k| lean.iter().map(move |&j| (k, j)))
-        .map(|(k, j)| q[(k, j)].abs().to_degrees())
-        .fold(0.0, f64::max);
-    Ok(Solution {
-        status: out.status,
-        iterations: out.iterations,
-        objective,
-        tracking,
-        violation,
-        kkt: out.kkt,
-        wall_time: start.elapsed(),
-        transcription: settings.transcription(),
-        t: prob.t.clone(),
-        q,
-        qd,
-        tau,
-        world,
-        world_desired,
-        rmse_world: (tracking / pts as f64).sqrt(),
-        peak_lean_deg,
-        history: out.history,
-    })
+    Ok(Solution::new(sys, &mut prob, out, start))
 }

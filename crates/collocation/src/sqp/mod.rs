@@ -29,4 +29,4 @@ mod qp;
 mod step;
 mod termination;
 
-pub(crate) use driver::solve;
+pub(crate) use driver::{Outcome, solve};
