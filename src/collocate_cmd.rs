@@ -6,7 +6,7 @@ use crate::{rows, seed};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 use shapeplan_collocation::{InitialGuess, Settings, Solution, Status, Transcription};
-use shapeplan_scenario::{InitSpec, TranscriptionSpec};
+use shapeplan_scenario::InitSpec;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -71,10 +71,10 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         s = s.with_points(n)?;
     }
     let transcription = match (a.transcription.as_deref(), spec.transcription) {
-        (Some("trapezoidal"), _) | (None, Some(TranscriptionSpec::Trapezoidal)) => {
+        (Some("trapezoidal"), _) | (None, Some(Transcription::Trapezoidal)) => {
             Transcription::Trapezoidal
         }
-        (Some("hermite-simpson"), _) | (None, Some(TranscriptionSpec::HermiteSimpson)) => {
+        (Some("hermite-simpson"), _) | (None, Some(Transcription::HermiteSimpson)) => {
             Transcription::HermiteSimpson
         }
         (Some(other), _) => {

@@ -40,6 +40,7 @@
 
 use nalgebra::Vector2;
 use serde::Deserialize;
+use shapeplan_collocation::Transcription;
 use shapeplan_core::Contributions;
 use shapeplan_planner::{Method, Objective, Request, ShapeConstraint};
 use shapeplan_trajectory::{Segment, Trajectory, TrajectoryError};
@@ -291,8 +292,9 @@ pub enum MethodSpec {
 pub struct CollocationSpec {
     /// Collocation points on `[0, T]`.
     pub points: Option<usize>,
-    /// `trapezoidal` or `hermite-simpson`.
-    pub transcription: Option<TranscriptionSpec>,
+    /// `trapezoidal` or `hermite-simpson` (the collocation crate's own names, its `serde`
+    /// feature).
+    pub transcription: Option<Transcription>,
     /// Input weight ε of the objective.
     pub epsilon: Option<f64>,
     /// Bound on the body lean, degrees.
@@ -305,16 +307,6 @@ pub struct CollocationSpec {
     pub max_iters: Option<usize>,
     /// Initial guess: `zeros` (as in the paper) or `plan` (the shape planner's plan).
     pub init: Option<InitSpec>,
-}
-
-/// The transcription by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TranscriptionSpec {
-    /// Trapezoidal rule.
-    Trapezoidal,
-    /// Hermite–Simpson.
-    HermiteSimpson,
 }
 
 /// The collocation's initial guess by name.
@@ -1018,6 +1010,21 @@ mod tests {
         assert!(
             e3.starts_with("f.toml:1:") && e3.contains("trajectory.to") && e3.contains("finite"),
             "{e3}"
+        );
+    }
+
+    /// `[collocation] transcription` takes the collocation crate's own (serde) names.
+    #[test]
+    fn transcription_uses_the_collocation_crates_names() {
+        for t in [Transcription::Trapezoidal, Transcription::HermiteSimpson] {
+            let text = format!("[collocation]\ntranscription = \"{}\"\n", t.as_str());
+            let s = Scenario::parse("f.toml", &text).unwrap();
+            assert_eq!(s.spec.collocation.transcription, Some(t));
+        }
+        let e = err("[collocation]\ntranscription = \"euler\"\n");
+        assert!(
+            e.starts_with("f.toml:2:") && e.contains("hermite-simpson"),
+            "{e}"
         );
     }
 
