@@ -57,34 +57,35 @@ pub struct CollocateArgs {
 /// Runs `shapeplan collocate`.
 pub fn run(a: &CollocateArgs) -> Result<()> {
     let mut problem = a.problem.problem()?;
-    let s = &mut problem.collocation;
+    let mut s = std::mem::take(&mut problem.collocation);
     if let Some(n) = a.points {
-        s.points = n;
+        s = s.with_points(n)?;
     }
     match a.transcription.as_deref() {
-        Some("trapezoidal") => s.transcription = Transcription::Trapezoidal,
-        Some("hermite-simpson") => s.transcription = Transcription::HermiteSimpson,
+        Some("trapezoidal") => s = s.with_transcription(Transcription::Trapezoidal),
+        Some("hermite-simpson") => s = s.with_transcription(Transcription::HermiteSimpson),
         Some(other) => {
             bail!("--transcription: unknown `{other}`; allowed: trapezoidal, hermite-simpson")
         }
         None => {}
     }
     if let Some(e) = a.epsilon {
-        s.epsilon = e;
+        s = s.with_epsilon(e)?;
     }
     if let Some(l) = a.lean_limit_deg {
-        s.lean_limit_deg = l;
+        s = s.with_lean_limit_deg(l)?;
     }
     if let Some(t) = a.torque_limit {
-        s.torque_limit = Some(t);
+        s = s.with_torque_limit(Some(t))?;
     }
-    s.rest_at_end |= a.rest_at_end;
+    if a.rest_at_end {
+        s = s.with_rest_at_end(true);
+    }
     if let Some(n) = a.sqp_iters {
-        s.max_iters = n;
+        s = s.with_max_iters(n)?;
     }
     // Progress (iteration, objective, violation) on a terminal, never with --json.
-    s.verbose = !a.json && std::io::stderr().is_terminal();
-    s.validate()?;
+    problem.collocation = s.with_verbose(!a.json && std::io::stderr().is_terminal());
     match a.init.as_deref() {
         Some("plan") => problem.init = Init::Plan,
         Some("zeros") => problem.init = Init::Zeros,

@@ -44,12 +44,10 @@ pub fn run(a: &Table2Args) -> Result<()> {
     let progress = !a.json && std::io::stderr().is_terminal();
     let table = Table2 {
         runs: a.runs,
-        settings: Settings {
-            points: a.points,
-            transcription,
-            rest_at_end: a.rest_at_end,
-            ..Settings::default()
-        },
+        settings: Settings::default()
+            .with_points(a.points)?
+            .with_transcription(transcription)
+            .with_rest_at_end(a.rest_at_end),
     };
     let rows = table.run(progress, &mut |what| {
         if progress {

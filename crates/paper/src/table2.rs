@@ -90,9 +90,6 @@ impl Table2 {
                 reason: "must be >= 1".into(),
             });
         }
-        self.settings
-            .validate()
-            .map_err(shapeplan_problem::ProblemError::from)?;
         let mut rows = Vec::new();
         for (entry, paper) in PAPER {
             let name = entry.name;
@@ -117,10 +114,7 @@ impl Table2 {
             let solve = |init: Init, verbose: bool| -> Result<Solution, PaperError> {
                 let p = Problem {
                     init,
-                    collocation: Settings {
-                        verbose,
-                        ..self.settings.clone()
-                    },
+                    collocation: self.settings.clone().with_verbose(verbose),
                     ..problem.clone()
                 };
                 Ok(p.collocate()?.solution)
@@ -167,15 +161,15 @@ impl Table2 {
             })
             .collect();
         json!({
-            "transcription": self.settings.transcription.as_str(), "points": self.settings.points,
-            "runs": self.runs, "rest_at_end": self.settings.rest_at_end,
+            "transcription": self.settings.transcription().as_str(), "points": self.settings.points(),
+            "runs": self.runs, "rest_at_end": self.settings.rest_at_end(),
             "rows": out,
         })
     }
 
     /// The collocation problem's end condition, as the table and the Markdown name it.
     fn end_condition(&self) -> &'static str {
-        if self.settings.rest_at_end {
+        if self.settings.rest_at_end() {
             "at rest at the end (`--rest-at-end`)"
         } else {
             "free end"
@@ -184,13 +178,13 @@ impl Table2 {
 
     /// The rows as a plain-text table (what `table2` prints).
     pub fn text(&self, rows: &[Row]) -> String {
-        let tr: Transcription = self.settings.transcription;
+        let tr: Transcription = self.settings.transcription();
         let mut o = String::new();
         let _ = writeln!(
             o,
             "Table II: 2 m straight line in 5 s (nonic); collocation {} with {} points, {}; median of {} runs",
             tr.as_str(),
-            self.settings.points,
+            self.settings.points(),
             self.end_condition(),
             self.runs
         );
@@ -240,7 +234,7 @@ impl Table2 {
     /// The rows as Markdown (docs/results/table2.md), with the machine, the commit (`out`, the
     /// file being written, is not counted as a change) and `command`.
     pub fn markdown(&self, rows: &[Row], out: &Path, command: &str) -> String {
-        let tr: Transcription = self.settings.transcription;
+        let tr: Transcription = self.settings.transcription();
         let mut o = String::new();
         let date = date();
         let _ = writeln!(o, "# Table II reproduced\n");
@@ -259,8 +253,8 @@ impl Table2 {
              objective, body only; collocation {} with {} points, ε = {}, |φ| ≤ 30°, {}; times are \
              the median of {} runs, one process, release build\n",
             tr.as_str(),
-            self.settings.points,
-            Settings::default().epsilon,
+            self.settings.points(),
+            Settings::default().epsilon(),
             self.end_condition(),
             self.runs
         );

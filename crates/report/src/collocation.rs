@@ -99,7 +99,7 @@ pub fn csv(c: &Collocated) -> String {
 /// SQP iteration).
 pub fn figures(c: &Collocated) -> Result<Vec<File>, ReportError> {
     let (sol, sys) = (&c.solution, &c.system);
-    let lean_limit_deg = c.settings.lean_limit_deg;
+    let lean_limit_deg = c.settings.lean_limit_deg();
     let what = format!(
         "{}, {:.3} s, {} points",
         sys.name,

@@ -1,9 +1,8 @@
 //! From the file to the typed [`Problem`]: every check the run would make, each error pointing
 //! at the key it is about.
 
-use crate::schema::TranscriptionSpec;
 use crate::{Scenario, ScenarioError};
-use shapeplan_collocation::{CollocationError, Settings, Transcription};
+use shapeplan_collocation::{CollocationError, Settings};
 use shapeplan_core::Contributions;
 use shapeplan_planner::{PlanError, Request};
 use shapeplan_problem::{Output, Problem, SystemChoice, TrajectorySpec, registry};
@@ -134,36 +133,11 @@ impl Scenario {
         Ok(req)
     }
 
-    /// The collocation settings: `[collocation]` over `Settings::default()`, and the initial
-    /// guess.
+    /// The collocation settings: `[collocation]` over `Settings::default()` through their
+    /// validating setters (an error pointing at its key), and the initial guess.
     fn collocation(&self) -> Result<(Settings, shapeplan_problem::Init), ScenarioError> {
         let c = &self.spec.collocation;
-        let mut s = Settings::default();
-        if let Some(n) = c.points {
-            s.points = n;
-        }
-        if let Some(t) = c.transcription {
-            s.transcription = match t {
-                TranscriptionSpec::Trapezoidal => Transcription::Trapezoidal,
-                TranscriptionSpec::HermiteSimpson => Transcription::HermiteSimpson,
-            };
-        }
-        if let Some(e) = c.epsilon {
-            s.epsilon = e;
-        }
-        if let Some(l) = c.lean_limit_deg {
-            s.lean_limit_deg = l;
-        }
-        if let Some(t) = c.torque_limit {
-            s.torque_limit = Some(t);
-        }
-        if let Some(r) = c.rest_at_end {
-            s.rest_at_end = r;
-        }
-        if let Some(n) = c.max_iters {
-            s.max_iters = n;
-        }
-        s.validate().map_err(|e| match &e {
+        let at = |e: CollocationError| match &e {
             CollocationError::Setting { field, reason } => {
                 self.error_at_key("collocation", field, reason.clone())
             }
@@ -171,7 +145,29 @@ impl Scenario {
                 file: self.file.clone(),
                 reason: format!("[collocation] {e}"),
             },
-        })?;
+        };
+        let mut s = Settings::default();
+        if let Some(n) = c.points {
+            s = s.with_points(n).map_err(at)?;
+        }
+        if let Some(t) = c.transcription {
+            s = s.with_transcription(t);
+        }
+        if let Some(e) = c.epsilon {
+            s = s.with_epsilon(e).map_err(at)?;
+        }
+        if let Some(l) = c.lean_limit_deg {
+            s = s.with_lean_limit_deg(l).map_err(at)?;
+        }
+        if let Some(t) = c.torque_limit {
+            s = s.with_torque_limit(Some(t)).map_err(at)?;
+        }
+        if let Some(r) = c.rest_at_end {
+            s = s.with_rest_at_end(r);
+        }
+        if let Some(n) = c.max_iters {
+            s = s.with_max_iters(n).map_err(at)?;
+        }
         Ok((s, c.init.unwrap_or_default()))
     }
 

@@ -4,6 +4,7 @@
 //! libraries' defaults through their validating setters.
 
 use serde::Deserialize;
+use shapeplan_collocation::Transcription;
 use shapeplan_planner::{Method, Objective};
 use shapeplan_problem::{ConstraintSpec, Init, TrajectorySpec};
 use std::collections::BTreeMap;
@@ -70,7 +71,7 @@ pub struct CollocationTable {
     /// Collocation points on `[0, T]`.
     pub points: Option<usize>,
     /// `trapezoidal` or `hermite-simpson`.
-    pub transcription: Option<TranscriptionSpec>,
+    pub transcription: Option<Transcription>,
     /// Input weight ε of the objective.
     pub epsilon: Option<f64>,
     /// Bound on the body lean, degrees.
@@ -83,16 +84,6 @@ pub struct CollocationTable {
     pub max_iters: Option<usize>,
     /// Initial guess: `zeros` (as in the paper) or `plan` (the shape planner's plan).
     pub init: Option<Init>,
-}
-
-/// The transcription by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TranscriptionSpec {
-    /// Trapezoidal rule.
-    Trapezoidal,
-    /// Hermite–Simpson.
-    HermiteSimpson,
 }
 
 /// Closed-loop simulation settings (`[simulation]`); missing ones take the simulator's

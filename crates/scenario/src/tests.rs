@@ -232,7 +232,7 @@ fn collocation_and_simulation_tables_are_checked_at_their_keys() {
     .unwrap()
     .problem()
     .unwrap();
-    assert_eq!((p.collocation.points, p.init), (21, Init::Plan));
+    assert_eq!((p.collocation.points(), p.init), (21, Init::Plan));
     assert!(!p.simulation.settings.control.outer_loop);
     assert_eq!(p.simulation.mismatch.mass, 0.1);
 }
