@@ -78,7 +78,6 @@
 
 pub mod body;
 pub mod contributions;
-pub mod dynsys;
 pub mod engine;
 pub mod error;
 pub mod paper;
@@ -88,10 +87,9 @@ pub mod system;
 
 pub use body::Body;
 pub use contributions::Contributions;
-pub use dynsys::{Dims, DynSystem, Erased, build_params};
 pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
-pub use params::{Constraint, ParamSpec, ParameterSet};
+pub use params::{Constraint, ParamSpec, ParameterSet, build_params};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
 pub use system::{
     Coordinate, Role, ShapeAcceleratedSystem, ShapeSet, UnactuatedRows, derived_gamma, join, lift,

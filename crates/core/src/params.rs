@@ -123,6 +123,23 @@ fn check_value(spec: &ParamSpec, value: f64) -> Result<(), ModelError> {
         })
 }
 
+/// Builds parameters from a preset (or the default one) and `name=value` overrides, applied
+/// in order and checked.
+pub fn build_params<P: ParameterSet>(
+    preset: Option<&str>,
+    overrides: &[(String, f64)],
+) -> Result<P, ModelError> {
+    let mut p = match preset {
+        Some(name) => P::preset(name)?,
+        None => P::default_preset(),
+    };
+    for (name, value) in overrides {
+        p.set(name, *value)?;
+    }
+    p.validate()?;
+    Ok(p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
