@@ -1,5 +1,16 @@
 # Derives (reducing modulo sin² + cos² = 1) the unactuated rows of the ballbot with arms
-# (Lagrange, same body description as systems/ballbot-arms) and prints Rust.
+# (Lagrange, same body description as systems/ballbot-arms) and writes the whole of src/fast.rs:
+# Rust for the rows' coefficients inside the wrapper below.
+#
+#     python3 tools/derive_gamma.py [OUT]      (default OUT: src/fast.rs; needs rustfmt; ~1 min)
+#
+# tools/check-generated.sh (repository root, run by CI) regenerates into a temporary folder with
+# the sympy the file names and fails on any difference. The derivation's output is the arithmetic
+# the planner runs: keep it operation for operation unless a change is meant.
+import pathlib
+import sys
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[3] / "tools"))
+import rustgen
 import sympy as sp
 t = sp.symbols('t')
 r, mw, Iw, mb, l, Ixx, Iyy, Izz, g = sp.symbols('r_w m_w i_w m_b l_b ixx iyy izz g', positive=True)
@@ -50,19 +61,58 @@ for i in (6, 7):
     out.append([red(x) for x in coeffs] + [red(h)])
 exprs = [x for row in out for x in row]
 labels = [f"m{r}_{k}" for r in (0, 1) for k in list(range(8)) + ['h']]
-from sympy.printing.rust import RustCodePrinter
-class P(RustCodePrinter):
-    def _print_Integer(self, e): return f"k({float(e)!r})"
-    def _print_Rational(self, e): return f"k({float(e)!r})"
-    def _print_Float(self, e): return f"k({float(e)!r})"
-    def _print_Pow(self, e):
-        b, x = e.as_base_exp()
-        if x.is_Integer and x > 0: return f"({self._print(b)}).powi({int(x)})"
-        if x.is_Integer and x < 0: return f"(k(1.0) / ({self._print(b)}).powi({-int(x)}))"
-        return super()._print_Pow(e)
-pr = P()
-reps, redx = sp.cse(exprs, symbols=sp.numbered_symbols('x'))
-for s_, e in reps:
-    print(f"let {s_} = {pr.doprint(e)};")
-for n, e in zip(labels, redx):
-    print(f"let {n} = {pr.doprint(e)};")
+
+TEMPLATE = """//! Closed-form Γ for the ballbot with arms: a fast path for the planner's hot loop.
+//!
+//! The unactuated rows below were derived with sympy from the same body description as
+//! `BallbotArms::for_each_body` (Lagrange's equations of ball, body and both arms, reduced
+//! modulo sin² + cos² = 1), and the whole file is written by `tools/derive_gamma.py`
+//! (`python3 tools/derive_gamma.py`). It is not edited by hand. The conformance kit
+//! (`gamma_equals_the_derived_one`) checks this Γ against the one the core derives by AD, in
+//! value and in its derivatives.
+
+// Generated code: lints about its shape do not apply.
+#![allow(clippy::all, unused_variables)]
+
+use nalgebra::{SVector, Vector2};
+use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+
+/// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [α_lx, α_ly, α_rx, α_ry, φx, φy]`.
+pub(crate) fn gamma<S: Scalar>(
+    p: &crate::Params,
+    qs: &SVector<S, 6>,
+    qsd: &SVector<S, 6>,
+    qsdd: &SVector<S, 6>,
+) -> Result<SVector<S, 2>, ModelError> {
+    let k = |x: f64| lit::<S>(x);
+    let (b, a) = (&p.body, &p.arms);
+    let (r_w, m_w, i_w, m_b, l_b) = (k(b.r_w), k(b.m_w), k(b.i_w), k(b.m_b), k(b.l_b));
+    let (ixx, iyy, izz, g) = (k(b.ixx_b), k(b.iyy_b), k(b.izz_b), k(p.g));
+    let (m_a, l_a, d_ay, d_az) = (k(a.m_a), k(a.l_a), k(a.d_ay), k(a.d_az));
+    let (ixx_a, iyy_a, izz_a) = (k(a.ixx_a), k(a.iyy_a), k(a.izz_a));
+    // s_i, c_i, d_i: sine, cosine and rate of q[i] (q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]).
+    let (s2, c2) = qs[0].sin_cos();
+    let (s3, c3) = qs[1].sin_cos();
+    let (s4, c4) = qs[2].sin_cos();
+    let (s5, c5) = qs[3].sin_cos();
+    let (s6, c6) = qs[4].sin_cos();
+    let (s7, c7) = qs[5].sin_cos();
+    let (d2, d3, d4, d5, d6, d7) = (qsd[0], qsd[1], qsd[2], qsd[3], qsd[4], qsd[5]);
+    // Generated: row r (φx, φy) coefficient of q̈[k] is m{r}_{k}; m{r}_h the rest.
+@BODY@
+    // Γ = −M_sux⁻¹ (M_sus q̈_s + h), written out (cheaper than nalgebra's generic small products
+    // on dual numbers).
+    let row0 = [m0_2, m0_3, m0_4, m0_5, m0_6, m0_7];
+    let row1 = [m1_2, m1_3, m1_4, m1_5, m1_6, m1_7];
+    let (mut b0, mut b1) = (-m0_h, -m1_h);
+    for i in 0..6 {
+        b0 -= row0[i] * qsdd[i];
+        b1 -= row1[i] * qsdd[i];
+    }
+    let [x0, x1] =
+        engine::solve2([[m0_0, m0_1], [m1_0, m1_1]], [b0, b1]).ok_or_else(|| singular(qs))?;
+    Ok(Vector2::new(x0, x1))
+}
+"""
+
+rustgen.write_file(__file__, TEMPLATE, rustgen.statements(exprs, labels))

@@ -1,5 +1,16 @@
-# Derives (reducing modulo sin² + cos² = 1) the unactuated rows of the 3D ballbot (Lagrange, from the same body description as
-# systems/ballbot) and prints Rust for M_sux, M_sus and h_su (velocity + gravity terms).
+# Derives (reducing modulo sin² + cos² = 1) the unactuated rows of the 3D ballbot (Lagrange, from
+# the same body description as systems/ballbot) and writes the whole of src/fast.rs: Rust for
+# M_sux, M_sus and h_su (velocity + gravity terms) inside the wrapper below.
+#
+#     python3 tools/derive_gamma.py [OUT]      (default OUT: src/fast.rs; needs rustfmt)
+#
+# tools/check-generated.sh (repository root, run by CI) regenerates into a temporary folder with
+# the sympy the file names and fails on any difference. The derivation's output is the arithmetic
+# the planner runs: keep it operation for operation unless a change is meant.
+import pathlib
+import sys
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[3] / "tools"))
+import rustgen
 import sympy as sp
 t = sp.symbols('t')
 r, mw, Iw, mb, l, Ixx, Iyy, Izz, g = sp.symbols('r_w m_w i_w m_b l_b ixx iyy izz g', positive=True)
@@ -44,19 +55,44 @@ for e in rows:
     out.append((m_tx, m_ty, m_px, m_py, h))
 names = ['m_sux00','m_sux01','m_sus00','m_sus01','h0','m_sux10','m_sux11','m_sus10','m_sus11','h1']
 exprs = [x for row in out for x in row]
-from sympy.printing.rust import RustCodePrinter
-class P(RustCodePrinter):
-    def _print_Integer(self, e): return f"k({float(e)!r})"
-    def _print_Rational(self, e): return f"k({float(e)!r})"
-    def _print_Float(self, e): return f"k({float(e)!r})"
-    def _print_Pow(self, e):
-        b, x = e.as_base_exp()
-        if x.is_Integer and x > 0: return f"({self._print(b)}).powi({int(x)})"
-        if x.is_Integer and x < 0: return f"({self._print(b)}).powi({int(x)}).recip()" if False else f"(k(1.0) / ({self._print(b)}).powi({-int(x)}))"
-        return super()._print_Pow(e)
-pr = P()
-reps, red = sp.cse(exprs, symbols=sp.numbered_symbols('x'))
-for s_, e in reps:
-    print(f"let {s_} = {pr.doprint(e)};")
-for n, e in zip(names, red):
-    print(f"let {n} = {pr.doprint(e)};")
+
+TEMPLATE = """//! Closed-form Γ for the 3D ballbot: a fast path for the planner's hot loop.
+//!
+//! The unactuated rows below were derived with sympy from the same body description as
+//! `Ballbot::for_each_body` (Lagrange's equations of the ball + body), and the whole file is
+//! written by `tools/derive_gamma.py` (`python3 tools/derive_gamma.py`). It is not edited by
+//! hand. The conformance kit (`gamma_equals_the_derived_one`) checks this Γ against the one the
+//! core derives by AD, in value and in its derivatives.
+
+use nalgebra::{SVector, Vector2};
+use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+
+/// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [φx, φy]`.
+#[allow(clippy::too_many_arguments, unused_variables)]
+pub(crate) fn gamma<S: Scalar>(
+    p: &crate::Params,
+    qs: &SVector<S, 2>,
+    qsd: &SVector<S, 2>,
+    qsdd: &SVector<S, 2>,
+) -> Result<SVector<S, 2>, ModelError> {
+    let k = |x: f64| lit::<S>(x);
+    let b = &p.body;
+    let (r_w, m_w, i_w, m_b, l_b) = (k(b.r_w), k(b.m_w), k(b.i_w), k(b.m_b), k(b.l_b));
+    let (ixx, iyy, izz, g) = (k(b.ixx_b), k(b.iyy_b), k(b.izz_b), k(p.g));
+    let (sx, cx) = qs[0].sin_cos();
+    let (sy, cy) = qs[1].sin_cos();
+    let (dpx, dpy) = (qsd[0], qsd[1]);
+    // Generated (rows φx, φy of M q̈ + C q̇ + G; columns θx, θy, φx, φy), reduced modulo
+    // sin² + cos² = 1.
+@BODY@
+    // Γ = −M_sux⁻¹ (M_sus q̈_s + h), written out (nalgebra's generic small products on dual
+    // numbers cost more than the formula; measured with `cargo bench --bench planner`).
+    let b0 = -(m_sus00 * qsdd[0] + m_sus01 * qsdd[1] + h0);
+    let b1 = -(m_sus10 * qsdd[0] + m_sus11 * qsdd[1] + h1);
+    let [x0, x1] = engine::solve2([[m_sux00, m_sux01], [m_sux10, m_sux11]], [b0, b1])
+        .ok_or_else(|| singular(qs))?;
+    Ok(Vector2::new(x0, x1))
+}
+"""
+
+rustgen.write_file(__file__, TEMPLATE, rustgen.statements(exprs, names))
