@@ -1,8 +1,8 @@
 //! Contribution ratios, the weight matrix `W` (Eqs. 25–30) and the weighted pseudo-inverse of
 //! Eq. 24, generalised to any system's shape sets.
 
+use crate::coordinates::ShapeSet;
 use crate::error::ModelError;
-use crate::system::ShapeSet;
 use nalgebra::DMatrix;
 
 /// Tolerance on `Σ c = 1`.

@@ -2,9 +2,10 @@
 //! that choose the system at run time. The hot paths use [`ShapeAcceleratedSystem`] directly.
 
 use crate::contributions::Contributions;
+use crate::coordinates::{Coordinate, ShapeSet};
 use crate::error::{ModelError, check_vector};
 use crate::params::ParameterSet;
-use crate::system::{Coordinate, ShapeAcceleratedSystem, ShapeSet};
+use crate::system::ShapeAcceleratedSystem;
 use nalgebra::{DMatrix, DVector, SVector};
 use std::marker::PhantomData;
 

@@ -78,6 +78,7 @@
 
 pub mod body;
 pub mod contributions;
+pub mod coordinates;
 pub mod dynsys;
 pub mod engine;
 pub mod error;
@@ -88,12 +89,10 @@ pub mod system;
 
 pub use body::Body;
 pub use contributions::Contributions;
+pub use coordinates::{Coordinate, Role, ShapeSet};
 pub use dynsys::{Dims, DynSystem, Erased, build_params};
 pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
 pub use params::{Constraint, ParamSpec, ParameterSet};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
-pub use system::{
-    Coordinate, Role, ShapeAcceleratedSystem, ShapeSet, UnactuatedRows, derived_gamma, join, lift,
-    singular,
-};
+pub use system::{ShapeAcceleratedSystem, UnactuatedRows, derived_gamma, join, lift, singular};
