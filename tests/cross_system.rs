@@ -59,15 +59,14 @@ fn planar_k0_is_the_3d_pitch_entry() {
 /// (`Body::Rigid` turning by θ + φ versus `Body::RollingBall`), so the two must agree.
 fn wheels_as_a_ball(preset: &str) -> (PlanarBallbot, TwoWheeled) {
     let ball = PlanarParams::preset(preset).unwrap();
-    let b = &ball.body;
     let wheels = TwoWheeledParams {
-        r_w: b.r_w,
-        m_w: b.m_w / 2.0,
-        i_w: b.i_w / 2.0,
-        m_b: b.m_b,
-        l_b: b.l_b,
-        iyy_b: b.iyy_b,
-        j_m: 0.0,
+        r_w: ball.r_w,
+        m_w: ball.m_w / 2.0,
+        I_w: ball.I_w / 2.0,
+        m_b: ball.m_b,
+        l_b: ball.l_b,
+        Iyy_b: ball.Iyy_b,
+        J_m: 0.0,
         n_g: 1.0,
         g: ball.g,
     };

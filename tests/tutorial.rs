@@ -117,7 +117,7 @@ fn the_quote_check_catches_drift() {
 /// K⁰ of Yamamoto's model on the preset: `m_b g ℓ_b / (α + β)`.
 fn yamamoto_k0() -> f64 {
     let p = shapeplan_two_wheeled::NXTWAY_GS;
-    let alpha = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
+    let alpha = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
     p.m_b * p.g * p.l_b / (alpha + p.m_b * p.r_w * p.l_b)
 }
 

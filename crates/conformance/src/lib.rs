@@ -13,8 +13,12 @@
 //!   independent derivation);
 //! - Eq. 6 blocks ([`UnactuatedRows`](shapeplan_core::UnactuatedRows)) consistent with `M` and Γ;
 //! - a system's own Γ (a closed-form fast path) equal to the derived one, with its derivatives;
-//! - `world_position` equal to the first body's horizontal position (the ground reference) and
-//!   inverted by `position_at_rest`;
+//! - the coordinates' roles and the shape sets agree with the partition `q = [q_x, q_sa, q_su]`
+//!   (every shape in one set of `n_x`, a set actuated exactly when it lies in `q_sa`, the
+//!   unactuated one named `body`);
+//! - `world_position` equal to the first body's horizontal position (the ground reference),
+//!   linear, and inverted by `position_at_rest` (itself linear);
+//! - `lean_body` a body with mass and an orientation that turns with `q_su` and not with `q_x`;
 //! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
 //! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
 //!   for random valid contributions; K⁰_qx's output minimises ‖W⁻¹ q_s‖ among all solutions;
@@ -26,38 +30,37 @@
 //! ```
 //! use nalgebra::{SVector, Vector3, Matrix3};
 //! use shapeplan_core::*;
-//! # #[derive(Clone, Debug)] struct P;
-//! # impl ParameterSet for P {
-//! #   const SYSTEM: &'static str = "pendulum-cart"; const SPECS: &'static [ParamSpec] = &[];
-//! #   const PRESETS: &'static [&'static str] = &["default"]; const DEFAULT_PRESET: &'static str = "default";
-//! #   fn preset(_: &str) -> Result<Self, ModelError> { Ok(P) }
-//! #   fn slot(&mut self, _: &str) -> Option<&mut f64> { None } }
-//! struct CartPole(P);
+//! shapeplan_core::parameters! {
+//!     /// Parameters.
+//!     pub struct P for "pendulum-cart" {
+//!         m_p: "kg", "pole mass", Positive, BodyMass;
+//!         l_p: "m", "pivot to pole CoM", Positive, BodyComHeight;
+//!     }
+//!     presets { default "default" => P { m_p: 1.0, l_p: 0.5 } }
+//! }
+//! shapeplan_core::system_struct! {
+//!     /// A pendulum on a cart.
+//!     pub struct CartPole(P);
+//! }
 //! impl Mechanism<2> for CartPole {
 //!     fn gravity(&self) -> f64 { 9.81 }
 //!     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
 //!         let cart = Vector3::new(q[0], S::zero(), S::zero());
 //!         visit(Body::Point { mass: 1.0, position: cart });
 //!         let r = rot_y(q[1]);
-//!         visit(Body::Rigid { mass: 1.0, inertia: Matrix3::from_diagonal_element(0.01),
-//!             position: cart + r * Vector3::new(S::zero(), S::zero(), lit(0.5)), rotation: r });
+//!         let l = lit(self.params.l_p);
+//!         visit(Body::Rigid { mass: self.params.m_p, inertia: Matrix3::from_diagonal_element(0.01),
+//!             position: cart + r * Vector3::new(S::zero(), S::zero(), l), rotation: r });
 //!     }
 //! }
 //! impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
 //!     type Params = P;
-//!     fn name(&self) -> &'static str { "pendulum-cart" }
-//!     fn coordinates(&self) -> [Coordinate; 2] {
-//!         [Coordinate { name: "x", unit: "m", role: Role::Position },
-//!          Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape }]
-//!     }
-//!     fn shape_sets(&self) -> &'static [ShapeSet] {
-//!         &[ShapeSet { name: "body", indices: &[0], actuated: false }]
-//!     }
-//!     fn params(&self) -> &P { &self.0 }
-//!     fn from_params(p: P) -> Result<Self, ModelError> { Ok(CartPole(p)) }
+//!     const COORDINATES: [(&'static str, &'static str); 2] = [("x", "m"), ("phi", "rad")];
+//!     fn params(&self) -> &P { &self.params }
+//!     fn from_params(p: P) -> Result<Self, ModelError> { Self::new(p) }
 //! }
 //! let settings = shapeplan_conformance::Settings { cases: 8, ..Default::default() };
-//! for (name, outcome) in shapeplan_conformance::check_all(&CartPole(P), &settings) {
+//! for (name, outcome) in shapeplan_conformance::check_all(&CartPole::default(), &settings) {
 //!     assert!(outcome.is_ok(), "{name}: {outcome:?}");
 //! }
 //! ```
@@ -70,7 +73,9 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 use num_dual::Dual64;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
-use shapeplan_core::{Contributions, ShapeAcceleratedSystem, derived_gamma, engine, lift};
+use shapeplan_core::{
+    Body, Contributions, Role, ShapeAcceleratedSystem, derived_gamma, engine, lift,
+};
 
 /// Ranges and sizes of the checks.
 #[derive(Clone, Debug)]
@@ -345,7 +350,9 @@ where
 }
 
 /// `world_position` is the horizontal position of the first body (the ground reference: the
-/// cart, the ball) at any `(q_x, q_s)`, and `position_at_rest` inverts it at `q_s = 0`.
+/// cart, the ball) at any `(q_x, q_s)`, and linear in `(q_x, q_s)`; `position_at_rest` is linear
+/// and inverts it at `q_s = 0` (both ways). The two are fast paths that callers evaluate per
+/// sample and apply to derivatives (a linear map), so each property matters.
 pub fn check_world_position<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     s: &Settings,
@@ -353,42 +360,209 @@ pub fn check_world_position<Sys, const NX: usize, const NS: usize, const N: usiz
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    run(
-        s.cases,
-        (
-            vector::<NX>(20.0),
-            vector::<NS>(s.shape_range),
-            vector::<NX>(5.0),
-        ),
-        |(qx, qs, p)| {
-            let mut q = lift::<f64, NX, NS, N>(&qs);
-            for i in 0..NX {
-                q[i] = qx[i];
+    let point = || (vector::<NX>(20.0), vector::<NS>(s.shape_range));
+    let strat = (
+        point(),
+        point(),
+        vector::<NX>(5.0),
+        vector::<NX>(5.0),
+        vector::<2>(3.0),
+    );
+    run(s.cases, strat, |((qx, qs), (qx2, qs2), p, p2, ab)| {
+        let mut q = lift::<f64, NX, NS, N>(&qs);
+        for i in 0..NX {
+            q[i] = qx[i];
+        }
+        let mut first = None;
+        sys.for_each_body(&q, |b| {
+            if first.is_none() {
+                first = Some(*b.position());
             }
-            let mut first = None;
-            sys.for_each_body(&q, |b| {
-                if first.is_none() {
-                    first = Some(*b.position());
-                }
-            });
-            let first = first.ok_or_else(|| TestCaseError::fail("no bodies"))?;
-            let w = sys.world_position(&qx, &qs);
-            for i in 0..NX {
-                prop_assert!(
-                    (w[i] - first[i]).abs() < 1e-12 * (1.0 + first[i].abs()),
-                    "world[{i}] {} vs first body {}",
-                    w[i],
-                    first[i]
-                );
-            }
-            let back = sys.world_position(&sys.position_at_rest(&p), &SVector::zeros());
+        });
+        let first = first.ok_or_else(|| TestCaseError::fail("no bodies"))?;
+        let w = sys.world_position(&qx, &qs);
+        for i in 0..NX {
             prop_assert!(
-                (back - p).amax() < 1e-12 * (1.0 + p.amax()),
-                "position_at_rest does not invert world_position"
+                (w[i] - first[i]).abs() < 1e-12 * (1.0 + first[i].abs()),
+                "world[{i}] {} vs first body {}",
+                w[i],
+                first[i]
             );
-            Ok(())
-        },
-    )
+        }
+        let (a, b) = (ab[0], ab[1]);
+        let zero = sys.world_position(&SVector::zeros(), &SVector::zeros());
+        prop_assert!(zero.amax() == 0.0, "world_position(0, 0) = {zero:?}, not 0");
+        let w2 = sys.world_position(&qx2, &qs2);
+        let mixed = sys.world_position(&(qx * a + qx2 * b), &(qs * a + qs2 * b));
+        let scale = 1.0 + (w * a).amax() + (w2 * b).amax();
+        prop_assert!(
+            (mixed - (w * a + w2 * b)).amax() < 1e-12 * scale,
+            "world_position is not linear: {mixed:?} vs {:?}",
+            w * a + w2 * b
+        );
+        let back = sys.world_position(&sys.position_at_rest(&p), &SVector::zeros());
+        prop_assert!(
+            (back - p).amax() < 1e-12 * (1.0 + p.amax()),
+            "position_at_rest does not invert world_position: {back:?} vs {p:?}"
+        );
+        let again = sys.position_at_rest(&sys.world_position(&qx, &SVector::zeros()));
+        prop_assert!(
+            (again - qx).amax() < 1e-12 * (1.0 + qx.amax()),
+            "position_at_rest(world_position(q_x, 0)) = {again:?}, not q_x = {qx:?}"
+        );
+        let (r, r2) = (sys.position_at_rest(&p), sys.position_at_rest(&p2));
+        let mixed = sys.position_at_rest(&(p * a + p2 * b));
+        prop_assert!(
+            (mixed - (r * a + r2 * b)).amax() < 1e-12 * (1.0 + (r * a).amax() + (r2 * b).amax()),
+            "position_at_rest is not linear: {mixed:?} vs {:?}",
+            r * a + r2 * b
+        );
+        Ok(())
+    })
+}
+
+/// The coordinates and shape sets agree with the partition `q = [q_x (n_x), q_sa (n_s − n_x),
+/// q_su (n_x)]`: each coordinate's role is the one its index has ([`Role::of`]), names are
+/// unique; every shape index is in exactly one set, each set has `n_x` indices all in `q_sa`
+/// (then it is `actuated`) or all in `q_su` (then it is not), and the unactuated set is `body`
+/// (the name the default contributions give).
+pub fn check_structure<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let coords = sys.coordinates();
+    for (i, c) in coords.iter().enumerate() {
+        let want = Role::of(i, NX, NS);
+        if c.role != want {
+            return Err(format!(
+                "coordinate {i} `{}` has role {:?}, but q = [q_x ({NX}), q_sa ({}), q_su ({NX})] \
+                 makes it {want:?}",
+                c.name,
+                c.role,
+                NS - NX
+            ));
+        }
+        if c.name.is_empty() || coords[..i].iter().any(|o| o.name == c.name) {
+            return Err(format!(
+                "coordinate {i}: name `{}` empty or repeated",
+                c.name
+            ));
+        }
+    }
+    let nsa = NS - NX;
+    let mut owner: [Option<&str>; NS] = [None; NS];
+    let sets = sys.shape_sets();
+    for (k, set) in sets.iter().enumerate() {
+        if sets[..k].iter().any(|o| o.name == set.name) {
+            return Err(format!("shape set `{}` appears twice", set.name));
+        }
+        if set.indices.len() != NX {
+            return Err(format!(
+                "shape set `{}` has {} shapes; a shape set has n_x = {NX} (Sec. III-B)",
+                set.name,
+                set.indices.len()
+            ));
+        }
+        for &j in set.indices {
+            if j >= NS {
+                return Err(format!(
+                    "shape set `{}`: index {j} is outside q_s (n_s = {NS})",
+                    set.name
+                ));
+            }
+            if let Some(other) = owner[j] {
+                return Err(format!("shape {j} is in both `{other}` and `{}`", set.name));
+            }
+            owner[j] = Some(set.name);
+            if (j < nsa) != set.actuated {
+                return Err(format!(
+                    "shape set `{}` says actuated = {}, but shape {j} is in {} (q_s = [q_sa \
+                     (0..{nsa}), q_su ({nsa}..{NS})])",
+                    set.name,
+                    set.actuated,
+                    if j < nsa { "q_sa" } else { "q_su" }
+                ));
+            }
+        }
+        if !set.actuated && set.name != "body" {
+            return Err(format!(
+                "the unactuated shape set is `{}`; call it `body`, the set the default \
+                 contributions (body = 1) name",
+                set.name
+            ));
+        }
+    }
+    if let Some(j) = (0..NS).find(|&j| owner[j].is_none()) {
+        return Err(format!("shape {j} is in no shape set"));
+    }
+    Ok(())
+}
+
+/// `lean_body` names a body that exists in the visit order, has mass (pushes act at its centre
+/// of mass), and is the one that leans: a rigid body whose orientation turns with each
+/// unactuated shape and not with the position variables (the wheels of a two-wheeled robot
+/// turn with both, the body only with its pitch).
+pub fn check_lean_body<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let k = sys.lean_body();
+    let nth = |q: &SVector<f64, N>| {
+        let (mut count, mut found) = (0, None);
+        sys.for_each_body(q, |b| {
+            if count == k {
+                found = Some(b);
+            }
+            count += 1;
+        });
+        (count, found)
+    };
+    let q0 = SVector::<f64, N>::zeros();
+    let rotation = |q: &SVector<f64, N>| match nth(q).1 {
+        Some(Body::Rigid { rotation, .. }) => Some(rotation),
+        _ => None,
+    };
+    let (count, body) = nth(&q0);
+    let body = body.ok_or_else(|| {
+        format!("lean_body = {k}, but the mechanism visits {count} bodies (0..{count})")
+    })?;
+    if body.mass().is_nan() || body.mass() <= 0.0 {
+        return Err(format!(
+            "lean_body = {k} has mass {}; pushes act at its centre of mass",
+            body.mass()
+        ));
+    }
+    let r0 = rotation(&q0).ok_or_else(|| {
+        format!("lean_body = {k} is not a Body::Rigid, so it has no orientation to lean")
+    })?;
+    // 0.1 rad moves every entry a rotation depends on by far more than rounding.
+    let turned = |i: usize| {
+        let mut q = q0;
+        q[i] = 0.1;
+        rotation(&q).is_some_and(|r| (r - r0).amax() > 1e-6)
+    };
+    for i in N - NX..N {
+        if !turned(i) {
+            return Err(format!(
+                "lean_body = {k} does not turn with the unactuated shape q[{i}] = `{}`",
+                sys.coordinates()[i].name
+            ));
+        }
+    }
+    for i in 0..NX {
+        if turned(i) {
+            return Err(format!(
+                "lean_body = {k} turns with the position variable q[{i}] = `{}`: a wheel or \
+                 ball, not the body that leans",
+                sys.coordinates()[i].name
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The Eq. 6 blocks agree with `M`, `C q̇`, `G` and with Γ.
@@ -619,6 +793,8 @@ where
         ("unactuated_rows", check_unactuated_rows(sys, s)),
         ("gamma_fast_path", check_gamma_fast_path(sys, s)),
         ("world_position", check_world_position(sys, s)),
+        ("structure", check_structure(sys)),
+        ("lean_body", check_lean_body(sys)),
         ("k0_qs", check_k0_qs(sys)),
         ("theorem2", check_theorem2(sys, s)),
         ("energy", check_energy(sys, s)),
@@ -688,6 +864,14 @@ macro_rules! conformance_tests {
                     "world_position",
                     $crate::check_world_position(&$make, &settings()),
                 );
+            }
+            #[test]
+            fn coordinates_and_shape_sets_follow_the_partition() {
+                $crate::assert_ok("structure", $crate::check_structure(&$make));
+            }
+            #[test]
+            fn lean_body_is_the_massive_leaning_body() {
+                $crate::assert_ok("lean_body", $crate::check_lean_body(&$make));
             }
             #[test]
             fn k0_qs_matches_finite_differences() {

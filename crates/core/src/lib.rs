@@ -12,60 +12,51 @@
 //!
 //! ## Example: a cart-pole in a dozen lines of physics
 //!
+//! [`parameters!`] writes each parameter once (struct field, `--set` name, unit, constraint,
+//! kind); [`system_struct!`] the struct holding them, with `new` (validating) and `Default`.
+//! The physics is the body description; the coordinates' roles follow from the sizes.
+//!
 //! ```
 //! use nalgebra::{SVector, Vector3, Matrix3};
-//! use shapeplan_core::{Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet,
-//!     Role, Scalar, ShapeAcceleratedSystem, ShapeSet, lit, rot_y, Constraint};
+//! use shapeplan_core::{Body, Mechanism, ModelError, ParameterSet, Scalar,
+//!     ShapeAcceleratedSystem, lit, rot_y};
 //!
-//! #[derive(Clone, Debug)]
-//! struct P { m_c: f64, m_p: f64, l_p: f64 }
-//! impl ParameterSet for P {
-//!     const SYSTEM: &'static str = "tiny-cart-pole";
-//!     const SPECS: &'static [ParamSpec] = &[
-//!         ParamSpec { name: "m_c", unit: "kg", doc: "cart mass", constraint: Constraint::Positive },
-//!         ParamSpec { name: "m_p", unit: "kg", doc: "pole mass", constraint: Constraint::Positive },
-//!         ParamSpec { name: "l_p", unit: "m", doc: "pole CoM", constraint: Constraint::Positive },
-//!     ];
-//!     const PRESETS: &'static [&'static str] = &["default"];
-//!     const DEFAULT_PRESET: &'static str = "default";
-//!     fn preset(name: &str) -> Result<Self, ModelError> {
-//!         match name { "default" => Ok(P { m_c: 1.0, m_p: 1.0, l_p: 0.5 }),
-//!                      _ => Err(Self::unknown_preset(name)) }
+//! shapeplan_core::parameters! {
+//!     /// A cart-pole's parameters.
+//!     pub struct Params for "tiny-cart-pole" {
+//!         m_c: "kg", "cart mass", Positive, Other;
+//!         m_p: "kg", "pole mass", Positive, BodyMass;
+//!         l_p: "m", "pole CoM", Positive, BodyComHeight;
 //!     }
-//!     fn slot(&mut self, n: &str) -> Option<&mut f64> {
-//!         match n { "m_c" => Some(&mut self.m_c), "m_p" => Some(&mut self.m_p),
-//!                   "l_p" => Some(&mut self.l_p), _ => None }
-//!     }
+//!     presets { default "default" => Params { m_c: 1.0, m_p: 1.0, l_p: 0.5 } }
+//! }
+//! shapeplan_core::system_struct! {
+//!     /// The cart-pole, `q = [x, φ]`.
+//!     pub struct CartPole(Params);
 //! }
 //!
-//! struct CartPole(P);
 //! impl Mechanism<2> for CartPole {
-//!     fn gravity(&self) -> f64 { 9.81 }
+//!     fn gravity(&self) -> f64 { shapeplan_core::G }
 //!     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
-//!         let (x, phi) = (q[0], q[1]);
+//!         let (x, phi, p) = (q[0], q[1], &self.params);
 //!         let cart = Vector3::new(x, S::zero(), S::zero());
-//!         visit(Body::Point { mass: self.0.m_c, position: cart });
+//!         visit(Body::Point { mass: p.m_c, position: cart });
 //!         // Pole CoM at (x + l sin φ, 0, l cos φ) = cart + Ry(φ)·[0, 0, l].
 //!         let r = rot_y(phi);
-//!         let pole = cart + r * Vector3::new(S::zero(), S::zero(), lit(self.0.l_p));
-//!         visit(Body::Rigid { mass: self.0.m_p, inertia: Matrix3::zeros(), position: pole, rotation: r });
+//!         let pole = cart + r * Vector3::new(S::zero(), S::zero(), lit(p.l_p));
+//!         visit(Body::Rigid { mass: p.m_p, inertia: Matrix3::zeros(), position: pole, rotation: r });
 //!     }
 //! }
 //! impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
-//!     type Params = P;
-//!     fn name(&self) -> &'static str { "tiny-cart-pole" }
-//!     fn coordinates(&self) -> [Coordinate; 2] {
-//!         [Coordinate { name: "x", unit: "m", role: Role::Position },
-//!          Coordinate { name: "phi", unit: "rad", role: Role::UnactuatedShape }]
-//!     }
-//!     fn shape_sets(&self) -> &'static [ShapeSet] {
-//!         &[ShapeSet { name: "body", indices: &[0], actuated: false }]
-//!     }
-//!     fn params(&self) -> &P { &self.0 }
-//!     fn from_params(p: P) -> Result<Self, ModelError> { Ok(CartPole(p)) }
+//!     type Params = Params;
+//!     // Roles follow from the sizes: x is q_x, φ is q_su; the one shape set is `body`.
+//!     const COORDINATES: [(&'static str, &'static str); 2] = [("x", "m"), ("phi", "rad")];
+//!     fn params(&self) -> &Params { &self.params }
+//!     fn from_params(p: Params) -> Result<Self, ModelError> { Self::new(p) }
 //! }
 //!
-//! let sys = CartPole(P::default_preset());
+//! let sys = CartPole::default();
+//! assert_eq!(sys.name(), "tiny-cart-pole");
 //! // A pole held at a constant lean φ accelerates the cart by g·tan φ (Γ', Eq. 15) ...
 //! let phi = 0.1_f64;
 //! let a = sys.gamma_static(&SVector::<f64, 1>::new(phi)).unwrap();
@@ -82,17 +73,19 @@ pub mod coordinates;
 pub mod dynsys;
 pub mod engine;
 pub mod error;
-pub mod paper;
 pub mod params;
 pub mod scalar;
 pub mod system;
 
+/// Gravitational acceleration used throughout (every preset), m/s².
+pub const G: f64 = 9.81;
+
 pub use body::Body;
 pub use contributions::Contributions;
-pub use coordinates::{Coordinate, Role, ShapeSet};
+pub use coordinates::{Coordinate, Role, ShapeSet, body_set, with_roles};
 pub use dynsys::{Dims, DynSystem, Erased, build_params};
 pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
-pub use params::{Constraint, ParamSpec, ParameterSet};
+pub use params::{Constraint, ParamKind, ParamSpec, ParameterSet};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
 pub use system::{ShapeAcceleratedSystem, UnactuatedRows, derived_gamma, join, lift, singular};

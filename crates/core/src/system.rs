@@ -1,7 +1,7 @@
 //! The [`ShapeAcceleratedSystem`] trait: the paper's quantities for any system.
 
 use crate::contributions::{self, Contributions};
-use crate::coordinates::{Coordinate, ShapeSet};
+use crate::coordinates::{self, Coordinate, ShapeSet};
 use crate::engine::{self, Mechanism};
 use crate::error::ModelError;
 use crate::params::ParameterSet;
@@ -85,14 +85,29 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
     /// The system's parameter set.
     type Params: ParameterSet;
 
-    /// Machine name, e.g. `ballbot-arms`.
-    fn name(&self) -> &'static str;
+    /// `(name, unit)` of each coordinate in the order of `q = [q_x, q_sa, q_su]`, e.g.
+    /// `[("theta", "rad"), ("phi", "rad")]`. Roles follow from the position ([`Self::coordinates`]).
+    const COORDINATES: [(&'static str, &'static str); N];
 
-    /// The coordinates in the order of `q`.
-    fn coordinates(&self) -> [Coordinate; N];
+    /// Machine name, e.g. `ballbot-arms`: [`ParameterSet::SYSTEM`] of [`Self::Params`], so it is
+    /// written once.
+    fn name(&self) -> &'static str {
+        <Self::Params as ParameterSet>::SYSTEM
+    }
 
-    /// The shape sets; together they cover every shape variable once.
-    fn shape_sets(&self) -> &'static [ShapeSet];
+    /// The coordinates in the order of `q`: [`Self::COORDINATES`] with the role each index has in
+    /// `q = [q_x (n_x), q_sa (n_s − n_x), q_su (n_x)]` ([`coordinates::with_roles`]).
+    fn coordinates(&self) -> [Coordinate; N] {
+        coordinates::with_roles::<NX, N>(Self::COORDINATES)
+    }
+
+    /// The shape sets; together they cover every shape variable once, and a set is actuated
+    /// exactly when its indices are in `q_sa` (both checked by the conformance kit). Default:
+    /// the one unactuated set `body` over `q_su` ([`coordinates::body_set`]), which is all of
+    /// `q_s` when there are no actuated shapes; systems with actuated shapes (arms) override it.
+    fn shape_sets(&self) -> &'static [ShapeSet] {
+        coordinates::body_set::<NX, NS>()
+    }
 
     /// The parameters in use.
     fn params(&self) -> &Self::Params;
@@ -105,7 +120,10 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
 
     /// Index, in the order [`Mechanism::for_each_body`] visits them, of the body whose lean the
     /// unactuated shapes `q_su` measure (the ballbot's body, the cart-pole's pole). External
-    /// pushes act at its centre of mass. Default 1 (the body after the ground reference).
+    /// pushes act at its centre of mass. Default 1 (the body after the ground reference). The
+    /// conformance kit checks that it exists, has mass, and is a rigid body that turns with
+    /// every `q_su` and with no `q_x`; its parameters are the ones marked
+    /// [`ParamKind::BodyMass`](crate::ParamKind), `BodyComHeight` and `BodyInertia`.
     fn lean_body(&self) -> usize {
         1
     }

@@ -10,7 +10,7 @@ use crate::{SimError, plant::finite};
 use nalgebra::Vector2;
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
-use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
+use shapeplan_core::{Contributions, ParamKind, ParameterSet, ShapeAcceleratedSystem};
 use shapeplan_planner::{Plan, Request, ShapeConstraint, plan};
 use shapeplan_plot::{Chart, Series};
 use shapeplan_trajectory::{Segment, Trajectory};
@@ -188,9 +188,21 @@ impl Mismatch {
         Ok(())
     }
 
-    fn apply(&self, body: &mut shapeplan_core::paper::BallbotBody) {
-        body.m_b *= 1.0 + self.mass;
-        body.l_b *= 1.0 + self.com_height;
+    /// Scales the body mass and centre-of-mass height of any system's parameters, found by
+    /// their [`ParamKind`] (`m_b`, `ℓ_b` on the ballbots; the pole's `m_p`, `ℓ_p` on a
+    /// cart-pole).
+    pub fn apply<P: ParameterSet>(&self, params: &mut P) {
+        for spec in P::SPECS {
+            let factor = match spec.kind {
+                ParamKind::BodyMass => 1.0 + self.mass,
+                ParamKind::BodyComHeight => 1.0 + self.com_height,
+                ParamKind::BodyInertia | ParamKind::Other => continue,
+            };
+            // Every spec names a field of its own set, so the slot exists.
+            if let Some(v) = params.slot(spec.name) {
+                *v *= factor;
+            }
+        }
     }
 }
 
@@ -401,14 +413,14 @@ pub fn run_custom(
         "ballbot" => {
             let model = Ballbot::new(shapeplan_core::build_params(preset, overrides)?)?;
             let mut p = model.params().clone();
-            opts.mismatch.apply(&mut p.body);
+            opts.mismatch.apply(&mut p);
             let plant = Ballbot::new(p)?;
             run_on::<_, 2, 2, 4>(s, &model, &plant, desired, request, opts)
         }
         "ballbot-arms" => {
             let model = BallbotArms::new(shapeplan_core::build_params(preset, overrides)?)?;
             let mut p = model.params().clone();
-            opts.mismatch.apply(&mut p.body);
+            opts.mismatch.apply(&mut p);
             let plant = BallbotArms::new(p)?;
             run_on::<_, 2, 6, 8>(s, &model, &plant, desired, request, opts)
         }
@@ -429,14 +441,14 @@ pub fn run(s: Scenario, opts: &RunOptions) -> Result<Outcome, SimError> {
         Scenario::BodyLine => {
             let model = Ballbot::default();
             let mut p = model.params().clone();
-            opts.mismatch.apply(&mut p.body);
+            opts.mismatch.apply(&mut p);
             let plant = Ballbot::new(p)?;
             run_on::<_, 2, 2, 4>(s, &model, &plant, &desired, &request, opts)
         }
         _ => {
             let model = BallbotArms::default();
             let mut p = model.params().clone();
-            opts.mismatch.apply(&mut p.body);
+            opts.mismatch.apply(&mut p);
             let plant = BallbotArms::new(p)?;
             if s == Scenario::ArmsLateral {
                 run_lateral(&model, &plant, &desired, &request, opts)

@@ -22,11 +22,11 @@ pub(crate) fn gamma<S: Scalar>(
     qsdd: &SVector<S, 6>,
 ) -> Result<SVector<S, 2>, ModelError> {
     let k = |x: f64| lit::<S>(x);
-    let (b, a) = (&p.body, &p.arms);
-    let (r_w, m_w, i_w, m_b, l_b) = (k(b.r_w), k(b.m_w), k(b.i_w), k(b.m_b), k(b.l_b));
-    let (ixx, iyy, izz, g) = (k(b.ixx_b), k(b.iyy_b), k(b.izz_b), k(p.g));
-    let (m_a, l_a, d_ay, d_az) = (k(a.m_a), k(a.l_a), k(a.d_ay), k(a.d_az));
-    let (ixx_a, iyy_a, izz_a) = (k(a.ixx_a), k(a.iyy_a), k(a.izz_a));
+    // Named as the generator's sympy symbols.
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
+    let (m_a, l_a, d_ay, d_az) = (k(p.m_a), k(p.l_a), k(p.d_ay), k(p.d_az));
+    let (ixx_a, iyy_a, izz_a) = (k(p.Ixx_a), k(p.Iyy_a), k(p.Izz_a));
     // s_i, c_i, d_i: sine, cosine and rate of q[i] (q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]).
     let (s2, c2) = qs[0].sin_cos();
     let (s3, c3) = qs[1].sin_cos();

@@ -27,71 +27,59 @@
 mod fast;
 
 use nalgebra::{Matrix3, SVector, Vector3};
-use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_x, rot_y,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, ShapeSet, lit, rot_x, rot_y,
 };
 
-/// Parameters of the ballbot with arms (Table I) and gravity.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Ball and body.
-    pub body: paper::BallbotBody,
-    /// The arms (both alike).
-    pub arms: paper::BallbotArms,
-    /// Gravity, m/s².
-    pub g: f64,
-}
-
-impl ParameterSet for Params {
-    const SYSTEM: &'static str = "ballbot-arms";
-    #[rustfmt::skip]
-    const SPECS: &'static [ParamSpec] = &[
-        R_W, M_W, I_W, M_B, L_B, IXX_B, IYY_B, IZZ_B, M_A, L_A, D_AY, D_AZ, IXX_A, IYY_A, IZZ_A, G,
-    ];
-    const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
-    const DEFAULT_PRESET: &'static str = "ijrr2013";
-
-    /// `ijrr2013`: Table I. `ijrr2014`: the IJRR 2014 ball and body with Table I's arms (that
-    /// paper's robot had no arms).
-    fn preset(name: &str) -> Result<Self, ModelError> {
-        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self {
-            body,
-            arms: paper::IJRR2013_ARMS,
-            g: paper::G,
-        })
+shapeplan_core::parameters! {
+    /// Parameters of the ballbot with arms (Table I) and gravity. The ball and body rows are
+    /// the 3D ballbot's (`shapeplan_ballbot::Params`), declared there, and so are the values of
+    /// the presets; the arm rows are this crate's own. The arms are not the body: their
+    /// parameters are `Other` for generic perturbations.
+    pub struct Params for "ballbot-arms" {
+        ..shapeplan_ballbot::Params { r_w, m_w, I_w, m_b, l_b, Ixx_b, Iyy_b, Izz_b }
+        m_a:   "kg",     "arm mass (each arm)",                    Positive,    Other;
+        l_a:   "m",      "arm length",                             Positive,    Other;
+        d_ay:  "m",      "arm joint offset along body y",          NonNegative, Other;
+        d_az:  "m",      "arm joint height above the ball centre", Positive,    Other;
+        Ixx_a: "kg m^2", "arm roll inertia about its CoM",         NonNegative, Other;
+        Iyy_a: "kg m^2", "arm pitch inertia about its CoM",        NonNegative, Other;
+        Izz_a: "kg m^2", "arm yaw inertia about its CoM",          NonNegative, Other;
+        g:     "m/s^2",  "gravity",                                Positive,    Other;
     }
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        match name {
-            "g" => Some(&mut self.g),
-            _ => self.body.slot(name).or_else(|| self.arms.slot(name)),
-        }
+    presets {
+        default "ijrr2013" => with_arms(shapeplan_ballbot::IJRR2013),
+        "ijrr2014" => with_arms(shapeplan_ballbot::IJRR2014),
     }
 }
 
-/// The ballbot with two 2-DOF arms, `q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]`.
-#[derive(Clone, Debug)]
-pub struct BallbotArms {
-    params: Params,
-}
-
-impl Default for BallbotArms {
-    /// Preset `ijrr2013` (Table I).
-    fn default() -> Self {
-        Self {
-            params: Params::default_preset(),
-        }
+/// A ballbot preset (`shapeplan_ballbot::IJRR2013`: Table I; `IJRR2014`: that paper's ball and
+/// body, whose robot had no arms) with the two arms of Table I: `m_a` 1 kg, `ℓ_a` 0.55 m,
+/// joints at `d^y_a` 0.18415 m, `d^z_a` 1.3 m, inertias 0.0016, 0.0016, 0.0010 kg·m².
+pub const fn with_arms(b: shapeplan_ballbot::Params) -> Params {
+    Params {
+        r_w: b.r_w,
+        m_w: b.m_w,
+        I_w: b.I_w,
+        m_b: b.m_b,
+        l_b: b.l_b,
+        Ixx_b: b.Ixx_b,
+        Iyy_b: b.Iyy_b,
+        Izz_b: b.Izz_b,
+        m_a: 1.0,
+        l_a: 0.55,
+        d_ay: 0.18415,
+        d_az: 1.3,
+        Ixx_a: 0.0016,
+        Iyy_a: 0.0016,
+        Izz_a: 0.0010,
+        g: b.g,
     }
 }
 
-impl BallbotArms {
-    /// A ballbot with arms and validated parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
-        params.validate()?;
-        Ok(Self { params })
-    }
+shapeplan_core::system_struct! {
+    /// The ballbot with two 2-DOF arms, `q = [θx, θy, α_lx, α_ly, α_rx, α_ry, φx, φy]`.
+    pub struct BallbotArms(Params);
 }
 
 impl Mechanism<8> for BallbotArms {
@@ -100,13 +88,13 @@ impl Mechanism<8> for BallbotArms {
     }
 
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 8>, mut visit: F) {
-        let (p, a) = (&self.params.body, &self.params.arms);
+        let p = &self.params;
         let (tx, ty, px, py) = (q[0], q[1], q[6], q[7]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
         visit(Body::RollingBall {
             mass: p.m_w,
-            inertia: p.i_w,
+            inertia: p.I_w,
             radius: p.r_w,
             center,
         });
@@ -114,19 +102,19 @@ impl Mechanism<8> for BallbotArms {
         let z = S::zero();
         visit(Body::Rigid {
             mass: p.m_b,
-            inertia: Matrix3::from_diagonal(&Vector3::new(p.ixx_b, p.iyy_b, p.izz_b)),
+            inertia: Matrix3::from_diagonal(&Vector3::new(p.Ixx_b, p.Iyy_b, p.Izz_b)),
             position: center + rb * Vector3::new(z, z, lit(p.l_b)),
             rotation: rb,
         });
-        let arm_inertia = Matrix3::from_diagonal(&Vector3::new(a.ixx_a, a.iyy_a, a.izz_a));
+        let arm_inertia = Matrix3::from_diagonal(&Vector3::new(p.Ixx_a, p.Iyy_a, p.Izz_a));
         // Left arm (α_lx, α_ly) at +d_ay, right arm (α_rx, α_ry) at −d_ay.
         for (side, ax, ay) in [(1.0, q[2], q[3]), (-1.0, q[4], q[5])] {
-            let joint = center + rb * Vector3::new(z, lit(side * a.d_ay), lit(a.d_az));
+            let joint = center + rb * Vector3::new(z, lit(side * p.d_ay), lit(p.d_az));
             let ra = rb * rot_y(ay) * rot_x(ax);
             visit(Body::Rigid {
-                mass: a.m_a,
+                mass: p.m_a,
                 inertia: arm_inertia,
-                position: joint + ra * Vector3::new(z, z, lit(-a.l_a)),
+                position: joint + ra * Vector3::new(z, z, lit(-p.l_a)),
                 rotation: ra,
             });
         }
@@ -135,27 +123,17 @@ impl Mechanism<8> for BallbotArms {
 
 impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     type Params = Params;
+    const COORDINATES: [(&'static str, &'static str); 8] = [
+        ("theta_x", "rad"),
+        ("theta_y", "rad"),
+        ("alpha_lx", "rad"),
+        ("alpha_ly", "rad"),
+        ("alpha_rx", "rad"),
+        ("alpha_ry", "rad"),
+        ("phi_x", "rad"),
+        ("phi_y", "rad"),
+    ];
 
-    fn name(&self) -> &'static str {
-        "ballbot-arms"
-    }
-    fn coordinates(&self) -> [Coordinate; 8] {
-        let c = |name, role| Coordinate {
-            name,
-            unit: "rad",
-            role,
-        };
-        [
-            c("theta_x", Role::Position),
-            c("theta_y", Role::Position),
-            c("alpha_lx", Role::ActuatedShape),
-            c("alpha_ly", Role::ActuatedShape),
-            c("alpha_rx", Role::ActuatedShape),
-            c("alpha_ry", Role::ActuatedShape),
-            c("phi_x", Role::UnactuatedShape),
-            c("phi_y", Role::UnactuatedShape),
-        ]
-    }
     fn shape_sets(&self) -> &'static [ShapeSet] {
         &[
             ShapeSet {
@@ -183,11 +161,11 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     }
     /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3); the arms do not move the ball.
     fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 6>) -> SVector<f64, 2> {
-        SVector::<f64, 2>::new(qx[0] + qs[5], qx[1] - qs[4]) * self.params.body.r_w
+        SVector::<f64, 2>::new(qx[0] + qs[5], qx[1] - qs[4]) * self.params.r_w
     }
     /// `θ = x_w / r_w`.
     fn position_at_rest(&self, p: &SVector<f64, 2>) -> SVector<f64, 2> {
-        p / self.params.body.r_w
+        p / self.params.r_w
     }
 
     /// Closed-form Γ (Eq. 9), generated by sympy from this body description (`src/fast.rs`); a
@@ -204,15 +182,14 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
 
 /// `(χ1, χ2, χ3)` of Eq. 26.
 pub fn chis(p: &Params) -> (f64, f64, f64) {
-    let (b, a, g) = (&p.body, &p.arms, p.g);
-    let h = a.d_az - a.l_a;
+    let (g, h) = (p.g, p.d_az - p.l_a);
     (
-        a.m_a * g * a.l_a,
-        b.m_b * g * b.l_b + 2.0 * a.m_a * g * h,
-        b.i_w
-            + (2.0 * a.m_a + b.m_b + b.m_w) * b.r_w * b.r_w
-            + b.m_b * b.l_b * b.r_w
-            + 2.0 * a.m_a * h * b.r_w,
+        p.m_a * g * p.l_a,
+        p.m_b * g * p.l_b + 2.0 * p.m_a * g * h,
+        p.I_w
+            + (2.0 * p.m_a + p.m_b + p.m_w) * p.r_w * p.r_w
+            + p.m_b * p.l_b * p.r_w
+            + 2.0 * p.m_a * h * p.r_w,
     )
 }
 
@@ -221,9 +198,30 @@ mod tests {
     use super::*;
     use nalgebra::Matrix2;
     use shapeplan_conformance::rel;
-    use shapeplan_core::Contributions;
+    use shapeplan_core::{Contributions, ParameterSet};
 
     shapeplan_conformance::conformance_tests!(BallbotArms::default());
+
+    #[test]
+    fn presets_are_the_ballbot_s_with_table_i_arms() {
+        for (name, body) in [
+            ("ijrr2013", shapeplan_ballbot::IJRR2013),
+            ("ijrr2014", shapeplan_ballbot::IJRR2014),
+        ] {
+            let p = Params::preset(name).unwrap();
+            let ball_and_body = [p.r_w, p.m_w, p.I_w, p.m_b, p.l_b, p.Ixx_b, p.Iyy_b, p.Izz_b];
+            let want = [
+                body.r_w, body.m_w, body.I_w, body.m_b, body.l_b, body.Ixx_b, body.Iyy_b,
+                body.Izz_b,
+            ];
+            assert_eq!(ball_and_body, want, "{name}");
+            assert_eq!((p.m_a, p.l_a, p.d_ay, p.d_az), (1.0, 0.55, 0.18415, 1.3));
+        }
+        assert_eq!(
+            BallbotArms::default().params(),
+            &with_arms(shapeplan_ballbot::IJRR2013)
+        );
+    }
 
     #[test]
     fn k0_qs_is_eq26_entry_by_entry() {

@@ -25,60 +25,56 @@
 mod fast;
 
 use nalgebra::{Matrix3, SVector, Vector3};
-use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_x, rot_y,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_x, rot_y,
 };
 
-/// 3D ballbot parameters: the ball and body rows of Table I, and gravity.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Ball and body.
-    pub body: paper::BallbotBody,
-    /// Gravity, m/s².
-    pub g: f64,
-}
-
-impl ParameterSet for Params {
-    const SYSTEM: &'static str = "ballbot";
-    const SPECS: &'static [ParamSpec] = &[R_W, M_W, I_W, M_B, L_B, IXX_B, IYY_B, IZZ_B, G];
-    const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
-    const DEFAULT_PRESET: &'static str = "ijrr2014";
-
-    fn preset(name: &str) -> Result<Self, ModelError> {
-        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self { body, g: paper::G })
+shapeplan_core::parameters! {
+    /// 3D ballbot parameters: the ball and body rows of Table I, and gravity. The planar ballbot
+    /// and the ballbot with arms build their presets from this crate's [`IJRR2013`] and
+    /// [`IJRR2014`], so the published values are written once.
+    pub struct Params for "ballbot" {
+        r_w:   "m",      "ball radius",                           Positive,    Other;
+        m_w:   "kg",     "ball mass",                             Positive,    Other;
+        I_w:   "kg m^2", "ball moment of inertia",                NonNegative, Other;
+        m_b:   "kg",     "body mass",                             Positive,    BodyMass;
+        l_b:   "m",      "body CoM height above the ball centre", Positive,    BodyComHeight;
+        Ixx_b: "kg m^2", "body roll inertia about its CoM",       NonNegative, BodyInertia;
+        Iyy_b: "kg m^2", "body pitch inertia about its CoM",      NonNegative, BodyInertia;
+        Izz_b: "kg m^2", "body yaw inertia about its CoM",        NonNegative, BodyInertia;
+        g:     "m/s^2",  "gravity",                               Positive,    Other;
     }
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        match name {
-            "g" => Some(&mut self.g),
-            _ => self.body.slot(name),
-        }
+    presets {
+        "ijrr2013" => IJRR2013,
+        default "ijrr2014" => IJRR2014,
     }
 }
 
-/// The 3D ballbot, `q = [θx, θy, φx, φy]`.
-#[derive(Clone, Debug)]
-pub struct Ballbot {
-    params: Params,
-}
+/// Preset `ijrr2013`: Table I of Nagarajan & Hollis, IJRR 2013, the ball and body rows (the
+/// ballbot with arms).
+pub const IJRR2013: Params = Params {
+    r_w: 0.1058,
+    m_w: 2.44,
+    I_w: 0.0174,
+    m_b: 70.3,
+    l_b: 0.87,
+    Ixx_b: 12.59,
+    Iyy_b: 12.48,
+    Izz_b: 0.66,
+    g: shapeplan_core::G,
+};
 
-impl Default for Ballbot {
-    /// Preset `ijrr2014`.
-    fn default() -> Self {
-        Self {
-            params: Params::default_preset(),
-        }
-    }
-}
+/// Preset `ijrr2014`: the arm-less ballbot of Nagarajan et al., IJRR 2014: the same ball,
+/// `m_b` 51.66 kg, `ℓ_b` 0.69 m, body inertias as Table I.
+pub const IJRR2014: Params = Params {
+    m_b: 51.66,
+    l_b: 0.69,
+    ..IJRR2013
+};
 
-impl Ballbot {
-    /// A ballbot with validated parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
-        params.validate()?;
-        Ok(Self { params })
-    }
+shapeplan_core::system_struct! {
+    /// The 3D ballbot, `q = [θx, θy, φx, φy]`.
+    pub struct Ballbot(Params);
 }
 
 impl Mechanism<4> for Ballbot {
@@ -87,20 +83,20 @@ impl Mechanism<4> for Ballbot {
     }
 
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 4>, mut visit: F) {
-        let p = &self.params.body;
+        let p = &self.params;
         let (tx, ty, px, py) = (q[0], q[1], q[2], q[3]);
         let r = lit::<S>(p.r_w);
         let center = Vector3::new((tx + py) * r, (ty - px) * r, S::zero());
         visit(Body::RollingBall {
             mass: p.m_w,
-            inertia: p.i_w,
+            inertia: p.I_w,
             radius: p.r_w,
             center,
         });
         let rb = rot_y(py) * rot_x(px);
         visit(Body::Rigid {
             mass: p.m_b,
-            inertia: Matrix3::from_diagonal(&Vector3::new(p.ixx_b, p.iyy_b, p.izz_b)),
+            inertia: Matrix3::from_diagonal(&Vector3::new(p.Ixx_b, p.Iyy_b, p.Izz_b)),
             position: center + rb * Vector3::new(S::zero(), S::zero(), lit(p.l_b)),
             rotation: rb,
         });
@@ -109,41 +105,13 @@ impl Mechanism<4> for Ballbot {
 
 impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     type Params = Params;
+    const COORDINATES: [(&'static str, &'static str); 4] = [
+        ("theta_x", "rad"),
+        ("theta_y", "rad"),
+        ("phi_x", "rad"),
+        ("phi_y", "rad"),
+    ];
 
-    fn name(&self) -> &'static str {
-        "ballbot"
-    }
-    fn coordinates(&self) -> [Coordinate; 4] {
-        [
-            Coordinate {
-                name: "theta_x",
-                unit: "rad",
-                role: Role::Position,
-            },
-            Coordinate {
-                name: "theta_y",
-                unit: "rad",
-                role: Role::Position,
-            },
-            Coordinate {
-                name: "phi_x",
-                unit: "rad",
-                role: Role::UnactuatedShape,
-            },
-            Coordinate {
-                name: "phi_y",
-                unit: "rad",
-                role: Role::UnactuatedShape,
-            },
-        ]
-    }
-    fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet {
-            name: "body",
-            indices: &[0, 1],
-            actuated: false,
-        }]
-    }
     fn params(&self) -> &Params {
         &self.params
     }
@@ -152,11 +120,11 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     }
     /// `x_w = r_w (θx + φy)`, `y_w = r_w (θy − φx)` (Fig. 3).
     fn world_position(&self, qx: &SVector<f64, 2>, qs: &SVector<f64, 2>) -> SVector<f64, 2> {
-        SVector::<f64, 2>::new(qx[0] + qs[1], qx[1] - qs[0]) * self.params.body.r_w
+        SVector::<f64, 2>::new(qx[0] + qs[1], qx[1] - qs[0]) * self.params.r_w
     }
     /// `θ = x_w / r_w`.
     fn position_at_rest(&self, p: &SVector<f64, 2>) -> SVector<f64, 2> {
-        p / self.params.body.r_w
+        p / self.params.r_w
     }
 
     /// Closed-form Γ (Eq. 9), generated by sympy from this body description (`src/fast.rs`); a
@@ -174,11 +142,10 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
 /// `(η1, η2, η3)` of Eqs. 21–23: `η1 = I_w + (m_b + m_w) r_w²`, `η2 = m_b ℓ_b r_w`,
 /// `η3 = m_b g ℓ_b`.
 pub fn etas(p: &Params) -> (f64, f64, f64) {
-    let b = &p.body;
     (
-        b.i_w + (b.m_b + b.m_w) * b.r_w * b.r_w,
-        b.m_b * b.l_b * b.r_w,
-        b.m_b * p.g * b.l_b,
+        p.I_w + (p.m_b + p.m_w) * p.r_w * p.r_w,
+        p.m_b * p.l_b * p.r_w,
+        p.m_b * p.g * p.l_b,
     )
 }
 
@@ -207,6 +174,7 @@ mod tests {
     use nalgebra::Vector2;
     use proptest::prelude::*;
     use shapeplan_conformance::rel;
+    use shapeplan_core::ParameterSet;
 
     shapeplan_conformance::conformance_tests!(Ballbot::default());
 

@@ -76,9 +76,9 @@ pub(crate) fn gamma<S: Scalar>(
     qsdd: &SVector<S, 2>,
 ) -> Result<SVector<S, 2>, ModelError> {
     let k = |x: f64| lit::<S>(x);
-    let b = &p.body;
-    let (r_w, m_w, i_w, m_b, l_b) = (k(b.r_w), k(b.m_w), k(b.i_w), k(b.m_b), k(b.l_b));
-    let (ixx, iyy, izz, g) = (k(b.ixx_b), k(b.iyy_b), k(b.izz_b), k(p.g));
+    // Named as the generator's sympy symbols.
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
     let (sx, cx) = qs[0].sin_cos();
     let (sy, cy) = qs[1].sin_cos();
     let (dpx, dpy) = (qsd[0], qsd[1]);

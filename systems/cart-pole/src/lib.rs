@@ -21,107 +21,37 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_core::{
-    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
 };
 
-/// Cart-pole parameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Cart mass `m_c`, kg.
-    pub m_c: f64,
-    /// Pole mass `m_p`, kg.
-    pub m_p: f64,
-    /// Distance from the pivot to the pole's centre of mass `ℓ_p`, m.
-    pub l_p: f64,
-    /// Pole inertia about its centre of mass `I_p`, kg·m² (0: a point mass).
-    pub i_p: f64,
-    /// Gravity, m/s².
-    pub g: f64,
-}
-
-impl ParameterSet for Params {
-    const SYSTEM: &'static str = "cart-pole";
-    const SPECS: &'static [ParamSpec] = &[
-        ParamSpec {
-            name: "m_c",
-            unit: "kg",
-            doc: "cart mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "m_p",
-            unit: "kg",
-            doc: "pole mass",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "l_p",
-            unit: "m",
-            doc: "pivot to pole CoM",
-            constraint: Constraint::Positive,
-        },
-        ParamSpec {
-            name: "I_p",
-            unit: "kg m^2",
-            doc: "pole inertia about its CoM",
-            constraint: Constraint::NonNegative,
-        },
-        ParamSpec {
-            name: "g",
-            unit: "m/s^2",
-            doc: "gravity",
-            constraint: Constraint::Positive,
-        },
-    ];
-    const PRESETS: &'static [&'static str] = &["default"];
-    const DEFAULT_PRESET: &'static str = "default";
-
-    fn preset(name: &str) -> Result<Self, ModelError> {
-        match name {
-            "default" => Ok(Self {
-                m_c: 1.0,
-                m_p: 1.0,
-                l_p: 0.5,
-                i_p: 0.0,
-                g: paper::G,
-            }),
-            _ => Err(Self::unknown_preset(name)),
-        }
+shapeplan_core::parameters! {
+    /// Cart-pole parameters. The pole is the body that leans (its mass, CoM distance and
+    /// inertia are the "body" parameters that mismatch and Monte Carlo studies perturb).
+    pub struct Params for "cart-pole" {
+        m_c: "kg",     "cart mass",                  Positive,    Other;
+        m_p: "kg",     "pole mass",                  Positive,    BodyMass;
+        l_p: "m",      "pivot to pole CoM",          Positive,    BodyComHeight;
+        /// 0: a point mass.
+        I_p: "kg m^2", "pole inertia about its CoM", NonNegative, BodyInertia;
+        g:   "m/s^2",  "gravity",                    Positive,    Other;
     }
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "m_c" => &mut self.m_c,
-            "m_p" => &mut self.m_p,
-            "l_p" => &mut self.l_p,
-            "I_p" => &mut self.i_p,
-            "g" => &mut self.g,
-            _ => return None,
-        })
+    presets {
+        default "default" => DEFAULT,
     }
 }
 
-/// The planar cart-pole, `q = [x, φ]`.
-#[derive(Clone, Debug)]
-pub struct CartPole {
-    params: Params,
-}
+/// Preset `default`: `m_c = m_p = 1 kg`, `ℓ_p = 0.5 m`, `I_p = 0` (illustrative values).
+pub const DEFAULT: Params = Params {
+    m_c: 1.0,
+    m_p: 1.0,
+    l_p: 0.5,
+    I_p: 0.0,
+    g: shapeplan_core::G,
+};
 
-impl Default for CartPole {
-    /// Default parameters: `m_c = m_p = 1 kg`, `ℓ_p = 0.5 m`, `I_p = 0`.
-    fn default() -> Self {
-        Self {
-            params: Params::default_preset(),
-        }
-    }
-}
-
-impl CartPole {
-    /// A cart-pole with validated parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
-        params.validate()?;
-        Ok(Self { params })
-    }
+shapeplan_core::system_struct! {
+    /// The planar cart-pole, `q = [x, φ]`.
+    pub struct CartPole(Params);
 }
 
 impl Mechanism<2> for CartPole {
@@ -140,7 +70,7 @@ impl Mechanism<2> for CartPole {
         let r = rot_y(q[1]);
         visit(Body::Rigid {
             mass: p.m_p,
-            inertia: Matrix3::from_diagonal(&Vector3::new(p.i_p, p.i_p, 0.0)),
+            inertia: Matrix3::from_diagonal(&Vector3::new(p.I_p, p.I_p, 0.0)),
             position: cart + r * Vector3::new(S::zero(), S::zero(), lit(p.l_p)),
             rotation: r,
         });
@@ -149,31 +79,8 @@ impl Mechanism<2> for CartPole {
 
 impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
     type Params = Params;
+    const COORDINATES: [(&'static str, &'static str); 2] = [("x", "m"), ("phi", "rad")];
 
-    fn name(&self) -> &'static str {
-        "cart-pole"
-    }
-    fn coordinates(&self) -> [Coordinate; 2] {
-        [
-            Coordinate {
-                name: "x",
-                unit: "m",
-                role: Role::Position,
-            },
-            Coordinate {
-                name: "phi",
-                unit: "rad",
-                role: Role::UnactuatedShape,
-            },
-        ]
-    }
-    fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet {
-            name: "body",
-            indices: &[0],
-            actuated: false,
-        }]
-    }
     fn params(&self) -> &Params {
         &self.params
     }
@@ -196,7 +103,7 @@ impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
             return Err(singular(qs));
         }
         let num =
-            s * lit::<S>(p.m_p * p.g * p.l_p) - qsdd[0] * lit::<S>(p.m_p * p.l_p * p.l_p + p.i_p);
+            s * lit::<S>(p.m_p * p.g * p.l_p) - qsdd[0] * lit::<S>(p.m_p * p.l_p * p.l_p + p.I_p);
         Ok(SVector::<S, 1>::new(num / den))
     }
 }
@@ -206,10 +113,11 @@ mod tests {
     use super::*;
     use nalgebra::{Matrix2, Vector2};
     use proptest::prelude::*;
+    use shapeplan_core::ParameterSet;
 
     shapeplan_conformance::conformance_tests!(
         CartPole::new(Params {
-            i_p: 0.02,
+            I_p: 0.02,
             ..Params::default_preset()
         })
         .unwrap()
@@ -220,7 +128,7 @@ mod tests {
     proptest! {
         #[test]
         fn closed_form(phi in -1.0..1.0f64, x in -5.0..5.0f64, xd in -2.0..2.0f64, phid in -3.0..3.0f64, ip in 0.0..0.1f64) {
-            let sys = CartPole::new(Params { i_p: ip, ..Params::default_preset() }).unwrap();
+            let sys = CartPole::new(Params { I_p: ip, ..Params::default_preset() }).unwrap();
             let p = sys.params().clone();
             let q = Vector2::new(x, phi);
             let qd = Vector2::new(xd, phid);

@@ -13,71 +13,49 @@
 //! let sys = PlanarBallbot::new(Params::preset("ijrr2014").unwrap()).unwrap();
 //! let p = sys.params();
 //! // Eq. 22 (planar): K⁰_qs = η3 / (η1 + η2).
-//! let b = &p.body;
-//! let (eta1, eta2, eta3) = (b.i_w + (b.m_b + b.m_w) * b.r_w.powi(2), b.m_b * b.l_b * b.r_w, b.m_b * p.g * b.l_b);
+//! let (eta1, eta2, eta3) = (p.I_w + (p.m_b + p.m_w) * p.r_w.powi(2), p.m_b * p.l_b * p.r_w, p.m_b * p.g * p.l_b);
 //! assert!((sys.k0_qs().unwrap()[(0, 0)] - eta3 / (eta1 + eta2)).abs() < 1e-9);
 //! ```
 
 #![warn(missing_docs)]
 
 use nalgebra::{Matrix3, SVector, Vector3};
-use shapeplan_core::paper::specs::*;
 use shapeplan_core::{
-    Body, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
 };
 
-/// Planar ballbot parameters: the ball and body of a ballbot preset, of which the planar model
-/// uses all but the roll and yaw inertias, and gravity.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Ball and body (`ixx_b`, `izz_b` are not used by the planar model and cannot be set).
-    pub body: paper::BallbotBody,
-    /// Gravity, m/s².
-    pub g: f64,
-}
-
-impl ParameterSet for Params {
-    const SYSTEM: &'static str = "planar-ballbot";
-    const SPECS: &'static [ParamSpec] = &[R_W, M_W, I_W, M_B, L_B, IYY_B, G];
-    const PRESETS: &'static [&'static str] = paper::BALLBOT_PRESETS;
-    const DEFAULT_PRESET: &'static str = "ijrr2014";
-
-    fn preset(name: &str) -> Result<Self, ModelError> {
-        let body = paper::ballbot_body(name).ok_or_else(|| Self::unknown_preset(name))?;
-        Ok(Self { body, g: paper::G })
+shapeplan_core::parameters! {
+    /// Planar ballbot parameters: the ball and body of the 3D ballbot (rows and preset values
+    /// declared in `shapeplan_ballbot`), of which the planar model uses all but the roll and
+    /// yaw inertias (which are therefore not parameters), and gravity.
+    pub struct Params for "planar-ballbot" {
+        ..shapeplan_ballbot::Params { r_w, m_w, I_w, m_b, l_b, Iyy_b }
+        g: "m/s^2", "gravity", Positive, Other;
     }
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        match name {
-            "g" => Some(&mut self.g),
-            // Motion in the x–z plane: roll and yaw inertias play no part.
-            "Ixx_b" | "Izz_b" => None,
-            _ => self.body.slot(name),
-        }
+    presets {
+        "ijrr2013" => in_the_plane(shapeplan_ballbot::IJRR2013),
+        default "ijrr2014" => in_the_plane(shapeplan_ballbot::IJRR2014),
     }
 }
 
-/// The planar ballbot, `q = [θ, φ]`.
-#[derive(Clone, Debug)]
-pub struct PlanarBallbot {
-    params: Params,
-}
-
-impl Default for PlanarBallbot {
-    /// Preset `ijrr2014`.
-    fn default() -> Self {
-        Self {
-            params: Params::default_preset(),
-        }
+/// The planar model of a 3D ballbot preset (`shapeplan_ballbot::IJRR2013`, `IJRR2014`): its
+/// ball, body mass, CoM height and pitch inertia (motion in the x–z plane turns the body about
+/// y only).
+pub const fn in_the_plane(b: shapeplan_ballbot::Params) -> Params {
+    Params {
+        r_w: b.r_w,
+        m_w: b.m_w,
+        I_w: b.I_w,
+        m_b: b.m_b,
+        l_b: b.l_b,
+        Iyy_b: b.Iyy_b,
+        g: b.g,
     }
 }
 
-impl PlanarBallbot {
-    /// A planar ballbot with validated parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
-        params.validate()?;
-        Ok(Self { params })
-    }
+shapeplan_core::system_struct! {
+    /// The planar ballbot, `q = [θ, φ]`.
+    pub struct PlanarBallbot(Params);
 }
 
 impl Mechanism<2> for PlanarBallbot {
@@ -88,18 +66,18 @@ impl Mechanism<2> for PlanarBallbot {
     fn for_each_body<S: Scalar, F: FnMut(Body<S>)>(&self, q: &SVector<S, 2>, mut visit: F) {
         let p = &self.params;
         let (theta, phi) = (q[0], q[1]);
-        let center = Vector3::new((theta + phi) * lit::<S>(p.body.r_w), S::zero(), S::zero());
+        let center = Vector3::new((theta + phi) * lit::<S>(p.r_w), S::zero(), S::zero());
         visit(Body::RollingBall {
-            mass: p.body.m_w,
-            inertia: p.body.i_w,
-            radius: p.body.r_w,
+            mass: p.m_w,
+            inertia: p.I_w,
+            radius: p.r_w,
             center,
         });
         let r = rot_y(phi);
         visit(Body::Rigid {
-            mass: p.body.m_b,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, p.body.iyy_b, 0.0)),
-            position: center + r * Vector3::new(S::zero(), S::zero(), lit(p.body.l_b)),
+            mass: p.m_b,
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, p.Iyy_b, 0.0)),
+            position: center + r * Vector3::new(S::zero(), S::zero(), lit(p.l_b)),
             rotation: r,
         });
     }
@@ -107,31 +85,8 @@ impl Mechanism<2> for PlanarBallbot {
 
 impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     type Params = Params;
+    const COORDINATES: [(&'static str, &'static str); 2] = [("theta", "rad"), ("phi", "rad")];
 
-    fn name(&self) -> &'static str {
-        "planar-ballbot"
-    }
-    fn coordinates(&self) -> [Coordinate; 2] {
-        [
-            Coordinate {
-                name: "theta",
-                unit: "rad",
-                role: Role::Position,
-            },
-            Coordinate {
-                name: "phi",
-                unit: "rad",
-                role: Role::UnactuatedShape,
-            },
-        ]
-    }
-    fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet {
-            name: "body",
-            indices: &[0],
-            actuated: false,
-        }]
-    }
     fn params(&self) -> &Params {
         &self.params
     }
@@ -140,11 +95,11 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
     }
     /// `x_w = r_w (θ + φ)`.
     fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
-        (qx + qs) * self.params.body.r_w
+        (qx + qs) * self.params.r_w
     }
     /// `θ = x_w / r_w`.
     fn position_at_rest(&self, p: &SVector<f64, 1>) -> SVector<f64, 1> {
-        p / self.params.body.r_w
+        p / self.params.r_w
     }
 
     /// Closed form of Eq. 9 (a fast path; the conformance kit checks it against the derived Γ):
@@ -157,15 +112,15 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
         qsdd: &SVector<S, 1>,
     ) -> Result<SVector<S, 1>, ModelError> {
         let p = &self.params;
-        let alpha = p.body.i_w + (p.body.m_w + p.body.m_b) * p.body.r_w * p.body.r_w;
-        let beta = p.body.m_b * p.body.r_w * p.body.l_b;
-        let gamma = p.body.iyy_b + p.body.m_b * p.body.l_b * p.body.l_b;
+        let alpha = p.I_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
+        let beta = p.m_b * p.r_w * p.l_b;
+        let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
         let (s, c) = qs[0].sin_cos();
         let den = c * lit::<S>(beta) + lit::<S>(alpha);
         if den.re().abs() < 1e-12 * alpha {
             return Err(singular(qs));
         }
-        let num = s * (lit::<S>(p.body.m_b * p.g * p.body.l_b) + qsd[0] * qsd[0] * lit::<S>(beta))
+        let num = s * (lit::<S>(p.m_b * p.g * p.l_b) + qsd[0] * qsd[0] * lit::<S>(beta))
             - qsdd[0] * (c * lit::<S>(2.0 * beta) + lit::<S>(alpha + gamma));
         Ok(SVector::<S, 1>::new(num / den))
     }
@@ -177,6 +132,7 @@ mod tests {
     use nalgebra::{Matrix2, Vector2};
     use proptest::prelude::*;
     use shapeplan_conformance::rel;
+    use shapeplan_core::ParameterSet;
 
     shapeplan_conformance::conformance_tests!(PlanarBallbot::default());
 
@@ -187,9 +143,9 @@ mod tests {
         fn published_closed_form(phi in -0.8..0.8f64, theta in -20.0..20.0f64, td in -3.0..3.0f64, phid in -3.0..3.0f64, preset in prop::sample::select(vec!["ijrr2013", "ijrr2014"])) {
             let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
             let p = sys.params().clone();
-            let alpha = p.body.i_w + (p.body.m_w + p.body.m_b) * p.body.r_w * p.body.r_w;
-            let beta = p.body.m_b * p.body.r_w * p.body.l_b;
-            let gamma = p.body.iyy_b + p.body.m_b * p.body.l_b * p.body.l_b;
+            let alpha = p.I_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
+            let beta = p.m_b * p.r_w * p.l_b;
+            let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
             let (s, c) = phi.sin_cos();
             let q = Vector2::new(theta, phi);
             let qd = Vector2::new(td, phid);
@@ -197,7 +153,7 @@ mod tests {
             prop_assert!((sys.mass_matrix(&q) - m).abs().max() < 1e-12 * m.abs().max());
             let cq = Vector2::new(-beta * s * phid * phid, -beta * s * phid * phid);
             prop_assert!((sys.coriolis(&q, &qd) - cq).abs().max() < 1e-11);
-            let g = Vector2::new(0.0, -p.body.m_b * p.g * p.body.l_b * s);
+            let g = Vector2::new(0.0, -p.m_b * p.g * p.l_b * s);
             prop_assert!((sys.gravity_forces(&q) - g).abs().max() < 1e-11);
         }
     }
@@ -207,9 +163,9 @@ mod tests {
         for preset in ["ijrr2013", "ijrr2014"] {
             let sys = PlanarBallbot::new(Params::preset(preset).unwrap()).unwrap();
             let p = sys.params();
-            let eta1 = p.body.i_w + (p.body.m_b + p.body.m_w) * p.body.r_w * p.body.r_w;
-            let eta2 = p.body.m_b * p.body.l_b * p.body.r_w;
-            let eta3 = p.body.m_b * p.g * p.body.l_b;
+            let eta1 = p.I_w + (p.m_b + p.m_w) * p.r_w * p.r_w;
+            let eta2 = p.m_b * p.l_b * p.r_w;
+            let eta3 = p.m_b * p.g * p.l_b;
             // Eq. 22 in the plane: θ̈ = η3/(η1+η2) φ (positive lean, positive acceleration).
             assert!(rel(sys.k0_qs().unwrap()[(0, 0)], eta3 / (eta1 + eta2)) < 1e-9);
             for phi in [-0.4, 0.1, 0.3] {
@@ -224,8 +180,15 @@ mod tests {
     fn presets() {
         let p13 = Params::preset("ijrr2013").unwrap();
         let p14 = Params::preset("ijrr2014").unwrap();
-        assert_eq!((p13.body.m_b, p13.body.l_b), (70.3, 0.87));
-        assert_eq!((p14.body.m_b, p14.body.l_b), (51.66, 0.69));
+        assert_eq!((p13.m_b, p13.l_b), (70.3, 0.87));
+        assert_eq!((p14.m_b, p14.l_b), (51.66, 0.69));
+        // The 3D ballbot's values, but for the roll and yaw inertias the plane does not see.
+        assert_eq!(p13.Iyy_b, shapeplan_ballbot::IJRR2013.Iyy_b);
+        let mut p = p14.clone();
+        assert!(matches!(
+            p.set("Ixx_b", 1.0),
+            Err(ModelError::UnknownParameter { .. })
+        ));
         assert_eq!(PlanarBallbot::default().params(), &p14);
         assert!(matches!(
             Params::preset("x"),

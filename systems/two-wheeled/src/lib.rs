@@ -24,8 +24,8 @@
 //!
 //! let sys = TwoWheeled::default(); // preset `nxtway-gs`
 //! let p = sys.params();
-//! let den = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w.powi(2) + p.m_b * p.r_w * p.l_b
-//!     + 2.0 * p.n_g * p.j_m;
+//! let den = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w.powi(2) + p.m_b * p.r_w * p.l_b
+//!     + 2.0 * p.n_g * p.J_m;
 //! let k0 = sys.k0_qs().unwrap()[(0, 0)];
 //! assert!((k0 - p.m_b * p.g * p.l_b / den).abs() < 1e-9 * k0);
 //! // Leaning forward accelerates the wheels forward; the axle accelerates at r_w θ̈.
@@ -37,32 +37,26 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_core::{
-    Body, Constraint, Coordinate, Mechanism, ModelError, ParamSpec, ParameterSet, Role, Scalar,
-    ShapeAcceleratedSystem, ShapeSet, lit, paper, rot_y, singular,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
 };
 
-/// Two-wheeled robot parameters (SI units). Per-wheel and per-motor values, as data sheets
-/// give them; the robot has two of each.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Wheel radius `r_w`, m.
-    pub r_w: f64,
-    /// Mass of each wheel `m_w`, kg.
-    pub m_w: f64,
-    /// Moment of inertia of each wheel about its axle `I_w`, kg·m².
-    pub i_w: f64,
-    /// Body mass `m_b` (everything but the wheels, motors included), kg.
-    pub m_b: f64,
-    /// Height of the body's centre of mass above the axle `ℓ_b`, m.
-    pub l_b: f64,
-    /// Body pitch inertia about its centre of mass `I^b_yy`, kg·m².
-    pub iyy_b: f64,
-    /// Rotor inertia of each motor `J_m`, kg·m².
-    pub j_m: f64,
-    /// Gear ratio `n_g`: rotor turns per wheel turn relative to the body.
-    pub n_g: f64,
-    /// Gravity, m/s².
-    pub g: f64,
+shapeplan_core::parameters! {
+    /// Two-wheeled robot parameters (SI units). Per-wheel and per-motor values, as data sheets
+    /// give them; the robot has two of each.
+    pub struct Params for "two-wheeled" {
+        r_w:   "m",      "wheel radius",                            Positive,    Other;
+        m_w:   "kg",     "mass of each wheel",                      Positive,    Other;
+        I_w:   "kg m^2", "axle inertia of each wheel",              NonNegative, Other;
+        m_b:   "kg",     "body mass (motors included)",             Positive,    BodyMass;
+        l_b:   "m",      "body CoM height above the axle",          Positive,    BodyComHeight;
+        Iyy_b: "kg m^2", "body pitch inertia about its CoM",        NonNegative, BodyInertia;
+        J_m:   "kg m^2", "rotor inertia of each motor",             NonNegative, Other;
+        n_g:   "1",      "gear ratio (rotor turns per wheel turn)", Positive,    Other;
+        g:     "m/s^2",  "gravity",                                 Positive,    Other;
+    }
+    presets {
+        default "nxtway-gs" => NXTWAY_GS,
+    }
 }
 
 /// Preset `nxtway-gs`: the LEGO Mindstorms NXT robot of Y. Yamamoto, *NXTway-GS Model-Based
@@ -75,91 +69,18 @@ pub struct Params {
 pub const NXTWAY_GS: Params = Params {
     r_w: 0.04,
     m_w: 0.03,
-    i_w: 2.4e-5,
+    I_w: 2.4e-5,
     m_b: 0.6,
     l_b: 0.072,
-    iyy_b: 1.0368e-3,
-    j_m: 1e-5,
+    Iyy_b: 1.0368e-3,
+    J_m: 1e-5,
     n_g: 1.0,
-    g: paper::G,
+    g: shapeplan_core::G,
 };
 
-// A row of `SPECS`.
-const fn spec(
-    name: &'static str,
-    unit: &'static str,
-    doc: &'static str,
-    c: Constraint,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        unit,
-        doc,
-        constraint: c,
-    }
-}
-
-impl ParameterSet for Params {
-    const SYSTEM: &'static str = "two-wheeled";
-    // One row per parameter, kept as a table.
-    #[rustfmt::skip]
-    const SPECS: &'static [ParamSpec] = &[
-        spec("r_w", "m", "wheel radius", Constraint::Positive),
-        spec("m_w", "kg", "mass of each wheel", Constraint::Positive),
-        spec("I_w", "kg m^2", "axle inertia of each wheel", Constraint::NonNegative),
-        spec("m_b", "kg", "body mass (motors included)", Constraint::Positive),
-        spec("l_b", "m", "body CoM height above the axle", Constraint::Positive),
-        spec("Iyy_b", "kg m^2", "body pitch inertia about its CoM", Constraint::NonNegative),
-        spec("J_m", "kg m^2", "rotor inertia of each motor", Constraint::NonNegative),
-        spec("n_g", "1", "gear ratio (rotor turns per wheel turn)", Constraint::Positive),
-        spec("g", "m/s^2", "gravity", Constraint::Positive),
-    ];
-    const PRESETS: &'static [&'static str] = &["nxtway-gs"];
-    const DEFAULT_PRESET: &'static str = "nxtway-gs";
-
-    fn preset(name: &str) -> Result<Self, ModelError> {
-        match name {
-            "nxtway-gs" => Ok(NXTWAY_GS),
-            _ => Err(Self::unknown_preset(name)),
-        }
-    }
-    fn slot(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "r_w" => &mut self.r_w,
-            "m_w" => &mut self.m_w,
-            "I_w" => &mut self.i_w,
-            "m_b" => &mut self.m_b,
-            "l_b" => &mut self.l_b,
-            "Iyy_b" => &mut self.iyy_b,
-            "J_m" => &mut self.j_m,
-            "n_g" => &mut self.n_g,
-            "g" => &mut self.g,
-            _ => return None,
-        })
-    }
-}
-
-/// The planar two-wheeled balancing robot, `q = [θ, φ]`.
-#[derive(Clone, Debug)]
-pub struct TwoWheeled {
-    params: Params,
-}
-
-impl Default for TwoWheeled {
-    /// Preset `nxtway-gs`.
-    fn default() -> Self {
-        Self {
-            params: Params::default_preset(),
-        }
-    }
-}
-
-impl TwoWheeled {
-    /// A two-wheeled robot with validated parameters.
-    pub fn new(params: Params) -> Result<Self, ModelError> {
-        params.validate()?;
-        Ok(Self { params })
-    }
+shapeplan_core::system_struct! {
+    /// The planar two-wheeled balancing robot, `q = [θ, φ]`.
+    pub struct TwoWheeled(Params);
 }
 
 impl Mechanism<2> for TwoWheeled {
@@ -181,14 +102,14 @@ impl Mechanism<2> for TwoWheeled {
         for _side in 0..2 {
             visit(Body::Rigid {
                 mass: p.m_w,
-                inertia: about_y(p.i_w),
+                inertia: about_y(p.I_w),
                 position: axle,
                 rotation: rot_y(wheel),
             });
             // The rotor sits in the body (its mass is in m_b) and turns n_g θ relative to it.
             visit(Body::Rigid {
                 mass: 0.0,
-                inertia: about_y(p.j_m),
+                inertia: about_y(p.J_m),
                 position: axle,
                 rotation: rot_y(phi + theta * lit::<S>(p.n_g)),
             });
@@ -196,7 +117,7 @@ impl Mechanism<2> for TwoWheeled {
         let r = rot_y(phi);
         visit(Body::Rigid {
             mass: p.m_b,
-            inertia: about_y(p.iyy_b),
+            inertia: about_y(p.Iyy_b),
             position: axle + r * Vector3::new(S::zero(), S::zero(), lit(p.l_b)),
             rotation: r,
         });
@@ -205,31 +126,8 @@ impl Mechanism<2> for TwoWheeled {
 
 impl ShapeAcceleratedSystem<1, 1, 2> for TwoWheeled {
     type Params = Params;
+    const COORDINATES: [(&'static str, &'static str); 2] = [("theta", "rad"), ("phi", "rad")];
 
-    fn name(&self) -> &'static str {
-        "two-wheeled"
-    }
-    fn coordinates(&self) -> [Coordinate; 2] {
-        [
-            Coordinate {
-                name: "theta",
-                unit: "rad",
-                role: Role::Position,
-            },
-            Coordinate {
-                name: "phi",
-                unit: "rad",
-                role: Role::UnactuatedShape,
-            },
-        ]
-    }
-    fn shape_sets(&self) -> &'static [ShapeSet] {
-        &[ShapeSet {
-            name: "body",
-            indices: &[0],
-            actuated: false,
-        }]
-    }
     fn params(&self) -> &Params {
         &self.params
     }
@@ -260,10 +158,10 @@ impl ShapeAcceleratedSystem<1, 1, 2> for TwoWheeled {
         qsdd: &SVector<S, 1>,
     ) -> Result<SVector<S, 1>, ModelError> {
         let p = &self.params;
-        let alpha = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
+        let alpha = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
         let beta = p.m_b * p.r_w * p.l_b;
-        let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
-        let rho = 2.0 * p.j_m;
+        let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
+        let rho = 2.0 * p.J_m;
         let (s, c) = qs[0].sin_cos();
         // Zero only with the body below the horizontal (cos φ = −(α + ρ n_g)/β).
         let den = c * lit::<S>(beta) + lit::<S>(alpha + rho * p.n_g);
@@ -282,7 +180,7 @@ mod tests {
     use nalgebra::{Matrix2, Vector2};
     use proptest::prelude::*;
     use shapeplan_conformance::rel;
-    use shapeplan_core::derived_gamma;
+    use shapeplan_core::{ParameterSet, derived_gamma};
 
     shapeplan_conformance::conformance_tests!(TwoWheeled::default());
 
@@ -290,9 +188,9 @@ mod tests {
     /// of the closed forms hides behind a small number.
     fn geared() -> Params {
         Params {
-            j_m: 2e-3,
+            J_m: 2e-3,
             n_g: 5.0,
-            i_w: 0.01,
+            I_w: 0.01,
             ..NXTWAY_GS
         }
     }
@@ -316,11 +214,11 @@ mod tests {
             .prop_map(|(r_w, m_w, i_w, m_b, l_b, iyy_b, j_m, n_g)| Params {
                 r_w,
                 m_w,
-                i_w,
+                I_w: i_w,
                 m_b,
                 l_b,
-                iyy_b,
-                j_m,
+                Iyy_b: iyy_b,
+                J_m: j_m,
                 n_g,
                 g: 9.81,
             })
@@ -332,9 +230,9 @@ mod tests {
         #[test]
         fn k0_closed_form(p in strategy()) {
             let sys = TwoWheeled::new(p.clone()).unwrap();
-            let alpha = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
+            let alpha = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
             let beta = p.m_b * p.r_w * p.l_b;
-            let want = p.m_b * p.g * p.l_b / (alpha + beta + 2.0 * p.j_m * p.n_g);
+            let want = p.m_b * p.g * p.l_b / (alpha + beta + 2.0 * p.J_m * p.n_g);
             let k0 = sys.k0_qs().unwrap()[(0, 0)];
             prop_assert!(rel(k0, want) < 1e-12, "K⁰ {} vs closed form {}", k0, want);
             // The same slope from the Γ the engine derives (not the fast path), by differences.
@@ -354,10 +252,10 @@ mod tests {
         fn equations_of_motion_closed_form(p in strategy(), theta in -20.0..20.0f64, phi in -0.8..0.8f64,
                                            td in -3.0..3.0f64, phid in -3.0..3.0f64) {
             let sys = TwoWheeled::new(p.clone()).unwrap();
-            let alpha = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
+            let alpha = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
             let beta = p.m_b * p.r_w * p.l_b;
-            let gamma = p.iyy_b + p.m_b * p.l_b * p.l_b;
-            let (rho, n) = (2.0 * p.j_m, p.n_g);
+            let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
+            let (rho, n) = (2.0 * p.J_m, p.n_g);
             let (s, c) = phi.sin_cos();
             let q = Vector2::new(theta, phi);
             let qd = Vector2::new(td, phid);
@@ -382,7 +280,7 @@ mod tests {
     #[test]
     fn yamamoto_model_without_rotors() {
         let p = Params {
-            j_m: 0.0,
+            J_m: 0.0,
             ..NXTWAY_GS
         };
         let sys = TwoWheeled::new(p.clone()).unwrap();
@@ -391,10 +289,10 @@ mod tests {
         for psi in [-0.3, 0.0, 0.2, 0.6] {
             let q = Vector2::new(1.7, psi);
             let e = Matrix2::new(
-                (2.0 * m + p.m_b) * r * r + 2.0 * p.i_w,
+                (2.0 * m + p.m_b) * r * r + 2.0 * p.I_w,
                 p.m_b * l * r * f64::cos(psi),
                 p.m_b * l * r * f64::cos(psi),
-                p.m_b * l * l + p.iyy_b,
+                p.m_b * l * l + p.Iyy_b,
             );
             let ours = t.transpose() * sys.mass_matrix(&q) * t;
             assert!((ours - e).abs().max() < 1e-15, "ψ = {psi}: {ours} vs {e}");
@@ -411,9 +309,9 @@ mod tests {
         assert_eq!(TwoWheeled::default().params(), &p);
         assert_eq!((p.r_w, p.m_b, p.l_b, p.n_g), (0.04, 0.6, 0.072, 1.0));
         // The values Yamamoto derives from the geometry.
-        assert!(rel(p.i_w, p.m_w * p.r_w * p.r_w / 2.0) < 1e-12);
+        assert!(rel(p.I_w, p.m_w * p.r_w * p.r_w / 2.0) < 1e-12);
         assert!(rel(p.l_b, 0.144 / 2.0) < 1e-12);
-        assert!(rel(p.iyy_b, p.m_b * p.l_b * p.l_b / 3.0) < 1e-12);
+        assert!(rel(p.Iyy_b, p.m_b * p.l_b * p.l_b / 3.0) < 1e-12);
         assert!(matches!(
             Params::preset("segway"),
             Err(ModelError::UnknownPreset { .. })
@@ -442,9 +340,9 @@ mod tests {
     fn gamma_singular_with_the_body_below_the_axle() {
         // β = m_b r_w ℓ_b exceeds α + ρ n_g for the preset, so den vanishes at some φ > π/2.
         let p = NXTWAY_GS;
-        let alpha = 2.0 * p.i_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
+        let alpha = 2.0 * p.I_w + (2.0 * p.m_w + p.m_b) * p.r_w * p.r_w;
         let beta = p.m_b * p.r_w * p.l_b;
-        let phi = f64::acos(-(alpha + 2.0 * p.j_m * p.n_g) / beta);
+        let phi = f64::acos(-(alpha + 2.0 * p.J_m * p.n_g) / beta);
         let sys = TwoWheeled::default();
         let z = SVector::<f64, 1>::zeros();
         assert!(matches!(
