@@ -4,30 +4,13 @@
 use crate::SimError;
 use crate::closed_loop::Settings;
 use crate::plant::{PlantOptions, finite};
-use shapeplan_core::{ParameterSet, ShapeAcceleratedSystem};
-
-// TEMPORARY until ParamKind lands in the core (i11-systems): the kinds by name.
-#[derive(Clone, Copy)]
-enum ParamKind {
-    BodyMass,
-    BodyComHeight,
-    BodyInertia,
-    Other,
-}
-fn kind_of(name: &str) -> ParamKind {
-    match name {
-        "m_b" | "m_p" => ParamKind::BodyMass,
-        "l_b" | "l_p" => ParamKind::BodyComHeight,
-        "Ixx_b" | "Iyy_b" | "Izz_b" | "I_p" => ParamKind::BodyInertia,
-        _ => ParamKind::Other,
-    }
-}
+use shapeplan_core::{ParamKind, ParameterSet, ShapeAcceleratedSystem};
 
 /// Relative parameter mismatch of the plant against the controller's (and planner's) model:
-/// every parameter the system marks as its lean body's mass (`ParamKind::BodyMass`) is
+/// every parameter the system marks as its lean body's mass ([`ParamKind::BodyMass`]) is
 /// `(1 + mass)` times the model's, every body centre-of-mass height
-/// (`ParamKind::BodyComHeight`) `(1 + com_height)` times, every body inertia
-/// (`ParamKind::BodyInertia`) `(1 + inertia)` times. On the ballbots these are `m_b`, `ℓ_b`
+/// ([`ParamKind::BodyComHeight`]) `(1 + com_height)` times, every body inertia
+/// ([`ParamKind::BodyInertia`]) `(1 + inertia)` times. On the ballbots these are `m_b`, `ℓ_b`
 /// and the body's `I^b`; on the cart-pole the pole's `m_p`, `ℓ_p`, `I_p`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Mismatch {
@@ -70,7 +53,7 @@ impl Mismatch {
         self.validate()?;
         let mut p = model.params().clone();
         for spec in <Sys::Params as ParameterSet>::SPECS {
-            let rel = match kind_of(spec.name) {
+            let rel = match spec.kind {
                 ParamKind::BodyMass => self.mass,
                 ParamKind::BodyComHeight => self.com_height,
                 ParamKind::BodyInertia => self.inertia,
