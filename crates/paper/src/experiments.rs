@@ -4,12 +4,12 @@
 
 use crate::PaperError;
 use nalgebra::Vector2;
-use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
-use shapeplan_planner::{Plan, Request, ShapeConstraint};
-use shapeplan_problem::run::{feasible, simulate_plan, simulate_reference};
-use shapeplan_problem::{PlanSummary, Simulated, SystemChoice, SystemVisitor, info_of, registry};
+use shapeplan_core::Contributions;
+use shapeplan_planner::{Request, ShapeConstraint};
+use shapeplan_problem::run::{simulate_phases, simulate_plan};
+use shapeplan_problem::{Simulated, SystemChoice, registry};
 use shapeplan_report::simulation::Reference;
-use shapeplan_sim::{PlanReference, Setup};
+use shapeplan_sim::Setup;
 use shapeplan_trajectory::{Segment, Trajectory};
 
 /// A Section V experiment.
@@ -281,70 +281,16 @@ impl Experiment {
         let (desired, request) = problem(self)?;
         let system = self.system();
         Ok(if self == Experiment::ArmsLateral {
-            system.visit(Lateral {
-                preset: system.preset_name().to_string(),
-                desired: &desired,
-                request: &request,
-                setup,
-            })??
+            // The acceleration phase planned on the right arm, the deceleration phase on the
+            // left arm (Sec. V-B), simulated as one reference; the compensation is shared by
+            // both arms (the experiment's request).
+            let [first, second] = lateral_phases()?;
+            let arm = |a: &str| Request::default().with_contributions(contributions(&[(a, 1.0)]));
+            let phases = [(first, arm("right-arm")), (second, arm("left-arm"))];
+            simulate_phases(&system, &desired, &phases, &request, setup)?
         } else {
             simulate_plan(&system, &desired, &request, setup)?
         })
     }
 }
 
-/// `arms-lateral`: the acceleration phase planned on the right arm, the deceleration phase on
-/// the left arm (Sec. V-B), simulated as one reference. The compensation is shared by both arms.
-struct Lateral<'a> {
-    preset: String,
-    desired: &'a Trajectory,
-    request: &'a Request,
-    setup: &'a Setup,
-}
-
-impl SystemVisitor for Lateral<'_> {
-    type Output = Result<Simulated, PaperError>;
-    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, model: &S) -> Self::Output
-    where
-        S: ShapeAcceleratedSystem<NX, NS, N>,
-    {
-        let [first, second] = lateral_phases()?;
-        let phase = |seg: Segment, arm: &str| -> Result<Plan, PaperError> {
-            let r = Request::default().with_contributions(contributions(&[(arm, 1.0)]));
-            let p = shapeplan_planner::plan(model, &Trajectory::sequence(vec![seg])?, &r)?;
-            Ok(feasible(p)?)
-        };
-        let v_join = second.eval(0.0).d[1];
-        let p1 = phase(first, "right-arm")?;
-        let p2 = phase(second, "left-arm")?;
-        let v_join = SVectorOf::<NX>::from_fn(|i, _| v_join[i]);
-        let v0 = model.position_at_rest(&v_join);
-        let reference = PlanReference::<NX, NS, N>::from_plan(&p1)?
-            .then(PlanReference::from_plan_moving(&p2, &v0)?)?;
-        let n1 = p1.t.len() as f64;
-        let n2 = p2.t.len() as f64;
-        let summary = PlanSummary {
-            duration: self.desired.duration(),
-            rmse: ((p1.rmse_world.powi(2) * n1 + p2.rmse_world.powi(2) * n2) / (n1 + n2)).sqrt(),
-            status: format!("{} + {}", p1.status.as_str(), p2.status.as_str()),
-            peak_deg: p1
-                .peak_shape
-                .iter()
-                .zip(&p2.peak_shape)
-                .map(|(a, b)| a.max(*b).to_degrees())
-                .collect(),
-        };
-        let info = info_of(model, self.preset);
-        Ok(simulate_reference(
-            info,
-            model,
-            self.desired,
-            &reference,
-            summary,
-            self.request,
-            self.setup,
-        )?)
-    }
-}
-
-type SVectorOf<const K: usize> = nalgebra::SVector<f64, K>;

@@ -11,7 +11,7 @@ use shapeplan_collocation::{InitialGuess, Solution};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
 use shapeplan_sim::PlanReference;
-use shapeplan_trajectory::Trajectory;
+use shapeplan_trajectory::{Segment, Trajectory};
 
 /// A plan of a problem, with what front ends print next to it.
 #[derive(Clone, Debug)]
@@ -245,4 +245,99 @@ where
     settings.control.contributions = request.contributions().clone();
     let run = shapeplan_sim::simulate(&plant, model, reference, &setup.plant, &settings)?;
     Ok(Simulated::from_run(system, desired, plan, &run))
+}
+
+/// A motion planned in phases, each segment with its own request (e.g. one arm per phase,
+/// Sec. V-B), simulated as one reference: each phase's plan starts where the previous ended,
+/// moving (`q̇_x` from the segment's start velocity). `desired` is the whole motion (for the
+/// log); the controllers share the compensation by `request`'s contribution ratios. The
+/// summary's RMSE weighs each phase by its samples; its status joins the phases' with ` + `.
+pub fn simulate_phases(
+    choice: &SystemChoice,
+    desired: &Trajectory,
+    phases: &[(Segment, Request)],
+    request: &Request,
+    setup: &shapeplan_sim::Setup,
+) -> Result<Simulated, ProblemError> {
+    struct On<'a> {
+        preset: String,
+        desired: &'a Trajectory,
+        phases: &'a [(Segment, Request)],
+        request: &'a Request,
+        setup: &'a shapeplan_sim::Setup,
+    }
+    impl SystemVisitor for On<'_> {
+        type Output = Result<Simulated, ProblemError>;
+        fn visit<S, const NX: usize, const NS: usize, const N: usize>(
+            self,
+            model: &S,
+        ) -> Self::Output
+        where
+            S: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            self.setup.mismatch.validate()?;
+            let mut reference: Option<PlanReference<NX, NS, N>> = None;
+            let mut plans = Vec::with_capacity(self.phases.len());
+            for (seg, r) in self.phases {
+                let v = seg.eval(0.0).d[1];
+                let plan = feasible(shapeplan_planner::plan(
+                    model,
+                    &Trajectory::sequence(vec![seg.clone()])
+                        .map_err(|e| crate::SpecError::new("phases", e))?,
+                    r,
+                )?)?;
+                reference = Some(match reference {
+                    None => PlanReference::from_plan(&plan)?,
+                    Some(prev) => {
+                        let v0 = model.position_at_rest(&nalgebra::SVector::from_fn(|i, _| v[i]));
+                        prev.then(PlanReference::from_plan_moving(&plan, &v0)?)?
+                    }
+                });
+                plans.push(plan);
+            }
+            let Some(reference) = reference else {
+                return Err(crate::SpecError::new("phases", "give at least one phase").into());
+            };
+            let samples = plans.iter().map(|p| p.t.len() as f64);
+            let total: f64 = samples.clone().sum();
+            let square: f64 = plans
+                .iter()
+                .zip(samples)
+                .map(|(p, n)| p.rmse_world.powi(2) * n)
+                .sum();
+            let mut peak = plans[0].peak_shape.clone();
+            for p in &plans[1..] {
+                for (a, b) in peak.iter_mut().zip(&p.peak_shape) {
+                    *a = a.max(*b);
+                }
+            }
+            let summary = PlanSummary {
+                duration: self.desired.duration(),
+                rmse: (square / total).sqrt(),
+                status: plans
+                    .iter()
+                    .map(|p| p.status.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" + "),
+                peak_deg: peak.iter().map(|x| x.to_degrees()).collect(),
+            };
+            let info = info_of(model, self.preset);
+            simulate_reference(
+                info,
+                model,
+                self.desired,
+                &reference,
+                summary,
+                self.request,
+                self.setup,
+            )
+        }
+    }
+    choice.visit(On {
+        preset: choice.preset_name().to_string(),
+        desired,
+        phases,
+        request,
+        setup,
+    })?
 }
