@@ -1,6 +1,6 @@
 //! Where a Table II solve spends its time (QP solves against the rest), per system.
 //!
-//! Run: `cargo run --release -p shapeplan-collocation --example phases`.
+//! Run: `cargo run --release -p shapeplan-collocation --features measure --example phases`.
 
 use nalgebra::Vector2;
 use shapeplan_collocation::{InitialGuess, Settings, collocate};

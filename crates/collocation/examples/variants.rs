@@ -1,7 +1,7 @@
 //! Table II's problem on every system with each transcription, step acceptance, regulariser
 //! and start: the measurements behind the defaults in docs/collocation.md.
 //!
-//! Run: `cargo run --release -p shapeplan-collocation --example variants`.
+//! Run: `cargo run --release -p shapeplan-collocation --features measure --example variants`.
 
 #[path = "../../problem/src/seed.rs"]
 mod seed;
