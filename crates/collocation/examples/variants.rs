@@ -1,9 +1,9 @@
 //! Table II's problem on every system with each transcription, step acceptance, regulariser
 //! and start: the measurements behind the defaults in docs/collocation.md.
 //!
-//! Run: `cargo run --release -p shapeplan-collocation --example variants`.
+//! Run: `cargo run --release -p shapeplan-collocation --features measure --example variants`.
 
-#[path = "../../../src/seed.rs"]
+#[path = "../../problem/src/seed.rs"]
 mod seed;
 
 use nalgebra::Vector2;

@@ -70,7 +70,6 @@
 pub mod body;
 pub mod contributions;
 pub mod coordinates;
-pub mod dynsys;
 pub mod engine;
 pub mod error;
 pub mod params;
@@ -83,9 +82,8 @@ pub const G: f64 = 9.81;
 pub use body::Body;
 pub use contributions::Contributions;
 pub use coordinates::{Coordinate, Role, ShapeSet, body_set, with_roles};
-pub use dynsys::{Dims, DynSystem, Erased, build_params};
 pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
-pub use params::{Constraint, ParamKind, ParamSpec, ParameterSet};
+pub use params::{Constraint, ParamKind, ParamSpec, ParameterSet, build_params};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
 pub use system::{ShapeAcceleratedSystem, UnactuatedRows, derived_gamma, join, lift, singular};
