@@ -565,6 +565,89 @@ where
     Ok(())
 }
 
+/// The visual geometry ([`ShapeAcceleratedSystem::appearance`]) draws the system: every body
+/// with mass has a shape, every shape names a body that exists and has finite sizes > 0, the
+/// floor is finite, the ground reference (the shapes on bodies at the first body's position)
+/// stands on it at `q = 0`, and the
+/// lean body's shape reaches above its centre of mass (a viewer draws the body's top).
+pub fn check_appearance<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    use shapeplan_core::visual::{bodies_at, rotation_of};
+    let look = sys.appearance();
+    let rest = bodies_at(sys, &SVector::<f64, N>::zeros());
+    if !look.floor_z.is_finite() {
+        return Err(format!(
+            "appearance: floor_z = {} is not finite",
+            look.floor_z
+        ));
+    }
+    for (k, v) in look.visuals.iter().enumerate() {
+        if v.body >= rest.len() {
+            return Err(format!(
+                "appearance: visual {k} is on body {}, but the mechanism visits {} bodies",
+                v.body,
+                rest.len()
+            ));
+        }
+        if let Some(x) = v
+            .shape
+            .sizes()
+            .iter()
+            .find(|x| !(x.is_finite() && **x > 0.0))
+        {
+            return Err(format!(
+                "appearance: visual {k} ({:?}) has a size {x}",
+                v.shape
+            ));
+        }
+    }
+    for (i, b) in rest.iter().enumerate() {
+        if b.mass() > 0.0 && !look.visuals.iter().any(|v| v.body == i) {
+            return Err(format!(
+                "appearance: body {i} has mass {} but no shape",
+                b.mass()
+            ));
+        }
+    }
+    let on = |i: usize| look.visuals.iter().filter(move |v| v.body == i);
+    // The bodies at the ground reference (a cart and its wheels, a ball) stand on the floor.
+    let reference = *rest[0].position();
+    let lowest = look
+        .visuals
+        .iter()
+        .filter(|v| (rest[v.body].position() - reference).norm() < 1e-9)
+        .map(|v| {
+            let b = &rest[v.body];
+            v.shape.lowest(b.position(), &rotation_of(b))
+        })
+        .fold(f64::INFINITY, f64::min);
+    if (lowest - look.floor_z).abs() > 1e-6 {
+        return Err(format!(
+            "appearance: the ground reference's lowest point is at z = {lowest}, the floor at {}",
+            look.floor_z
+        ));
+    }
+    let k = sys.lean_body();
+    let body = rest
+        .get(k)
+        .ok_or_else(|| format!("lean_body = {k} does not exist"))?;
+    let top = on(k)
+        .flat_map(|v| v.shape.world_points(body.position(), &rotation_of(body)))
+        .map(|p| p.z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if top <= body.position().z {
+        return Err(format!(
+            "appearance: the lean body's shapes reach z = {top}, not above its centre of mass at {}",
+            body.position().z
+        ));
+    }
+    Ok(())
+}
+
 /// The Eq. 6 blocks agree with `M`, `C q̇`, `G` and with Γ.
 pub fn check_unactuated_rows<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
@@ -795,6 +878,7 @@ where
         ("world_position", check_world_position(sys, s)),
         ("structure", check_structure(sys)),
         ("lean_body", check_lean_body(sys)),
+        ("appearance", check_appearance(sys)),
         ("k0_qs", check_k0_qs(sys)),
         ("theorem2", check_theorem2(sys, s)),
         ("energy", check_energy(sys, s)),
@@ -872,6 +956,10 @@ macro_rules! conformance_tests {
             #[test]
             fn lean_body_is_the_massive_leaning_body() {
                 $crate::assert_ok("lean_body", $crate::check_lean_body(&$make));
+            }
+            #[test]
+            fn appearance_draws_every_body_on_the_floor() {
+                $crate::assert_ok("appearance", $crate::check_appearance(&$make));
             }
             #[test]
             fn k0_qs_matches_finite_differences() {

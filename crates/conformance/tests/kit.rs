@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_conformance::{
-    Settings, check_all, check_lean_body, check_structure, check_world_position,
+    Settings, check_all, check_appearance, check_lean_body, check_structure, check_world_position,
 };
 use shapeplan_core::{
     Body, Coordinate, Mechanism, ModelError, Role, Scalar, ShapeAcceleratedSystem, ShapeSet,
@@ -30,6 +30,9 @@ struct Toy {
     at_rest_gain: f64,
     actuated_body: bool,
     wrong_role: bool,
+    /// Which shapes `appearance` drops (by body index), and a size to put on the pole's.
+    hide: Option<usize>,
+    pole_radius: Option<f64>,
 }
 
 impl Default for Toy {
@@ -41,6 +44,8 @@ impl Default for Toy {
             at_rest_gain: 1.0,
             actuated_body: false,
             wrong_role: false,
+            hide: None,
+            pole_radius: None,
         }
     }
 }
@@ -114,6 +119,18 @@ impl ShapeAcceleratedSystem<1, 1, 2> for Toy {
     fn lean_body(&self) -> usize {
         self.lean
     }
+    fn appearance(&self) -> shapeplan_core::Appearance {
+        let mut look = shapeplan_core::derive_appearance(self);
+        look.visuals.retain(|v| Some(v.body) != self.hide);
+        for v in &mut look.visuals {
+            if let (shapeplan_core::Shape::Link { radius, .. }, Some(r)) =
+                (&mut v.shape, self.pole_radius)
+            {
+                *radius = r;
+            }
+        }
+        look
+    }
     fn world_position(&self, qx: &SVector<f64, 1>, qs: &SVector<f64, 1>) -> SVector<f64, 1> {
         qx + qs.map(f64::sin) * self.sway
     }
@@ -183,4 +200,20 @@ fn world_maps_must_be_linear_and_inverse() {
         ..Toy::default()
     };
     fails(check_world_position(&gain, &s), "does not invert");
+}
+
+#[test]
+fn appearance_must_draw_every_massive_body_with_real_sizes() {
+    let with = |hide, pole_radius| Toy {
+        hide,
+        pole_radius,
+        ..Toy::default()
+    };
+    fails(check_appearance(&with(Some(2), None)), "body 2 has mass");
+    fails(check_appearance(&with(Some(0), None)), "body 0 has mass");
+    fails(
+        check_appearance(&with(None, Some(f64::NAN))),
+        "has a size NaN",
+    );
+    fails(check_appearance(&with(None, Some(-0.1))), "has a size -0.1");
 }

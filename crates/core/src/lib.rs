@@ -75,6 +75,7 @@ pub mod error;
 pub mod params;
 pub mod scalar;
 pub mod system;
+pub mod visual;
 
 /// Gravitational acceleration used throughout (every preset), m/s².
 pub const G: f64 = 9.81;
@@ -87,3 +88,4 @@ pub use error::{ModelError, check_finite, check_vector};
 pub use params::{Constraint, ParamKind, ParamSpec, ParameterSet, build_params};
 pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
 pub use system::{ShapeAcceleratedSystem, UnactuatedRows, derived_gamma, join, lift, singular};
+pub use visual::{Appearance, Shape, Visual, derive_appearance};

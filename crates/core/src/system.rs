@@ -128,6 +128,16 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
         1
     }
 
+    /// How the system looks (visual geometry for viewers such as `shapeplan animate`): simple
+    /// shapes on its bodies and the floor's height. Default: derived from the body description
+    /// ([`derive_appearance`](crate::visual::derive_appearance)): a ball is a sphere, a cart a
+    /// box, a wheel a cylinder, every other body with mass a rod through its pivot and centre of
+    /// mass. The conformance kit checks it (every body with mass drawn, sizes finite and > 0,
+    /// the ground reference on the floor).
+    fn appearance(&self) -> crate::visual::Appearance {
+        crate::visual::derive_appearance(self)
+    }
+
     /// World-frame position (m) of the robot's ground reference at `(q_x, q_s)`: the ball's
     /// contact point for a ballbot (`x_w = r_w(θx + φy)`, `y_w = r_w(θy − φx)`, Fig. 3), the
     /// cart for a cart-pole. Default: `q_x` itself. Must be linear in `(q_x, q_s)` and equal the
