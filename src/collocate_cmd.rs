@@ -28,6 +28,10 @@ pub struct CollocateArgs {
     /// the scenario's `[output] dir`, else `out/`).
     #[arg(long)]
     plot: bool,
+    /// Also write animation.html, the solved motion (docs/animation.md), into the output
+    /// folder (as for `--plot`).
+    #[arg(long)]
+    animate: bool,
     /// Collocation points on [0, T]. Default 101.
     #[arg(long)]
     points: Option<usize>,
@@ -95,13 +99,21 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
     let c = problem.collocate()?;
     let (sol, sys) = (&c.solution, &c.system);
     let plot = a.plot || problem.output.plot;
+    let animate = a.animate || problem.output.animate;
     let out_dir = a
         .out
         .clone()
         .or(problem.output.dir.clone())
-        .or_else(|| plot.then(|| PathBuf::from("out")));
+        .or_else(|| (plot || animate).then(|| PathBuf::from("out")));
     if let Some(dir) = &out_dir {
-        let written = write_files(dir, &report::files(&c, plot)?)?;
+        let mut files = report::files(&c, plot)?;
+        if animate {
+            let title = crate::plan_cmd::problem_title(&a.problem);
+            files.push(crate::animate_cmd::page(
+                shapeplan_view::Motion::from_collocated(&c, &title),
+            )?);
+        }
+        let written = write_files(dir, &files)?;
         if !a.json {
             for f in &written[2..] {
                 eprintln!("wrote {}", f.display());

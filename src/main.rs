@@ -20,6 +20,7 @@
 //!                  [--out FILE.md] [--no-write] [--json]
 //! ```
 
+mod animate_cmd;
 mod args;
 mod collocate_cmd;
 mod plan_cmd;
@@ -76,6 +77,9 @@ enum Command {
     /// Table II side by side: the shape planner against the direct-collocation baseline
     /// (SQP with clarabel, full dynamics) on the four systems; writes docs/results/table2.md.
     Table2(table2_cmd::Table2Args),
+    /// Write the animated view of a plan or simulation (an output folder, plan.json,
+    /// plan.csv or signals.csv) as one self-contained HTML file (docs/animation.md).
+    Animate(animate_cmd::AnimateArgs),
 }
 
 #[derive(clap::Args)]
@@ -126,6 +130,7 @@ fn main() -> std::process::ExitCode {
         Command::Experiments(args) => sim_cmd::experiments(&args),
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
+        Command::Animate(args) => animate_cmd::run(&args),
     };
     match outcome {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,11 +1,21 @@
 //! `shapeplan plan` and `shapeplan validate`: the shape trajectory planner from the command
 //! line.
 
+use crate::animate_cmd;
 use crate::args::ProblemArgs;
 use anyhow::{Context, Result};
 use shapeplan_planner::Method;
 use shapeplan_report::{plan as report, write_files};
+use shapeplan_view::Motion;
 use std::path::PathBuf;
+
+/// A page title for a problem: its scenario file's name, else `plan`.
+pub fn problem_title(p: &ProblemArgs) -> String {
+    p.scenario
+        .as_ref()
+        .and_then(|s| s.file_stem())
+        .map_or("plan".into(), |s| s.to_string_lossy().into_owned())
+}
 
 /// Arguments of `shapeplan plan`. With none, it plans Table II's problem on the ballbot.
 /// Every option can also come from a TOML scenario file (`--scenario`, docs/scenarios.md);
@@ -23,6 +33,10 @@ pub struct PlanArgs {
     /// else `out/`).
     #[arg(long)]
     plot: bool,
+    /// Also write animation.html, the robot moving (docs/animation.md), into the output
+    /// folder (as for `--plot`).
+    #[arg(long)]
+    animate: bool,
     /// Print the JSON to stdout instead of a summary.
     #[arg(long)]
     json: bool,
@@ -64,16 +78,25 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     let planned = problem.plan()?;
     let (plan, sys) = (&planned.plan, &planned.system);
     let plot = args.plot || problem.output.plot;
+    let animate = args.animate || problem.output.animate;
     // Figures need a folder: the command line's, the file's, else `out/`.
     let out = args
         .out
         .clone()
         .or_else(|| problem.output.dir.clone())
-        .or_else(|| plot.then(|| PathBuf::from("out")));
+        .or_else(|| (plot || animate).then(|| PathBuf::from("out")));
     let mut figures = Vec::new();
+    let mut page = None;
     if let Some(dir) = &out {
-        let files = report::files(&planned, plot)?;
+        let mut files = report::files(&planned, plot)?;
+        if animate {
+            let title = problem_title(&args.problem);
+            files.push(animate_cmd::page(Motion::from_planned(&planned, &title))?);
+        }
         figures = write_files(dir, &files)?.split_off(2);
+        if animate {
+            page = figures.pop();
+        }
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report::json(&planned))?);
@@ -118,6 +141,9 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     }
     for f in &figures {
         println!("figure      {}", f.display());
+    }
+    if let Some(f) = &page {
+        println!("animation   {}", f.display());
     }
     Ok(())
 }

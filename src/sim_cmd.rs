@@ -49,6 +49,10 @@ pub struct SimulateArgs {
     /// Write the SVG plots (and the CSV and summary) even without `--out`, into `out/`.
     #[arg(long)]
     plot: bool,
+    /// Also write animation.html, the simulated robot moving (docs/animation.md), into the
+    /// output folder (as for `--plot`).
+    #[arg(long)]
+    animate: bool,
     /// Print the JSON summary to stdout instead of a table.
     #[arg(long)]
     json: bool,
@@ -186,10 +190,12 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
 /// Runs `shapeplan simulate`.
 pub fn simulate(a: &SimulateArgs) -> Result<()> {
     let path = std::path::Path::new(&a.scenario);
+    let mut animate = a.animate;
     let (out, name, paper) = if a.scenario.ends_with(".toml") || path.is_file() {
         // A scenario file: its problem, planned as `plan --scenario` would, then simulated.
         let mut problem = ProblemArgs::from_file(path).problem()?;
         problem.simulation = options(a, problem.simulation)?;
+        animate |= problem.output.animate;
         let o = problem
             .simulate()
             .with_context(|| format!("simulating {}", path.display()))?;
@@ -202,10 +208,15 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
     let dir = a
         .out
         .clone()
-        .or_else(|| a.plot.then(|| PathBuf::from("out")));
+        .or_else(|| (a.plot || animate).then(|| PathBuf::from("out")));
     if let Some(dir) = &dir {
         let mut files = report::files(&out, name, 1)?;
         files.push(File::json("summary.json", &doc)?);
+        if animate {
+            files.push(crate::animate_cmd::page(
+                shapeplan_view::Motion::from_simulated(&out, name),
+            )?);
+        }
         write_files(dir, &files)?;
     }
     if a.json {

@@ -1,6 +1,7 @@
 //! The one integration-test binary of the `shapeplan` package (ripgrep style): the CLI as a
 //! user runs it, and checks across system crates (which may not depend on each other).
 
+mod animation;
 mod appearance;
 mod bad_input;
 mod cli;

@@ -35,6 +35,9 @@ pub enum PaperError {
     /// A report could not be made.
     #[error(transparent)]
     Report(#[from] shapeplan_report::ReportError),
+    /// An animation could not be made.
+    #[error(transparent)]
+    View(#[from] shapeplan_view::ViewError),
     /// An experiment's trajectory is invalid.
     #[error("trajectory: {0}")]
     Trajectory(#[from] shapeplan_trajectory::TrajectoryError),

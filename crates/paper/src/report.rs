@@ -50,8 +50,13 @@ pub fn robust(sign: f64, outer: bool) -> Setup {
     o
 }
 
+/// Sample rate of the experiments' animations, Hz: every 5th control tick, smooth to the eye
+/// and ~5× smaller than every tick (`simulate --animate` keeps every tick).
+pub const ANIMATION_HZ: f64 = 100.0;
+
 /// Runs every experiment and returns the files of `shapeplan experiments`: per experiment a
-/// folder with `signals.csv` (25 Hz) and the charts of its realistic run, `robust-closed` and
+/// folder with `signals.csv` (25 Hz), the charts and `animation.html` (the robot moving, at
+/// [`ANIMATION_HZ`]) of its realistic run, `robust-closed` and
 /// `robust-open` (the +10 % robustness runs), and `experiments.md`, which says it was written
 /// into `out` (as the command was given). `progress` hears of each run before it starts, as
 /// `(done, total, what)`.
@@ -72,6 +77,14 @@ pub fn all(
             let f = shapeplan_report::simulation::files(o, e.name(), 20)?;
             let charts = f.iter().skip(1).map(|f| f.name.clone()).collect();
             files.extend(under(folder, f));
+            let motion = shapeplan_view::Motion::from_simulated(o, folder)?;
+            let stride = (o.signals.t.len() as f64
+                / o.signals.t.last().copied().unwrap_or(1.0)
+                / ANIMATION_HZ)
+                .round()
+                .max(1.0) as usize;
+            let page = shapeplan_view::animation(&motion.every(stride))?;
+            files.extend(under(folder, vec![page]));
             Ok(charts)
         };
     let mut ideal = Vec::new();
@@ -157,13 +170,17 @@ pub fn all(
         }
         let _ = writeln!(
             md,
-            "\nSignals: [{n}/signals.csv]({n}/signals.csv) (25 Hz).\n"
+            "\nSignals: [{n}/signals.csv]({n}/signals.csv) (25 Hz). Animation: [{n}/animation.html]({n}/animation.html) (the robot moving, side and top views; open in a browser).\n"
         );
     }
     let _ = writeln!(md, "### robustness (+10 %)\n");
     for name in ["robust-closed", "robust-open"] {
         let _ = writeln!(md, "![{name} position]({name}/position.svg)");
     }
+    let _ = writeln!(
+        md,
+        "\nAnimations: [robust-closed](robust-closed/animation.html), [robust-open](robust-open/animation.html)."
+    );
     files.push(File::new("experiments.md", md));
     Ok(files)
 }

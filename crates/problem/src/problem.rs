@@ -42,6 +42,8 @@ pub struct Output {
     pub dir: Option<PathBuf>,
     /// Write SVG figures. Default false.
     pub plot: bool,
+    /// Write `animation.html`, the animated view (`shapeplan-view`). Default false.
+    pub animate: bool,
 }
 
 /// One problem, typed. `Problem::default()` is Table II's: a 2 m nonic line along x in 5 s on

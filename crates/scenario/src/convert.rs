@@ -66,6 +66,7 @@ impl Scenario {
             output: Output {
                 dir: self.spec.output.dir.clone(),
                 plot: self.spec.output.plot.unwrap_or(false),
+                animate: self.spec.output.animate.unwrap_or(false),
             },
         })
     }

@@ -163,4 +163,6 @@ pub struct OutputTable {
     pub dir: Option<PathBuf>,
     /// Write SVG figures. Default false.
     pub plot: Option<bool>,
+    /// Write `animation.html` (the animated view). Default false.
+    pub animate: Option<bool>,
 }

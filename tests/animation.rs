@@ -1,0 +1,314 @@
+//! The animated view in a real browser: the CLI writes `animation.html`, headless Chromium
+//! opens it at `#t=…` and takes screenshots, and the pixels must show the robot where the
+//! plan (or the simulation) says, leaning the planned way, with no script error.
+//!
+//! Chromium is Debian's `chromium` package (`apt-get install -y chromium`; `.ci/run` installs
+//! it when absent). Without it these tests fail, saying how to install it.
+
+use crate::cli::{run, scratch};
+use serde_json::Value;
+use shapeplan_core::ShapeAcceleratedSystem;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const W: u32 = 1200;
+const H: u32 = 800;
+
+fn chromium() -> PathBuf {
+    if let Some(p) = std::env::var_os("SHAPEPLAN_CHROMIUM") {
+        return PathBuf::from(p);
+    }
+    for dir in std::env::var("PATH").unwrap_or_default().split(':') {
+        for name in ["chromium", "chromium-browser"] {
+            let p = Path::new(dir).join(name);
+            if p.is_file() {
+                return p;
+            }
+        }
+    }
+    panic!(
+        "headless Chromium is needed for the animation tests and was not found on PATH: install \
+         Debian's package with `apt-get install -y chromium` (.ci/run does this in CI), or set \
+         SHAPEPLAN_CHROMIUM to the browser's path"
+    );
+}
+
+/// Runs Chromium headless on `page` at `#t=time` with `what` (`--dump-dom` or
+/// `--screenshot=FILE`), in a fresh profile, with the flags that keep it off the network.
+fn browse(page: &Path, time: f64, what: &str, scratch_dir: &Path) -> String {
+    let profile = scratch_dir.join(format!("profile-{}", what.len() as f64 + time * 1000.0));
+    std::fs::create_dir_all(&profile).unwrap();
+    let url = format!("file://{}#t={time}", page.canonicalize().unwrap().display());
+    let out = Command::new(chromium())
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            "--force-device-scale-factor=1",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--window-size={W},{H}"))
+        .arg(what)
+        .arg(&url)
+        .output()
+        .expect("chromium runs");
+    assert!(
+        out.status.success(),
+        "chromium {what} {url}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&profile);
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The page's `<body>` attributes after load: its status and the side view's map. (A
+/// `--dump-dom` run's viewport is shorter than a screenshot's of the same window size; the
+/// side view's size follows the width alone unless the window is short, so both see one map.)
+struct Dom {
+    status: String,
+    /// Page pixels of world (x, z): px = ox + s·x, py = oy − s·z.
+    s: f64,
+    ox: f64,
+    /// The side view's rectangle, page pixels: left, top, width, height.
+    rect: [f64; 4],
+}
+
+fn attribute(dom: &str, name: &str) -> String {
+    let key = format!("{name}=\"");
+    let start = dom
+        .find(&key)
+        .unwrap_or_else(|| panic!("no {name} in the DOM:\n{dom:.2000}"));
+    let rest = &dom[start + key.len()..];
+    rest[..rest.find('"').unwrap()].to_string()
+}
+
+fn numbers(s: &str) -> Vec<f64> {
+    s.split(',').map(|x| x.parse().unwrap()).collect()
+}
+
+fn dom(page: &Path, time: f64, dir: &Path) -> Dom {
+    let text = browse(page, time, "--dump-dom", dir);
+    let side = numbers(&attribute(&text, "data-side"));
+    let rect = numbers(&attribute(&text, "data-side-rect"));
+    Dom {
+        status: attribute(&text, "data-status"),
+        s: side[0],
+        ox: side[1],
+        rect: [rect[0], rect[1], rect[2], rect[3]],
+    }
+}
+
+/// The screenshot's RGB pixels.
+fn screenshot(page: &Path, time: f64, dir: &Path) -> (u32, u32, Vec<u8>) {
+    let file = dir.join(format!("shot-{time}.png"));
+    browse(page, time, &format!("--screenshot={}", file.display()), dir);
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&file).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let rgb: Vec<u8> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width, info.height, rgb)
+}
+
+/// Mean column of the pixels of colour `rgb` (within 40 per channel) inside `rect`.
+fn centroid_x(shot: &(u32, u32, Vec<u8>), rect: [f64; 4], rgb: [u8; 3]) -> Option<f64> {
+    let (w, h, px) = shot;
+    let (mut sum, mut count) = (0.0, 0usize);
+    let (x0, y0) = (rect[0].max(0.0) as u32, rect[1].max(0.0) as u32);
+    let (x1, y1) = (
+        ((rect[0] + rect[2]) as u32).min(*w),
+        ((rect[1] + rect[3]) as u32).min(*h),
+    );
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = 3 * (y * w + x) as usize;
+            if (0..3).all(|c| (px[i + c] as i32 - rgb[c] as i32).abs() <= 40) {
+                sum += x as f64 + 0.5;
+                count += 1;
+            }
+        }
+    }
+    (count >= 4).then(|| sum / count as f64)
+}
+
+const CYAN: [u8; 3] = [0, 255, 255];
+const MAGENTA: [u8; 3] = [255, 0, 255];
+
+fn column(doc: &Value, key: &str, k: usize, i: usize) -> f64 {
+    doc["samples"][key][k][i].as_f64().unwrap()
+}
+
+#[test]
+fn the_ballbot_is_drawn_where_the_plan_puts_it_leaning_the_planned_way() {
+    let dir = scratch("animation", "plan");
+    let out = run(&["plan", "--out", dir.to_str().unwrap(), "--animate"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let page = dir.join("animation.html");
+    let plan: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    let t: Vec<f64> = plan["samples"]["t"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let l_b = shapeplan_ballbot::Ballbot::default().params().l_b;
+    let mut leaned = 0;
+    for time in [0.5, 1.5, 2.5, 3.5, 4.5] {
+        let k = t
+            .iter()
+            .position(|x| (x - time).abs() < 1e-9)
+            .expect("a sample time");
+        let d = dom(&page, time, &dir);
+        assert_eq!(d.status, "ok", "t = {time}: the page logged a script error");
+        let shot = screenshot(&page, time, &dir);
+        // The ball's centre is the planned world position (the ground reference).
+        let x = column(&plan, "world", k, 0);
+        let ball = centroid_x(&shot, d.rect, CYAN).expect("the ball's centre is drawn");
+        let want = d.ox + d.s * x;
+        assert!(
+            (ball - want).abs() <= 3.0,
+            "t = {time}: ball at {ball} px, plan says {want} px"
+        );
+        // The body's top is 2 ℓ_b up the body, turned by the planned lean φ_y (q_s = [φx, φy]).
+        let phi_y = column(&plan, "qs", k, 1);
+        let top = centroid_x(&shot, d.rect, MAGENTA).expect("the body's top is drawn");
+        let want_top = d.ox + d.s * (x + 2.0 * l_b * phi_y.sin());
+        assert!(
+            (top - want_top).abs() <= 3.0,
+            "t = {time}: body top at {top} px, plan says {want_top} px (φy = {phi_y})"
+        );
+        if (want_top - want).abs() > 4.0 {
+            assert_eq!(
+                (top - ball).signum(),
+                phi_y.signum(),
+                "t = {time}: lean drawn the wrong way"
+            );
+            leaned += 1;
+        }
+    }
+    assert!(
+        leaned >= 2,
+        "the plan leans visibly at {leaned} of the times"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_simulation_shows_the_simulated_ball_and_its_signals() {
+    let dir = scratch("animation", "sim");
+    let out = run(&[
+        "simulate",
+        "--scenario",
+        "body-line",
+        "--out",
+        dir.to_str().unwrap(),
+        "--animate",
+        "--push",
+        "0,20,1,0.5",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let page = dir.join("animation.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("\"kind\":\"simulation\"") && html.contains("\"comp\":[{"));
+    let csv = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let xi = head.iter().position(|h| *h == "x_sim").unwrap();
+    for time in [1.2, 2.0] {
+        let row: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap())
+                    .collect::<Vec<f64>>()
+            })
+            .find(|r| (r[0] - time).abs() < 1e-9)
+            .expect("a logged tick");
+        let d = dom(&page, time, &dir);
+        assert_eq!(d.status, "ok");
+        let shot = screenshot(&page, time, &dir);
+        let ball = centroid_x(&shot, d.rect, CYAN).expect("the ball is drawn");
+        let want = d.ox + d.s * row[xi];
+        assert!(
+            (ball - want).abs() <= 3.0,
+            "t = {time}: ball at {ball} px, simulation says {want} px"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_system_is_drawn_without_script_errors() {
+    let dir = scratch("animation", "systems");
+    for name in shapeplan_problem::registry::names() {
+        let out_dir = dir.join(name);
+        let out = run(&[
+            "plan",
+            "--system",
+            name,
+            "--out",
+            out_dir.to_str().unwrap(),
+            "--animate",
+        ]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let page = out_dir.join("animation.html");
+        let d = dom(&page, 1.0, &dir);
+        assert_eq!(d.status, "ok", "{name}: the page logged a script error");
+        let shot = screenshot(&page, 1.0, &dir);
+        assert!(
+            centroid_x(&shot, d.rect, CYAN).is_some(),
+            "{name}: no ground reference drawn"
+        );
+        assert!(
+            centroid_x(&shot, d.rect, MAGENTA).is_some(),
+            "{name}: no body drawn"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_script_error_is_seen_by_the_test() {
+    // The check above can fail: a page whose data is cut off reports the error in its DOM.
+    let dir = scratch("animation", "broken");
+    let out = run(&[
+        "plan",
+        "--system",
+        "cart-pole",
+        "--out",
+        dir.to_str().unwrap(),
+        "--animate",
+    ]);
+    assert!(out.status.success());
+    let page = dir.join("animation.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    let broken = html.replacen("\"shapes\":[", "\"shapes\":[}", 1);
+    assert_ne!(html, broken);
+    std::fs::write(&page, broken).unwrap();
+    let text = browse(&page, 0.5, "--dump-dom", &dir);
+    assert_eq!(attribute(&text, "data-status"), "error", "{text:.500}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
