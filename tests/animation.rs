@@ -312,3 +312,255 @@ fn a_script_error_is_seen_by_the_test() {
     assert_eq!(attribute(&text, "data-status"), "error", "{text:.500}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `shapeplan animate` on a broken copy of a good output: exit 1, one `error:` line naming
+/// the file and the field, no panic, and no HTML written.
+fn refuses(args: &[&str], dir: &Path, says: &[&str]) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: one error line, got:\n{err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    for s in says {
+        assert!(
+            lines[0].contains(s),
+            "{args:?}: `{}` does not say `{s}`",
+            lines[0]
+        );
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        !dir.join("animation.html").exists(),
+        "{args:?}: HTML written"
+    );
+}
+
+#[test]
+fn bad_plan_and_signal_files_are_one_line_errors_and_no_html() {
+    let dir = scratch("animation", "bad");
+    let good = dir.join("good");
+    let sim = dir.join("sim");
+    assert!(
+        run(&[
+            "plan",
+            "--system",
+            "cart-pole",
+            "--out",
+            good.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    assert!(
+        run(&[
+            "simulate",
+            "--scenario",
+            "body-line",
+            "--out",
+            sim.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    let plan_json = std::fs::read_to_string(good.join("plan.json")).unwrap();
+    let plan_csv = std::fs::read_to_string(good.join("plan.csv")).unwrap();
+    let signals = std::fs::read_to_string(sim.join("signals.csv")).unwrap();
+    let summary = std::fs::read_to_string(sim.join("summary.json")).unwrap();
+    // A case: files to write into a fresh folder, the file to animate, extra flags, and what
+    // the error must name.
+    type Case<'a> = (
+        &'a str,
+        Vec<(&'a str, String)>,
+        &'a str,
+        Vec<&'a str>,
+        Vec<&'a str>,
+    );
+    let cases: Vec<Case> = vec![
+        (
+            "missing folder content",
+            vec![],
+            ".",
+            vec![],
+            vec!["folder", "holds no plan.json"],
+        ),
+        (
+            "missing file",
+            vec![],
+            "plan.json",
+            vec![],
+            vec!["plan.json: file: cannot read"],
+        ),
+        (
+            "truncated plan.json",
+            vec![("plan.json", plan_json[..plan_json.len() / 2].to_string())],
+            "plan.json",
+            vec![],
+            vec!["plan.json: JSON:", "truncated"],
+        ),
+        (
+            "non-finite plan.json",
+            vec![(
+                "plan.json",
+                plan_json.replacen(
+                    "\"qs\": [\n      [\n        0.0",
+                    "\"qs\": [\n      [\n        \"NaN\"",
+                    1,
+                ),
+            )],
+            "plan.json",
+            vec![],
+            vec![
+                "plan.json: samples.qs: row 0, value 0",
+                "not a finite number",
+            ],
+        ),
+        (
+            "plan.json of another system",
+            vec![("plan.json", plan_json.clone())],
+            "plan.json",
+            vec!["--system", "ballbot"],
+            vec!["plan.json: system: the file is of system `cart-pole`, not `ballbot`"],
+        ),
+        (
+            "plan.json claiming another system",
+            vec![(
+                "plan.json",
+                plan_json
+                    .replacen("\"system\": \"cart-pole\"", "\"system\": \"ballbot\"", 1)
+                    .replacen("\"preset\": \"default\"", "\"preset\": \"ijrr2014\"", 1),
+            )],
+            "plan.json",
+            vec![],
+            vec!["plan.json: samples.qx: row 0 has 1 values, but the system needs 2"],
+        ),
+        (
+            "truncated plan.csv",
+            vec![("plan.csv", plan_csv[..plan_csv.len() - 7].to_string())],
+            "plan.csv",
+            vec!["--system", "cart-pole"],
+            vec!["plan.csv: end:", "truncated"],
+        ),
+        (
+            "non-finite plan.csv",
+            vec![("plan.csv", {
+                let mut lines: Vec<String> = plan_csv.lines().map(String::from).collect();
+                let mut f: Vec<String> = lines[3].split(',').map(String::from).collect();
+                f[2] = "inf".into();
+                lines[3] = f.join(",");
+                lines.join("\n") + "\n"
+            })],
+            "plan.csv",
+            vec!["--system", "cart-pole"],
+            vec![
+                "plan.csv: line 4, column world_x:",
+                "`inf` is not a finite number",
+            ],
+        ),
+        (
+            "plan.csv of another system",
+            vec![("plan.csv", plan_csv.clone())],
+            "plan.csv",
+            vec!["--system", "ballbot"],
+            vec!["plan.csv: column", "missing (a file of another system?)"],
+        ),
+        (
+            "plan.csv naming no system",
+            vec![("plan.csv", plan_csv.clone())],
+            "plan.csv",
+            vec![],
+            vec!["plan.csv: system: the file does not name its system"],
+        ),
+        (
+            "signals.csv of another system",
+            vec![
+                ("signals.csv", signals.clone()),
+                (
+                    "summary.json",
+                    summary.replacen("\"system\": \"ballbot\"", "\"system\": \"ballbot-arms\"", 1),
+                ),
+            ],
+            "signals.csv",
+            vec![],
+            vec!["signals.csv: column alpha_lx: missing"],
+        ),
+        (
+            "truncated signals.csv",
+            vec![
+                ("signals.csv", signals[..signals.len() / 3].to_string()),
+                ("summary.json", summary.clone()),
+            ],
+            "signals.csv",
+            vec![],
+            vec!["signals.csv: end: the last line is cut off"],
+        ),
+        (
+            "non-finite signals.csv",
+            vec![
+                (
+                    "signals.csv",
+                    signals.replacen("\n0.000000e0,", "\nNaN,", 1),
+                ),
+                ("summary.json", summary.clone()),
+            ],
+            "signals.csv",
+            vec![],
+            vec!["signals.csv: line 2, column t: `NaN` is not a finite number"],
+        ),
+    ];
+    for (i, (what, files, target, flags, says)) in cases.into_iter().enumerate() {
+        let case = dir.join(format!("case{i}"));
+        std::fs::create_dir_all(&case).unwrap();
+        for (name, text) in &files {
+            std::fs::write(case.join(name), text).unwrap();
+        }
+        let path = case.join(target);
+        let mut args = vec!["animate", path.to_str().unwrap()];
+        args.extend(flags);
+        eprintln!("case: {what}");
+        refuses(&args, &case, &says);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The size cap: a 10 s motion (body-bezier, Eq. 37, plus the 2 s tail) simulated with
+/// mismatch and sensor noise, every 500 Hz tick in the page, stays under 2 MB.
+#[test]
+fn a_ten_second_simulation_at_its_logged_rate_is_under_two_megabytes() {
+    let dir = scratch("animation", "size");
+    let out = run(&[
+        "simulate",
+        "--scenario",
+        "body-bezier",
+        "--mismatch",
+        "mass=0.1,com=0.1",
+        "--noise",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+        "--animate",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(dir.join("animation.html")).unwrap();
+    let ticks = std::fs::read_to_string(dir.join("signals.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert!(ticks >= 5000, "{ticks} ticks");
+    // Every tick is in the page: the time channel has one entry per tick.
+    let t = html
+        .split("\"t\":\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    assert_eq!(t.split(',').count(), ticks);
+    assert!(html.len() <= 2_000_000, "{} bytes", html.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}

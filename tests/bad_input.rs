@@ -14,6 +14,13 @@ struct Row {
 }
 
 const ROWS: &[Row] = &[
+    // The animation's switch in a scenario file.
+    Row {
+        what: "animate of the wrong type (file)",
+        args: &["plan", "--scenario", "{FILE}"],
+        file: Some("[output]\nanimate = \"yes\"\n"),
+        want: ":2:11: animate: invalid type: string \"yes\", expected a boolean",
+    },
     // Non-finite numbers.
     Row {
         what: "non-finite parameter (flag)",

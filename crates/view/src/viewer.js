@@ -165,10 +165,12 @@
   function dot(v, p, j, colour) {
     ctx.fillStyle = colour; ctx.beginPath(); ctx.arc(X(v, p[0]), Y(v, p[j]), 3, 0, 2 * Math.PI); ctx.fill();
   }
+  // Side view: the ball or wheel in front; top view: the body and arms above the ball.
   var order = { other: 0, lean: 1, ground: 2 };
   var sorted = shapes.slice().sort(function (a, b) { return order[a.part] - order[b.part]; });
+  var fromAbove = sorted.slice().reverse();
   function drawRobot(v, j, k) {
-    sorted.forEach(function (s) { drawShape(v, j, s, k); });
+    (j === 1 ? fromAbove : sorted).forEach(function (s) { drawShape(v, j, s, k); });
   }
   function index(time) {
     if (n === 0) return 0;
