@@ -31,7 +31,7 @@ pub struct AnimateArgs {
 
 /// The page of a motion, or the error (nothing is written then).
 pub fn page(motion: Result<Motion, ViewError>) -> Result<File> {
-    Ok(animation(&motion?).context("animation")?)
+    animation(&motion?).context("animation")
 }
 
 /// Runs `shapeplan animate`.

@@ -98,11 +98,15 @@ impl Shape {
         let p = self.world_points(position, rotation);
         match *self {
             Shape::Sphere { radius } => position.z - radius,
-            // The rim's lowest point: the axis' direction removed from −z, scaled to the radius.
-            Shape::Cylinder { radius, .. } => {
+            // The lower end's rim: half the length along the axis, then −z with the axis'
+            // direction removed, scaled to the radius.
+            Shape::Cylinder {
+                radius,
+                half_length,
+            } => {
                 let axis = (p[1] - p[0]).normalize();
                 let down = -Vector3::z() + axis * axis.z;
-                position.z - radius * down.norm()
+                position.z - half_length * axis.z.abs() - radius * down.norm()
             }
             Shape::Box { .. } => {
                 let (a, b, c) = (p[1] - p[0], p[2] - p[0], p[3] - p[0]);

@@ -259,3 +259,22 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn output_animate_is_read_and_checked_at_its_key() {
+    let s = Scenario::parse("f.toml", "[output]\ndir = \"out/a\"\nanimate = true\n").unwrap();
+    let p = s.problem().unwrap();
+    assert!(p.output.animate && !p.output.plot);
+    let p = Scenario::parse("f.toml", "[output]\ndir = \"out/a\"\n")
+        .unwrap()
+        .problem()
+        .unwrap();
+    assert!(!p.output.animate, "off unless asked for");
+    let e = err("[output]\nanimate = 1\n");
+    assert!(e.starts_with("f.toml:2:11: animate:"), "{e}");
+    let e = err("[output]\nanimation = true\n");
+    assert!(
+        e.starts_with("f.toml:2:1: animation:") && e.contains("animate"),
+        "{e}"
+    );
+}

@@ -59,19 +59,20 @@ pub fn check(m: &Motion) -> Result<(), ViewError> {
             reason: "no samples".into(),
         });
     }
-    for (k, w) in m.t.windows(2).enumerate() {
-        if !(w[1] > w[0]) {
-            return Err(ViewError::Motion {
-                field: format!("t[{}]", k + 1),
-                reason: format!("{} does not follow {} (times must increase)", w[1], w[0]),
-            });
-        }
-    }
     if let Some(k) = m.t.iter().position(|x| !x.is_finite()) {
         return Err(ViewError::Motion {
             field: format!("t[{k}]"),
             reason: "not finite".into(),
         });
+    }
+    // Finite, so `<=` is the negation of `>`.
+    for (k, w) in m.t.windows(2).enumerate() {
+        if w[1] <= w[0] {
+            return Err(ViewError::Motion {
+                field: format!("t[{}]", k + 1),
+                reason: format!("{} does not follow {} (times must increase)", w[1], w[0]),
+            });
+        }
     }
     finite("q", &m.q)?;
     finite("world_desired", &m.world_desired)?;
