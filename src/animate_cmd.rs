@@ -41,16 +41,7 @@ pub fn run(a: &AnimateArgs) -> Result<()> {
             let mut c = SystemChoice::new(registry::find(name)?);
             c.preset = a.preset.clone();
             for s in &a.sets {
-                let (k, v) = s
-                    .split_once('=')
-                    .with_context(|| format!("--set `{s}`: expected NAME=VALUE"))?;
-                let v: f64 = v
-                    .trim()
-                    .parse()
-                    .ok()
-                    .filter(|v: &f64| v.is_finite())
-                    .with_context(|| format!("--set `{s}`: `{v}` is not a finite number"))?;
-                c.overrides.push((k.trim().to_string(), v));
+                c.overrides.push(crate::args::parse_set(s)?);
             }
             c.info()?;
             Some(c)

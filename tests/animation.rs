@@ -553,14 +553,7 @@ fn a_ten_second_simulation_at_its_logged_rate_is_under_two_megabytes() {
         - 1;
     assert!(ticks >= 5000, "{ticks} ticks");
     // Every tick is in the page: the time channel has one entry per tick.
-    let t = html
-        .split("\"t\":\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap();
-    assert_eq!(t.split(',').count(), ticks);
+    assert_eq!(shapeplan_view::html::samples_in(&html), Some(ticks));
     assert!(html.len() <= 2_000_000, "{} bytes", html.len());
     let _ = std::fs::remove_dir_all(&dir);
 }

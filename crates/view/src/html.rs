@@ -170,6 +170,17 @@ pub fn data(m: &Motion, scene: &Scene) -> Value {
     })
 }
 
+/// How many samples a page of [`page`] holds (its time channel's length), `None` if `page` is
+/// not one.
+pub fn samples_in(page: &str) -> Option<usize> {
+    let t = page.split("\"t\":\"").nth(1)?.split('"').next()?;
+    Some(if t.is_empty() {
+        0
+    } else {
+        t.split(',').count()
+    })
+}
+
 /// Escapes what would end the inline block or the title early.
 fn escape_html(s: &str) -> String {
     s.replace('&', "&amp;")

@@ -88,12 +88,5 @@ fn the_page_is_self_contained_and_holds_every_sample() {
             "the page refers outside: {outside}"
         );
     }
-    let t = page
-        .split("\"t\":\"")
-        .nth(1)
-        .unwrap()
-        .split('"')
-        .next()
-        .unwrap();
-    assert_eq!(t.split(',').count(), m.t.len());
+    assert_eq!(shapeplan_view::html::samples_in(&page), Some(m.t.len()));
 }
