@@ -389,7 +389,7 @@ fn bad_plan_and_signal_files_are_one_line_errors_and_no_html() {
             vec![],
             "plan.json",
             vec![],
-            vec!["plan.json: file: cannot read"],
+            vec!["plan.json: file: does not exist"],
         ),
         (
             "truncated plan.json",

@@ -339,6 +339,13 @@ pub fn signals_csv(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, 
 /// A motion from `path`: a folder holding `plan.json`, `plan.csv` or `signals.csv` (in that
 /// order of preference), or one of those files. `asked` is the system the user named, if any.
 pub fn motion(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewError> {
+    if !path.exists() {
+        return Err(ViewError::input(
+            &path.display().to_string(),
+            "file",
+            "does not exist (give an output folder of plan --out or simulate --out, or a file in one)",
+        ));
+    }
     let file: PathBuf = if path.is_dir() {
         ["plan.json", "plan.csv", "signals.csv"]
             .iter()
