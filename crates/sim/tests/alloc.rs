@@ -57,6 +57,10 @@ fn simulation_steps_do_not_allocate() {
         assert_eq!(r.status.as_str(), "completed");
         (n, r.samples.len())
     };
+    // A first run, not counted: the planner's worker threads allocate their own state when
+    // they start, and on a loaded machine they may start late, inside the first counted run
+    // (seen as 2 allocations more in the short run than in the long one).
+    let _ = count(0.0);
     let (short, n1) = count(0.0);
     let (long, n2) = count(1.0);
     assert_eq!(n2 - n1, 500, "1 s more at 500 Hz");
