@@ -104,41 +104,41 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         let written = write_files(dir, &report::files(&c, plot)?)?;
         if !a.json {
             for f in &written[2..] {
-                eprintln!("wrote {}", f.display());
+                note!("wrote {}", f.display());
             }
         }
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report::json(&c))?);
+        outln!("{}", serde_json::to_string_pretty(&report::json(&c))?)?;
     } else {
-        println!(
+        outln!(
             "system {} (preset {}), {} points, {}, init {}",
             sys.name,
             sys.preset,
             sol.t.len(),
             sol.transcription.as_str(),
             c.init.as_str()
-        );
+        )?;
         let detail = match &sol.status {
             Status::Failed(why) => format!(" ({why})"),
             _ => String::new(),
         };
-        println!("status      {}{detail}", sol.status.as_str());
-        println!("iterations  {}", sol.iterations);
-        println!(
+        outln!("status      {}{detail}", sol.status.as_str())?;
+        outln!("iterations  {}", sol.iterations)?;
+        outln!(
             "objective   {:.6e} (tracking {:.6e} m²)",
             sol.objective, sol.tracking
-        );
-        println!("violation   {:.3e}, KKT {:.3e}", sol.violation, sol.kkt);
-        println!("RMSE world  {:.4} m", sol.rmse_world);
-        println!("peak lean   {:.2}°", sol.peak_lean_deg);
-        println!("time        {:.3} ms", sol.wall_time.as_secs_f64() * 1e3);
+        )?;
+        outln!("violation   {:.3e}, KKT {:.3e}", sol.violation, sol.kkt)?;
+        outln!("RMSE world  {:.4} m", sol.rmse_world)?;
+        outln!("peak lean   {:.2}°", sol.peak_lean_deg)?;
+        outln!("time        {:.3} ms", sol.wall_time.as_secs_f64() * 1e3)?;
         if let Some(dir) = &out_dir {
-            println!(
+            outln!(
                 "wrote       {}/collocation.csv, {}/collocation.json",
                 dir.display(),
                 dir.display()
-            );
+            )?;
         }
     }
     // A solve that did not succeed is reported, and is a non-zero exit for scripts.

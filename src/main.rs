@@ -20,6 +20,10 @@
 //!                  [--out FILE.md] [--no-write] [--json]
 //! ```
 
+// First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
+#[macro_use]
+mod output;
+
 mod args;
 mod collocate_cmd;
 mod plan_cmd;
@@ -108,13 +112,9 @@ struct InspectArgs {
 }
 
 fn main() -> std::process::ExitCode {
-    // Piping into `head` must end the program quietly, as for any Unix tool: Rust ignores
-    // SIGPIPE, so a closed stdout would otherwise make `println!` panic.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of a signal, before any thread is spawned.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
+    // SIGPIPE stays ignored (Rust's default), so a closed pipe is an `io::Error` like any
+    // other: on stdout it ends the command quietly (below), on stderr it is ignored and the
+    // work and its files go on (docs/reliability.md, "Streams").
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Systems { json } => systems(json),
@@ -127,10 +127,13 @@ fn main() -> std::process::ExitCode {
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
     };
-    match outcome {
+    // A result still buffered must reach stdout too: a failed flush is a failed run.
+    match outcome.and_then(|()| Ok(output::flush()?)) {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) if output::is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Never `eprintln!`: with stderr full or closed it would panic (exit 101).
+            note!("error: {e:#}");
             std::process::ExitCode::FAILURE
         }
     }
@@ -160,17 +163,17 @@ fn systems(json: bool) -> Result<()> {
         if json {
             continue;
         }
-        println!("{}  ({})", e.name, e.about);
-        println!(
+        outln!("{}  ({})", e.name, e.about)?;
+        outln!(
             "  n = {}, n_x = {}, n_s = {} (n_sa = {})",
             d.n, d.nx, d.ns, d.nsa
-        );
+        )?;
         let coords: Vec<String> = info
             .coordinates
             .iter()
             .map(|c| format!("{} [{}]", c.name, c.unit))
             .collect();
-        println!("  coordinates: {}", coords.join(", "));
+        outln!("  coordinates: {}", coords.join(", "))?;
         let sets: Vec<String> = info
             .shape_sets
             .iter()
@@ -182,27 +185,27 @@ fn systems(json: bool) -> Result<()> {
                 )
             })
             .collect();
-        println!("  shape sets:  {}", sets.join(", "));
-        println!(
+        outln!("  shape sets:  {}", sets.join(", "))?;
+        outln!(
             "  presets:     {} (default {})",
             e.presets.join(", "),
             e.default_preset
-        );
-        println!(
+        )?;
+        outln!(
             "  parameters:  {}",
             e.params
                 .iter()
                 .map(|p| p.name)
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!();
+        )?;
+        outln!()?;
     }
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&json!({ "systems": out }))?
-        );
+        )?;
     }
     Ok(())
 }
@@ -215,23 +218,29 @@ pub(crate) fn rows(m: &DMatrix<f64>) -> Value {
     )
 }
 
-fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix<f64>) {
-    println!("{title}");
-    print!("{:>12}", "");
+fn print_matrix(
+    title: &str,
+    row_names: &[&str],
+    col_names: &[&str],
+    m: &DMatrix<f64>,
+) -> Result<()> {
+    outln!("{title}")?;
+    out!("{:>12}", "")?;
     for c in col_names {
-        print!("{c:>14}");
+        out!("{c:>14}")?;
     }
-    println!();
+    outln!()?;
     for (r, name) in m.row_iter().zip(row_names) {
-        print!("{name:>12}");
+        out!("{name:>12}")?;
         for &v in r.iter() {
             // Print an exact zero as 0, not -0 (AD yields signed zeros).
             let v = if v == 0.0 { 0.0 } else { v };
-            print!("{v:>14.6}");
+            out!("{v:>14.6}")?;
         }
-        println!();
+        outln!()?;
     }
-    println!();
+    outln!()?;
+    Ok(())
 }
 
 fn inspect(a: &InspectArgs) -> Result<()> {
@@ -283,22 +292,22 @@ fn inspect(a: &InspectArgs) -> Result<()> {
             obj["gamma"] = json!(gamma.as_slice());
             obj["gamma_static"] = json!(gamma_static.as_slice());
         }
-        println!("{}", serde_json::to_string_pretty(&obj)?);
+        outln!("{}", serde_json::to_string_pretty(&obj)?)?;
         return Ok(());
     }
-    println!("system {} (preset {})", sys.name, sys.preset);
+    outln!("system {} (preset {})", sys.name, sys.preset)?;
     let params: Vec<String> = sys
         .parameters
         .iter()
         .map(|(k, v)| format!("{k} = {v}"))
         .collect();
-    println!("parameters: {}\n", params.join(", "));
+    outln!("parameters: {}\n", params.join(", "))?;
     print_matrix(
         "K0_qs (Eq. 16): q̈_x = K0_qs q_s",
         &position,
         &shape,
         &r.k0_qs,
-    );
+    )?;
     let contrib: Vec<String> = contributions
         .pairs()
         .iter()
@@ -312,17 +321,17 @@ fn inspect(a: &InspectArgs) -> Result<()> {
         &shape,
         &position,
         &r.k0_qx,
-    );
+    )?;
     if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
-        println!(
+        outln!(
             "at q_s = {:?}, q̇_s = {:?}, q̈_s = {:?}:",
             st.qs, st.qs_dot, st.qs_ddot
-        );
+        )?;
         for (i, name) in position.iter().enumerate() {
-            println!(
+            outln!(
                 "  Γ[{name}] = {:.9} rad/s²   Γ'[{name}] = {:.9} rad/s²",
                 gamma[i], gamma_static[i]
-            );
+            )?;
         }
     }
     Ok(())

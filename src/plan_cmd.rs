@@ -39,7 +39,7 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
         .plan()
         .with_context(|| format!("{}: the planner refuses the scenario", path.display()))?;
     let plan = &planned.plan;
-    println!(
+    outln!(
         "{}: ok (system {}, {:.3} s trajectory, {} constrained shape(s), K0 plan RMSE {:.4} m{})",
         path.display(),
         planned.system.name,
@@ -51,9 +51,9 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
         } else {
             "; K0 plan flagged infeasible"
         }
-    );
+    )?;
     for w in &plan.warnings {
-        println!("warning: {w}");
+        outln!("warning: {w}")?;
     }
     Ok(())
 }
@@ -76,48 +76,48 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         figures = write_files(dir, &files)?.split_off(2);
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report::json(&planned))?);
+        outln!("{}", serde_json::to_string_pretty(&report::json(&planned))?)?;
         return Ok(());
     }
-    println!(
+    outln!(
         "system {} (preset {}), {} samples, dt = {} s",
         sys.name,
         sys.preset,
         plan.t.len(),
         planned.request.dt()
-    );
-    println!(
+    )?;
+    outln!(
         "status      {} ({})",
         plan.status.as_str(),
         report::status_detail(&plan.status)
-    );
-    println!("iterations  {}", plan.iterations);
-    println!(
+    )?;
+    outln!("iterations  {}", plan.iterations)?;
+    outln!(
         "J           {:.6e} (from {:.6e} at K0; {:?} objective)",
         plan.j, plan.j_history[0], plan.objective
-    );
-    println!("RMSE world  {:.4} m", plan.rmse_world);
-    println!("RMSE r_w·θ  {:.4} m", plan.rmse_theta);
-    println!("time        {:.3} ms", plan.wall_time.as_secs_f64() * 1e3);
+    )?;
+    outln!("RMSE world  {:.4} m", plan.rmse_world)?;
+    outln!("RMSE r_w·θ  {:.4} m", plan.rmse_theta)?;
+    outln!("time        {:.3} ms", plan.wall_time.as_secs_f64() * 1e3)?;
     let peaks: Vec<String> = sys
         .shapes()
         .iter()
         .zip(&plan.peak_shape)
         .map(|(n, p)| format!("{n} {:.2}°", p.to_degrees()))
         .collect();
-    println!("peak shape  {}", peaks.join(", "));
+    outln!("peak shape  {}", peaks.join(", "))?;
     for w in &plan.warnings {
-        println!("warning     {w}");
+        outln!("warning     {w}")?;
     }
     if let Some(dir) = &out {
-        println!(
+        outln!(
             "wrote       {}/plan.csv, {}/plan.json",
             dir.display(),
             dir.display()
-        );
+        )?;
     }
     for f in &figures {
-        println!("figure      {}", f.display());
+        outln!("figure      {}", f.display())?;
     }
     Ok(())
 }

@@ -147,31 +147,31 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
     Ok(o)
 }
 
-fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
+fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
     let m = &o.metrics;
-    println!(
+    outln!(
         "scenario {name} on {}: {}",
         o.system.name,
         o.status.as_str()
-    );
+    )?;
     if let SimStatus::Fell { t, lean_deg } = &o.status {
-        println!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)");
+        outln!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)")?;
     }
-    println!(
+    outln!(
         "  RMSE sim vs plan {:.4} m (paper {}), max {:.4} m, final {:.4} m",
         m.rmse_world,
         paper.rmse_m.map_or("—".into(), |v| format!("{v} m")),
         m.max_error,
         m.final_error
-    );
-    println!(
+    )?;
+    outln!(
         "  peak compensation: body {:.3}°, arms {:.3}°; max lean {:.2}°; saturated {}/{} ticks",
         o.peak_body_compensation_deg(),
         o.peak_arm_compensation_deg(),
         m.max_lean_deg,
         m.saturated_ticks,
         m.ticks
-    );
+    )?;
     let torques: Vec<String> = o
         .system
         .inputs()
@@ -179,8 +179,9 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
         .zip(&m.peak_torque)
         .map(|(n, t)| format!("{n} {t:.2}"))
         .collect();
-    println!("  peak torques (N·m): {}", torques.join(", "));
-    println!("  paper: {}", paper.note);
+    outln!("  peak torques (N·m): {}", torques.join(", "))?;
+    outln!("  paper: {}", paper.note)?;
+    Ok(())
 }
 
 /// Runs `shapeplan simulate`.
@@ -209,9 +210,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         write_files(dir, &files)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        outln!("{}", serde_json::to_string_pretty(&doc)?)?;
     } else {
-        print_summary(&out, name, &paper);
+        print_summary(&out, name, &paper)?;
     }
     Ok(())
 }
@@ -220,9 +221,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
 pub fn experiments(a: &ExperimentsArgs) -> Result<()> {
     let files =
         shapeplan_paper::report::all(&a.out.display().to_string(), &mut |done, total, what| {
-            eprintln!("[{done:>2}/{total}] {what}");
+            note!("[{done:>2}/{total}] {what}");
         })?;
     write_files(&a.out, &files)?;
-    eprintln!("wrote {}", a.out.join("experiments.md").display());
+    note!("wrote {}", a.out.join("experiments.md").display());
     Ok(())
 }

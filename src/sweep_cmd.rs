@@ -534,18 +534,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let done = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
     let stderr = Mutex::new(());
+    let show_progress = !args.json && crate::output::stderr_is_terminal();
     let progress = |row: &Row| {
         let n = done.fetch_add(1, Ordering::SeqCst) + 1;
         if row.status == "error" {
             failed.fetch_add(1, Ordering::SeqCst);
         }
-        if !args.json {
+        // Progress only on a terminal, and a failed write is ignored: progress that cannot
+        // be shown must not stop the sweep or its CSV (docs/reliability.md).
+        if show_progress {
             let _g = stderr.lock();
-            eprint!(
+            let mut err = std::io::stderr().lock();
+            let _ = write!(
+                err,
                 "\rsweep: {n}/{total} plans done, {} failed",
                 failed.load(Ordering::SeqCst)
-            );
-            let _ = std::io::stderr().flush();
+            )
+            .and_then(|()| err.flush());
         }
     };
     let rows: Vec<Row> = grid
@@ -557,8 +562,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             row
         })
         .collect();
-    if !args.json {
-        eprintln!();
+    if show_progress {
+        note!();
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
     std::fs::create_dir_all(&dir)
@@ -572,11 +577,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         f.write(&svg)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&axes, &rows))?);
+        outln!("{}", serde_json::to_string_pretty(&to_json(&axes, &rows))?)?;
         return Ok(());
     }
     let names: Vec<&str> = axes.iter().map(|a| a.setting.name()).collect();
-    println!(
+    outln!(
         "{:<28} {:<14} {:>10} {:>10} {:>9} {:>8}",
         names.join(" × "),
         "status",
@@ -584,9 +589,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         "lean (°)",
         "feasible",
         "time (ms)"
-    );
+    )?;
     for r in &rows {
-        println!(
+        outln!(
             "{:<28} {:<14} {:>10} {:>10} {:>9} {:>8}",
             r.settings.join(" × "),
             r.status,
@@ -597,15 +602,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             cell(&r.feasible),
             r.wall_time_s
                 .map_or_else(String::new, |t| format!("{:.1}", t * 1e3)),
-        );
+        )?;
         if !r.error.is_empty() {
-            println!("    error: {}", r.error);
+            outln!("    error: {}", r.error)?;
         }
     }
-    println!("wrote {}", csv.display());
+    outln!("wrote {}", csv.display())?;
     match fig {
-        Some(_) => println!("figure {}", svg.display()),
-        None => println!("no figure: no numeric setting varied, or no grid point planned"),
+        Some(_) => outln!("figure {}", svg.display())?,
+        None => outln!("no figure: no numeric setting varied, or no grid point planned")?,
     }
     Ok(())
 }

@@ -51,14 +51,14 @@ pub fn run(a: &Table2Args) -> Result<()> {
     };
     let rows = table.run(progress, &mut |what| {
         if progress {
-            eprintln!("{what}");
+            note!("{what}");
         }
     })?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&table.json(&rows))?);
+        outln!("{}", serde_json::to_string_pretty(&table.json(&rows))?)?;
     } else {
-        print!("{}", table.text(&rows));
+        out!("{}", table.text(&rows))?;
     }
     if !a.no_write {
         let md = table.markdown(&rows, &a.out, &command);
@@ -67,7 +67,7 @@ pub fn run(a: &Table2Args) -> Result<()> {
         }
         std::fs::write(&a.out, md).with_context(|| format!("writing {}", a.out.display()))?;
         if !a.json {
-            println!("wrote {}", a.out.display());
+            outln!("wrote {}", a.out.display())?;
         }
     }
     Ok(())
