@@ -127,7 +127,8 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
         outln!("iterations  {}", sol.iterations)?;
         outln!(
             "objective   {:.6e} (tracking {:.6e} m²)",
-            sol.objective, sol.tracking
+            sol.objective,
+            sol.tracking
         )?;
         outln!("violation   {:.3e}, KKT {:.3e}", sol.violation, sol.kkt)?;
         outln!("RMSE world  {:.4} m", sol.rmse_world)?;

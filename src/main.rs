@@ -166,7 +166,10 @@ fn systems(json: bool) -> Result<()> {
         outln!("{}  ({})", e.name, e.about)?;
         outln!(
             "  n = {}, n_x = {}, n_s = {} (n_sa = {})",
-            d.n, d.nx, d.ns, d.nsa
+            d.n,
+            d.nx,
+            d.ns,
+            d.nsa
         )?;
         let coords: Vec<String> = info
             .coordinates
@@ -325,12 +328,15 @@ fn inspect(a: &InspectArgs) -> Result<()> {
     if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
         outln!(
             "at q_s = {:?}, q̇_s = {:?}, q̈_s = {:?}:",
-            st.qs, st.qs_dot, st.qs_ddot
+            st.qs,
+            st.qs_dot,
+            st.qs_ddot
         )?;
         for (i, name) in position.iter().enumerate() {
             outln!(
                 "  Γ[{name}] = {:.9} rad/s²   Γ'[{name}] = {:.9} rad/s²",
-                gamma[i], gamma_static[i]
+                gamma[i],
+                gamma_static[i]
             )?;
         }
     }

@@ -9,7 +9,9 @@
 //! - progress and notes go to stderr through [`note!`], which ignores a failed write: progress
 //!   that cannot be shown must never stop the work or the files it writes;
 //! - a closed pipe on stdout (`shapeplan systems | head -1`) ends the command quietly with
-//!   exit 0: the reader has all it wanted ([`is_broken_pipe`]).
+//!   exit 0: the reader has all it wanted ([`is_broken_pipe`]);
+//! - a descriptor closed at start (`>&-`) is reopened on `/dev/null` by Rust's runtime, so it
+//!   behaves as `> /dev/null` (documented in docs/reliability.md as not handled).
 
 use std::fmt;
 use std::io::{self, Write};
@@ -24,11 +26,8 @@ impl fmt::Display for StreamError {
     }
 }
 
-impl std::error::Error for StreamError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&self.0)
-    }
-}
+// No `source()`: the message already carries the cause, and `{:#}` would repeat it.
+impl std::error::Error for StreamError {}
 
 impl From<io::Error> for StreamError {
     fn from(e: io::Error) -> Self {

@@ -94,7 +94,9 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     outln!("iterations  {}", plan.iterations)?;
     outln!(
         "J           {:.6e} (from {:.6e} at K0; {:?} objective)",
-        plan.j, plan.j_history[0], plan.objective
+        plan.j,
+        plan.j_history[0],
+        plan.objective
     )?;
     outln!("RMSE world  {:.4} m", plan.rmse_world)?;
     outln!("RMSE r_w·θ  {:.4} m", plan.rmse_theta)?;
