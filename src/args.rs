@@ -229,3 +229,24 @@ impl ProblemArgs {
         Ok(p)
     }
 }
+
+/// Applies `--limit NAME=N` flags to the process's resource caps
+/// ([`shapeplan_problem::limits`]).
+pub(crate) fn set_limits(flags: &[String]) -> Result<()> {
+    let mut limits = shapeplan_problem::limits::current();
+    for f in flags {
+        let (name, value) = f
+            .split_once('=')
+            .with_context(|| format!("--limit `{f}`: expected NAME=N"))?;
+        let value: u64 = value.trim().parse().map_err(|_| {
+            anyhow::anyhow!(
+                "--limit {}: `{}` is not a whole number",
+                name.trim(),
+                value.trim()
+            )
+        })?;
+        limits.set(name.trim(), value)?;
+    }
+    shapeplan_problem::limits::set(limits);
+    Ok(())
+}

@@ -46,6 +46,11 @@ use shapeplan_problem::{ShapeState, SystemChoice, registry};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Raise (or lower) a resource cap for this run, e.g. `--limit samples=1000000`; names:
+    /// samples, collocation-points, bezier-points, simulation-steps, monte-carlo-trials,
+    /// input-bytes, memory-bytes (defaults in docs/reliability.md). Repeatable.
+    #[arg(long = "limit", value_name = "NAME=N", global = true)]
+    limits: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -116,7 +121,7 @@ fn main() -> std::process::ExitCode {
     // other: on stdout it ends the command quietly (below), on stderr it is ignored and the
     // work and its files go on (docs/reliability.md, "Streams").
     let cli = Cli::parse();
-    let outcome = match cli.command {
+    let outcome = args::set_limits(&cli.limits).and_then(|()| match cli.command {
         Command::Systems { json } => systems(json),
         Command::Inspect(args) => inspect(&args),
         Command::Plan(args) => plan_cmd::run(&args),
@@ -126,7 +131,7 @@ fn main() -> std::process::ExitCode {
         Command::Experiments(args) => sim_cmd::experiments(&args),
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
-    };
+    });
     // A result still buffered must reach stdout too: a failed flush is a failed run.
     match outcome.and_then(|()| Ok(output::flush()?)) {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -45,6 +45,9 @@ pub enum ProblemError {
     /// The simulator refused the problem (settings, controller design).
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// A requested size is beyond its cap ([`crate::limits`]).
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
     /// The plan cannot be executed (simulation needs a feasible plan).
     #[error("the plan is infeasible: {warnings}")]
     Infeasible {

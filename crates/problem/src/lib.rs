@@ -45,6 +45,7 @@
 pub mod choice;
 pub mod error;
 pub mod inspect;
+pub mod limits;
 pub mod problem;
 pub mod profile;
 pub mod registry;
@@ -57,6 +58,7 @@ pub mod visitor;
 pub use choice::{SystemChoice, SystemInfo, info_of};
 pub use error::{ProblemError, SpecError};
 pub use inspect::{Inspection, ShapeState};
+pub use limits::{LimitError, Limits};
 pub use problem::{Init, Output, Problem};
 pub use profile::{ConstraintSpec, ShapeProfile};
 pub use registry::{Dims, Entry};

@@ -3,6 +3,7 @@
 
 use crate::choice::{SystemChoice, SystemInfo, info_of};
 use crate::error::ProblemError;
+use crate::limits;
 use crate::problem::{Init, Problem};
 use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
@@ -86,6 +87,20 @@ where
     Ok((info, request))
 }
 
+/// [`shapeplan_planner::plan`] after the sample cap and memory estimate ([`limits`]): every
+/// plan a problem makes goes through here, so no request allocates beyond the caps.
+fn plan_checked<S, const NX: usize, const NS: usize, const N: usize>(
+    sys: &S,
+    desired: &Trajectory,
+    request: &Request,
+) -> Result<Plan, ProblemError>
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    limits::check_samples(desired.duration(), request.dt())?;
+    Ok(shapeplan_planner::plan(sys, desired, request)?)
+}
+
 struct PlanOn<'a> {
     problem: &'a Problem,
     desired: Trajectory,
@@ -98,7 +113,7 @@ impl SystemVisitor for PlanOn<'_> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let (system, request) = prepare(self.problem, sys, &self.desired)?;
-        let plan = shapeplan_planner::plan(sys, &self.desired, &request)?;
+        let plan = plan_checked(sys, &self.desired, &request)?;
         Ok(Planned {
             system,
             request,
@@ -120,10 +135,11 @@ impl SystemVisitor for CollocateOn<'_> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let (system, request) = prepare(self.problem, sys, &self.desired)?;
+        limits::check_collocation_points(self.problem.collocation.points())?;
         let init = self.problem.init;
         let guess = match init {
             Init::Zeros => InitialGuess::Zero,
-            Init::Plan => seed::from_plan(&shapeplan_planner::plan(sys, &self.desired, &request)?),
+            Init::Plan => seed::from_plan(&plan_checked(sys, &self.desired, &request)?),
         };
         let solution = shapeplan_collocation::collocate(
             sys,
@@ -176,7 +192,7 @@ where
     S: ShapeAcceleratedSystem<NX, NS, N>,
 {
     setup.mismatch.validate()?;
-    let plan = feasible(shapeplan_planner::plan(model, desired, request)?)?;
+    let plan = feasible(plan_checked(model, desired, request)?)?;
     let reference = PlanReference::<NX, NS, N>::from_plan(&plan)?;
     let summary = PlanSummary::of(&plan, desired.duration());
     simulate_reference(system, model, desired, &reference, summary, request, setup)
@@ -243,6 +259,13 @@ where
     let plant = setup.mismatch.plant(model)?;
     let mut settings = setup.settings.clone();
     settings.control.contributions = request.contributions().clone();
+    // The settings' own errors first (a negative rate is that, not a cap), then the cap on
+    // integration steps, before the simulator allocates its log.
+    settings.validate()?;
+    limits::check_simulation_steps(
+        reference.duration() + settings.tail,
+        settings.integration_hz,
+    )?;
     let run = shapeplan_sim::simulate(&plant, model, reference, &setup.plant, &settings)?;
     Ok(Simulated::from_run(system, desired, plan, &run))
 }
@@ -280,7 +303,7 @@ pub fn simulate_phases(
             let mut plans = Vec::with_capacity(self.phases.len());
             for (seg, r) in self.phases {
                 let v = seg.eval(0.0).d[1];
-                let plan = feasible(shapeplan_planner::plan(
+                let plan = feasible(plan_checked(
                     model,
                     &Trajectory::sequence(vec![seg.clone()])
                         .map_err(|e| crate::SpecError::new("phases", e))?,

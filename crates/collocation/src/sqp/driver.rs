@@ -53,9 +53,18 @@ where
         match step.next_iter(&mut state)? {
             Next::Accepted(it) => {
                 if st.verbose() {
-                    eprintln!(
+                    // Progress only: a stderr that cannot be written must not stop the solve
+                    // (`eprintln!` would panic).
+                    use std::io::Write as _;
+                    let _ = writeln!(
+                        std::io::stderr(),
                         "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
-                        it.iteration, it.objective, it.violation, it.worst_time, it.kkt, it.step
+                        it.iteration,
+                        it.objective,
+                        it.violation,
+                        it.worst_time,
+                        it.kkt,
+                        it.step
                     );
                 }
                 history.push(it);

@@ -1,0 +1,330 @@
+//! Resource limits: every size a user can ask for, capped in one place (docs/reliability.md).
+//!
+//! A request that is valid but would run for minutes or take gigabytes (`plan --dt 1e-6`:
+//! 5 000 001 samples, 5.7 GB; `collocate --points 18446744073709551615`: a capacity overflow)
+//! is refused *before* anything is allocated, with a [`LimitError`] naming the field, the value,
+//! the cap and how to raise it. The caps are the `MAX_*` constants; a front end may raise them
+//! for the process with [`set`] (the CLI's `--limit NAME=VALUE`), and every check reads
+//! [`current`].
+//!
+//! The big allocations (plan samples, collocation points) are also checked against a memory
+//! estimate ([`Limits::memory_bytes`]), so raising a count cap alone cannot ask for more memory
+//! than the memory cap allows.
+//!
+//! ```
+//! use shapeplan_problem::limits::{self, Limits};
+//!
+//! assert_eq!(limits::current(), Limits::default()); // no front end raised a cap
+//! assert!(limits::check_samples(5.0, 0.01).is_ok()); // Table II: 501 samples
+//! let e = limits::check_samples(5.0, 1e-6).unwrap_err();
+//! assert!(e.to_string().starts_with("planner.samples: 5000001 exceeds the cap of"), "{e}");
+//! assert!(e.to_string().contains("--limit samples="), "{e}");
+//! ```
+
+use std::sync::RwLock;
+use thiserror::Error;
+
+/// Plan samples, `round(duration / dt) + 1` (Table II: 501). On the ballbot 500 001 samples
+/// took 3.6 s and 255 MB (`plan --dt 1e-5 --limit samples=500001`), 5 000 001 took 49 s and
+/// 5.7 GB; the cap keeps a plan to about a second.
+pub const MAX_SAMPLES: usize = 200_000;
+/// Collocation points `N` (Table II: 101). The SQP's sparse KKT system grows with `N`;
+/// 1 601 points took 2.2 s and 46 MB on the ballbot (`collocate --points 1601`).
+pub const MAX_COLLOCATION_POINTS: usize = 2_000;
+/// Bézier control points (degree + 1). The paper's curve has 44; evaluating a curve costs
+/// `O(points²)` per sample, so thousands of points make even `validate` take seconds.
+pub const MAX_BEZIER_POINTS: usize = 200;
+/// Integration steps of one simulation, `(duration + tail) · integration_hz` (Section V's
+/// experiments: about 30 000). Each step is logged, so this bounds the log too.
+pub const MAX_SIMULATION_STEPS: u64 = 5_000_000;
+/// Trials of one Monte Carlo study.
+pub const MAX_MONTE_CARLO_TRIALS: usize = 100_000;
+/// Bytes of one input file (scenario files are a few hundred bytes; the cap stops
+/// `validate /dev/zero` from reading until memory runs out).
+pub const MAX_INPUT_BYTES: u64 = 1 << 20;
+/// Estimated memory of one plan or collocation solve, bytes (4 GiB).
+pub const MAX_MEMORY_BYTES: u64 = 4 << 30;
+
+/// Estimated peak memory per plan sample, bytes (measured: `plan --dt 1e-6` on the ballbot,
+/// 5 000 001 samples, 5.7 GB).
+pub const PLAN_BYTES_PER_SAMPLE: u64 = 1_200;
+/// Estimated peak memory per collocation point, bytes (measured on the ballbot: 7.8 MB at 101
+/// points, 46 MB at 1 601, about 26 kB a point; rounded up for the larger systems).
+pub const COLLOCATION_BYTES_PER_POINT: u64 = 40_000;
+
+/// The caps in force. `Limits::default()` holds the `MAX_*` constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// [`MAX_SAMPLES`].
+    pub samples: usize,
+    /// [`MAX_COLLOCATION_POINTS`].
+    pub collocation_points: usize,
+    /// [`MAX_BEZIER_POINTS`].
+    pub bezier_points: usize,
+    /// [`MAX_SIMULATION_STEPS`].
+    pub simulation_steps: u64,
+    /// [`MAX_MONTE_CARLO_TRIALS`].
+    pub monte_carlo_trials: usize,
+    /// [`MAX_INPUT_BYTES`].
+    pub input_bytes: u64,
+    /// [`MAX_MEMORY_BYTES`].
+    pub memory_bytes: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            samples: MAX_SAMPLES,
+            collocation_points: MAX_COLLOCATION_POINTS,
+            bezier_points: MAX_BEZIER_POINTS,
+            simulation_steps: MAX_SIMULATION_STEPS,
+            monte_carlo_trials: MAX_MONTE_CARLO_TRIALS,
+            input_bytes: MAX_INPUT_BYTES,
+            memory_bytes: MAX_MEMORY_BYTES,
+        }
+    }
+}
+
+/// The names [`Limits::set`] accepts, as `--limit NAME=VALUE` spells them.
+pub const NAMES: [&str; 7] = [
+    "samples",
+    "collocation-points",
+    "bezier-points",
+    "simulation-steps",
+    "monte-carlo-trials",
+    "input-bytes",
+    "memory-bytes",
+];
+
+impl Limits {
+    /// Sets the cap `name` (one of [`NAMES`]) to `value` (at least 1).
+    pub fn set(&mut self, name: &str, value: u64) -> Result<(), LimitError> {
+        let bad = |reason: String| LimitError::Setting {
+            name: name.to_string(),
+            reason,
+        };
+        if value == 0 {
+            return Err(bad("a cap must be at least 1".into()));
+        }
+        let size = || usize::try_from(value).map_err(|_| bad(format!("{value} is too large")));
+        match name {
+            "samples" => self.samples = size()?,
+            "collocation-points" => self.collocation_points = size()?,
+            "bezier-points" => self.bezier_points = size()?,
+            "simulation-steps" => self.simulation_steps = value,
+            "monte-carlo-trials" => self.monte_carlo_trials = size()?,
+            "input-bytes" => self.input_bytes = value,
+            "memory-bytes" => self.memory_bytes = value,
+            _ => {
+                return Err(bad(format!("unknown limit; allowed: {}", NAMES.join(", "))));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A request beyond a cap, or a bad cap setting.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum LimitError {
+    /// A count beyond its cap.
+    #[error("{field}: {value} exceeds the cap of {cap}; raise it with `--limit {name}=N`")]
+    Count {
+        /// The field asked (`planner.samples`, `collocation.points`, …).
+        field: String,
+        /// The value asked (saturated at `u64::MAX`).
+        value: u64,
+        /// The cap in force.
+        cap: u64,
+        /// The limit's name in `--limit NAME=N`.
+        name: &'static str,
+    },
+    /// The estimated memory is beyond the memory cap.
+    #[error(
+        "{field}: {value} would need about {estimate_mb} MB, beyond the memory cap of {cap_mb} MB; \
+         raise it with `--limit memory-bytes=N`"
+    )]
+    Memory {
+        /// The field asked.
+        field: String,
+        /// The value asked.
+        value: u64,
+        /// The estimate, MB.
+        estimate_mb: u64,
+        /// The cap, MB.
+        cap_mb: u64,
+    },
+    /// `--limit NAME=VALUE` is not a known limit or not a valid value.
+    #[error("--limit {name}: {reason}")]
+    Setting {
+        /// The name given.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+static CURRENT: RwLock<Option<Limits>> = RwLock::new(None);
+
+/// The caps in force in this process: [`Limits::default`] unless a front end called [`set`].
+pub fn current() -> Limits {
+    CURRENT
+        .read()
+        .map_or_else(|e| *e.into_inner(), |g| *g)
+        .unwrap_or_default()
+}
+
+/// Replaces the caps for this process (the CLI does so once, from `--limit`).
+pub fn set(limits: Limits) {
+    match CURRENT.write() {
+        Ok(mut g) => *g = Some(limits),
+        Err(e) => *e.into_inner() = Some(limits),
+    }
+}
+
+/// An error when `value` is beyond `cap`, for the cap called `name` in `--limit`.
+pub fn check_named(
+    field: &str,
+    value: u64,
+    cap: u64,
+    name: &'static str,
+) -> Result<(), LimitError> {
+    if value > cap {
+        return Err(LimitError::Count {
+            field: field.to_string(),
+            value,
+            cap,
+            name,
+        });
+    }
+    Ok(())
+}
+
+/// An error when `value` units of `bytes_each` would exceed the memory cap.
+pub fn check_memory(field: &str, value: u64, bytes_each: u64) -> Result<(), LimitError> {
+    let cap = current().memory_bytes;
+    let estimate = value.saturating_mul(bytes_each);
+    if estimate > cap {
+        return Err(LimitError::Memory {
+            field: field.to_string(),
+            value,
+            estimate_mb: estimate / 1_000_000,
+            cap_mb: cap / 1_000_000,
+        });
+    }
+    Ok(())
+}
+
+/// The number of samples `round(duration / dt) + 1` (as the trajectory's sampler counts
+/// them), saturated: never overflows, whatever the inputs.
+pub fn sample_count(duration: f64, dt: f64) -> u64 {
+    let n = (duration / dt).round() + 1.0;
+    if n.is_finite() && n < u64::MAX as f64 {
+        n.max(0.0) as u64
+    } else {
+        u64::MAX
+    }
+}
+
+/// Checks a plan of `duration` s sampled every `dt` s: the sample cap, then the memory
+/// estimate.
+pub fn check_samples(duration: f64, dt: f64) -> Result<(), LimitError> {
+    let n = sample_count(duration, dt);
+    check_named("planner.samples", n, current().samples as u64, "samples")?;
+    check_memory("planner.samples", n, PLAN_BYTES_PER_SAMPLE)
+}
+
+/// Checks a collocation of `points` points: the cap, then the memory estimate.
+pub fn check_collocation_points(points: usize) -> Result<(), LimitError> {
+    let n = points as u64;
+    check_named(
+        "collocation.points",
+        n,
+        current().collocation_points as u64,
+        "collocation-points",
+    )?;
+    check_memory("collocation.points", n, COLLOCATION_BYTES_PER_POINT)
+}
+
+/// Checks a Bézier curve of `points` control points.
+pub fn check_bezier_points(field: &str, points: usize) -> Result<(), LimitError> {
+    check_named(
+        field,
+        points as u64,
+        current().bezier_points as u64,
+        "bezier-points",
+    )
+}
+
+/// Checks a simulation of `seconds` s integrated at `hz`.
+pub fn check_simulation_steps(seconds: f64, hz: f64) -> Result<(), LimitError> {
+    let steps = sample_count(seconds * hz, 1.0);
+    check_named(
+        "simulation.steps",
+        steps,
+        current().simulation_steps,
+        "simulation-steps",
+    )
+}
+
+/// Checks a Monte Carlo study of `trials` trials.
+pub fn check_monte_carlo_trials(trials: usize) -> Result<(), LimitError> {
+    check_named(
+        "monte-carlo.trials",
+        trials as u64,
+        current().monte_carlo_trials as u64,
+        "monte-carlo-trials",
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_beyond_a_cap_are_refused_with_field_value_cap_and_remedy() {
+        let e = check_samples(5.0, 1e-9).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "planner.samples: 5000000001 exceeds the cap of 200000; raise it with `--limit samples=N`"
+        );
+        assert!(check_samples(5.0, 0.01).is_ok());
+        let e = check_collocation_points(usize::MAX).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("collocation.points: 18446744073709551615 exceeds the cap of 2000"),
+            "{e}"
+        );
+        assert!(check_bezier_points("trajectory.points", 201).is_err());
+        assert!(check_bezier_points("trajectory.points", 44).is_ok());
+        assert!(check_simulation_steps(10.0, 1e9).is_err());
+        assert!(check_simulation_steps(15.0, 2000.0).is_ok());
+        assert!(check_monte_carlo_trials(MAX_MONTE_CARLO_TRIALS + 1).is_err());
+    }
+
+    #[test]
+    fn sample_count_saturates_instead_of_overflowing() {
+        assert_eq!(sample_count(5.0, 0.01), 501);
+        assert_eq!(sample_count(5.0, 0.0), u64::MAX);
+        assert_eq!(sample_count(f64::INFINITY, 1.0), u64::MAX);
+        assert_eq!(sample_count(1e300, 1e-300), u64::MAX);
+    }
+
+    #[test]
+    fn setting_a_cap_checks_name_and_value() {
+        let mut l = Limits::default();
+        l.set("samples", 10).unwrap();
+        assert_eq!(l.samples, 10);
+        assert!(l.set("samples", 0).is_err());
+        let e = l.set("sample", 3).unwrap_err().to_string();
+        assert!(
+            e.starts_with("--limit sample: unknown limit; allowed: samples,"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_memory_estimate_binds_when_a_count_cap_is_raised() {
+        let e = check_memory("planner.samples", 5_000_001, PLAN_BYTES_PER_SAMPLE).unwrap_err();
+        assert!(e.to_string().contains("would need about 6000 MB"), "{e}");
+    }
+}
