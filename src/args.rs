@@ -131,7 +131,22 @@ impl ProblemArgs {
             None => [0.0, 0.0],
         };
         let duration = self.duration.unwrap_or(5.0);
-        Ok(match self.trajectory.as_deref().unwrap_or("line") {
+        let kind = self.trajectory.as_deref().unwrap_or("line");
+        // A flag the chosen trajectory has no use for is an error, not ignored: `bezier43`
+        // is the paper's fixed curve (10 s), a hold has no end point.
+        let unused: &[(&str, bool)] = match kind {
+            "bezier43" => &[
+                ("--from", self.from.is_some()),
+                ("--to", self.to.is_some()),
+                ("--duration", self.duration.is_some()),
+            ],
+            "hold" => &[("--to", self.to.is_some())],
+            _ => &[],
+        };
+        if let Some((flag, _)) = unused.iter().find(|(_, given)| *given) {
+            bail!("{flag}: does not apply to --trajectory {kind}");
+        }
+        Ok(match kind {
             "line" => TrajectorySpec::Line {
                 from: Some(from.to_vec()),
                 to: match &self.to {

@@ -47,7 +47,7 @@ struct Cli {
     #[command(subcommand)]
     command: Command,
     /// Raise (or lower) a resource cap for this run, e.g. `--limit samples=1000000`; names:
-    /// samples, collocation-points, bezier-points, simulation-steps, monte-carlo-trials,
+    /// samples, collocation-points, bezier-points, simulation-steps, sweep-points, monte-carlo-trials,
     /// input-bytes, memory-bytes (defaults in docs/reliability.md). Repeatable.
     #[arg(long = "limit", value_name = "NAME=N", global = true)]
     limits: Vec<String>,

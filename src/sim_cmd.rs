@@ -64,6 +64,7 @@ pub struct ExperimentsArgs {
 
 fn parse_mismatch(text: &str) -> Result<Mismatch> {
     let mut m = Mismatch::default();
+    let mut seen = Vec::new();
     for part in text.split(',') {
         let (k, v) = part
             .split_once('=')
@@ -74,6 +75,11 @@ fn parse_mismatch(text: &str) -> Result<Mismatch> {
             .ok()
             .filter(|v: &f64| v.is_finite())
             .with_context(|| format!("--mismatch `{part}`: `{v}` is not a finite number"))?;
+        // A key given twice is an error: which value was meant is not ours to guess.
+        if seen.contains(&k.trim()) {
+            bail!("--mismatch: `{}` is given more than once", k.trim());
+        }
+        seen.push(k.trim());
         match k.trim() {
             "mass" => m.mass = v,
             "com" => m.com_height = v,

@@ -147,6 +147,13 @@ fn parse_axis(text: &str, systems: &[&'static Entry]) -> Result<Axis> {
             .trim()
             .parse()
             .map_err(|_| bad(&field, format!("`{n}` is not a count of grid points")))?;
+        // The cap before the grid is allocated (`A:B:18446744073709551615` would overflow).
+        shapeplan_problem::limits::check_named(
+            &field,
+            n as u64,
+            shapeplan_problem::limits::current().sweep_points as u64,
+            "sweep-points",
+        )?;
         match n {
             0 => return Err(bad(&field, "empty grid (0 points)".into())),
             1 => vec![Value1::Number(ends[0])],
@@ -162,7 +169,22 @@ fn parse_axis(text: &str, systems: &[&'static Entry]) -> Result<Axis> {
             .map(Value1::Number)
             .collect()
     };
+    // A value listed twice would plan one point twice and draw it as two: an error.
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].iter().any(|w| same_value(w, v)) {
+            return Err(bad(&field, format!("`{v}` is given more than once")));
+        }
+    }
     Ok(Axis { setting, values })
+}
+
+/// Whether two grid values are the same point.
+fn same_value(a: &Value1, b: &Value1) -> bool {
+    match (a, b) {
+        (Value1::Number(x), Value1::Number(y)) => x == y,
+        (Value1::System(x), Value1::System(y)) => x.name == y.name,
+        _ => false,
+    }
 }
 
 /// One grid point's outcome (a CSV row).
@@ -516,6 +538,13 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             format!("`{}` varied twice", axes[0].setting.name()),
         ));
     }
+    let points = axes.iter().map(|a| a.values.len() as u64).product::<u64>();
+    shapeplan_problem::limits::check_named(
+        "--vary",
+        points,
+        shapeplan_problem::limits::current().sweep_points as u64,
+        "sweep-points",
+    )?;
     // The grid, first setting outermost.
     let mut grid: Vec<Vec<usize>> = vec![vec![]];
     for a in &axes {
@@ -566,19 +595,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         note!();
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| anyhow::anyhow!("creating {}: {e}", dir.display()))?;
     let csv = dir.join("sweep.csv");
-    std::fs::write(&csv, to_csv(&axes, &rows))
-        .map_err(|e| anyhow::anyhow!("writing {}: {e}", csv.display()))?;
     let svg = dir.join("sweep.svg");
     let fig = figure(&axes, &grid, &rows);
+    // One set, replaced atomically (shapeplan_report::write_files); a sweep without a
+    // figure removes no older sweep.svg, as before.
+    let mut files = vec![shapeplan_report::File::new(
+        "sweep.csv",
+        to_csv(&axes, &rows),
+    )];
     if let Some(f) = &fig {
-        f.write(&svg)?;
+        files.push(shapeplan_report::File::new("sweep.svg", f.to_svg()?));
     }
+    shapeplan_report::write_files(&dir, &files)?;
+    let failed = rows.iter().filter(|r| r.status == "error").count();
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&to_json(&axes, &rows))?)?;
-        return Ok(());
+        return all_planned(failed, rows.len(), &csv);
     }
     let names: Vec<&str> = axes.iter().map(|a| a.setting.name()).collect();
     outln!(
@@ -611,6 +644,17 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     match fig {
         Some(_) => outln!("figure {}", svg.display())?,
         None => outln!("no figure: no numeric setting varied, or no grid point planned")?,
+    }
+    all_planned(failed, rows.len(), &csv)
+}
+
+/// A sweep with failed grid points is a failed run (exit 1), its CSV written all the same.
+fn all_planned(failed: usize, total: usize, csv: &std::path::Path) -> Result<()> {
+    if failed > 0 {
+        anyhow::bail!(
+            "sweep: {failed} of {total} grid points failed (their errors are in {})",
+            csv.display()
+        );
     }
     Ok(())
 }

@@ -62,10 +62,20 @@ pub fn run(a: &Table2Args) -> Result<()> {
     }
     if !a.no_write {
         let md = table.markdown(&rows, &a.out, &command);
-        if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        }
-        std::fs::write(&a.out, md).with_context(|| format!("writing {}", a.out.display()))?;
+        // Through the one atomic writer: the folder is the file's parent (`.` when none).
+        let dir = a
+            .out
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        let name = a
+            .out
+            .file_name()
+            .with_context(|| format!("--out {}: not a file name", a.out.display()))?;
+        shapeplan_report::write_files(
+            dir,
+            &[shapeplan_report::File::new(name.to_string_lossy(), md)],
+        )?;
         if !a.json {
             outln!("wrote {}", a.out.display())?;
         }

@@ -112,9 +112,9 @@ fn duration_sweep_rows_and_rmse_falls_with_duration_on_the_ballbot() {
 }
 
 #[test]
-fn a_failing_grid_point_is_a_row_with_its_error() {
+fn a_failing_grid_point_is_a_row_with_its_error_and_the_sweep_exits_1() {
     let dir = scratch("fail");
-    let v = sweep_json(&[
+    let out = run(&[
         "sweep",
         "--system",
         "cart-pole",
@@ -124,6 +124,15 @@ fn a_failing_grid_point_is_a_row_with_its_error() {
         dir.to_str().unwrap(),
         "--json",
     ]);
+    // A sweep with a failed point is a failed run, its CSV and JSON delivered all the same.
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with("error: sweep: 1 of 2 grid points failed"),
+        "{err}"
+    );
+    assert!(dir.join("sweep.csv").is_file());
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     assert_eq!(rows[0]["status"], "error");

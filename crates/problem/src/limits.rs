@@ -37,6 +37,8 @@ pub const MAX_BEZIER_POINTS: usize = 200;
 /// Integration steps of one simulation, `(duration + tail) · integration_hz` (Section V's
 /// experiments: about 30 000). Each step is logged, so this bounds the log too.
 pub const MAX_SIMULATION_STEPS: u64 = 5_000_000;
+/// Grid points of one sweep (all axes together); each is a plan.
+pub const MAX_SWEEP_POINTS: usize = 10_000;
 /// Trials of one Monte Carlo study.
 pub const MAX_MONTE_CARLO_TRIALS: usize = 100_000;
 /// Bytes of one input file (scenario files are a few hundred bytes; the cap stops
@@ -63,6 +65,8 @@ pub struct Limits {
     pub bezier_points: usize,
     /// [`MAX_SIMULATION_STEPS`].
     pub simulation_steps: u64,
+    /// [`MAX_SWEEP_POINTS`].
+    pub sweep_points: usize,
     /// [`MAX_MONTE_CARLO_TRIALS`].
     pub monte_carlo_trials: usize,
     /// [`MAX_INPUT_BYTES`].
@@ -78,6 +82,7 @@ impl Default for Limits {
             collocation_points: MAX_COLLOCATION_POINTS,
             bezier_points: MAX_BEZIER_POINTS,
             simulation_steps: MAX_SIMULATION_STEPS,
+            sweep_points: MAX_SWEEP_POINTS,
             monte_carlo_trials: MAX_MONTE_CARLO_TRIALS,
             input_bytes: MAX_INPUT_BYTES,
             memory_bytes: MAX_MEMORY_BYTES,
@@ -86,11 +91,12 @@ impl Default for Limits {
 }
 
 /// The names [`Limits::set`] accepts, as `--limit NAME=VALUE` spells them.
-pub const NAMES: [&str; 7] = [
+pub const NAMES: [&str; 8] = [
     "samples",
     "collocation-points",
     "bezier-points",
     "simulation-steps",
+    "sweep-points",
     "monte-carlo-trials",
     "input-bytes",
     "memory-bytes",
@@ -112,6 +118,7 @@ impl Limits {
             "collocation-points" => self.collocation_points = size()?,
             "bezier-points" => self.bezier_points = size()?,
             "simulation-steps" => self.simulation_steps = value,
+            "sweep-points" => self.sweep_points = size()?,
             "monte-carlo-trials" => self.monte_carlo_trials = size()?,
             "input-bytes" => self.input_bytes = value,
             "memory-bytes" => self.memory_bytes = value,
@@ -152,6 +159,16 @@ pub enum LimitError {
         estimate_mb: u64,
         /// The cap, MB.
         cap_mb: u64,
+    },
+    /// Too few for the request to mean anything.
+    #[error("{field}: {value} is too few; at least {min} are needed (a smaller dt)")]
+    TooFew {
+        /// The field.
+        field: String,
+        /// The value asked.
+        value: u64,
+        /// The least allowed.
+        min: u64,
     },
     /// `--limit NAME=VALUE` is not a known limit or not a valid value.
     #[error("--limit {name}: {reason}")]
@@ -214,6 +231,11 @@ pub fn check_memory(field: &str, value: u64, bytes_each: u64) -> Result<(), Limi
     Ok(())
 }
 
+/// Plans need at least this many samples: with fewer than 10 intervals the objective sees
+/// hardly more than the endpoints, which every plan matches, so "converged" would say
+/// nothing (`plan --dt 5` on a 5 s line: 2 samples, J at K⁰ already optimal).
+pub const MIN_SAMPLES: u64 = 11;
+
 /// The number of samples `round(duration / dt) + 1` (as the trajectory's sampler counts
 /// them), saturated: never overflows, whatever the inputs.
 pub fn sample_count(duration: f64, dt: f64) -> u64 {
@@ -229,6 +251,13 @@ pub fn sample_count(duration: f64, dt: f64) -> u64 {
 /// estimate.
 pub fn check_samples(duration: f64, dt: f64) -> Result<(), LimitError> {
     let n = sample_count(duration, dt);
+    if n < MIN_SAMPLES {
+        return Err(LimitError::TooFew {
+            field: "planner.samples".into(),
+            value: n,
+            min: MIN_SAMPLES,
+        });
+    }
     check_named("planner.samples", n, current().samples as u64, "samples")?;
     check_memory("planner.samples", n, PLAN_BYTES_PER_SAMPLE)
 }

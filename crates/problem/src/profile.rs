@@ -140,8 +140,19 @@ impl ShapeProfile {
             }
         };
         // A last hold long enough to cover the motion (at least a millisecond, so a profile
-        // that ends after the motion still has its final rest).
-        let tail = |t: f64| (total - t).max(1e-3);
+        // that ends with the motion still has its final rest). A profile that is still moving
+        // when the trajectory ends cannot be honoured: the plan would stop it short (an arm
+        // asked for 90° reaching 2°) and report "converged", so it is an error.
+        let tail = |t: f64| {
+            if t > total + 1e-9 {
+                Err(format!(
+                    "the profile moves until t = {t} s, after the trajectory ends at {total} s; \
+                     shorten the profile or lengthen the trajectory"
+                ))
+            } else {
+                Ok((total - t).max(1e-3))
+            }
+        };
         match *self {
             ShapeProfile::Hold { deg } => push(Segment::hold(at(deg), total.max(1e-3)), &mut t)?,
             ShapeProfile::Ramp { deg, start, rise } => {
@@ -150,7 +161,7 @@ impl ShapeProfile {
                     push(Segment::hold(at(0.0), start), &mut t)?;
                 }
                 push(Segment::nonic(at(0.0), at(deg), rise), &mut t)?;
-                push(Segment::hold(at(deg), tail(t)), &mut t)?;
+                push(Segment::hold(at(deg), tail(t)?), &mut t)?;
             }
             ShapeProfile::Pulse {
                 deg,
@@ -170,7 +181,7 @@ impl ShapeProfile {
                     nonneg("hold", hold)?;
                 }
                 push(Segment::nonic(at(deg), at(0.0), fall), &mut t)?;
-                push(Segment::hold(at(0.0), tail(t)), &mut t)?;
+                push(Segment::hold(at(0.0), tail(t)?), &mut t)?;
             }
             ShapeProfile::Goals { ref goals } => {
                 if goals.is_empty() {
@@ -188,7 +199,7 @@ impl ShapeProfile {
                     push(Segment::nonic(at(deg_prev), at(dg), tg - t_prev), &mut t)?;
                     (t_prev, deg_prev) = (tg, dg);
                 }
-                push(Segment::hold(at(deg_prev), tail(t)), &mut t)?;
+                push(Segment::hold(at(deg_prev), tail(t)?), &mut t)?;
             }
         }
         Trajectory::sequence(segs).map_err(|e| e.to_string())

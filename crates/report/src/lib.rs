@@ -4,7 +4,8 @@
 //! ([`collocation`]) and a closed-loop simulation ([`simulation`]) as CSV tables, JSON
 //! documents and SVG figures. Each function returns [`File`]s (a name and its contents);
 //! [`write_files`] puts a set of them into a folder, so what is written and where stay
-//! separate.
+//! separate; it is the one way shapeplan writes output, and it replaces a set atomically
+//! ([`atomic`]).
 //!
 //! ```
 //! use shapeplan_problem::Problem;
@@ -20,6 +21,7 @@
 
 #![warn(missing_docs)]
 
+pub mod atomic;
 pub mod collocation;
 mod figure;
 pub mod plan;
@@ -83,23 +85,13 @@ impl File {
 
 /// Writes `files` into `dir` (created if needed, as are the sub-folders that names like
 /// `body-line/signals.csv` give) and returns their paths, in order.
+///
+/// The set is replaced as a set ([`atomic`]): under a lock on the folder, every file is
+/// written to a staging folder first and renamed into place only when all are written, so an
+/// interrupted or failed run leaves the previous complete set, and two runs into one folder
+/// cannot interleave. Files of the folder that are not in the set are left alone.
 pub fn write_files(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportError> {
-    let io = |path: &Path, source| ReportError::Io {
-        path: path.display().to_string(),
-        source,
-    };
-    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    files
-        .iter()
-        .map(|f| {
-            let path = dir.join(&f.name);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent).map_err(|e| io(parent, e))?;
-            }
-            std::fs::write(&path, &f.contents).map_err(|e| io(&path, e))?;
-            Ok(path)
-        })
-        .collect()
+    atomic::replace_set(dir, files)
 }
 
 /// `files` with every name put under the folder `prefix` (`prefix/name`).

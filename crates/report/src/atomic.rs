@@ -1,0 +1,297 @@
+//! Replacing a set of output files as a set (docs/reliability.md, "Outputs").
+//!
+//! [`write_files`](crate::write_files) must never leave a truncated file, a mixture of two
+//! runs, or the previous good output destroyed by a failed one. The output folder may hold
+//! other things (a user's files, another command's: `docs/results/` holds `experiments`'s and
+//! `table2`'s), so the folder itself is not swapped; instead a set is committed with a journal:
+//!
+//! 1. **Lock.** `DIR/.shapeplan.lock` is locked exclusively (`File::lock`, released by the OS
+//!    when the process ends, even by SIGKILL), so two runs into one folder take turns and
+//!    cannot interleave their files.
+//! 2. **Recover.** A commit left by an interrupted run (`DIR/.shapeplan-commit/`) is finished
+//!    (roll forward: it was complete); stale staging folders are removed (roll back).
+//! 3. **Stage.** Every file is written and synced into `DIR/.shapeplan-staging-PID/`, and
+//!    every destination is checked (a folder where a file must go is an error here). Any
+//!    failure removes the staging folder: the old set is untouched.
+//! 4. **Commit.** The staging folder is renamed to `DIR/.shapeplan-commit` (one atomic
+//!    rename: the commit point).
+//! 5. **Install.** Each file is renamed into place (atomic per file; no data is written in
+//!    this step), then the journal folder is removed.
+//!
+//! A run interrupted before 4 leaves the old set; after 4 the new set is complete in the
+//! journal, and the next write into the folder (or [`recover`]) installs it before doing
+//! anything else. The window in which a reader could see both sets is step 5's loop of
+//! renames (microseconds), and it is marked by the journal folder's presence.
+
+use crate::{File, ReportError};
+use std::fs;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The lock file's name inside an output folder.
+pub const LOCK: &str = ".shapeplan.lock";
+/// The journal folder of a committed, not yet installed set.
+pub const COMMIT: &str = ".shapeplan-commit";
+/// The prefix of staging folders.
+pub const STAGING: &str = ".shapeplan-staging-";
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
+    move |source| ReportError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Checks a file name of a set: relative, inside the folder, not one of the writer's own.
+fn checked_name(name: &str) -> Result<&Path, ReportError> {
+    let p = Path::new(name);
+    let inside = p
+        .components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)));
+    let own = name.starts_with(".shapeplan");
+    if name.is_empty() || !inside || own {
+        return Err(ReportError::Io {
+            path: name.to_string(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "an output file name must be a relative path inside the folder",
+            ),
+        });
+    }
+    Ok(p)
+}
+
+/// Writes `files` into `dir` as one set (the module's protocol) and returns their paths.
+pub fn replace_set(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportError> {
+    if dir.as_os_str().is_empty() {
+        return Err(ReportError::Io {
+            path: String::new(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "the output folder is empty; name a folder (`.` for the working directory)",
+            ),
+        });
+    }
+    fs::create_dir_all(dir).map_err(io(dir))?;
+    let lock_path = dir.join(LOCK);
+    let lock = fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(io(&lock_path))?;
+    lock.lock().map_err(io(&lock_path))?;
+    recover_locked(dir)?;
+    let staging = dir.join(format!("{STAGING}{}", std::process::id()));
+    if let Err(e) = stage(dir, &staging, files) {
+        let _ = fs::remove_dir_all(&staging);
+        return Err(e);
+    }
+    let commit = dir.join(COMMIT);
+    fs::rename(&staging, &commit).map_err(io(&commit))?;
+    sync_dir(dir);
+    install(dir, &commit)?;
+    // `lock` is released when dropped.
+    Ok(files.iter().map(|f| dir.join(&f.name)).collect())
+}
+
+/// Finishes a set an interrupted run committed but did not install, and removes stale
+/// staging folders. [`replace_set`] does this first, under the folder's lock.
+pub fn recover(dir: &Path) -> Result<(), ReportError> {
+    if !dir.join(COMMIT).exists() {
+        return Ok(());
+    }
+    let lock_path = dir.join(LOCK);
+    let lock = fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(io(&lock_path))?;
+    lock.lock().map_err(io(&lock_path))?;
+    recover_locked(dir)
+}
+
+fn recover_locked(dir: &Path) -> Result<(), ReportError> {
+    let commit = dir.join(COMMIT);
+    if commit.is_dir() {
+        install(dir, &commit)?;
+    }
+    if let Ok(entries) = fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy().starts_with(STAGING) {
+                let _ = fs::remove_dir_all(e.path());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes and syncs every file under `staging`, checking each destination in `dir`.
+fn stage(dir: &Path, staging: &Path, files: &[File]) -> Result<(), ReportError> {
+    let _ = fs::remove_dir_all(staging);
+    fs::create_dir_all(staging).map_err(io(staging))?;
+    for f in files {
+        let name = checked_name(&f.name)?;
+        let dest = dir.join(name);
+        if dest.is_dir() {
+            return Err(ReportError::Io {
+                path: dest.display().to_string(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::IsADirectory,
+                    "a folder is where this output file must go",
+                ),
+            });
+        }
+        // A parent that exists as a file would make the install fail: refuse it now.
+        for a in name
+            .ancestors()
+            .skip(1)
+            .filter(|a| !a.as_os_str().is_empty())
+        {
+            let p = dir.join(a);
+            if p.exists() && !p.is_dir() {
+                return Err(ReportError::Io {
+                    path: p.display().to_string(),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotADirectory,
+                        "a file is where an output folder must go",
+                    ),
+                });
+            }
+        }
+        let path = staging.join(name);
+        if let Some(parent) = path.parent() {
+            fs::create_dir_all(parent).map_err(io(parent))?;
+        }
+        let mut out = fs::File::create(&path).map_err(io(&path))?;
+        out.write_all(f.contents.as_bytes()).map_err(io(&path))?;
+        out.sync_all().map_err(io(&path))?;
+    }
+    Ok(())
+}
+
+/// Renames every file of the journal `commit` into `dir`, then removes the journal.
+fn install(dir: &Path, commit: &Path) -> Result<(), ReportError> {
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let from_dir = commit.join(&rel);
+        for e in fs::read_dir(&from_dir).map_err(io(&from_dir))? {
+            let e = e.map_err(io(&from_dir))?;
+            let rel = rel.join(e.file_name());
+            if e.file_type().map_err(io(&e.path()))?.is_dir() {
+                let to = dir.join(&rel);
+                fs::create_dir_all(&to).map_err(io(&to))?;
+                stack.push(rel);
+            } else {
+                let to = dir.join(&rel);
+                fs::rename(e.path(), &to).map_err(io(&to))?;
+            }
+        }
+    }
+    fs::remove_dir_all(commit).map_err(io(commit))?;
+    sync_dir(dir);
+    Ok(())
+}
+
+/// Syncs a folder's entries (the renames) to disk; best effort (not every platform or file
+/// system can open a folder for syncing).
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmp(name: &str) -> PathBuf {
+        let d =
+            std::env::temp_dir().join(format!("shapeplan-atomic-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        d
+    }
+
+    fn visible(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with(".shapeplan"))
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_set_replaces_the_old_one_and_leaves_other_files_alone() {
+        let d = tmp("replace");
+        fs::create_dir_all(&d).unwrap();
+        fs::write(d.join("mine.txt"), "user's").unwrap();
+        replace_set(
+            &d,
+            &[File::new("a.csv", "old"), File::new("s/b.csv", "old")],
+        )
+        .unwrap();
+        let paths = replace_set(
+            &d,
+            &[File::new("a.csv", "new"), File::new("s/b.csv", "new")],
+        )
+        .unwrap();
+        assert_eq!(paths, [d.join("a.csv"), d.join("s/b.csv")]);
+        assert_eq!(fs::read_to_string(d.join("a.csv")).unwrap(), "new");
+        assert_eq!(fs::read_to_string(d.join("s/b.csv")).unwrap(), "new");
+        assert_eq!(fs::read_to_string(d.join("mine.txt")).unwrap(), "user's");
+        assert_eq!(visible(&d), ["a.csv", "mine.txt", "s"]);
+        assert!(!d.join(COMMIT).exists());
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn a_folder_where_a_file_must_go_fails_before_anything_changes() {
+        let d = tmp("dirclash");
+        replace_set(&d, &[File::new("a.csv", "old"), File::new("b.csv", "old")]).unwrap();
+        fs::remove_file(d.join("b.csv")).unwrap();
+        fs::create_dir(d.join("b.csv")).unwrap();
+        let e =
+            replace_set(&d, &[File::new("a.csv", "new"), File::new("b.csv", "new")]).unwrap_err();
+        assert!(e.to_string().contains("b.csv"), "{e}");
+        assert_eq!(fs::read_to_string(d.join("a.csv")).unwrap(), "old");
+        let left: Vec<_> = fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(STAGING) || n == COMMIT)
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn an_interrupted_commit_is_finished_by_the_next_write() {
+        let d = tmp("recover");
+        replace_set(&d, &[File::new("a.csv", "old"), File::new("b.csv", "old")]).unwrap();
+        // A run killed after its commit point: the journal holds its complete set.
+        fs::create_dir_all(d.join(COMMIT)).unwrap();
+        fs::write(d.join(COMMIT).join("a.csv"), "mid").unwrap();
+        fs::write(d.join(COMMIT).join("b.csv"), "mid").unwrap();
+        // And one killed while staging.
+        fs::create_dir_all(d.join(format!("{STAGING}1"))).unwrap();
+        recover(&d).unwrap();
+        assert_eq!(fs::read_to_string(d.join("a.csv")).unwrap(), "mid");
+        assert_eq!(fs::read_to_string(d.join("b.csv")).unwrap(), "mid");
+        assert!(!d.join(COMMIT).exists() && !d.join(format!("{STAGING}1")).exists());
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn names_outside_the_folder_and_an_empty_folder_are_refused() {
+        let d = tmp("names");
+        for bad in ["../x", "/etc/x", "", ".shapeplan.lock"] {
+            assert!(replace_set(&d, &[File::new(bad, "x")]).is_err(), "{bad}");
+        }
+        assert!(replace_set(Path::new(""), &[File::new("a", "x")]).is_err());
+        let _ = fs::remove_dir_all(&d);
+    }
+}
