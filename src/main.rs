@@ -138,7 +138,7 @@ fn main() -> std::process::ExitCode {
         Err(e) if output::is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // Never `eprintln!`: with stderr full or closed it would panic (exit 101).
-            note!("error: {e:#}");
+            note!("error: {}", output::one_line(&e));
             std::process::ExitCode::FAILURE
         }
     }

@@ -89,3 +89,21 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
             .is_some_and(|s| s.0.kind() == io::ErrorKind::BrokenPipe)
     })
 }
+
+/// An error and its causes on one line, each cause once: a message that already ends with
+/// its cause's text (`writing x: No space left on device`, whose source is that same
+/// `io::Error`) does not repeat it.
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
+}

@@ -47,9 +47,9 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
         planned.request.constraints().len(),
         plan.rmse_world,
         if plan.feasible {
-            ""
+            String::new()
         } else {
-            "; K0 plan flagged infeasible"
+            format!("; K0 plan physically absurd: {}", plan.warnings.join("; "))
         }
     )?;
     for w in &plan.warnings {
@@ -86,11 +86,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
         plan.t.len(),
         planned.request.dt()
     )?;
-    outln!(
-        "status      {} ({})",
-        plan.status.as_str(),
-        report::status_detail(&plan.status)
-    )?;
+    outln!("status      {}", report::status_line(plan))?;
     outln!("iterations  {}", plan.iterations)?;
     outln!(
         "J           {:.6e} (from {:.6e} at K0; {:?} objective)",

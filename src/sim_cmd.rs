@@ -163,6 +163,9 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
     if let SimStatus::Fell { t, lean_deg } = &o.status {
         outln!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)")?;
     }
+    if let SimStatus::Failed { t, reason } = &o.status {
+        outln!("  failed at t = {t:.3} s: {reason}")?;
+    }
     outln!(
         "  RMSE sim vs plan {:.4} m (paper {}), max {:.4} m, final {:.4} m",
         m.rmse_world,
@@ -219,6 +222,10 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         outln!("{}", serde_json::to_string_pretty(&doc)?)?;
     } else {
         print_summary(&out, name, &paper)?;
+    }
+    // A simulation that could not run to its end is a failed run (its partial log written).
+    if let SimStatus::Failed { t, reason } = &out.status {
+        bail!("simulation failed at t = {t:.3} s: {reason}");
     }
     Ok(())
 }

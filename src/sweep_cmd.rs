@@ -627,7 +627,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         outln!(
             "{:<28} {:<14} {:>10} {:>10} {:>9} {:>8}",
             r.settings.join(" × "),
-            r.status,
+            // "converged" is the optimiser's word; an infeasible result says so here too.
+            if r.feasible == Some(false) {
+                format!("{} (absurd)", r.status)
+            } else {
+                r.status.clone()
+            },
             r.rmse_world
                 .map_or_else(String::new, |e| format!("{:.2}", e * 100.0)),
             r.peak_lean_deg

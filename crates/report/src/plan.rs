@@ -30,6 +30,22 @@ pub fn status_detail(status: &Status) -> &str {
     }
 }
 
+/// The plan's status line: the optimiser's status and why it stopped, and, when the result is
+/// physically absurd (outside the linear region, lean beyond floor contact: the plan is not
+/// feasible), that too, with the planner's warnings. "converged" says the optimiser
+/// converged, never that the motion is possible; every output says both.
+pub fn status_line(plan: &shapeplan_planner::Plan) -> String {
+    let base = format!("{} ({})", plan.status.as_str(), status_detail(&plan.status));
+    if plan.feasible {
+        base
+    } else {
+        format!(
+            "{base}, but physically absurd: {}",
+            plan.warnings.join("; ")
+        )
+    }
+}
+
 /// The plan as one JSON document (what `plan --json` prints): status, iterations, J, RMSEs,
 /// K, peaks, feasibility, warnings, and the sampled trajectories under `samples`.
 pub fn json(planned: &Planned) -> Value {
@@ -38,7 +54,12 @@ pub fn json(planned: &Planned) -> Value {
         "system": sys.name,
         "preset": sys.preset,
         "status": p.status.as_str(),
-        "status_detail": format!("{:?}", p.status),
+        // The optimiser's status, plus the absurdity of an infeasible result (status_line).
+        "status_detail": if p.feasible {
+            format!("{:?}", p.status)
+        } else {
+            format!("{:?}, but physically absurd: {}", p.status, p.warnings.join("; "))
+        },
         "iterations": p.iterations,
         "objective": match p.objective { Objective::Position => "position", Objective::Acceleration => "acceleration" },
         "j": p.j,

@@ -55,6 +55,20 @@ impl Scenario {
         }
         let (collocation, init) = self.collocation()?;
         let simulation = self.simulation()?;
+        // An empty folder would write into the working directory, unasked.
+        if self
+            .spec
+            .output
+            .dir
+            .as_ref()
+            .is_some_and(|d| d.as_os_str().is_empty())
+        {
+            return Err(self.error_at_key(
+                "output",
+                "dir",
+                "must name a folder (`.` for the working directory), got an empty string",
+            ));
+        }
         Ok(Problem {
             system,
             trajectory,
