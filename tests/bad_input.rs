@@ -304,3 +304,380 @@ fn every_bad_input_is_a_typed_error_with_exit_1_and_no_panic() {
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// What a hostile row must leave in its output folder (`{OUT}`, seeded with an old complete
+/// set `plan.csv` = `plan.json` = `old` before the run).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Folder {
+    /// The row writes no folder: `{OUT}` is not used.
+    Unused,
+    /// The old set, byte for byte, and nothing else (no temp files, no journal, no lock).
+    Old,
+    /// The named file exists (a failed sweep still writes its CSV).
+    Has(&'static str),
+}
+
+/// One hostile case (issue 12): the arguments (`{FILE}`: a scenario file holding `file`;
+/// `{OUT}`: the seeded output folder), the exit code, how the first line of stderr starts,
+/// and the folder's state afterwards.
+struct Hostile {
+    what: &'static str,
+    args: Vec<&'static str>,
+    file: Option<String>,
+    code: i32,
+    first_line: &'static str,
+    folder: Folder,
+}
+
+fn hostile(
+    what: &'static str,
+    args: &[&'static str],
+    file: Option<String>,
+    first_line: &'static str,
+    folder: Folder,
+) -> Hostile {
+    Hostile {
+        what,
+        args: args.to_vec(),
+        file,
+        code: 1,
+        first_line,
+        folder,
+    }
+}
+
+/// The table: every class of issue 12 (crashes, limits, silent nonsense), with its examples.
+fn hostile_cases() -> Vec<Hostile> {
+    use Folder::*;
+    let bezier = |n: usize| {
+        let pts: Vec<String> = (0..n).map(|i| format!("[{}.0, 0.0]", i)).collect();
+        format!(
+            "[trajectory]\nkind = \"bezier\"\npoints = [{}]\nduration = 10.0\n",
+            pts.join(", ")
+        )
+    };
+    vec![
+        // Crashes: counts checked before allocating.
+        hostile(
+            "huge collocation point count",
+            &["collocate", "--points", "18446744073709551615", "--out", "{OUT}"],
+            None,
+            "error: collocation.points: 18446744073709551615 exceeds the cap of 2000; raise it with `--limit collocation-points=N`",
+            Old,
+        ),
+        hostile(
+            "plan asking for 40 GB",
+            &["plan", "--dt", "1e-9", "--out", "{OUT}"],
+            None,
+            "error: planner.samples: 5000000001 exceeds the cap of 200000; raise it with `--limit samples=N`",
+            Old,
+        ),
+        // Limits, typed, with the remedy.
+        hostile(
+            "plan taking 49 s and 5.7 GB",
+            &["plan", "--dt", "1e-6"],
+            None,
+            "error: planner.samples: 5000001 exceeds the cap of 200000",
+            Unused,
+        ),
+        hostile(
+            "raised sample cap, memory estimate still binds",
+            &["plan", "--dt", "1e-6", "--limit", "samples=10000000", "--out", "{OUT}"],
+            None,
+            "error: planner.samples: 5000001 would need about 6000 MB, beyond the memory cap",
+            Old,
+        ),
+        hostile(
+            "endless input file",
+            &["validate", "/dev/zero"],
+            None,
+            "error: /dev/zero: larger than the input cap of 1048576 bytes; raise it with `--limit input-bytes=N`",
+            Unused,
+        ),
+        hostile(
+            "input file over a lowered cap",
+            &["validate", "--limit", "input-bytes=10", "{FILE}"],
+            Some("system = \"ballbot\"\n".into()),
+            "error: {FILE}: larger than the input cap of 10 bytes; raise it with `--limit input-bytes=N`",
+            Unused,
+        ),
+        hostile(
+            "Bézier curve of thousands of points",
+            &["validate", "{FILE}"],
+            Some(bezier(5000)),
+            "error: {FILE}:3:1: trajectory.points: 5000 exceeds the cap of 200; raise it with `--limit bezier-points=N`",
+            Unused,
+        ),
+        hostile(
+            "simulation at 1 GHz",
+            &["simulate", "--scenario", "body-line", "--integration-hz", "1e9", "--out", "{OUT}"],
+            None,
+            "error: simulation.steps: 6000000001 exceeds the cap of 5000000",
+            Old,
+        ),
+        hostile(
+            "sweep of 2^64 points",
+            &["sweep", "--vary", "duration=2:10:18446744073709551615", "--out", "{OUT}"],
+            None,
+            "error: --vary duration=2:10:18446744073709551615: 18446744073709551615 exceeds the cap of 10000",
+            Old,
+        ),
+        hostile(
+            "unknown limit",
+            &["plan", "--limit", "speed=3"],
+            None,
+            "error: --limit speed: unknown limit; allowed: samples,",
+            Unused,
+        ),
+        hostile(
+            "zero limit",
+            &["plan", "--limit", "samples=0"],
+            None,
+            "error: --limit samples: a cap must be at least 1",
+            Unused,
+        ),
+        // No silent nonsense.
+        hostile(
+            "constrained profile past the trajectory's end",
+            &[
+                "plan", "--system", "ballbot-arms", "--trajectory", "hold", "--duration", "2",
+                "--constrain", "alpha_ly=pulse:-90:1:2:2:2", "--out", "{OUT}",
+            ],
+            None,
+            "error: --constrain alpha_ly=pulse:-90:1:2:2:2: the profile moves until t = 7 s, after the trajectory ends at 2 s",
+            Old,
+        ),
+        hostile(
+            "constrained profile past the trajectory's end (file)",
+            &["validate", "{FILE}"],
+            Some("system = \"ballbot-arms\"\n[trajectory]\nkind = \"hold\"\nduration = 2.0\n[[constrain]]\nshape = \"alpha_ly\"\nprofile = { kind = \"ramp\", deg = -90.0, start = 1.0, rise = 2.0 }\n".into()),
+            "error: {FILE}:5:1: constrain[0]: the profile moves until t = 3 s, after the trajectory ends at 2 s",
+            Unused,
+        ),
+        hostile(
+            "--duration with bezier43",
+            &["plan", "--trajectory", "bezier43", "--duration", "3"],
+            None,
+            "error: --duration: does not apply to --trajectory bezier43",
+            Unused,
+        ),
+        hostile(
+            "--to with a hold",
+            &["plan", "--trajectory", "hold", "--to", "3"],
+            None,
+            "error: --to: does not apply to --trajectory hold",
+            Unused,
+        ),
+        hostile(
+            "extra vector component in a scenario file",
+            &["validate", "{FILE}"],
+            Some("[trajectory]\nkind = \"hold\"\nat = [1.0, 2.0, 3.0]\nduration = 5.0\n".into()),
+            "error: {FILE}:3:1: trajectory.at: expected [x] or [x, y] (metres), got 3 values",
+            Unused,
+        ),
+        hostile(
+            "duplicate key in --mismatch",
+            &["simulate", "--scenario", "body-line", "--mismatch", "mass=0.1,mass=0.2"],
+            None,
+            "error: --mismatch: `mass` is given more than once",
+            Unused,
+        ),
+        hostile(
+            "duplicate key in --contributions",
+            &["plan", "--contributions", "body=0.5,body=0.5"],
+            None,
+            "error: contributions: shape set `body` is given more than once",
+            Unused,
+        ),
+        hostile(
+            "duplicate value in a sweep list",
+            &["sweep", "--vary", "duration=2,2", "--out", "{OUT}"],
+            None,
+            "error: --vary duration=2,2: `2` is given more than once",
+            Old,
+        ),
+        hostile(
+            "validate checks [collocation] at its key",
+            &["validate", "{FILE}"],
+            Some("system = \"ballbot\"\n\n[collocation]\npoints = 2\n".into()),
+            "error: {FILE}:4:1: collocation.points: 2 must be >= 3",
+            Unused,
+        ),
+        hostile(
+            "validate checks [simulation] at its key",
+            &["validate", "{FILE}"],
+            Some("system = \"ballbot\"\n[simulation]\n\nintegration_hz = -5\n".into()),
+            "error: {FILE}:4:1: simulation.integration_hz: must be positive and finite, got -5",
+            Unused,
+        ),
+        hostile(
+            "two-sample plan",
+            &["plan", "--dt", "5", "--out", "{OUT}"],
+            None,
+            "error: planner.samples: 2 is too few; at least 11 are needed",
+            Old,
+        ),
+        hostile(
+            "empty [output] dir",
+            &["plan", "--scenario", "{FILE}"],
+            Some("system = \"ballbot\"\n[output]\ndir = \"\"\n".into()),
+            "error: {FILE}:3:1: output.dir: must name a folder (`.` for the working directory), got an empty string",
+            Unused,
+        ),
+        hostile(
+            "Γ evaluates to NaN",
+            &["inspect", "--system", "ballbot", "--qs", "1e200,0", "--qs-dot", "1e200,0"],
+            None,
+            "error: gamma[0]: value NaN is not finite",
+            Unused,
+        ),
+        hostile(
+            "sweep with a failed point: exit 1, CSV written",
+            &["sweep", "--system", "cart-pole", "--vary", "duration=2,5", "--out", "{OUT}"],
+            None,
+            "error: sweep: 1 of 2 grid points failed",
+            Has("sweep.csv"),
+        ),
+        // Outputs: a write failing halfway leaves the old set.
+        hostile(
+            "a folder where an output file must go",
+            &["plan", "--out", "{OUT}/clash"],
+            None,
+            "error: writing {OUT}/clash/plan.csv: a folder is where this output file must go",
+            Unused,
+        ),
+    ]
+}
+
+#[test]
+fn every_hostile_case_has_its_exit_code_first_stderr_line_and_folder_state() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-hostile-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut failures = Vec::new();
+    for (i, row) in hostile_cases().into_iter().enumerate() {
+        let case = dir.join(format!("case{i}"));
+        let out_dir = case.join("out");
+        std::fs::create_dir_all(&out_dir).unwrap();
+        for f in ["plan.csv", "plan.json"] {
+            std::fs::write(out_dir.join(f), "old").unwrap();
+        }
+        // For the clash row: `clash/plan.csv` is a folder.
+        std::fs::create_dir_all(out_dir.join("clash/plan.csv")).unwrap();
+        std::fs::write(out_dir.join("clash/plan.json"), "old").unwrap();
+        let file = case.join("scenario.toml");
+        if let Some(text) = &row.file {
+            std::fs::write(&file, text).unwrap();
+        }
+        let (file_s, out_s) = (
+            file.to_str().unwrap().to_string(),
+            out_dir.to_str().unwrap().to_string(),
+        );
+        let args: Vec<String> = row
+            .args
+            .iter()
+            .map(|a| a.replace("{FILE}", &file_s).replace("{OUT}", &out_s))
+            .collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        let first = err.lines().next().unwrap_or("");
+        let mut wrong = Vec::new();
+        if out.status.code() != Some(row.code) {
+            wrong.push(format!("exit {:?}, wanted {}", out.status.code(), row.code));
+        }
+        let want = row
+            .first_line
+            .replace("{FILE}", &file_s)
+            .replace("{OUT}", &out_s);
+        if !first.starts_with(&want) || err.contains("panicked") {
+            wrong.push(format!("stderr `{}`, wanted `{want}…`", err.trim()));
+        }
+        let mut names: Vec<String> = std::fs::read_dir(&out_dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "clash")
+            .collect();
+        names.sort();
+        let old = names == ["plan.csv", "plan.json"]
+            && ["plan.csv", "plan.json"]
+                .iter()
+                .all(|f| std::fs::read_to_string(out_dir.join(f)).unwrap() == "old");
+        let clash_old = std::fs::read_to_string(out_dir.join("clash/plan.json")).unwrap() == "old"
+            && std::fs::read_dir(out_dir.join("clash")).unwrap().count() == 2;
+        let folder_ok = match row.folder {
+            Folder::Unused | Folder::Old => old && clash_old,
+            Folder::Has(f) => out_dir.join(f).is_file(),
+        };
+        if !folder_ok {
+            wrong.push(format!(
+                "output folder holds {names:?} (clash intact: {clash_old})"
+            ));
+        }
+        if !wrong.is_empty() {
+            failures.push(format!(
+                "{} ({:?}): {}",
+                row.what,
+                row.args,
+                wrong.join("; ")
+            ));
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_full_stdout_is_one_error_line_and_exit_1_and_a_full_stderr_stops_nothing() {
+    use std::process::{Command, Stdio};
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    // Results that cannot be delivered: a failed run, one line on stderr, no panic.
+    let out = Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+        .args(["plan"])
+        .stdout(Stdio::from(full()))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(
+        err,
+        "error: writing the results to stdout: No space left on device (os error 28)\n"
+    );
+    // Notes that cannot be written: the sweep still runs, writes its CSV and succeeds.
+    let dir = std::env::temp_dir().join(format!("shapeplan-fullerr-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+        .args([
+            "sweep",
+            "--vary",
+            "duration=4,5",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .stderr(Stdio::from(full()))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(dir.join("sweep.csv").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+    // A reader that stops early: a quiet stop, exit 0, nothing on stderr.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+        .args(["plan", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

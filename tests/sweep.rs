@@ -155,7 +155,7 @@ fn a_failing_grid_point_is_a_row_with_its_error_and_the_sweep_exits_1() {
 }
 
 #[test]
-fn two_settings_give_one_line_per_system_and_progress_on_stderr() {
+fn two_settings_give_one_line_per_system_and_no_progress_off_a_terminal() {
     let dir = scratch("two");
     let out = run(&[
         "sweep",
@@ -172,7 +172,8 @@ fn two_settings_give_one_line_per_system_and_progress_on_stderr() {
         String::from_utf8_lossy(&out.stderr)
     );
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("\rsweep: 4/4 plans done, 0 failed"), "{err:?}");
+    // Progress is for a terminal only (docs/reliability.md); the test's stderr is a pipe.
+    assert!(!err.contains("plans done"), "{err:?}");
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 5);

@@ -7,7 +7,8 @@
 //!
 //! 1. **Lock.** `DIR/.shapeplan.lock` is locked exclusively (`File::lock`, released by the OS
 //!    when the process ends, even by SIGKILL), so two runs into one folder take turns and
-//!    cannot interleave their files.
+//!    cannot interleave their files; the lock file is removed when the set is installed (a
+//!    killed run may leave it: it is empty and harmless).
 //! 2. **Recover.** A commit left by an interrupted run (`DIR/.shapeplan-commit/`) is finished
 //!    (roll forward: it was complete); stale staging folders are removed (roll back).
 //! 3. **Stage.** Every file is written and synced into `DIR/.shapeplan-staging-PID/`, and
@@ -73,14 +74,7 @@ pub fn replace_set(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportErr
         });
     }
     fs::create_dir_all(dir).map_err(io(dir))?;
-    let lock_path = dir.join(LOCK);
-    let lock = fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(io(&lock_path))?;
-    lock.lock().map_err(io(&lock_path))?;
+    let lock = Lock::take(dir)?;
     recover_locked(dir)?;
     let staging = dir.join(format!("{STAGING}{}", std::process::id()));
     if let Err(e) = stage(dir, &staging, files) {
@@ -91,7 +85,7 @@ pub fn replace_set(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportErr
     fs::rename(&staging, &commit).map_err(io(&commit))?;
     sync_dir(dir);
     install(dir, &commit)?;
-    // `lock` is released when dropped.
+    drop(lock);
     Ok(files.iter().map(|f| dir.join(&f.name)).collect())
 }
 
@@ -101,15 +95,61 @@ pub fn recover(dir: &Path) -> Result<(), ReportError> {
     if !dir.join(COMMIT).exists() {
         return Ok(());
     }
-    let lock_path = dir.join(LOCK);
-    let lock = fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(io(&lock_path))?;
-    lock.lock().map_err(io(&lock_path))?;
-    recover_locked(dir)
+    let lock = Lock::take(dir)?;
+    recover_locked(dir)?;
+    drop(lock);
+    Ok(())
+}
+
+/// The folder's lock: an exclusively locked `DIR/.shapeplan.lock`, removed when released so
+/// the folder holds only the outputs. Removing a lock file others may wait on is safe only if
+/// a waiter that wins the lock checks that the path still names the file it locked (else it
+/// locked a removed file and must retry): [`Lock::take`] does.
+struct Lock {
+    path: PathBuf,
+    _file: fs::File,
+}
+
+impl Lock {
+    fn take(dir: &Path) -> Result<Self, ReportError> {
+        let path = dir.join(LOCK);
+        loop {
+            let file = fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)
+                .map_err(io(&path))?;
+            file.lock().map_err(io(&path))?;
+            if same_file(&file, &path) {
+                return Ok(Self { path, _file: file });
+            }
+        }
+    }
+}
+
+impl Drop for Lock {
+    /// Removes the lock file, then unlocks (the handle is dropped after this body).
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
+}
+
+/// Whether `path` still names the open `file`.
+fn same_file(file: &fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
 }
 
 fn recover_locked(dir: &Path) -> Result<(), ReportError> {
@@ -244,7 +284,7 @@ mod tests {
         assert_eq!(fs::read_to_string(d.join("s/b.csv")).unwrap(), "new");
         assert_eq!(fs::read_to_string(d.join("mine.txt")).unwrap(), "user's");
         assert_eq!(visible(&d), ["a.csv", "mine.txt", "s"]);
-        assert!(!d.join(COMMIT).exists());
+        assert!(!d.join(COMMIT).exists() && !d.join(LOCK).exists());
         fs::remove_dir_all(&d).unwrap();
     }
 

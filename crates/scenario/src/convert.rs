@@ -24,7 +24,16 @@ impl Scenario {
         let total = trajectory
             .build()
             .map_err(|e| {
-                let span = self.spec.trajectory.as_ref().map_or(0..0, |t| t.span());
+                // At the offending key (`to = [1, 2, 3]`) when the file has it in
+                // [trajectory], else at the table.
+                let key = e
+                    .field
+                    .strip_prefix("trajectory.")
+                    .map(|k| k.split(['[', '.']).next().unwrap_or(k));
+                let span = match key.and_then(|k| self.key_offset("trajectory", k)) {
+                    Some(o) => o..o,
+                    None => self.spec.trajectory.as_ref().map_or(0..0, |t| t.span()),
+                };
                 self.error_at(span, &e.field, e.reason)
             })?
             .duration();

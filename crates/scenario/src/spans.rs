@@ -64,6 +64,17 @@ impl Scenario {
         field: &str,
         reason: impl Into<String>,
     ) -> ScenarioError {
+        if let Some(offset) = self.key_offset(table, key) {
+            return self.error_at(offset..offset, field, reason);
+        }
+        ScenarioError::File {
+            file: self.file.clone(),
+            reason: format!("{field}: {}", reason.into()),
+        }
+    }
+
+    /// Where `key = …` starts inside `[table]`, if the file has it there.
+    pub fn key_offset(&self, table: &str, key: &str) -> Option<usize> {
         let header = format!("[{table}]");
         let mut offset = 0;
         let mut inside = false;
@@ -72,14 +83,11 @@ impl Scenario {
             if t.starts_with('[') {
                 inside = t == header;
             } else if inside && l.split_once('=').map(|(k, _)| k.trim()) == Some(key) {
-                return self.error_at(offset..offset, field, reason);
+                return Some(offset);
             }
             offset += l.len();
         }
-        ScenarioError::File {
-            file: self.file.clone(),
-            reason: format!("{field}: {}", reason.into()),
-        }
+        None
     }
 
     /// Wraps an error found while building the system (unknown name, bad parameter) so that it
