@@ -5,6 +5,7 @@ mod bad_input;
 mod cli;
 mod cross_system;
 mod golden;
+mod interrupt;
 mod plot;
 mod sweep;
 mod tidy;

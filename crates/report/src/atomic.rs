@@ -92,7 +92,7 @@ pub fn replace_set(dir: &Path, files: &[File]) -> Result<Vec<PathBuf>, ReportErr
 /// Finishes a set an interrupted run committed but did not install, and removes stale
 /// staging folders. [`replace_set`] does this first, under the folder's lock.
 pub fn recover(dir: &Path) -> Result<(), ReportError> {
-    if !dir.join(COMMIT).exists() {
+    if !dir.is_dir() {
         return Ok(());
     }
     let lock = Lock::take(dir)?;
@@ -207,6 +207,7 @@ fn stage(dir: &Path, staging: &Path, files: &[File]) -> Result<(), ReportError> 
         let mut out = fs::File::create(&path).map_err(io(&path))?;
         out.write_all(f.contents.as_bytes()).map_err(io(&path))?;
         out.sync_all().map_err(io(&path))?;
+        pause();
     }
     Ok(())
 }
@@ -226,12 +227,31 @@ fn install(dir: &Path, commit: &Path) -> Result<(), ReportError> {
             } else {
                 let to = dir.join(&rel);
                 fs::rename(e.path(), &to).map_err(io(&to))?;
+                pause();
             }
         }
     }
     fs::remove_dir_all(commit).map_err(io(commit))?;
     sync_dir(dir);
     Ok(())
+}
+
+/// The environment variable that makes the writer pause this many milliseconds after each
+/// staged file and each installed rename: a test hook, so that tests can interrupt a run
+/// *during* its write (tests/interrupt.rs) instead of hoping to hit a millisecond window.
+pub const PAUSE_ENV: &str = "SHAPEPLAN_TEST_WRITE_PAUSE_MS";
+
+fn pause() {
+    static PAUSE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    let ms = *PAUSE.get_or_init(|| {
+        std::env::var(PAUSE_ENV)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0)
+    });
+    if ms > 0 {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
 }
 
 /// Syncs a folder's entries (the renames) to disk; best effort (not every platform or file

@@ -1,0 +1,202 @@
+//! Interrupting a run while it writes its outputs (issue 12, docs/reliability.md "Outputs"):
+//! for every kind of output, SIGINT and SIGKILL during the staging of the files and during
+//! their installation; the folder must hold the old complete set or the new complete set
+//! (after [`recover`], which the next write into the folder runs first), never a truncated
+//! file or a mixture.
+//!
+//! The writer's test hook (`SHAPEPLAN_TEST_WRITE_PAUSE_MS`) pauses after each file it stages
+//! and each it installs, so the signal lands inside the write, not before or after it.
+
+use shapeplan_report::atomic::{COMMIT, PAUSE_ENV, STAGING, recover};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// One kind of output: the command (`{OUT}` is the folder, `{OUT}/table2.md` for table2)
+/// and files it must write.
+struct Kind {
+    name: &'static str,
+    args: &'static [&'static str],
+    files: &'static [&'static str],
+}
+
+const KINDS: &[Kind] = &[
+    Kind {
+        name: "plan",
+        args: &["plan", "--plot", "--out", "{OUT}"],
+        files: &[
+            "plan.csv",
+            "plan.json",
+            "position.svg",
+            "shapes.svg",
+            "j_history.svg",
+        ],
+    },
+    Kind {
+        name: "collocate",
+        args: &["collocate", "--out", "{OUT}"],
+        files: &["collocation.csv", "collocation.json"],
+    },
+    Kind {
+        name: "simulate",
+        args: &["simulate", "--scenario", "body-line", "--out", "{OUT}"],
+        files: &[
+            "signals.csv",
+            "summary.json",
+            "position.svg",
+            "tracking.svg",
+        ],
+    },
+    Kind {
+        name: "sweep",
+        args: &["sweep", "--vary", "duration=4,5", "--out", "{OUT}"],
+        files: &["sweep.csv", "sweep.svg"],
+    },
+    Kind {
+        name: "table2",
+        args: &["table2", "--runs", "1", "--out", "{OUT}/table2.md"],
+        files: &["table2.md"],
+    },
+    Kind {
+        name: "experiments",
+        args: &["experiments", "--out", "{OUT}"],
+        files: &[
+            "experiments.md",
+            "body-line/signals.csv",
+            "carry/tracking.svg",
+        ],
+    },
+];
+
+const OLD: &str = "OLD complete set\n";
+
+/// Whether a file's text is complete for its kind (a truncated file is not).
+fn complete(name: &str, text: &str) -> bool {
+    if name.ends_with(".json") {
+        serde_json::from_str::<serde_json::Value>(text).is_ok()
+    } else if name.ends_with(".svg") {
+        text.trim_end().ends_with("</svg>")
+    } else {
+        !text.is_empty()
+    }
+}
+
+/// Waits until `dir` holds an entry starting with `prefix` (the writer reached that phase).
+fn wait_for(dir: &Path, prefix: &str, child: &mut std::process::Child) -> bool {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(120) {
+        if let Ok(entries) = std::fs::read_dir(dir) {
+            if entries
+                .flatten()
+                .any(|e| e.file_name().to_string_lossy().starts_with(prefix))
+            {
+                return true;
+            }
+        }
+        if child.try_wait().unwrap().is_some() {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    false
+}
+
+/// Runs `kind` into a folder seeded with the old set, sends `signal` once the writer is in
+/// `phase` (staging or commit), and checks the folder. Returns what is wrong, if anything.
+fn interrupt(kind: &Kind, signal: i32, phase: &str, root: &Path) -> Result<(), String> {
+    let dir: PathBuf = root.join(format!(
+        "{}-{signal}-{}",
+        kind.name,
+        phase.trim_matches('.')
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    for f in kind.files {
+        let p = dir.join(f);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, OLD).unwrap();
+    }
+    let out = dir.to_str().unwrap();
+    let args: Vec<String> = kind.args.iter().map(|a| a.replace("{OUT}", out)).collect();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+        .args(&args)
+        .env(PAUSE_ENV, "40")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    if !wait_for(&dir, phase, &mut child) {
+        return Err(format!("{}: never reached {phase}", kind.name));
+    }
+    // SAFETY: signalling our own child by its id.
+    unsafe {
+        libc::kill(child.id() as i32, signal);
+    }
+    let status = child.wait().unwrap();
+    if status.success() {
+        return Err(format!("{}: the signal did not stop the run", kind.name));
+    }
+    let journal = dir.join(COMMIT).exists();
+    // Before recovery: every file is whole (old or new), never truncated.
+    for f in kind.files {
+        let text = std::fs::read_to_string(dir.join(f)).map_err(|e| format!("{f}: {e}"))?;
+        if text != OLD && !complete(f, &text) {
+            return Err(format!("{}: {f} is truncated", kind.name));
+        }
+    }
+    recover(&dir).map_err(|e| e.to_string())?;
+    let old: Vec<bool> = kind
+        .files
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap() == OLD)
+        .collect();
+    let leftovers: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(STAGING) || n == COMMIT)
+        .collect();
+    if !leftovers.is_empty() {
+        return Err(format!("{}: left {leftovers:?}", kind.name));
+    }
+    let all_old = old.iter().all(|&o| o);
+    let all_new = old.iter().all(|&o| !o);
+    let expect_new = journal || phase == COMMIT;
+    match (all_old, all_new) {
+        (true, _) if !expect_new => {}
+        (_, true) if expect_new => {}
+        _ => {
+            return Err(format!(
+                "{} ({phase}, signal {signal}): old per file {old:?}, journal {journal}",
+                kind.name
+            ));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(())
+}
+
+#[test]
+fn sigint_and_sigkill_during_each_kind_of_write_leave_the_old_or_the_new_complete_set() {
+    let root = std::env::temp_dir().join(format!("shapeplan-interrupt-{}", std::process::id()));
+    let mut failures = Vec::new();
+    for kind in KINDS {
+        // Experiments take seconds to compute: one signal per phase there, both elsewhere.
+        let cases: &[(i32, &str)] = if kind.name == "experiments" {
+            &[(libc::SIGINT, STAGING), (libc::SIGKILL, COMMIT)]
+        } else {
+            &[
+                (libc::SIGINT, STAGING),
+                (libc::SIGKILL, STAGING),
+                (libc::SIGINT, COMMIT),
+                (libc::SIGKILL, COMMIT),
+            ]
+        };
+        for &(signal, phase) in cases {
+            if let Err(e) = interrupt(kind, signal, phase, &root) {
+                failures.push(e);
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&root);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
