@@ -85,13 +85,12 @@ fn complete(name: &str, text: &str) -> bool {
 fn wait_for(dir: &Path, prefix: &str, child: &mut std::process::Child) -> bool {
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(120) {
-        if let Ok(entries) = std::fs::read_dir(dir) {
-            if entries
+        if let Ok(entries) = std::fs::read_dir(dir)
+            && entries
                 .flatten()
                 .any(|e| e.file_name().to_string_lossy().starts_with(prefix))
-            {
-                return true;
-            }
+        {
+            return true;
         }
         if child.try_wait().unwrap().is_some() {
             return false;
@@ -199,4 +198,40 @@ fn sigint_and_sigkill_during_each_kind_of_write_leave_the_old_or_the_new_complet
     }
     let _ = std::fs::remove_dir_all(&root);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn two_runs_into_one_folder_cannot_mix_their_files() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-concurrent-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.to_str().unwrap();
+    // 501 and 601 samples: which run a file comes from is visible in it.
+    let runs: Vec<_> = ["5", "6"]
+        .iter()
+        .map(|d| {
+            Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+                .args(["plan", "--duration", d, "--out", out])
+                .env(PAUSE_ENV, "30")
+                .stdout(Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut r in runs {
+        assert!(r.wait().unwrap().success());
+    }
+    let csv_rows = std::fs::read_to_string(dir.join("plan.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    let json_samples = doc["samples"]["t"].as_array().unwrap().len();
+    assert_eq!(
+        csv_rows, json_samples,
+        "plan.csv and plan.json come from different runs"
+    );
+    assert!([501, 601].contains(&json_samples));
+    let _ = std::fs::remove_dir_all(&dir);
 }
