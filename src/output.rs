@@ -3,10 +3,10 @@
 //! `println!` panics when stdout cannot be written (`shapeplan plan > /dev/full` used to exit
 //! 101). Here every write is fallible:
 //!
-//! - results go to stdout through [`outln!`]/[`out!`], which return an [`io::Error`] wrapped
+//! - results go to stdout through `outln!`/`out!`, which return an [`io::Error`] wrapped
 //!   as [`StreamError`]; the command stops and `main` prints one line and exits 1, because a
 //!   result that could not be delivered is a failed run;
-//! - progress and notes go to stderr through [`note!`], which ignores a failed write: progress
+//! - progress and notes go to stderr through `note!`, which ignores a failed write: progress
 //!   that cannot be shown must never stop the work or the files it writes;
 //! - a closed pipe on stdout (`shapeplan systems | head -1`) ends the command quietly with
 //!   exit 0: the reader has all it wanted ([`is_broken_pipe`]);
