@@ -50,7 +50,8 @@ fn wrong_types_and_non_finite_numbers_name_the_field() {
         e2.contains("trajectory.to") && e2.contains("3 values"),
         "{e2}"
     );
-    // inf parses as TOML; the trajectory refuses it with the field's name.
+    // inf parses as TOML; the trajectory refuses it with the field's name, at the key's line
+    // (not the table's: issue 12).
     let s = Scenario::parse(
         "f.toml",
         "[trajectory]\nkind = \"line\"\nto = [2.0, inf]\nduration = 5\n",
@@ -58,7 +59,7 @@ fn wrong_types_and_non_finite_numbers_name_the_field() {
     .unwrap();
     let e3 = s.problem().unwrap_err().to_string();
     assert!(
-        e3.starts_with("f.toml:1:") && e3.contains("trajectory.to") && e3.contains("finite"),
+        e3.starts_with("f.toml:3:1:") && e3.contains("trajectory.to") && e3.contains("finite"),
         "{e3}"
     );
 }
