@@ -24,7 +24,16 @@ impl Scenario {
         let total = trajectory
             .build()
             .map_err(|e| {
-                let span = self.spec.trajectory.as_ref().map_or(0..0, |t| t.span());
+                // At the offending key (`to = [1, 2, 3]`) when the file has it in
+                // [trajectory], else at the table.
+                let key = e
+                    .field
+                    .strip_prefix("trajectory.")
+                    .map(|k| k.split(['[', '.']).next().unwrap_or(k));
+                let span = match key.and_then(|k| self.key_offset("trajectory", k)) {
+                    Some(o) => o..o,
+                    None => self.spec.trajectory.as_ref().map_or(0..0, |t| t.span()),
+                };
                 self.error_at(span, &e.field, e.reason)
             })?
             .duration();
@@ -55,6 +64,20 @@ impl Scenario {
         }
         let (collocation, init) = self.collocation()?;
         let simulation = self.simulation()?;
+        // An empty folder would write into the working directory, unasked.
+        if self
+            .spec
+            .output
+            .dir
+            .as_ref()
+            .is_some_and(|d| d.as_os_str().is_empty())
+        {
+            return Err(self.error_at_key(
+                "output",
+                "dir",
+                "must name a folder (`.` for the working directory), got an empty string",
+            ));
+        }
         Ok(Problem {
             system,
             trajectory,
