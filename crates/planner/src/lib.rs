@@ -22,7 +22,7 @@
 //! ```
 //!
 //! Layout: [`Request`] (settings, with validated `with_*` setters), [`LinearLimits`] (Sec. IV-E),
-//! [`prepare`] (steps 1–5), [`problem`] (residuals and exact Jacobian), [`lm`] (the optimiser),
+//! [`prepare`] (steps 1–5), [`Start`] (planning from a moving start, docs/replanning.md), [`problem`] (residuals and exact Jacobian), [`lm`] (the optimiser),
 //! [`plan`] (the driver), [`Plan`] and [`Status`] (the result), [`PlanError`].
 //!
 //! Cargo feature `serde`: `Serialize`/`Deserialize` on [`Method`] (`lm`, `nelder-mead`, `k0`),
@@ -39,6 +39,7 @@ pub mod problem;
 mod request;
 mod result;
 mod solve;
+mod start;
 
 pub use error::PlanError;
 pub use limits::LinearLimits;
@@ -48,6 +49,7 @@ pub use problem::{Bound, Objective, PlanProblem, Prepared, cost_and_gradient, in
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Plan, Status};
 pub use solve::plan;
+pub use start::Start;
 
 #[cfg(all(test, feature = "serde"))]
 mod serde_names {

@@ -3,11 +3,12 @@
 //! initial gain `K⁰_qx` (Eqs. 19/24), refusing an initial plan outside the linear region.
 
 use crate::limits::excursions;
-use crate::{NetSign, PlanError, Prepared, Request};
+use crate::start::{blend_weight, rate_weight};
+use crate::{NetSign, PlanError, Prepared, Request, Start};
 use nalgebra::{SMatrix, SVector, Vector2};
-use num_dual::Dual2;
+use num_dual::{Dual2, Dual64};
 use shapeplan_core::ShapeAcceleratedSystem;
-use shapeplan_trajectory::Trajectory;
+use shapeplan_trajectory::{Samples, Trajectory};
 
 fn world_vec<const NX: usize>(v: &Vector2<f64>) -> SVector<f64, NX> {
     SVector::from_fn(|i, _| v[i])
@@ -23,7 +24,20 @@ pub fn prepare<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let samples = desired.sample(req.dt())?;
+    let samples = match req.start() {
+        None => desired.sample(req.dt())?,
+        Some(start) => moving_samples(desired, req.dt(), start)?,
+    };
+    if let Some(start) = req.start() {
+        for (field, v) in [("start.q", start.q()), ("start.qd", start.qd())] {
+            if v.len() != N {
+                return Err(PlanError::setting(
+                    field,
+                    format!("{} values given, the system has {N} coordinates", v.len()),
+                ));
+            }
+        }
+    }
     if NX == 1 {
         let max_y = samples
             .jets
@@ -101,9 +115,27 @@ where
         NetSign::AsPrintedInAlgorithm1 => 1.0,
     };
     let constraints = req.constraints();
+    // Moving start: the desired motion's position and velocity errors at the start, blended
+    // out (docs/replanning.md).
+    let tb = req.start().map_or(1.0, |s| s.blend().min(s.horizon()));
+    let errors = req.start().map(|s| {
+        let (d0, d1) = (to_qx(&samples.jets[0].d[0]), to_qx(&samples.jets[0].d[1]));
+        let e0 = SVector::<f64, NX>::from_fn(|i, _| s.q()[i] - d0[i]);
+        let e1 = SVector::<f64, NX>::from_fn(|i, _| s.qd()[i] - d1[i]);
+        (e0, e1)
+    });
     for (i, &t) in samples.t.iter().enumerate() {
         let jet = &samples.jets[i];
-        let d: [SVector<f64, NX>; 5] = std::array::from_fn(|k| to_qx(&jet.d[k]));
+        let mut d: [SVector<f64, NX>; 5] = std::array::from_fn(|k| to_qx(&jet.d[k]));
+        if let Some((e0, e1)) = &errors {
+            // (e₀ + e₁ t) w(t) and its derivatives (Leibniz: f'' = 0).
+            let w = blend_weight(t, tb);
+            let f = e0 + e1 * t;
+            d[0] += f * w[0];
+            for k in 1..5 {
+                d[k] += f * w[k] + e1 * (k as f64 * w[k - 1]);
+            }
+        }
         // Constrained shapes and q̈_ac = Γ(q_ac, q̇_ac, q̈_ac) (Eq. 34) with its first two time
         // derivatives, by a second-order jet in time through Γ.
         let mut cq: [[f64; 5]; NS] = [[0.0; 5]; NS];
@@ -133,6 +165,13 @@ where
             .push(std::array::from_fn(|o| SVector::from_fn(|r, _| cq[r][o])));
         prep.acc_desired.push(d[2]);
         prep.pos_desired.push(d[0]);
+        if i == 0 {
+            // The measured velocity on a moving start (unchanged at rest).
+            prep.vel0 = d[1];
+        }
+    }
+    if let Some(start) = req.start() {
+        blend_shapes::<Sys, NX, NS, N>(sys, &mut prep, start, tb)?;
     }
     // Linear region (Sec. IV-E): the initial plan's angles, on every unconstrained shape.
     let mut peak = [0.0_f64; NS];
@@ -150,4 +189,125 @@ where
         return Err(first.into_error());
     }
     Ok((prep, k0))
+}
+
+/// The desired motion from `start.time()` on, `round(horizon/dt) + 1` samples at `dt` (past the
+/// motion's end: at rest at its end).
+fn moving_samples(desired: &Trajectory, dt: f64, start: &Start) -> Result<Samples, PlanError> {
+    let dt = crate::request::positive("dt", dt)?;
+    let steps = (start.horizon() / dt).round();
+    if steps < 1.0 {
+        return Err(PlanError::setting(
+            "start.horizon",
+            format!("{} s is shorter than one step of {dt} s", start.horizon()),
+        ));
+    }
+    let t: Vec<f64> = (0..=steps as usize).map(|k| k as f64 * dt).collect();
+    let jets = t
+        .iter()
+        .map(|&tk| desired.eval(start.time() + tk))
+        .collect();
+    Ok(Samples { dt, t, jets })
+}
+
+/// Makes every planned shape start at the measured shape and rate, whatever `K`, and
+/// pre-compensates what the blend itself would add to the motion (docs/replanning.md,
+/// "Planning from a moving start"): with `Δ = w δ₀ + v δ₁` the blended shape offset and `A`,
+/// `C` the linearisation `Γ ≈ A q_s + C q̈_s` at rest, the gain multiplies
+/// `n = g − w g(0) − v ġ(0) + u₁ γ₁ + u₂ γ₂`, `g = q̈_net − A Δ − C Δ̈`, with `γ` chosen so the
+/// leftover `−w g(0) − v ġ(0) + u₁ γ₁ + u₂ γ₂` changes neither velocity nor position.
+fn blend_shapes<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    prep: &mut Prepared<NX, NS>,
+    start: &Start,
+    tb: f64,
+) -> Result<(), PlanError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let (c0, c1) = (prep.constrained[0][0], prep.constrained[0][1]);
+    let d0 = SVector::<f64, NS>::from_fn(|r, _| start.q()[NX + r] - c0[r]);
+    let d1 = SVector::<f64, NS>::from_fn(|r, _| start.qd()[NX + r] - c1[r]);
+    let (a, c) = linearisation::<Sys, NX, NS, N>(sys)?;
+    let m = prep.net.len();
+    // g = q̈_net − A Δ − C Δ̈ and its first two derivatives, per sample.
+    let mut weights = Vec::with_capacity(m);
+    for i in 0..m {
+        let t = i as f64 * prep.dt;
+        let w = blend_weight(t, tb);
+        let v = rate_weight(t, &w);
+        let delta: [SVector<f64, NS>; 5] = std::array::from_fn(|k| d0 * w[k] + d1 * v[k]);
+        for o in 0..3 {
+            prep.net[i][o] -= a * delta[o] + c * delta[o + 2];
+            prep.constrained[i][o] += delta[o];
+        }
+        weights.push((t, w, v));
+    }
+    let (g0, g1) = (prep.net[0][0], prep.net[0][1]);
+    // The leftover's bumps u₁ = w(1 − w), u₂ = t u₁ (zero value and rate at t = 0).
+    let bumps = |t: f64, w: &[f64; 5]| {
+        let u = [
+            w[0] * (1.0 - w[0]),
+            w[1] * (1.0 - 2.0 * w[0]),
+            w[2] * (1.0 - 2.0 * w[0]) - 2.0 * w[1] * w[1],
+        ];
+        let tu = [t * u[0], u[0] + t * u[1], 2.0 * u[1] + t * u[2]];
+        (u, tu)
+    };
+    // ∫ and ∫ t · of the leftover's parts (trapezoid on the samples): the velocity and the
+    // position change they cause after the blend.
+    let mut ints = [[0.0_f64; 2]; 4]; // rows: w, v, u₁, u₂; columns: ∫·, ∫t·
+    for (i, (t, w, v)) in weights.iter().enumerate() {
+        let h = if i == 0 || i == m - 1 { 0.5 } else { 1.0 } * prep.dt;
+        let (u, tu) = bumps(*t, w);
+        for (row, f) in [w[0], v[0], u[0], tu[0]].into_iter().enumerate() {
+            ints[row][0] += h * f;
+            ints[row][1] += h * t * f;
+        }
+    }
+    let det = ints[2][0] * ints[3][1] - ints[3][0] * ints[2][1];
+    let (gam1, gam2) = if det.is_finite() && det.abs() > 1e-300 {
+        // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1; ∫t w g0 + ∫t v g1].
+        let rhs0 = g0 * ints[0][0] + g1 * ints[1][0];
+        let rhs1 = g0 * ints[0][1] + g1 * ints[1][1];
+        let gam1 = (rhs0 * ints[3][1] - rhs1 * ints[3][0]) / det;
+        let gam2 = (rhs1 * ints[2][0] - rhs0 * ints[2][1]) / det;
+        (gam1, gam2)
+    } else {
+        (SVector::zeros(), SVector::zeros())
+    };
+    for (i, (t, w, v)) in weights.iter().enumerate() {
+        let (u, tu) = bumps(*t, w);
+        for o in 0..3 {
+            prep.net[i][o] += gam1 * u[o] + gam2 * tu[o] - (g0 * w[o] + g1 * v[o]);
+        }
+    }
+    Ok(())
+}
+
+/// `A = ∂Γ/∂q_s` and `C = ∂Γ/∂q̈_s` at rest, by forward-mode AD.
+fn linearisation<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> Result<(SMatrix<f64, NX, NS>, SMatrix<f64, NX, NS>), PlanError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let mut a = SMatrix::<f64, NX, NS>::zeros();
+    let mut c = SMatrix::<f64, NX, NS>::zeros();
+    let zero = SVector::<Dual64, NS>::zeros();
+    for r in 0..NS {
+        let e =
+            SVector::<Dual64, NS>::from_fn(|k, _| Dual64::new(0.0, if k == r { 1.0 } else { 0.0 }));
+        let ga = sys
+            .gamma(&e, &zero, &zero)
+            .map_err(|_| PlanError::Singular)?;
+        let gc = sys
+            .gamma(&zero, &zero, &e)
+            .map_err(|_| PlanError::Singular)?;
+        for x in 0..NX {
+            a[(x, r)] = ga[x].eps;
+            c[(x, r)] = gc[x].eps;
+        }
+    }
+    Ok((a, c))
 }

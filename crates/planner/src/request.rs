@@ -2,7 +2,7 @@
 //! private fields behind getters and validated `with_*` setters (argmin's style), so a request
 //! that exists is valid.
 
-use crate::{LinearLimits, Objective, PlanError};
+use crate::{LinearLimits, Objective, PlanError, Start};
 use shapeplan_core::Contributions;
 use shapeplan_trajectory::Trajectory;
 
@@ -76,6 +76,7 @@ pub struct Request {
     limits: LinearLimits,
     allow_nonlinear: bool,
     net_sign: NetSign,
+    start: Option<Start>,
 }
 
 impl Default for Request {
@@ -94,6 +95,7 @@ impl Default for Request {
             limits: LinearLimits::default(),
             allow_nonlinear: false,
             net_sign: NetSign::Eq35,
+            start: None,
         }
     }
 }
@@ -189,6 +191,19 @@ impl Request {
     /// The sign of Algorithm 1, step 4. Default [`NetSign::Eq35`].
     pub fn net_sign(&self) -> NetSign {
         self.net_sign
+    }
+
+    /// Where the plan starts: `None` (the default) plans the whole desired motion from rest at
+    /// its start, as the paper does; `Some` plans from a measured, possibly moving state
+    /// ([`Start`], docs/replanning.md).
+    pub fn start(&self) -> Option<&Start> {
+        self.start.as_ref()
+    }
+
+    /// Sets where the plan starts ([`Request::start`]; the start checked itself when built).
+    pub fn with_start(mut self, start: Option<Start>) -> Self {
+        self.start = start;
+        self
     }
 
     /// Sets the sampling step, s (finite and > 0).

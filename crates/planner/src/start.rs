@@ -1,0 +1,185 @@
+//! Planning from a moving start (docs/replanning.md): the measured state a plan begins at, and
+//! the smooth blend that makes the planned shapes start exactly at the measured shapes and
+//! shape rates while the desired motion starts at the measured position and velocity.
+//!
+//! With `w(t) = 1 − S(t/T_b)` (`S` the nonic smoothstep: `S(0) = 0`, `S(1) = 1`, derivatives
+//! 1–4 zero at both ends) and `v(t) = t·w(t)`:
+//!
+//! - the desired motion becomes `q_x^d(t₀ + t) + (e₀ + e₁ t) w(t)`, `e₀ = q_x(t₀) − q_x^d(t₀)`,
+//!   `e₁ = q̇_x(t₀) − q̇_x^d(t₀)` (position and velocity start at the measured ones; C⁴, so the
+//!   net accelerations of Eq. 35 stay defined);
+//! - the planned shapes become `q_s(t) = K (a(t) − w a(0) − v ȧ(0)) + c(t) + w (q_s⁰ − c(0)) +
+//!   v (q̇_s⁰ − ċ(0))`, `a = q̈_x^net`, `c` the constrained shapes: at `t = 0`, `q_s = q_s⁰` and
+//!   `q̇_s = q̇_s⁰` for *every* `K`, and the plan is still linear in `K`, so the optimiser and its
+//!   exact Jacobian are unchanged.
+
+use crate::PlanError;
+
+/// The state a plan starts from, when it is not at rest at the start of the desired motion.
+/// Built with [`Start::new`] (checked) and [`Start::with_blend`].
+///
+/// ```
+/// use shapeplan_planner::{PlanError, Start};
+///
+/// // 1 s into the desired motion, 2 s horizon, state of a 4-coordinate system.
+/// let s = Start::new(1.0, 2.0, vec![0.1, 0.0, 0.0, 0.02], vec![0.3, 0.0, 0.0, 0.01])?;
+/// assert_eq!((s.time(), s.horizon(), s.blend()), (1.0, 2.0, 1.0));
+/// let e = Start::new(-1.0, 2.0, vec![0.0; 4], vec![0.0; 4]).unwrap_err();
+/// assert!(matches!(e, PlanError::Setting { field: "start.time", .. }));
+/// # Ok::<(), PlanError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    time: f64,
+    horizon: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    blend: f64,
+}
+
+fn check(field: &'static str, v: f64, positive: bool) -> Result<f64, PlanError> {
+    let ok = v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
+    if ok {
+        Ok(v)
+    } else {
+        let bound = if positive { "> 0" } else { ">= 0" };
+        Err(PlanError::setting(
+            field,
+            format!("{v} must be finite and {bound}"),
+        ))
+    }
+}
+
+impl Start {
+    /// Starts `time` s into the desired motion (finite, ≥ 0) and plans `horizon` s ahead
+    /// (finite and positive; the plan has `round(horizon/dt) + 1` samples) from the measured
+    /// configuration `q` and velocity `qd` (`[q_x, q_s]` in the system's order; every entry
+    /// finite; the lengths are checked against the system when planning).
+    pub fn new(time: f64, horizon: f64, q: Vec<f64>, qd: Vec<f64>) -> Result<Self, PlanError> {
+        check("start.time", time, false)?;
+        check("start.horizon", horizon, true)?;
+        for (field, v) in [("start.q", &q), ("start.qd", &qd)] {
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(PlanError::setting(field, format!("{x} is not finite")));
+            }
+        }
+        Ok(Self {
+            time,
+            horizon,
+            q,
+            qd,
+            blend: 1.0,
+        })
+    }
+
+    /// Sets the blend time `T_b`, s (finite, > 0). Default 1 s. Where the horizon is shorter,
+    /// the blend ends with the horizon (`T_b = min(T_b, horizon)`, docs/replanning.md).
+    pub fn with_blend(mut self, blend: f64) -> Result<Self, PlanError> {
+        self.blend = check("start.blend", blend, true)?;
+        Ok(self)
+    }
+
+    /// Time into the desired motion at which the plan starts, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Planning horizon, s.
+    pub fn horizon(&self) -> f64 {
+        self.horizon
+    }
+
+    /// Measured configuration `[q_x, q_s]`.
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Measured velocity `[q̇_x, q̇_s]`.
+    pub fn qd(&self) -> &[f64] {
+        &self.qd
+    }
+
+    /// Blend time `T_b`, s.
+    pub fn blend(&self) -> f64 {
+        self.blend
+    }
+}
+
+/// `w(t)` and its derivatives up to the 4th order for blend time `tb`: `1 − S(t/tb)` on
+/// `[0, tb]`, zero after.
+pub(crate) fn blend_weight(t: f64, tb: f64) -> [f64; 5] {
+    if t >= tb {
+        return [0.0; 5];
+    }
+    let s = (t / tb).max(0.0);
+    // S(s) = 126 s⁵ − 420 s⁶ + 540 s⁷ − 315 s⁸ + 70 s⁹, coefficients by power.
+    let mut c = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
+    let mut out = [0.0; 5];
+    let mut scale = 1.0;
+    for slot in &mut out {
+        // Horner on the current derivative's coefficients.
+        let v = c.iter().rev().fold(0.0, |acc, &a| acc * s + a);
+        *slot = -v * scale;
+        for p in 0..c.len() - 1 {
+            c[p] = c[p + 1] * (p + 1) as f64;
+        }
+        c[c.len() - 1] = 0.0;
+        scale /= tb;
+    }
+    out[0] += 1.0;
+    out
+}
+
+/// `v = t·w` and its derivatives up to the 4th order from `w`'s (`v⁽ᵏ⁾ = t w⁽ᵏ⁾ + k w⁽ᵏ⁻¹⁾`).
+pub(crate) fn rate_weight(t: f64, w: &[f64; 5]) -> [f64; 5] {
+    std::array::from_fn(|k| t * w[k] + if k > 0 { k as f64 * w[k - 1] } else { 0.0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blend_is_one_to_zero_and_flat_at_both_ends() {
+        let tb = 0.8;
+        let w0 = blend_weight(0.0, tb);
+        assert_eq!(w0[0], 1.0);
+        assert!(w0[1..].iter().all(|d| d.abs() < 1e-12), "{w0:?}");
+        let w1 = blend_weight(tb * (1.0 - 1e-12), tb);
+        assert!(w1.iter().all(|d| d.abs() < 1e-6), "{w1:?}");
+        // Each derivative is the central difference of the one below it.
+        let (t, h) = (0.3, 1e-5);
+        let (a, b, m) = (
+            blend_weight(t - h, tb),
+            blend_weight(t + h, tb),
+            blend_weight(t, tb),
+        );
+        for k in 1..5 {
+            let fd = (b[k - 1] - a[k - 1]) / (2.0 * h);
+            assert!(
+                (fd - m[k]).abs() < 1e-4 * m[k].abs().max(1.0),
+                "order {k}: {fd} vs {}",
+                m[k]
+            );
+        }
+        let v = rate_weight(0.0, &w0);
+        assert_eq!((v[0], v[1], v[2]), (0.0, 1.0, 0.0));
+    }
+
+    #[test]
+    fn bad_settings_name_their_field() {
+        let f = |r: Result<Start, PlanError>| match r {
+            Err(PlanError::Setting { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(f(Start::new(0.0, 0.0, vec![], vec![])), "start.horizon");
+        assert_eq!(f(Start::new(f64::NAN, 1.0, vec![], vec![])), "start.time");
+        assert_eq!(
+            f(Start::new(0.0, 1.0, vec![f64::INFINITY], vec![])),
+            "start.q"
+        );
+        assert_eq!(f(Start::new(0.0, 1.0, vec![], vec![f64::NAN])), "start.qd");
+        let s = Start::new(0.0, 1.0, vec![], vec![]).unwrap();
+        assert_eq!(f(s.with_blend(-1.0)), "start.blend");
+    }
+}

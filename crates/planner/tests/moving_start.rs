@@ -1,0 +1,127 @@
+//! Planning from a moving start (docs/replanning.md): continuity at the start, the rest-to-rest
+//! case unchanged, and a plan from a moving, perturbed state that reaches the goal.
+
+use nalgebra::{SVector, Vector2};
+use shapeplan_ballbot::Ballbot;
+use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
+use shapeplan_planner::*;
+use shapeplan_trajectory::Trajectory;
+
+fn table2() -> Trajectory {
+    Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap()
+}
+
+/// The rest-to-rest plan's state at sample `i`, perturbed by `dq`, `dqd` (full coordinates).
+fn state_of(p: &Plan, i: usize, dq: &[f64], dqd: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let nx = p.qx.ncols();
+    let ns = p.qs[0].ncols();
+    // q̇_x from the plan's accelerations (trapezoid, as the planner integrates them).
+    let mut v = vec![0.0; nx];
+    for k in 1..=i {
+        for (c, vc) in v.iter_mut().enumerate() {
+            *vc += 0.5 * p.t[1] * (p.qx_ddot[(k - 1, c)] + p.qx_ddot[(k, c)]);
+        }
+    }
+    let q = (0..nx + ns)
+        .map(|c| if c < nx { p.qx[(i, c)] } else { p.qs[0][(i, c - nx)] } + dq[c])
+        .collect();
+    let qd = (0..nx + ns)
+        .map(|c| if c < nx { v[c] } else { p.qs[1][(i, c - nx)] } + dqd[c])
+        .collect();
+    (q, qd)
+}
+
+fn check_continuity(p: &Plan, q: &[f64], qd: &[f64]) {
+    let nx = p.qx.ncols();
+    for (c, want) in q.iter().enumerate().skip(nx) {
+        let got = p.qs[0][(0, c - nx)];
+        assert!((got - want).abs() < 1e-12, "shape {c}: {got} vs {want}");
+        let rate = p.qs[1][(0, c - nx)];
+        assert!(
+            (rate - qd[c]).abs() < 1e-12,
+            "rate {c}: {rate} vs {}",
+            qd[c]
+        );
+    }
+    for c in 0..nx {
+        assert!((p.qx[(0, c)] - q[c]).abs() < 1e-12, "position {c}");
+    }
+}
+
+#[test]
+fn a_start_at_rest_reproduces_the_rest_to_rest_plan_bit_for_bit() {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let start = Start::new(0.0, 5.0, vec![0.0; 4], vec![0.0; 4]).unwrap();
+    let p = plan(&sys, &table2(), &Request::default().with_start(Some(start))).unwrap();
+    assert_eq!(p.k, base.k);
+    assert_eq!(p.qs, base.qs);
+    assert_eq!(p.rmse_world, base.rmse_world);
+    assert_eq!(p.iterations, base.iterations);
+}
+
+#[test]
+fn a_moving_start_is_continuous_and_reaches_the_goal() {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let r_w = sys.world_position(&SVector::from([1.0, 0.0]), &SVector::zeros())[0];
+    // 1.5 s in: 5 cm behind (θx), 0.1 m/s slow, body 1° off its plan, a 5°/s rate error.
+    let dq = [-0.05 / r_w, 0.0, 0.0, 1f64.to_radians()];
+    let dqd = [-0.1 / r_w, 0.0, 0.0, 5f64.to_radians()];
+    let (q, qd) = state_of(&base, 150, &dq, &dqd);
+    let start = Start::new(1.5, 3.5, q.clone(), qd.clone()).unwrap();
+    let p = plan(&sys, &table2(), &Request::default().with_start(Some(start))).unwrap();
+    assert!(matches!(p.status, Status::Converged(_)), "{:?}", p.status);
+    assert!(p.feasible, "{:?}", p.warnings);
+    assert_eq!(p.t.len(), 351);
+    check_continuity(&p, &q, &qd);
+    // The goal: the end of the desired motion, 2 m along x.
+    let last = p.t.len() - 1;
+    let goal_err = (p.world[(last, 0)] - 2.0).hypot(p.world[(last, 1)]);
+    // As close as the rest-to-rest plan ends (a constant K leaves ~5 cm on Table II's line).
+    let base_err = (base.world[(500, 0)] - 2.0).hypot(base.world[(500, 1)]);
+    assert!(
+        goal_err < base_err + 0.01,
+        "ends {goal_err} m from the goal, the rest-to-rest plan {base_err} m"
+    );
+    // And it tracks the (blended) desired about as well as the rest-to-rest plan does.
+    assert!(p.rmse_world < 2.0 * base.rmse_world, "{}", p.rmse_world);
+}
+
+#[test]
+fn a_moving_start_with_arms_is_continuous_in_every_shape() {
+    let sys = BallbotArms::default();
+    // Body only: the arms' rows of K are zero, so the arms are carried by the blend alone
+    // (from their measured angles and rates back to their plan).
+    let req = Request::default().with_contributions(Contributions::body_only());
+    let base = plan(&sys, &table2(), &req).unwrap();
+    let dq = [0.1, -0.05, 0.005, -0.003, 0.004, 0.0, 0.01, -0.005];
+    let dqd = [0.2, 0.1, -0.01, 0.01, 0.0, 0.005, 0.05, -0.03];
+    let (q, qd) = state_of(&base, 100, &dq, &dqd);
+    let start = Start::new(1.0, 2.0, q.clone(), qd.clone()).unwrap();
+    let p = plan(&sys, &table2(), &req.with_start(Some(start))).unwrap();
+    assert!(matches!(p.status, Status::Converged(_)), "{:?}", p.status);
+    check_continuity(&p, &q, &qd);
+}
+
+#[test]
+fn a_start_of_the_wrong_size_names_its_field() {
+    let start = Start::new(0.0, 1.0, vec![0.0; 3], vec![0.0; 4]).unwrap();
+    let e = plan(
+        &Ballbot::default(),
+        &table2(),
+        &Request::default().with_start(Some(start)),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Setting {
+                field: "start.q",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
