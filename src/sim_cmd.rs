@@ -37,6 +37,15 @@ pub struct SimulateArgs {
     /// Replay the plan open loop (no outer position loop).
     #[arg(long)]
     open_loop: bool,
+    /// Replan in the loop at this rate, Hz, from the measured state (docs/replanning.md).
+    #[arg(long, allow_hyphen_values = true)]
+    replan: Option<f64>,
+    /// Replanning window, s (with `--replan`). Default: to the end of the reference.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_horizon: Option<f64>,
+    /// Blend time from the measured state into each new plan, s (with `--replan`). Default 1.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_blend: Option<f64>,
     /// Control rate, Hz. Default 500.
     #[arg(long)]
     control_hz: Option<f64>,
@@ -143,6 +152,27 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
     if let Some(hz) = a.integration_hz {
         o.settings.integration_hz = hz;
     }
+    if let Some(hz) = a.replan {
+        o.settings.replan = Some(shapeplan_sim::Replan {
+            hz,
+            ..o.settings
+                .replan
+                .take()
+                .unwrap_or(shapeplan_sim::Replan::at(hz))
+        });
+    }
+    if let Some(h) = a.replan_horizon {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.horizon = Some(h),
+            None => bail!("--replan-horizon: give --replan HZ too"),
+        }
+    }
+    if let Some(b) = a.replan_blend {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.blend = b,
+            None => bail!("--replan-blend: give --replan HZ too"),
+        }
+    }
     o.validate()?;
     Ok(o)
 }
@@ -180,6 +210,17 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
         .map(|(n, t)| format!("{n} {t:.2}"))
         .collect();
     println!("  peak torques (N·m): {}", torques.join(", "));
+    if let Some(r) = &m.replan {
+        println!(
+            "  replans {}: deadline misses {}, failures {}; plan time median {:.3} ms, p95 {:.3} ms, max {:.3} ms",
+            r.replans,
+            r.deadline_misses,
+            r.failures,
+            r.time_quantile(0.5) * 1e3,
+            r.time_quantile(0.95) * 1e3,
+            r.time_quantile(1.0) * 1e3
+        );
+    }
     println!("  paper: {}", paper.note);
 }
 

@@ -5,7 +5,7 @@
 use crate::limits::excursions;
 use crate::start::{blend_weight, rate_weight};
 use crate::{NetSign, PlanError, Prepared, Request, Start};
-use nalgebra::{SMatrix, SVector, Vector2};
+use nalgebra::{DVector, SMatrix, SVector, Vector2};
 use num_dual::{Dual2, Dual64};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::{Samples, Trajectory};
@@ -13,6 +13,9 @@ use shapeplan_trajectory::{Samples, Trajectory};
 fn world_vec<const NX: usize>(v: &Vector2<f64>) -> SVector<f64, NX> {
     SVector::from_fn(|i, _| v[i])
 }
+
+/// The moving start's prior on `K` (see [`prepare`]), m.
+pub const PRIOR_M: f64 = 0.01;
 
 /// Prepares the per-sample data (Algorithm 1 steps 1–5) and the initial gain, refusing an
 /// initial plan outside the linear region.
@@ -109,6 +112,7 @@ where
         scale,
         free,
         objective: req.objective(),
+        prior: None,
     };
     let sign = match req.net_sign() {
         NetSign::Eq35 => -1.0,
@@ -172,6 +176,15 @@ where
     }
     if let Some(start) = req.start() {
         blend_shapes::<Sys, NX, NS, N>(sys, &mut prep, start, tb)?;
+        // From a measured state the motion is never exactly along a line, so directions of K
+        // that a rest-to-rest plan cannot see (e.g. K·(1, −1) on a diagonal) become weakly
+        // observable and LM drives them to huge gains that fit measurement noise. A prior
+        // towards K⁰: changing a gain by 100 % of the largest K⁰ entry costs as much as
+        // PRIOR_M of position error at every sample (docs/replanning.md).
+        let p0 = prep.params_from(&k0);
+        let scale = p0.amax().max(f64::MIN_POSITIVE);
+        let w = PRIOR_M * (prep.net.len() as f64).sqrt() / scale;
+        prep.prior = Some((p0.clone(), DVector::from_element(p0.len(), w)));
     }
     // Linear region (Sec. IV-E): the initial plan's angles, on every unconstrained shape.
     let mut peak = [0.0_f64; NS];

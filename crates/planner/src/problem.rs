@@ -88,6 +88,9 @@ pub struct Prepared<const NX: usize, const NS: usize> {
     pub free: Vec<usize>,
     /// The objective.
     pub objective: Objective,
+    /// A prior on the parameters (moving starts only, docs/replanning.md): residual rows
+    /// `weight_i · (θ_i − θ⁰_i)` appended to the objective's. `None` from rest.
+    pub prior: Option<(DVector<f64>, DVector<f64>)>,
 }
 
 impl<const NX: usize, const NS: usize> Prepared<NX, NS> {
@@ -183,7 +186,7 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
         let m = self.prep.net.len();
         let Some(acc) = self.accelerations(&self.prep.k_from(p)) else {
             // Γ undefined somewhere: an infinitely bad point, which LM rejects.
-            return DVector::from_element(m * NX, f64::INFINITY);
+            return DVector::from_element(m * NX + self.prior_rows(), f64::INFINITY);
         };
         let err: Vec<SVector<f64, NX>> = match self.prep.objective {
             Objective::Acceleration => acc
@@ -199,7 +202,20 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
                     .collect()
             }
         };
-        DVector::from_fn(m * NX, |r, _| err[r / NX][r % NX] * self.prep.scale[r % NX])
+        let mut r = DVector::from_fn(m * NX, |r, _| err[r / NX][r % NX] * self.prep.scale[r % NX]);
+        if let Some((p0, weight)) = &self.prep.prior {
+            let n = r.len();
+            r = r.resize_vertically(n + p0.len(), 0.0);
+            for i in 0..p0.len() {
+                r[n + i] = weight[i] * (p[i] - p0[i]);
+            }
+        }
+        r
+    }
+
+    /// Rows the parameter prior adds.
+    fn prior_rows(&self) -> usize {
+        self.prep.prior.as_ref().map_or(0, |(p0, _)| p0.len())
     }
 
     /// The parameters whose tangent is non-zero at some sample: `K[f, c]` moves `q_s` only
@@ -285,6 +301,13 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
                         jac[(i * NX + r, col)] = x;
                     }
                 }
+            }
+        }
+        if let Some((_, weight)) = &prep.prior {
+            let n = jac.nrows();
+            jac = jac.resize_vertically(n + weight.len(), 0.0);
+            for i in 0..weight.len() {
+                jac[(n + i, i)] = weight[i];
             }
         }
         jac

@@ -50,15 +50,25 @@ fn check_continuity(p: &Plan, q: &[f64], qd: &[f64]) {
 }
 
 #[test]
-fn a_start_at_rest_reproduces_the_rest_to_rest_plan_bit_for_bit() {
+fn a_start_at_rest_prepares_the_rest_to_rest_data_bit_for_bit() {
+    // The blend and the drift compensation vanish exactly at rest; only the prior on K
+    // (docs/replanning.md) is added, and the plan lands where the rest-to-rest one does.
     let sys = Ballbot::default();
-    let base = plan(&sys, &table2(), &Request::default()).unwrap();
     let start = Start::new(0.0, 5.0, vec![0.0; 4], vec![0.0; 4]).unwrap();
-    let p = plan(&sys, &table2(), &Request::default().with_start(Some(start))).unwrap();
-    assert_eq!(p.k, base.k);
-    assert_eq!(p.qs, base.qs);
-    assert_eq!(p.rmse_world, base.rmse_world);
-    assert_eq!(p.iterations, base.iterations);
+    let moving = Request::default().with_start(Some(start));
+    let (a, ka) = prepare::<_, 2, 2, 4>(&sys, &table2(), &Request::default()).unwrap();
+    let (b, kb) = prepare::<_, 2, 2, 4>(&sys, &table2(), &moving).unwrap();
+    assert_eq!((a.net, a.constrained), (b.net, b.constrained));
+    assert_eq!((a.pos_desired, a.vel0, ka), (b.pos_desired, b.vel0, kb));
+    assert!(a.prior.is_none() && b.prior.is_some());
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let p = plan(&sys, &table2(), &moving).unwrap();
+    assert!(
+        (p.rmse_world - base.rmse_world).abs() < 0.01 * base.rmse_world,
+        "{} vs {}",
+        p.rmse_world,
+        base.rmse_world
+    );
 }
 
 #[test]

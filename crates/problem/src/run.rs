@@ -243,7 +243,16 @@ where
     let plant = setup.mismatch.plant(model)?;
     let mut settings = setup.settings.clone();
     settings.control.contributions = request.contributions().clone();
-    let run = shapeplan_sim::simulate(&plant, model, reference, &setup.plant, &settings)?;
+    // With replanning, the planner runs in the loop on `model` from the measured state.
+    let run = shapeplan_sim::simulate_replanning(
+        &plant,
+        model,
+        reference,
+        desired,
+        request,
+        &setup.plant,
+        &settings,
+    )?;
     Ok(Simulated::from_run(system, desired, plan, &run))
 }
 

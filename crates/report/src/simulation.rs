@@ -211,6 +211,22 @@ pub fn status_json(status: &SimStatus) -> Value {
 /// The summary (what `simulate --json` prints and `summary.json` holds) of a run called
 /// `name`, next to what the paper reports.
 pub fn summary(s: &Simulated, name: &str, paper: &Reference) -> Value {
+    let mut doc = summary_without_replan(s, name, paper);
+    // Only runs that replanned carry the section, so the other summaries stay as they were.
+    if let Some(r) = &s.metrics.replan {
+        doc["replan"] = json!({
+            "replans": r.replans,
+            "deadline_misses": r.deadline_misses,
+            "failures": r.failures,
+            "time_median_s": r.time_quantile(0.5),
+            "time_p95_s": r.time_quantile(0.95),
+            "time_max_s": r.time_quantile(1.0),
+        });
+    }
+    doc
+}
+
+fn summary_without_replan(s: &Simulated, name: &str, paper: &Reference) -> Value {
     let m = &s.metrics;
     json!({
         "scenario": name,

@@ -219,6 +219,18 @@ impl Scenario {
         if let Some(hz) = f.integration_hz {
             o.settings.integration_hz = hz;
         }
+        if let Some(r) = f.replan {
+            o.settings.replan = Some(shapeplan_sim::Replan {
+                hz: r.hz,
+                horizon: r.horizon,
+                blend: r.blend.unwrap_or(1.0),
+                timing: match r.timing {
+                    Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
+                    _ => shapeplan_sim::Timing::Measured,
+                },
+                ..shapeplan_sim::Replan::at(r.hz)
+            });
+        }
         o.validate().map_err(|e| match &e {
             SimError::Setting { field, reason } => {
                 // The simulator's field names the setting; the file's key is its first part.

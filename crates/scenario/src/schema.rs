@@ -107,6 +107,33 @@ pub struct SimulationTable {
     pub control_hz: Option<f64>,
     /// Integration rate, Hz (a multiple of the control rate). Default 2000.
     pub integration_hz: Option<f64>,
+    /// Replan in the loop from the measured state (docs/replanning.md). Default off.
+    pub replan: Option<ReplanTable>,
+}
+
+/// Replanning in the loop (`replan = { hz = 50.0 }`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReplanTable {
+    /// Replan rate, Hz (the control rate a whole multiple of it).
+    pub hz: f64,
+    /// Fixed planning window, s. Default: to the end of the reference.
+    pub horizon: Option<f64>,
+    /// Blend time from the measured state, s. Default 1.
+    pub blend: Option<f64>,
+    /// `measured` (real time on this machine, default) or `budget` (each plan charged the
+    /// whole period: reproducible).
+    pub timing: Option<ReplanTiming>,
+}
+
+/// How planning time is charged (`timing = "measured"` or `"budget"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanTiming {
+    /// Real time on this machine.
+    Measured,
+    /// The whole period, deterministic.
+    Budget,
 }
 
 /// Relative plant/model mismatch.

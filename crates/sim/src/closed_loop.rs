@@ -24,6 +24,9 @@ pub struct Settings {
     pub tail: f64,
     /// A body lean beyond this ends the run as a fall, degrees. Default 30 (floor contact).
     pub fall_deg: f64,
+    /// Replan in the loop from the measured state (docs/replanning.md). Default `None`: the
+    /// plan made before the run is tracked to the end, as in the paper.
+    pub replan: Option<crate::replan::Replan>,
 }
 
 impl Default for Settings {
@@ -34,6 +37,7 @@ impl Default for Settings {
             integrator: Integrator::Rk4,
             tail: 2.0,
             fall_deg: 30.0,
+            replan: None,
         }
     }
 }
@@ -45,6 +49,9 @@ impl Settings {
         positive("integration_hz", self.integration_hz)?;
         nonneg("tail", self.tail)?;
         positive("fall_deg", self.fall_deg)?;
+        if let Some(r) = &self.replan {
+            r.validate(self.control.control_hz)?;
+        }
         let ratio = self.integration_hz / self.control.control_hz;
         let sub = ratio.round();
         if sub < 1.0 || (ratio - sub).abs() > 1e-9 * ratio {
@@ -67,6 +74,7 @@ impl Settings {
 pub struct PlanReference<const NX: usize, const NS: usize, const N: usize> {
     dt: f64,
     states: Vec<RefState<N>>,
+    start: f64,
 }
 
 impl<const NX: usize, const NS: usize, const N: usize> PlanReference<NX, NS, N> {
@@ -110,7 +118,18 @@ impl<const NX: usize, const NS: usize, const N: usize> PlanReference<NX, NS, N> 
                 qdd: pick(&ax, &plan.qs[2]),
             });
         }
-        Ok(Self { dt, states })
+        Ok(Self {
+            dt,
+            states,
+            start: 0.0,
+        })
+    }
+
+    /// The same reference starting at `start` s of the run (a plan made in the loop: its
+    /// sample 0 is the instant it was measured at).
+    pub fn starting_at(mut self, start: f64) -> Self {
+        self.start = start;
+        self
     }
 
     /// This plan followed by `next` (same sample step; `next`'s first sample replaces this
@@ -132,10 +151,11 @@ impl<const NX: usize, const NS: usize, const N: usize> PlanReference<NX, NS, N> 
         self.dt * (self.states.len() - 1) as f64
     }
 
-    /// The reference at time `t` (interpolated; after the end: the last configuration at rest).
+    /// The reference at time `t` of the run (interpolated; after the end: the last
+    /// configuration at rest).
     pub fn at(&self, t: f64) -> RefState<N> {
         let last = self.states.len() - 1;
-        let s = (t / self.dt).max(0.0);
+        let s = ((t - self.start) / self.dt).max(0.0);
         let k = s.floor() as usize;
         if k >= last {
             let mut r = self.states[last];
@@ -225,6 +245,8 @@ pub struct Metrics {
     pub saturated_ticks: usize,
     /// Control ticks in total.
     pub ticks: usize,
+    /// The replanning's figures, when the run replanned.
+    pub replan: Option<crate::replan::ReplanStats>,
 }
 
 /// A finished run.
@@ -251,14 +273,39 @@ pub fn simulate<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
+    run_loop(
+        plant,
+        model,
+        reference.duration(),
+        &reference.at(0.0),
+        options,
+        settings,
+        |_, t, _, _| reference.at(t),
+    )
+}
+
+/// The loop of [`simulate`], its reference given per tick by `reference(tick, t, q_measured,
+/// q̇_measured)` (the replanning loop makes new plans there); the run lasts `duration` plus the
+/// tail and starts at `r0` (plus the initial offset).
+pub(crate) fn run_loop<Sys, const NX: usize, const NS: usize, const N: usize>(
+    plant: &Sys,
+    model: &Sys,
+    duration: f64,
+    r0: &RefState<N>,
+    options: &PlantOptions,
+    settings: &Settings,
+    mut reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
+) -> Result<SimResult<NX, NS, N>, SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
     let sub = settings.validate()?;
     options.validate()?;
     let mut ctl = Controller::<Sys, NX, NS, N>::new(model, &settings.control)?;
     let dt_c = 1.0 / settings.control.control_hz;
     let h = dt_c / sub as f64;
-    let total = reference.duration() + settings.tail;
+    let total = duration + settings.tail;
     let ticks = (total / dt_c).round() as usize;
-    let r0 = reference.at(0.0);
     let mut q = r0.q;
     let offset = SVector::<f64, NX>::from_fn(|i, _| options.initial_offset[i.min(1)]);
     let dq0 = plant.position_at_rest(&offset);
@@ -278,7 +325,6 @@ where
     };
     for k in 0..=ticks {
         let t = k as f64 * dt_c;
-        let r = reference.at(t);
         let (mut qm, mut qdm) = (q, qd);
         if let Some((g, n)) = rng.as_mut() {
             for i in 0..N {
@@ -286,6 +332,7 @@ where
                 qdm[i] += n.rate_std * g.normal();
             }
         }
+        let r = reference(k, t, &qm, &qdm);
         let command = ctl.update(&qm, &qdm, &r);
         let (qx, qs) = split(&q);
         let (px, ps) = split(&r.q);
@@ -385,5 +432,6 @@ fn metrics<const NX: usize, const NS: usize, const N: usize>(s: &[Sample<NX, NS,
         max_lean_deg: max_lean,
         saturated_ticks: s.iter().filter(|x| x.command.saturated).count(),
         ticks: s.len(),
+        replan: None,
     }
 }

@@ -13,6 +13,8 @@
 //!   PD (compensation shapes, Eq. 36, saturated) and balancing controller; computed-torque +
 //!   PID arm controllers.
 //! - [`closed_loop`]: the loop itself ([`simulate`]), with logs and metrics.
+//! - [`replan`]: the planner in the loop, from the measured state ([`simulate_replanning`],
+//!   docs/replanning.md).
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
 //!   plant options and settings ([`Setup`]).
 //!
@@ -43,6 +45,7 @@ pub mod control;
 pub mod dynamics;
 pub mod integrator;
 pub mod plant;
+pub mod replan;
 pub mod setup;
 
 pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimStatus, simulate};
@@ -51,6 +54,7 @@ pub use control::{
 };
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantOptions, Push, Rng};
+pub use replan::{Replan, ReplanStats, ShapeStart, Timing, simulate_replanning};
 pub use setup::{Mismatch, Setup};
 
 use shapeplan_core::ModelError;

@@ -1,0 +1,225 @@
+//! Replanning in the closed loop (docs/replanning.md): every replan period the planner runs on
+//! the nominal model from the measured (noisy) state, over a horizon to the end of the
+//! reference (or a fixed window), and the balancing controller tracks the newest plan. The
+//! measured planning time is charged against the period: a replan that overruns it is a
+//! deadline miss, counted, and the previous plan is kept.
+
+use crate::SimError;
+use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop};
+use crate::plant::{PlantOptions, positive};
+use nalgebra::SVector;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::{Request, Start};
+use shapeplan_trajectory::Trajectory;
+use std::time::Instant;
+
+/// How a new plan's computing time is charged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Timing {
+    /// Real time on this machine (the default): a plan is used from the first control tick
+    /// after its measured computing time; one that takes longer than the replan period is a
+    /// deadline miss and is dropped. Results depend on the machine's load.
+    #[default]
+    Measured,
+    /// Deterministic: every plan is charged the whole period (used from the next replan tick
+    /// on), so a run is reproducible bit for bit; the measured times and misses are still
+    /// recorded, but a missed plan is used anyway. The Monte Carlo study uses it.
+    Budget,
+}
+
+/// Replanning settings. Plain struct with documented defaults; checked by
+/// [`Settings::validate`](crate::Settings::validate).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Replan {
+    /// Replan rate, Hz (finite, > 0, and the control rate a whole multiple of it). E.g. 50.
+    pub hz: f64,
+    /// Planning window, s. `None` (the default): to the end of the reference (after its end, a
+    /// window of `blend` s holding the goal).
+    pub horizon: Option<f64>,
+    /// Blend time `T_b` from the measured state into the plan, s. Default 1.
+    pub blend: f64,
+    /// How planning time is charged. Default [`Timing::Measured`].
+    pub timing: Timing,
+    /// Where the new plan's shapes start. Default [`ShapeStart::Measured`].
+    pub shapes_from: ShapeStart,
+}
+
+/// Where a replan's shapes (and shape rates) start; its position and velocity always start at
+/// the measured ones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShapeStart {
+    /// At the measured shapes and rates (the formulation; the default).
+    #[default]
+    Measured,
+    /// At the shapes and rates the controllers are commanded now (the current plan's): no jump
+    /// in the commanded shapes, and the balancing controller keeps the lean error it is
+    /// correcting (compared in docs/replanning.md).
+    Commanded,
+}
+
+impl Replan {
+    /// Replanning at `hz` with the other defaults.
+    pub fn at(hz: f64) -> Self {
+        Self {
+            hz,
+            horizon: None,
+            blend: 1.0,
+            timing: Timing::Measured,
+            shapes_from: ShapeStart::Measured,
+        }
+    }
+
+    /// Checks the settings against the control rate; returns control ticks per replan.
+    pub fn validate(&self, control_hz: f64) -> Result<usize, SimError> {
+        positive("replan.hz", self.hz)?;
+        positive("replan.blend", self.blend)?;
+        if let Some(h) = self.horizon {
+            positive("replan.horizon", h)?;
+        }
+        let ratio = control_hz / self.hz;
+        let ticks = ratio.round();
+        if ticks < 1.0 || (ratio - ticks).abs() > 1e-9 * ratio {
+            return Err(SimError::Setting {
+                field: "replan.hz",
+                reason: format!(
+                    "the control rate ({control_hz} Hz) must be a whole multiple of it, got {}",
+                    self.hz
+                ),
+            });
+        }
+        Ok(ticks as usize)
+    }
+}
+
+/// What the replanning did over a run.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ReplanStats {
+    /// Plans attempted.
+    pub replans: usize,
+    /// Plans that took longer than the replan period.
+    pub deadline_misses: usize,
+    /// Plans the planner refused or found not executable (the previous plan was kept).
+    pub failures: usize,
+    /// Measured planning time of each attempt, s.
+    pub times_s: Vec<f64>,
+}
+
+impl ReplanStats {
+    /// The `p`-quantile (0..=1, nearest rank) of the planning times, s; 0 without replans.
+    pub fn time_quantile(&self, p: f64) -> f64 {
+        let mut t = self.times_s.clone();
+        t.sort_by(f64::total_cmp);
+        match t.len() {
+            0 => 0.0,
+            n => t[((p * (n - 1) as f64).round() as usize).min(n - 1)],
+        }
+    }
+}
+
+/// Simulates the closed loop with replanning: `reference` (planned from rest before the run)
+/// is tracked until the first replan; then every `settings.replan` period the planner plans
+/// `desired` with `request` on `model` from the measured state. Without
+/// `settings.replan` this is [`simulate`](crate::simulate).
+pub fn simulate_replanning<Sys, const NX: usize, const NS: usize, const N: usize>(
+    plant: &Sys,
+    model: &Sys,
+    reference: &PlanReference<NX, NS, N>,
+    desired: &Trajectory,
+    request: &Request,
+    options: &PlantOptions,
+    settings: &Settings,
+) -> Result<SimResult<NX, NS, N>, SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    settings.validate()?;
+    let Some(replan) = settings.replan.clone() else {
+        return crate::simulate(plant, model, reference, options, settings);
+    };
+    let every = replan.validate(settings.control.control_hz)?;
+    let dt_c = 1.0 / settings.control.control_hz;
+    let period = every as f64 * dt_c;
+    let end = desired.duration();
+    let mut current = reference.clone();
+    let mut pending: Option<(usize, PlanReference<NX, NS, N>)> = None;
+    let mut stats = ReplanStats::default();
+    // A replan from a pushed state may need more lean than the linear region of Sec. IV-E
+    // allows; refusing it would leave the robot on a stale plan exactly when it needs a new
+    // one, so replans only refuse floor contact (the plan's `feasible`).
+    let request = request.clone().with_allow_nonlinear(true);
+    let mut error = None;
+    let mut result = run_loop(
+        plant,
+        model,
+        reference.duration(),
+        &reference.at(0.0),
+        options,
+        settings,
+        |k, t, qm, qdm| {
+            if let Some((from, _)) = &pending
+                && k >= *from
+                && let Some((_, next)) = pending.take()
+            {
+                current = next;
+            }
+            if k > 0 && k % every == 0 && error.is_none() {
+                let horizon = replan.horizon.unwrap_or(if end - t > replan.blend {
+                    end - t
+                } else {
+                    replan.blend
+                });
+                let clock = Instant::now();
+                let (mut q0, mut qd0) = (*qm, *qdm);
+                if replan.shapes_from == ShapeStart::Commanded {
+                    let now = current.at(t);
+                    for i in NX..N {
+                        q0[i] = now.q[i];
+                        qd0[i] = now.qd[i];
+                    }
+                }
+                let made = Start::new(t, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
+                    .and_then(|s| s.with_blend(replan.blend))
+                    .and_then(|s| {
+                        shapeplan_planner::plan(
+                            model,
+                            desired,
+                            &request.clone().with_start(Some(s)),
+                        )
+                    });
+                let took = clock.elapsed().as_secs_f64();
+                stats.replans += 1;
+                stats.times_s.push(took);
+                let missed = took > period;
+                stats.deadline_misses += usize::from(missed);
+                match made {
+                    Ok(p) if p.feasible => {
+                        let v0 = SVector::<f64, NX>::from_fn(|i, _| qdm[i]);
+                        match PlanReference::from_plan_moving(&p, &v0) {
+                            Ok(r) => {
+                                let r = r.starting_at(t);
+                                let from = match replan.timing {
+                                    Timing::Budget => Some(k + every),
+                                    Timing::Measured if missed => None,
+                                    Timing::Measured => {
+                                        Some(k + ((took / dt_c).ceil() as usize).max(1))
+                                    }
+                                };
+                                if let Some(from) = from {
+                                    pending = Some((from, r));
+                                }
+                            }
+                            Err(e) => error = Some(e),
+                        }
+                    }
+                    _ => stats.failures += 1,
+                }
+            }
+            current.at(t)
+        },
+    )?;
+    if let Some(e) = error {
+        return Err(e);
+    }
+    result.metrics.replan = Some(stats);
+    Ok(result)
+}
