@@ -52,19 +52,36 @@ impl Settings {
         if let Some(r) = &self.replan {
             r.validate(self.control.control_hz)?;
         }
-        let ratio = self.integration_hz / self.control.control_hz;
-        let sub = ratio.round();
-        if sub < 1.0 || (ratio - sub).abs() > 1e-9 * ratio {
-            return Err(SimError::Setting {
-                field: "integration_hz",
-                reason: format!(
+        whole_multiple(
+            "integration_hz",
+            self.integration_hz,
+            self.control.control_hz,
+            || {
+                format!(
                     "must be a whole multiple of control_hz ({}), got {}",
                     self.control.control_hz, self.integration_hz
-                ),
-            });
-        }
-        Ok(sub as usize)
+                )
+            },
+        )
     }
+}
+
+/// `fast / slow` if it is a whole number ≥ 1 (to 1e-9), else a setting error for `field`.
+pub(crate) fn whole_multiple(
+    field: &'static str,
+    fast: f64,
+    slow: f64,
+    reason: impl FnOnce() -> String,
+) -> Result<usize, SimError> {
+    let ratio = fast / slow;
+    let n = ratio.round();
+    if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
+        return Err(SimError::Setting {
+            field,
+            reason: reason(),
+        });
+    }
+    Ok(n as usize)
 }
 
 /// A plan as a reference signal: `q^p, q̇^p, q̈^p` on the plan's sample grid, linearly

@@ -5,7 +5,7 @@
 //! deadline miss, counted, and the previous plan is kept.
 
 use crate::SimError;
-use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop};
+use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop, whole_multiple};
 use crate::plant::{PlantOptions, positive};
 use nalgebra::SVector;
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -76,18 +76,12 @@ impl Replan {
         if let Some(h) = self.horizon {
             positive("replan.horizon", h)?;
         }
-        let ratio = control_hz / self.hz;
-        let ticks = ratio.round();
-        if ticks < 1.0 || (ratio - ticks).abs() > 1e-9 * ratio {
-            return Err(SimError::Setting {
-                field: "replan.hz",
-                reason: format!(
-                    "the control rate ({control_hz} Hz) must be a whole multiple of it, got {}",
-                    self.hz
-                ),
-            });
-        }
-        Ok(ticks as usize)
+        whole_multiple("replan.hz", control_hz, self.hz, || {
+            format!(
+                "the control rate ({control_hz} Hz) must be a whole multiple of it, got {}",
+                self.hz
+            )
+        })
     }
 }
 
