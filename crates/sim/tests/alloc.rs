@@ -57,6 +57,10 @@ fn simulation_steps_do_not_allocate() {
         assert_eq!(r.status.as_str(), "completed");
         (n, r.samples.len())
     };
+    // A first run absorbs one-time work: the plan above split its samples over rayon's
+    // workers, which may still be allocating (going to sleep) when the first count starts
+    // (seen once in ~11 runs on a loaded machine: 4416 vs 4414).
+    count(0.0);
     let (short, n1) = count(0.0);
     let (long, n2) = count(1.0);
     assert_eq!(n2 - n1, 500, "1 s more at 500 Hz");
