@@ -7,6 +7,7 @@ mod cross_system;
 mod golden;
 mod interrupt;
 mod plot;
+mod replan;
 mod sweep;
 mod tidy;
 mod tutorial;
