@@ -64,6 +64,6 @@ pub fn run(a: &AnimateArgs) -> Result<()> {
         .to_string_lossy()
         .into_owned();
     let written = write_files(&dir, &[File::new(name, file.contents)])?;
-    println!("wrote {}", written[0].display());
+    outln!("wrote {}", written[0].display())?;
     Ok(())
 }

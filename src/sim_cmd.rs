@@ -37,6 +37,15 @@ pub struct SimulateArgs {
     /// Replay the plan open loop (no outer position loop).
     #[arg(long)]
     open_loop: bool,
+    /// Replan in the loop at this rate, Hz, from the measured state (docs/replanning.md).
+    #[arg(long, allow_hyphen_values = true)]
+    replan: Option<f64>,
+    /// Replanning window, s (with `--replan`). Default: to the end of the reference.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_horizon: Option<f64>,
+    /// Blend time from the measured state into each new plan, s (with `--replan`). Default 1.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_blend: Option<f64>,
     /// Control rate, Hz. Default 500.
     #[arg(long)]
     control_hz: Option<f64>,
@@ -68,6 +77,7 @@ pub struct ExperimentsArgs {
 
 fn parse_mismatch(text: &str) -> Result<Mismatch> {
     let mut m = Mismatch::default();
+    let mut seen = Vec::new();
     for part in text.split(',') {
         let (k, v) = part
             .split_once('=')
@@ -78,6 +88,11 @@ fn parse_mismatch(text: &str) -> Result<Mismatch> {
             .ok()
             .filter(|v: &f64| v.is_finite())
             .with_context(|| format!("--mismatch `{part}`: `{v}` is not a finite number"))?;
+        // A key given twice is an error: which value was meant is not ours to guess.
+        if seen.contains(&k.trim()) {
+            bail!("--mismatch: `{}` is given more than once", k.trim());
+        }
+        seen.push(k.trim());
         match k.trim() {
             "mass" => m.mass = v,
             "com" => m.com_height = v,
@@ -147,35 +162,59 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
     if let Some(hz) = a.integration_hz {
         o.settings.integration_hz = hz;
     }
+    if let Some(hz) = a.replan {
+        o.settings.replan = Some(shapeplan_sim::Replan {
+            hz,
+            ..o.settings
+                .replan
+                .take()
+                .unwrap_or(shapeplan_sim::Replan::at(hz))
+        });
+    }
+    if let Some(h) = a.replan_horizon {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.horizon = Some(h),
+            None => bail!("--replan-horizon: give --replan HZ too"),
+        }
+    }
+    if let Some(b) = a.replan_blend {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.blend = b,
+            None => bail!("--replan-blend: give --replan HZ too"),
+        }
+    }
     o.validate()?;
     Ok(o)
 }
 
-fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
+fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
     let m = &o.metrics;
-    println!(
+    outln!(
         "scenario {name} on {}: {}",
         o.system.name,
         o.status.as_str()
-    );
+    )?;
     if let SimStatus::Fell { t, lean_deg } = &o.status {
-        println!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)");
+        outln!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)")?;
     }
-    println!(
+    if let SimStatus::Failed { t, reason } = &o.status {
+        outln!("  failed at t = {t:.3} s: {reason}")?;
+    }
+    outln!(
         "  RMSE sim vs plan {:.4} m (paper {}), max {:.4} m, final {:.4} m",
         m.rmse_world,
         paper.rmse_m.map_or("—".into(), |v| format!("{v} m")),
         m.max_error,
         m.final_error
-    );
-    println!(
+    )?;
+    outln!(
         "  peak compensation: body {:.3}°, arms {:.3}°; max lean {:.2}°; saturated {}/{} ticks",
         o.peak_body_compensation_deg(),
         o.peak_arm_compensation_deg(),
         m.max_lean_deg,
         m.saturated_ticks,
         m.ticks
-    );
+    )?;
     let torques: Vec<String> = o
         .system
         .inputs()
@@ -183,8 +222,20 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) {
         .zip(&m.peak_torque)
         .map(|(n, t)| format!("{n} {t:.2}"))
         .collect();
-    println!("  peak torques (N·m): {}", torques.join(", "));
-    println!("  paper: {}", paper.note);
+    outln!("  peak torques (N·m): {}", torques.join(", "))?;
+    if let Some(r) = &m.replan {
+        outln!(
+            "  replans {}: deadline misses {}, failures {}; plan time median {:.3} ms, p95 {:.3} ms, max {:.3} ms",
+            r.replans,
+            r.deadline_misses,
+            r.failures,
+            r.time_quantile(0.5) * 1e3,
+            r.time_quantile(0.95) * 1e3,
+            r.time_quantile(1.0) * 1e3
+        )?;
+    }
+    outln!("  paper: {}", paper.note)?;
+    Ok(())
 }
 
 /// Runs `shapeplan simulate`.
@@ -220,9 +271,13 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         write_files(dir, &files)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        outln!("{}", serde_json::to_string_pretty(&doc)?)?;
     } else {
-        print_summary(&out, name, &paper);
+        print_summary(&out, name, &paper)?;
+    }
+    // A simulation that could not run to its end is a failed run (its partial log written).
+    if let SimStatus::Failed { t, reason } = &out.status {
+        bail!("simulation failed at t = {t:.3} s: {reason}");
     }
     Ok(())
 }
@@ -231,9 +286,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
 pub fn experiments(a: &ExperimentsArgs) -> Result<()> {
     let files =
         shapeplan_paper::report::all(&a.out.display().to_string(), &mut |done, total, what| {
-            eprintln!("[{done:>2}/{total}] {what}");
+            note!("[{done:>2}/{total}] {what}");
         })?;
     write_files(&a.out, &files)?;
-    eprintln!("wrote {}", a.out.join("experiments.md").display());
+    note!("wrote {}", a.out.join("experiments.md").display());
     Ok(())
 }

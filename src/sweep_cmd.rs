@@ -147,6 +147,13 @@ fn parse_axis(text: &str, systems: &[&'static Entry]) -> Result<Axis> {
             .trim()
             .parse()
             .map_err(|_| bad(&field, format!("`{n}` is not a count of grid points")))?;
+        // The cap before the grid is allocated (`A:B:18446744073709551615` would overflow).
+        shapeplan_problem::limits::check_named(
+            &field,
+            n as u64,
+            shapeplan_problem::limits::current().sweep_points as u64,
+            "sweep-points",
+        )?;
         match n {
             0 => return Err(bad(&field, "empty grid (0 points)".into())),
             1 => vec![Value1::Number(ends[0])],
@@ -162,7 +169,22 @@ fn parse_axis(text: &str, systems: &[&'static Entry]) -> Result<Axis> {
             .map(Value1::Number)
             .collect()
     };
+    // A value listed twice would plan one point twice and draw it as two: an error.
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].iter().any(|w| same_value(w, v)) {
+            return Err(bad(&field, format!("`{v}` is given more than once")));
+        }
+    }
     Ok(Axis { setting, values })
+}
+
+/// Whether two grid values are the same point.
+fn same_value(a: &Value1, b: &Value1) -> bool {
+    match (a, b) {
+        (Value1::Number(x), Value1::Number(y)) => x == y,
+        (Value1::System(x), Value1::System(y)) => x.name == y.name,
+        _ => false,
+    }
 }
 
 /// One grid point's outcome (a CSV row).
@@ -516,6 +538,13 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             format!("`{}` varied twice", axes[0].setting.name()),
         ));
     }
+    let points = axes.iter().map(|a| a.values.len() as u64).product::<u64>();
+    shapeplan_problem::limits::check_named(
+        "--vary",
+        points,
+        shapeplan_problem::limits::current().sweep_points as u64,
+        "sweep-points",
+    )?;
     // The grid, first setting outermost.
     let mut grid: Vec<Vec<usize>> = vec![vec![]];
     for a in &axes {
@@ -534,18 +563,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let done = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
     let stderr = Mutex::new(());
+    let show_progress = !args.json && crate::output::stderr_is_terminal();
     let progress = |row: &Row| {
         let n = done.fetch_add(1, Ordering::SeqCst) + 1;
         if row.status == "error" {
             failed.fetch_add(1, Ordering::SeqCst);
         }
-        if !args.json {
+        // Progress only on a terminal, and a failed write is ignored: progress that cannot
+        // be shown must not stop the sweep or its CSV (docs/reliability.md).
+        if show_progress {
             let _g = stderr.lock();
-            eprint!(
+            let mut err = std::io::stderr().lock();
+            let _ = write!(
+                err,
                 "\rsweep: {n}/{total} plans done, {} failed",
                 failed.load(Ordering::SeqCst)
-            );
-            let _ = std::io::stderr().flush();
+            )
+            .and_then(|()| err.flush());
         }
     };
     let rows: Vec<Row> = grid
@@ -557,26 +591,30 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             row
         })
         .collect();
-    if !args.json {
-        eprintln!();
+    if show_progress {
+        note!();
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| anyhow::anyhow!("creating {}: {e}", dir.display()))?;
     let csv = dir.join("sweep.csv");
-    std::fs::write(&csv, to_csv(&axes, &rows))
-        .map_err(|e| anyhow::anyhow!("writing {}: {e}", csv.display()))?;
     let svg = dir.join("sweep.svg");
     let fig = figure(&axes, &grid, &rows);
+    // One set, replaced atomically (shapeplan_report::write_files); a sweep without a
+    // figure removes no older sweep.svg, as before.
+    let mut files = vec![shapeplan_report::File::new(
+        "sweep.csv",
+        to_csv(&axes, &rows),
+    )];
     if let Some(f) = &fig {
-        f.write(&svg)?;
+        files.push(shapeplan_report::File::new("sweep.svg", f.to_svg()?));
     }
+    shapeplan_report::write_files(&dir, &files)?;
+    let failed = rows.iter().filter(|r| r.status == "error").count();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&axes, &rows))?);
-        return Ok(());
+        outln!("{}", serde_json::to_string_pretty(&to_json(&axes, &rows))?)?;
+        return all_planned(failed, rows.len(), &csv);
     }
     let names: Vec<&str> = axes.iter().map(|a| a.setting.name()).collect();
-    println!(
+    outln!(
         "{:<28} {:<14} {:>10} {:>10} {:>9} {:>8}",
         names.join(" × "),
         "status",
@@ -584,12 +622,17 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         "lean (°)",
         "feasible",
         "time (ms)"
-    );
+    )?;
     for r in &rows {
-        println!(
+        outln!(
             "{:<28} {:<14} {:>10} {:>10} {:>9} {:>8}",
             r.settings.join(" × "),
-            r.status,
+            // "converged" is the optimiser's word; an infeasible result says so here too.
+            if r.feasible == Some(false) {
+                format!("{} (absurd)", r.status)
+            } else {
+                r.status.clone()
+            },
             r.rmse_world
                 .map_or_else(String::new, |e| format!("{:.2}", e * 100.0)),
             r.peak_lean_deg
@@ -597,15 +640,26 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             cell(&r.feasible),
             r.wall_time_s
                 .map_or_else(String::new, |t| format!("{:.1}", t * 1e3)),
-        );
+        )?;
         if !r.error.is_empty() {
-            println!("    error: {}", r.error);
+            outln!("    error: {}", r.error)?;
         }
     }
-    println!("wrote {}", csv.display());
+    outln!("wrote {}", csv.display())?;
     match fig {
-        Some(_) => println!("figure {}", svg.display()),
-        None => println!("no figure: no numeric setting varied, or no grid point planned"),
+        Some(_) => outln!("figure {}", svg.display())?,
+        None => outln!("no figure: no numeric setting varied, or no grid point planned")?,
+    }
+    all_planned(failed, rows.len(), &csv)
+}
+
+/// A sweep with failed grid points is a failed run (exit 1), its CSV written all the same.
+fn all_planned(failed: usize, total: usize, csv: &std::path::Path) -> Result<()> {
+    if failed > 0 {
+        anyhow::bail!(
+            "sweep: {failed} of {total} grid points failed (their errors are in {})",
+            csv.display()
+        );
     }
     Ok(())
 }
