@@ -31,7 +31,7 @@ use anyhow::{Context, Result};
 use args::{parse_set, parse_vector};
 use clap::{Parser, Subcommand};
 use nalgebra::DMatrix;
-use serde_json::{Value, json};
+use serde_json::json;
 use shapeplan_core::Contributions;
 use shapeplan_problem::{ShapeState, SystemChoice, registry};
 
@@ -143,20 +143,7 @@ fn systems(json: bool) -> Result<()> {
             .info()
             .with_context(|| format!("building {}", e.name))?;
         let d = e.dims;
-        out.push(json!({
-            "name": e.name,
-            "about": e.about,
-            "n": d.n, "n_x": d.nx, "n_s": d.ns, "n_sa": d.nsa,
-            "coordinates": info.coordinates.iter().map(|c| json!({
-                "name": c.name, "unit": c.unit, "role": format!("{:?}", c.role),
-            })).collect::<Vec<_>>(),
-            "shape_sets": info.shape_sets.iter().map(|s| json!({
-                "name": s.name, "indices": s.indices, "actuated": s.actuated,
-            })).collect::<Vec<_>>(),
-            "presets": e.presets,
-            "default_preset": e.default_preset,
-            "parameters": e.params.iter().map(|p| p.name).collect::<Vec<_>>(),
-        }));
+        out.push(shapeplan_report::inspect::system_json(e, &info));
         if json {
             continue;
         }
@@ -205,14 +192,6 @@ fn systems(json: bool) -> Result<()> {
         );
     }
     Ok(())
-}
-
-pub(crate) fn rows(m: &DMatrix<f64>) -> Value {
-    json!(
-        m.row_iter()
-            .map(|r| r.iter().copied().collect::<Vec<_>>())
-            .collect::<Vec<_>>()
-    )
 }
 
 fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix<f64>) {
@@ -266,23 +245,7 @@ fn inspect(a: &InspectArgs) -> Result<()> {
     let sys = &r.system;
     let (position, shape) = (sys.positions(), sys.shapes());
     if a.json {
-        let mut obj = json!({
-            "system": sys.name,
-            "preset": sys.preset,
-            "parameters": sys.parameters.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
-            "position": position,
-            "shape": shape,
-            "contributions": contributions.pairs().iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
-            "k0_qs": rows(&r.k0_qs),
-            "k0_qx": rows(&r.k0_qx),
-        });
-        if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
-            obj["qs"] = json!(st.qs);
-            obj["qs_dot"] = json!(st.qs_dot);
-            obj["qs_ddot"] = json!(st.qs_ddot);
-            obj["gamma"] = json!(gamma.as_slice());
-            obj["gamma_static"] = json!(gamma_static.as_slice());
-        }
+        let obj = shapeplan_report::inspect::inspection_json(&r, &contributions, state.as_ref());
         println!("{}", serde_json::to_string_pretty(&obj)?);
         return Ok(());
     }

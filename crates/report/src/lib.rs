@@ -22,6 +22,7 @@
 
 pub mod collocation;
 mod figure;
+pub mod inspect;
 pub mod plan;
 pub mod simulation;
 mod table;

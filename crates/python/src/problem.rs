@@ -1,0 +1,228 @@
+//! `shapeplan.Problem`: the typed problem, from a dict, keyword arguments, TOML text or a
+//! scenario file. Every form goes down the scenario file's path (a dict becomes TOML first),
+//! so the checks and the errors are the file's (docs/scenarios.md).
+
+use crate::convert::{json_to_py, to_toml, vector};
+use crate::error::Failure;
+use numpy::PyArray2;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use shapeplan_problem::Problem;
+use shapeplan_scenario::Scenario;
+use std::path::Path;
+
+/// A problem: system (preset, `set` overrides), desired trajectory, contributions,
+/// constrained shapes, planner, collocation and simulation settings: the scenario file's
+/// schema (docs/scenarios.md) as a dict or keyword arguments.
+///
+/// `Problem({"system": "cart-pole", "trajectory": {"kind": "line", "to": [1.0], "duration": 4.0}})`
+/// or `Problem(system="cart-pole", planner={"dt": 0.02})`; `Problem()` is Table II's (2 m
+/// in 5 s on the ballbot). Errors raise `shapeplan.Error` with the file's message (without
+/// a line: a dict has none) and `field`.
+#[pyclass(module = "shapeplan", name = "Problem", frozen)]
+#[derive(Clone)]
+pub struct PyProblem {
+    /// The typed problem.
+    pub problem: Problem,
+}
+
+/// `text` (named `file`) read as a scenario; `located`: errors keep `file:line:column`.
+fn from_text(file: &str, text: &str, located: bool) -> Result<Problem, Failure> {
+    Scenario::parse(file, text)
+        .and_then(|s| s.problem())
+        .map_err(|e| Failure::from_scenario(&e, located))
+}
+
+impl PyProblem {
+    /// A problem from a Python dict of the scenario schema.
+    pub fn from_dict(spec: &Bound<'_, PyAny>) -> Result<Self, Failure> {
+        let value = to_toml(spec, "", 0)?;
+        let toml::Value::Table(table) = value else {
+            return Err(Failure::at(
+                "(dict)",
+                "a problem is a dict of the scenario schema",
+            ));
+        };
+        let text = toml::to_string(&table)
+            .map_err(|e| Failure::at("(dict)", format!("cannot be written as TOML: {e}")))?;
+        Ok(Self {
+            problem: from_text("<dict>", &text, false)?,
+        })
+    }
+
+    /// A problem from what a front-end function was given: a `Problem`, a dict, or None
+    /// (Table II's), with keyword arguments laid over a dict.
+    pub fn coerce(
+        value: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let value = value.filter(|v| !v.is_none());
+        let kwargs = kwargs.filter(|k| !k.is_empty());
+        if let Some(v) = value
+            && let Ok(p) = v.cast::<PyProblem>()
+        {
+            if kwargs.is_some() {
+                return Err(Failure::at(
+                    "(arguments)",
+                    "give a Problem or a dict with keyword arguments, not both",
+                )
+                .into());
+            }
+            return Ok(p.get().clone());
+        }
+        let py = match (value, kwargs) {
+            (Some(v), _) => v.py(),
+            (None, Some(k)) => k.py(),
+            (None, None) => {
+                return Ok(Self {
+                    problem: Problem::default(),
+                });
+            }
+        };
+        let merged = PyDict::new(py);
+        if let Some(v) = value {
+            let d = v.cast::<PyDict>().map_err(|_| {
+                Failure::at("(problem)", "expected a shapeplan.Problem, a dict or None")
+            })?;
+            merged.update(d.as_mapping())?;
+        }
+        if let Some(k) = kwargs {
+            merged.update(k.as_mapping())?;
+        }
+        Ok(Self::from_dict(merged.as_any())?)
+    }
+}
+
+#[pymethods]
+impl PyProblem {
+    #[new]
+    #[pyo3(signature = (spec=None, **kwargs))]
+    fn new(spec: Option<&Bound<'_, PyAny>>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Self::coerce(spec, kwargs)
+    }
+
+    /// A problem from TOML text (`name` is the file name its errors give, with line and
+    /// column).
+    #[staticmethod]
+    #[pyo3(signature = (text, name="<toml>"))]
+    fn from_toml(text: &str, name: &str) -> PyResult<Self> {
+        Ok(Self {
+            problem: from_text(name, text, true)?,
+        })
+    }
+
+    /// A problem from a scenario file (examples/scenarios/*.toml); errors name the file,
+    /// line, column and field.
+    #[staticmethod]
+    fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
+        let problem = Scenario::read(Path::new(&path))
+            .and_then(|s| s.problem())
+            .map_err(|e| Failure::from_scenario(&e, true))?;
+        Ok(Self { problem })
+    }
+
+    /// The system's registry name.
+    #[getter]
+    fn system(&self) -> &'static str {
+        self.problem.system.entry.name
+    }
+
+    /// Duration of the desired motion, s.
+    #[getter]
+    fn duration(&self) -> PyResult<f64> {
+        Ok(self.problem.desired().map_err(spec)?.duration())
+    }
+
+    /// The desired trajectory sampled every `dt` s (default: the planner's step): a dict of
+    /// `t` (samples,) and `position`, `velocity`, `acceleration`, `jerk`, `snap`
+    /// (samples × 2, world x and y) as numpy arrays.
+    #[pyo3(signature = (dt=None))]
+    fn desired<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let traj = self.problem.desired().map_err(spec)?;
+        let dt = dt.unwrap_or_else(|| self.problem.planner.dt());
+        let samples = traj
+            .sample(dt)
+            .map_err(|e| Failure::at("dt", e.to_string()))?;
+        let out = PyDict::new(py);
+        out.set_item("t", vector(py, &samples.t))?;
+        for (k, name) in ["position", "velocity", "acceleration", "jerk", "snap"]
+            .iter()
+            .enumerate()
+        {
+            let rows: Vec<Vec<f64>> = samples
+                .jets
+                .iter()
+                .map(|j| vec![j.d[k].x, j.d[k].y])
+                .collect();
+            out.set_item(*name, PyArray2::from_vec2(py, &rows)?)?;
+        }
+        Ok(out)
+    }
+
+    /// The constrained shapes' profiles at the desired trajectory's sample times (every `dt`
+    /// s, default the planner's step), `{shape: (samples,) array of radians}`.
+    #[pyo3(signature = (dt=None))]
+    fn profiles<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let desired = self.problem.desired().map_err(spec)?;
+        let dt = dt.unwrap_or_else(|| self.problem.planner.dt());
+        let t = desired
+            .sample(dt)
+            .map_err(|e| Failure::at("dt", e.to_string()))?
+            .t;
+        let out = PyDict::new(py);
+        for (i, c) in self.problem.constraints.iter().enumerate() {
+            let traj = c
+                .profile
+                .trajectory(desired.duration())
+                .map_err(|e| Failure::at(format!("constrain[{i}]"), e))?;
+            let rad: Vec<f64> = t.iter().map(|&tk| traj.eval(tk).d[0].x).collect();
+            out.set_item(&c.shape, vector(py, &rad))?;
+        }
+        Ok(out)
+    }
+
+    /// Plans the problem (Algorithm 1); `shapeplan.plan(self)`.
+    fn plan(slf: &Bound<'_, Self>) -> PyResult<crate::results::PyPlan> {
+        crate::solve::run_plan(slf.py(), slf.get().problem.clone())
+    }
+
+    /// Solves it with the direct-collocation baseline; `shapeplan.collocate(self)`.
+    fn collocate(slf: &Bound<'_, Self>) -> PyResult<crate::results::PyCollocation> {
+        crate::solve::run_collocate(slf.py(), slf.get().problem.clone())
+    }
+
+    /// Plans and simulates it closed loop; `shapeplan.simulate(self)`.
+    fn simulate(slf: &Bound<'_, Self>) -> PyResult<crate::results::PySimulation> {
+        crate::solve::run_simulate(slf.py(), slf.get().problem.clone())
+    }
+
+    /// The planner's settings as the run uses them (`dt`, `max_iters`, …), a dict.
+    #[getter]
+    fn planner<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let r = &self.problem.planner;
+        json_to_py(
+            py,
+            &serde_json::json!({
+                "dt": r.dt(),
+                "max_iters": r.max_iters(),
+                "j_tolerance": r.j_tolerance(),
+                "step_tolerance": r.step_tolerance(),
+                "allow_nonlinear": r.allow_nonlinear(),
+                "contributions": r.contributions().pairs().iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+            }),
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Problem(system={:?}, preset={:?}, duration={})",
+            self.problem.system.entry.name,
+            self.problem.system.preset_name(),
+            self.problem.desired().map_or(f64::NAN, |d| d.duration())
+        )
+    }
+}
+
+fn spec(e: shapeplan_problem::SpecError) -> PyErr {
+    Failure::at(e.field.clone(), e.to_string()).into()
+}
