@@ -10,6 +10,7 @@ use shapeplan_planner::PlanError;
 use shapeplan_problem::ProblemError;
 use shapeplan_scenario::ScenarioError;
 use shapeplan_sim::SimError;
+use shapeplan_trajectory::TrajectoryError;
 
 pyo3::create_exception!(
     shapeplan,
@@ -80,6 +81,8 @@ fn plan_field(e: &PlanError) -> Option<String> {
     match e {
         PlanError::Model(m) => model_field(m),
         PlanError::Setting { field, .. } => Some(format!("planner.{field}")),
+        // The sampling step is the planner's setting, though the trajectory checks it.
+        PlanError::Trajectory(TrajectoryError::DtNotDividing { .. }) => Some("planner.dt".into()),
         PlanError::Trajectory(_) | PlanError::NotPlanar { .. } => Some("trajectory".into()),
         PlanError::OutsideLinearRegion { .. } => Some("trajectory".into()),
         PlanError::Constraint { .. } | PlanError::AllSetsConstrained => Some("constrain".into()),

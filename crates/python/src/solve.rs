@@ -13,7 +13,8 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use shapeplan_problem::{Problem, ProblemError};
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::mpsc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
 use std::time::Duration;
 
 /// How often the waiting thread checks for signals: short against a Ctrl-C, long against the
@@ -21,16 +22,19 @@ use std::time::Duration;
 const POLL: Duration = Duration::from_millis(20);
 
 /// Runs `work` on a worker thread with the GIL released, checking for signals while it
-/// runs.
+/// runs. When a signal handler raises (Ctrl-C), the flag given to `work` is set so that work
+/// made of many solves (`plan_many`) starts no new one.
 fn off_gil<T: Send + 'static>(
     py: Python<'_>,
-    work: impl FnOnce() -> T + Send + 'static,
+    work: impl FnOnce(&AtomicBool) -> T + Send + 'static,
 ) -> PyResult<T> {
     let (tx, rx) = mpsc::sync_channel(1);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&cancel);
     std::thread::Builder::new()
         .name("shapeplan-solve".into())
         .spawn(move || {
-            let out = catch_unwind(AssertUnwindSafe(work));
+            let out = catch_unwind(AssertUnwindSafe(|| work(&flag)));
             // The caller may have gone (Ctrl-C): nobody to tell.
             let _ = tx.send(out);
         })
@@ -52,7 +56,12 @@ fn off_gil<T: Send + 'static>(
                     "internal error in shapeplan (a bug, please report it): {what}"
                 )));
             }
-            Err(mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(PyRuntimeError::new_err(
                     "the solver thread ended without a result",
@@ -68,19 +77,19 @@ fn failure(e: ProblemError) -> PyErr {
 
 /// Plans `problem` with the GIL released.
 pub fn run_plan(py: Python<'_>, problem: Problem) -> PyResult<PyPlan> {
-    let planned = off_gil(py, move || problem.plan())?.map_err(failure)?;
+    let planned = off_gil(py, move |_| problem.plan())?.map_err(failure)?;
     Ok(PyPlan { planned })
 }
 
 /// Collocates `problem` with the GIL released.
 pub fn run_collocate(py: Python<'_>, problem: Problem) -> PyResult<PyCollocation> {
-    let collocated = off_gil(py, move || problem.collocate())?.map_err(failure)?;
+    let collocated = off_gil(py, move |_| problem.collocate())?.map_err(failure)?;
     Ok(PyCollocation { collocated })
 }
 
 /// Simulates `problem` with the GIL released.
 pub fn run_simulate(py: Python<'_>, problem: Problem) -> PyResult<PySimulation> {
-    let simulated = off_gil(py, move || problem.simulate())?.map_err(failure)?;
+    let simulated = off_gil(py, move |_| problem.simulate())?.map_err(failure)?;
     Ok(PySimulation { simulated })
 }
 
@@ -147,18 +156,20 @@ pub fn plan_many(py: Python<'_>, problems: &Bound<'_, PyAny>) -> PyResult<Vec<Py
             }
         }
     }
-    let results = off_gil(py, move || {
+    let results = off_gil(py, move |cancel| {
         typed
             .par_iter()
-            .map(Problem::plan)
-            .collect::<Vec<Result<_, _>>>()
+            .map(|p| (!cancel.load(Ordering::Relaxed)).then(|| p.plan()))
+            .collect::<Vec<_>>()
     })?;
     results
         .into_iter()
         .enumerate()
         .map(|(i, r)| match r {
-            Ok(planned) => Ok(PyPlan { planned }),
-            Err(e) => {
+            Some(Ok(planned)) => Ok(PyPlan { planned }),
+            // Only after a Ctrl-C, whose exception was raised instead.
+            None => Err(PyRuntimeError::new_err("cancelled")),
+            Some(Err(e)) => {
                 let err = Failure::from(&e).into_py(py);
                 err.value(py).setattr("index", i)?;
                 Err(err)

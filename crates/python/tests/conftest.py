@@ -1,0 +1,56 @@
+"""Shared helpers: the CLI binary the bindings are compared with, and a JSON comparison."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+
+
+def _cli() -> pathlib.Path:
+    """The `shapeplan` CLI: $SHAPEPLAN_BIN, else the release build of this checkout (built
+    once if missing)."""
+    if os.environ.get("SHAPEPLAN_BIN"):
+        return pathlib.Path(os.environ["SHAPEPLAN_BIN"])
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    exe = target / "release" / "shapeplan"
+    if not exe.exists():
+        subprocess.run(["cargo", "build", "--release", "--bin", "shapeplan"], cwd=REPO, check=True)
+    return exe
+
+
+@pytest.fixture(scope="session")
+def cli():
+    exe = _cli()
+
+    def run(*args: str):
+        out = subprocess.run([str(exe), *args], capture_output=True, text=True, check=True)
+        return json.loads(out.stdout)
+
+    return run
+
+
+def assert_close(a, b, path="", tol=1e-12, skip=("wall_time_s",)):
+    """Two JSON documents equal: same keys, same strings, numbers within `tol` (relative
+    to max(1, |b|))."""
+    if isinstance(b, dict):
+        assert isinstance(a, dict), path
+        assert set(a) == set(b), f"{path}: keys {sorted(set(a) ^ set(b))}"
+        for k in b:
+            if k not in skip:
+                assert_close(a[k], b[k], f"{path}.{k}", tol, skip)
+    elif isinstance(b, list):
+        assert isinstance(a, list) and len(a) == len(b), f"{path}: lengths"
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_close(x, y, f"{path}[{i}]", tol, skip)
+    elif isinstance(b, (int, float)) and not isinstance(b, bool):
+        assert isinstance(a, (int, float)), path
+        assert math.isclose(a, b, rel_tol=tol, abs_tol=tol), f"{path}: {a} != {b}"
+    else:
+        assert a == b, f"{path}: {a!r} != {b!r}"
