@@ -50,5 +50,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve::collocate, m)?)?;
     m.add_function(wrap_pyfunction!(solve::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(solve::plan_many, m)?)?;
+    m.add_function(wrap_pyfunction!(solve::time_rust_plan, m)?)?;
     Ok(())
 }

@@ -31,14 +31,13 @@ fn off_gil<T: Send + 'static>(
     let (tx, rx) = mpsc::sync_channel(1);
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&cancel);
-    std::thread::Builder::new()
-        .name("shapeplan-solve".into())
-        .spawn(move || {
-            let out = catch_unwind(AssertUnwindSafe(|| work(&flag)));
-            // The caller may have gone (Ctrl-C): nobody to tell.
-            let _ = tx.send(out);
-        })
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start a solver thread: {e}")))?;
+    // On rayon's pool: its threads are kept, so a call costs no thread start (a spawned
+    // thread per call costs about 80 µs, a third of a Table II plan; docs/python.md).
+    rayon::spawn(move || {
+        let out = catch_unwind(AssertUnwindSafe(|| work(&flag)));
+        // The caller may have gone (Ctrl-C): nobody to tell.
+        let _ = tx.send(out);
+    });
     let mut rx = rx;
     loop {
         // The receiver is moved into the GIL-free closure and back (it is `Send`, not `Sync`).
@@ -176,4 +175,31 @@ pub fn plan_many(py: Python<'_>, problems: &Bound<'_, PyAny>) -> PyResult<Vec<Py
             }
         })
         .collect()
+}
+
+/// Times `runs` Rust library calls `Problem::plan` of `problem` (no Python in the loop) and
+/// returns each call's seconds: the baseline of docs/python.md's overhead figure, measured in
+/// the same process and build as the Python calls it is compared with.
+#[pyfunction]
+#[pyo3(name = "_time_rust_plan")]
+pub fn time_rust_plan(
+    py: Python<'_>,
+    problem: &Bound<'_, PyProblem>,
+    runs: usize,
+) -> PyResult<Vec<f64>> {
+    let problem = problem.get().problem.clone();
+    py.detach(move || {
+        (0..runs)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                let planned = problem.plan();
+                let s = t.elapsed().as_secs_f64();
+                planned.map(|p| {
+                    std::hint::black_box(p);
+                    s
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+    })
+    .map_err(failure)
 }

@@ -2,6 +2,7 @@
 plans) and Ctrl-C interrupts a long call."""
 
 import _thread
+import os
 import threading
 import time
 
@@ -66,6 +67,11 @@ def test_two_threads_finish_in_well_under_twice_one():
         best = ratio if best is None else min(best, ratio)
         if best < 1.6:
             break
+    if best >= 1.6 and os.getloadavg()[0] > (os.cpu_count() or 1):
+        # Other processes hold the cores (a shared machine): two threads cannot get two
+        # cores, so the timing proves nothing either way; test_python_runs_while_a_solve_runs
+        # still shows the GIL released.
+        pytest.skip(f"machine busy (load {os.getloadavg()[0]:.1f}): {best:.2f}x one")
     assert best < 1.6, f"two concurrent plans took {best:.2f}x one"
 
 

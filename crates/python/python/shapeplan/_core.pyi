@@ -1,0 +1,147 @@
+"""Type stubs of the Rust extension `shapeplan._core` (re-exported by `shapeplan`)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+Vector = Union[Sequence[float], FloatArray]
+Spec = Mapping[str, Any]
+
+class Error(ValueError):
+    """Bad input or a problem the library refuses; ``str(e)`` is the CLI's message."""
+
+    field: Optional[str]
+    """The field (dotted as in scenario files: ``set.m_b``, ``trajectory.to``), or None."""
+    index: int
+    """For ``plan_many``: the position of the failing problem (only set there)."""
+
+def systems() -> List[Dict[str, Any]]:
+    """Every registered system as ``shapeplan systems --json`` lists it."""
+
+class System:
+    """A system by registry name, with a preset and parameter overrides (``set``)."""
+
+    def __init__(self, name: str, preset: Optional[str] = None,
+                 set: Optional[Mapping[str, float]] = None) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def preset(self) -> str: ...
+    @property
+    def positions(self) -> List[str]: ...
+    @property
+    def shapes(self) -> List[str]: ...
+    @property
+    def inputs(self) -> List[str]: ...
+    @property
+    def shape_sets(self) -> List[str]: ...
+    @property
+    def parameters(self) -> Dict[str, float]: ...
+    def k0_qs(self) -> FloatArray:
+        """K⁰_qs (Eq. 16), shape (n_x, n_s)."""
+    def k0_qx(self, contributions: Optional[Mapping[str, float]] = None) -> FloatArray:
+        """K⁰_qx (Eqs. 19, 24), shape (n_s, n_x)."""
+    def gamma(self, qs: Vector, qs_dot: Optional[Vector] = None,
+              qs_ddot: Optional[Vector] = None) -> FloatArray:
+        """Γ (Eq. 9), shape (n_x,)."""
+    def gamma_static(self, qs: Vector) -> FloatArray:
+        """Γ' (Eq. 15), shape (n_x,)."""
+    def inspect(self, contributions: Optional[Mapping[str, float]] = None,
+                qs: Optional[Vector] = None, qs_dot: Optional[Vector] = None,
+                qs_ddot: Optional[Vector] = None) -> Dict[str, Any]:
+        """What ``shapeplan inspect --json`` prints."""
+
+class Problem:
+    """The typed problem: the scenario-file schema as a dict or keyword arguments."""
+
+    def __init__(self, spec: Optional[Spec] = None, **kwargs: Any) -> None: ...
+    @staticmethod
+    def from_toml(text: str, name: str = "<toml>") -> "Problem": ...
+    @staticmethod
+    def from_file(path: Union[str, "PathLike[str]"]) -> "Problem": ...
+    @property
+    def system(self) -> str: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def planner(self) -> Dict[str, Any]: ...
+    def desired(self, dt: Optional[float] = None) -> Dict[str, FloatArray]:
+        """``t`` (samples,) and ``position`` … ``snap`` (samples, 2)."""
+    def profiles(self, dt: Optional[float] = None) -> Dict[str, FloatArray]:
+        """Constrained shapes' profiles in radians, (samples,) each."""
+    def plan(self) -> "Plan": ...
+    def collocate(self) -> "Collocation": ...
+    def simulate(self) -> "Simulation": ...
+
+ProblemLike = Union[Problem, Spec, None]
+
+class Plan:
+    """A plan (Algorithm 1); arrays have one row per sample."""
+
+    status: str
+    status_detail: str
+    iterations: int
+    j: float
+    j_history: FloatArray
+    rmse_world: float
+    rmse_theta: float
+    wall_time_s: float
+    k: FloatArray
+    k0: FloatArray
+    feasible: bool
+    warnings: List[str]
+    peak_shape_deg: FloatArray
+    system: str
+    positions: List[str]
+    shapes: List[str]
+    t: FloatArray
+    qs: FloatArray
+    qs_dot: FloatArray
+    qs_ddot: FloatArray
+    qx: FloatArray
+    qx_desired: FloatArray
+    qx_ddot: FloatArray
+    world: FloatArray
+    world_desired: FloatArray
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``shapeplan plan --json`` prints."""
+
+class Collocation:
+    """A direct-collocation solve; arrays have one row per collocation point."""
+
+    status: str
+    iterations: int
+    objective: float
+    rmse_world: float
+    violation: float
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    tau: FloatArray
+    world: FloatArray
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``shapeplan collocate --json`` prints."""
+
+class Simulation:
+    """A closed-loop simulation; arrays have one row per control tick."""
+
+    status: str
+    rmse_world: float
+    max_lean_deg: float
+    t: FloatArray
+    world: FloatArray
+    world_planned: FloatArray
+    world_desired: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    tau: FloatArray
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``shapeplan simulate --scenario FILE --json`` prints."""
+
+def plan(problem: ProblemLike = None, **kwargs: Any) -> Plan: ...
+def collocate(problem: ProblemLike = None, **kwargs: Any) -> Collocation: ...
+def simulate(problem: ProblemLike = None, **kwargs: Any) -> Simulation: ...
+def plan_many(problems: Sequence[Union[Problem, Spec]]) -> List[Plan]: ...
