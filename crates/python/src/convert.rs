@@ -84,10 +84,10 @@ pub fn to_toml(value: &Bound<'_, PyAny>, path: &str, depth: usize) -> Result<tom
         return Ok(toml::Value::Array(out));
     }
     // numpy arrays and scalars: their plain Python form.
-    if let Ok(plain) = value.call_method0("tolist") {
-        if !plain.is(value) {
-            return to_toml(&plain, path, depth + 1);
-        }
+    if let Ok(plain) = value.call_method0("tolist")
+        && !plain.is(value)
+    {
+        return to_toml(&plain, path, depth + 1);
     }
     if let Ok(x) = value.call_method0("__float__") {
         return to_toml(&x, path, depth + 1);
