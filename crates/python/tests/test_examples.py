@@ -48,3 +48,13 @@ def test_stubs_cover_the_extension():
         members |= {m.target.id for m in node.body if isinstance(m, ast.AnnAssign)}
         real = {n for n in dir(getattr(_core, cls)) if not n.startswith("_")}
         assert real <= members, (cls, real - members)
+
+
+def test_the_crate_doc_example_runs():
+    """The Python example at the top of crates/python/src/lib.rs (rustdoc does not run it)."""
+    text = (REPO / "crates" / "python" / "src" / "lib.rs").read_text()
+    doc = [line[4:] if line.startswith("//! ") else line[3:] for line in text.splitlines()
+           if line.startswith("//!")]
+    start = doc.index("```python") + 1
+    code = "\n".join(doc[start:doc.index("```", start)])
+    exec(compile(code, "lib.rs doc example", "exec"), {})
