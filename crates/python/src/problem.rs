@@ -89,6 +89,19 @@ impl PyProblem {
         if let Some(k) = kwargs {
             merged.update(k.as_mapping())?;
         }
+        // A `System` stands for its name, preset and overrides (the file's three keys).
+        if let Some(v) = merged.get_item("system")?
+            && let Ok(sys) = v.cast::<crate::system::System>()
+        {
+            let choice = sys.get().choice();
+            merged.set_item("system", choice.entry.name)?;
+            merged.set_item("preset", choice.preset_name())?;
+            let set = PyDict::new(py);
+            for (k, x) in &choice.overrides {
+                set.set_item(k, x)?;
+            }
+            merged.set_item("set", set)?;
+        }
         Ok(Self::from_dict(merged.as_any())?)
     }
 }

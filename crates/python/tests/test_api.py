@@ -47,6 +47,14 @@ def test_problem_forms_agree():
                           planner={"dt": np.float64(0.02)}).j == plans[0].j
 
 
+def test_a_system_object_stands_for_name_preset_and_overrides():
+    heavy = shapeplan.System("ballbot", set={"m_b": 60.0})
+    a = shapeplan.plan(system=heavy)
+    b = shapeplan.plan(system="ballbot", preset="ijrr2014", set={"m_b": 60.0})
+    np.testing.assert_array_equal(a.qs, b.qs)
+    assert a.j != shapeplan.plan().j
+
+
 def test_default_problem_is_table2():
     p = shapeplan.plan()
     assert p.system == "ballbot" and p.status == "converged" and p.feasible

@@ -2,7 +2,6 @@
 plans) and Ctrl-C interrupts a long call."""
 
 import _thread
-import os
 import threading
 import time
 
@@ -14,7 +13,7 @@ import shapeplan
 # (planner::PARALLEL_MIN_WORK: 1001 samples of the ballbot stay on one core), so that two
 # threads can only overlap if the GIL is released.
 HEAVY = {"system": "ballbot", "trajectory": shapeplan.line([2.0], 10.0)}
-REPEAT = 8
+REPEAT = 100
 
 
 def heavy():
@@ -52,7 +51,7 @@ def test_python_runs_while_a_solve_runs():
 
 def test_two_threads_finish_in_well_under_twice_one():
     heavy()  # warm up
-    best = None
+    best, machine = None, None
     for _ in range(5):  # the machine is shared: take the best of five
         one = min(timed(heavy) for _ in range(2))
         threads = [threading.Thread(target=heavy) for _ in range(2)]
@@ -65,18 +64,22 @@ def test_two_threads_finish_in_well_under_twice_one():
 
         ratio = timed(both) / one
         best = ratio if best is None else min(best, ratio)
+        # What the machine allows at this moment, without Python: twice the plans on rayon's
+        # two threads against the plans one after another.
+        rust = timed(lambda: shapeplan.plan_many([HEAVY] * (2 * REPEAT))) / timed(heavy)
+        machine = rust if machine is None else min(machine, rust)
         if best < 1.6:
             break
-    if best >= 1.6 and os.getloadavg()[0] > (os.cpu_count() or 1):
-        # Other processes hold the cores (a shared machine): two threads cannot get two
-        # cores, so the timing proves nothing either way; test_python_runs_while_a_solve_runs
-        # still shows the GIL released.
-        pytest.skip(f"machine busy (load {os.getloadavg()[0]:.1f}): {best:.2f}x one")
-    assert best < 1.6, f"two concurrent plans took {best:.2f}x one"
+    if best >= 1.6 and machine >= 1.5:
+        # Other processes hold the cores (a shared machine): even Rust alone cannot run two
+        # plans at once, so the timing proves nothing either way;
+        # test_python_runs_while_a_solve_runs still shows the GIL released.
+        pytest.skip(f"machine busy: two threads {best:.2f}x one, Rust alone {machine:.2f}x")
+    assert best < 1.6, f"two concurrent plans took {best:.2f}x one (Rust alone {machine:.2f}x)"
 
 
 def test_ctrl_c_interrupts_a_long_call():
-    problems = [HEAVY] * 400  # several seconds of planning
+    problems = [shapeplan.Problem(HEAVY)] * 5000  # seconds of planning
     timer = threading.Timer(0.3, _thread.interrupt_main)
     t = time.perf_counter()
     timer.start()
