@@ -141,3 +141,11 @@ def test_bad_python_values_are_errors_not_crashes():
     deep["planner"] = deep
     with pytest.raises(shapeplan.Error):
         S.Problem(deep)
+
+
+def test_error_attributes_default_to_none():
+    e = shapeplan.Error("raised by hand")
+    assert e.field is None and e.index is None
+    with pytest.raises(shapeplan.Error) as caught:
+        S.System("segway")
+    assert caught.value.index is None

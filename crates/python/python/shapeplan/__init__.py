@@ -43,6 +43,9 @@ from ._core import (
 )
 
 Error.__module__ = "shapeplan"
+# Class-level defaults: an Error raised by Python code (or by plan_many's checks) still has both.
+Error.field = None
+Error.index = None
 
 __all__ = [
     "Collocation",

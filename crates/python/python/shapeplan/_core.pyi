@@ -15,8 +15,8 @@ class Error(ValueError):
 
     field: Optional[str]
     """The field (dotted as in scenario files: ``set.m_b``, ``trajectory.to``), or None."""
-    index: int
-    """For ``plan_many``: the position of the failing problem (only set there)."""
+    index: Optional[int]
+    """For ``plan_many``: the position of the failing problem (None elsewhere)."""
 
 def systems() -> List[Dict[str, Any]]:
     """Every registered system as ``shapeplan systems --json`` lists it."""
