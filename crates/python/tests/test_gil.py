@@ -2,6 +2,7 @@
 plans) and Ctrl-C interrupts a long call."""
 
 import _thread
+import statistics
 import threading
 import time
 
@@ -13,12 +14,13 @@ import shapeplan
 # (planner::PARALLEL_MIN_WORK: 1001 samples of the ballbot stay on one core), so that two
 # threads can only overlap if the GIL is released.
 HEAVY = {"system": "ballbot", "trajectory": shapeplan.line([2.0], 10.0)}
+PROBLEM = shapeplan.Problem(HEAVY)
 REPEAT = 100
 
 
 def heavy():
     for _ in range(REPEAT):
-        shapeplan.plan(HEAVY)
+        PROBLEM.plan()
 
 
 def timed(f):
@@ -49,33 +51,33 @@ def test_python_runs_while_a_solve_runs():
     assert len(stamps) > 100 and max(gaps) < one / 2, (len(stamps), max(gaps), one)
 
 
+def both_threads():
+    threads = [threading.Thread(target=heavy) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
 def test_two_threads_finish_in_well_under_twice_one():
     heavy()  # warm up
-    best, machine = None, None
-    for _ in range(5):  # the machine is shared: take the best of five
-        one = min(timed(heavy) for _ in range(2))
-        threads = [threading.Thread(target=heavy) for _ in range(2)]
-
-        def both():
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
-
-        ratio = timed(both) / one
-        best = ratio if best is None else min(best, ratio)
-        # What the machine allows at this moment, without Python: twice the plans on rayon's
-        # two threads against the plans one after another.
-        rust = timed(lambda: shapeplan.plan_many([HEAVY] * (2 * REPEAT))) / timed(heavy)
-        machine = rust if machine is None else min(machine, rust)
-        if best < 1.6:
-            break
-    if best >= 1.6 and machine >= 1.5:
-        # Other processes hold the cores (a shared machine): even Rust alone cannot run two
-        # plans at once, so the timing proves nothing either way;
-        # test_python_runs_while_a_solve_runs still shows the GIL released.
-        pytest.skip(f"machine busy: two threads {best:.2f}x one, Rust alone {machine:.2f}x")
-    assert best < 1.6, f"two concurrent plans took {best:.2f}x one (Rust alone {machine:.2f}x)"
+    # Medians of interleaved rounds: the machine is shared and its load changes by the second.
+    ones, twos, rust_ones, rust_twos = [], [], [], []
+    for _ in range(7):
+        ones.append(timed(heavy))
+        twos.append(timed(both_threads))
+        # What the machine allows at this moment, without Python: the plans on rayon's two
+        # threads, twice as many against as many.
+        rust_ones.append(timed(lambda: shapeplan.plan_many([PROBLEM] * REPEAT)))
+        rust_twos.append(timed(lambda: shapeplan.plan_many([PROBLEM] * (2 * REPEAT))))
+    ratio = statistics.median(twos) / statistics.median(ones)
+    machine = statistics.median(rust_twos) / statistics.median(rust_ones)
+    if ratio >= 1.6 and machine >= 1.5:
+        # Other processes hold the cores: even Rust alone cannot run two plans at once, so the
+        # timing proves nothing either way; test_python_runs_while_a_solve_runs still shows
+        # the GIL released.
+        pytest.skip(f"machine busy: two threads {ratio:.2f}x one, Rust alone {machine:.2f}x")
+    assert ratio < 1.6, f"two concurrent plans took {ratio:.2f}x one (Rust alone {machine:.2f}x)"
 
 
 def test_ctrl_c_interrupts_a_long_call():
