@@ -32,11 +32,12 @@ pub struct Failure {
 }
 
 impl Failure {
-    /// A failure about `field`.
-    pub fn at(field: impl Into<String>, message: impl Into<String>) -> Self {
+    /// A failure about `field`: the message is `field: reason`, as the CLI's are.
+    pub fn at(field: impl Into<String>, reason: impl std::fmt::Display) -> Self {
+        let field = field.into();
         Self {
-            message: message.into(),
-            field: Some(field.into()),
+            message: format!("{field}: {reason}"),
+            field: Some(field),
         }
     }
 

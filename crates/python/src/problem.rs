@@ -237,5 +237,5 @@ impl PyProblem {
 }
 
 fn spec(e: shapeplan_problem::SpecError) -> PyErr {
-    Failure::at(e.field.clone(), e.to_string()).into()
+    Failure::at(e.field, e.reason).into()
 }

@@ -7,6 +7,7 @@ those two rows check the status the CLI turns into its exit code."""
 import math
 import re
 
+import numpy as np
 import pytest
 
 import shapeplan
@@ -133,10 +134,13 @@ def test_bad_python_values_are_errors_not_crashes():
         (lambda: S.System("ballbot").gamma([0.0, NAN]), "qs[1]"),
         (lambda: S.System("ballbot").k0_qx({"body": "x"}), "contributions.body"),
         (lambda: S.Problem(42), "(problem)"),
+        (lambda: S.System("ballbot").gamma(np.zeros((2, 2))), "qs"),
+        (lambda: S.Problem().desired(dt=0.03), "dt"),
     ]:
         with pytest.raises(shapeplan.Error) as e:
             call()
         assert e.value.field == field, (str(e.value), e.value.field)
+        assert str(e.value).startswith(field + ": "), str(e.value)
     deep: dict = {}
     deep["planner"] = deep
     with pytest.raises(shapeplan.Error):
