@@ -140,3 +140,19 @@ pub fn numbers(field: &str, value: &Bound<'_, PyAny>) -> Result<Vec<f64>, Failur
         )
     })
 }
+
+/// The `{name: number}` pairs of a dict (parameter overrides, contribution ratios), in order;
+/// errors name `table` or `table.name`.
+pub fn named_numbers(d: &Bound<'_, PyDict>, table: &str) -> Result<Vec<(String, f64)>, Failure> {
+    d.iter()
+        .map(|(k, v)| {
+            let name: String = k
+                .extract()
+                .map_err(|_| Failure::at(table, "names must be strings"))?;
+            let x: f64 = v
+                .extract()
+                .map_err(|_| Failure::at(format!("{table}.{name}"), "must be a number"))?;
+            Ok((name, x))
+        })
+        .collect()
+}

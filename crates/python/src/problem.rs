@@ -34,6 +34,22 @@ fn from_text(file: &str, text: &str, located: bool) -> Result<Problem, Failure> 
 }
 
 impl PyProblem {
+    /// The desired trajectory and its samples every `dt` s (default: the planner's step).
+    fn sampled(
+        &self,
+        dt: Option<f64>,
+    ) -> PyResult<(
+        shapeplan_trajectory::Trajectory,
+        shapeplan_trajectory::Samples,
+    )> {
+        let desired = self.problem.desired().map_err(spec)?;
+        let dt = dt.unwrap_or_else(|| self.problem.planner.dt());
+        let samples = desired
+            .sample(dt)
+            .map_err(|e| Failure::at("dt", e.to_string()))?;
+        Ok((desired, samples))
+    }
+
     /// A problem from a Python dict of the scenario schema.
     pub fn from_dict(spec: &Bound<'_, PyAny>) -> Result<Self, Failure> {
         let value = to_toml(spec, "", 0)?;
@@ -151,11 +167,7 @@ impl PyProblem {
     /// (samples × 2, world x and y) as numpy arrays.
     #[pyo3(signature = (dt=None))]
     fn desired<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
-        let traj = self.problem.desired().map_err(spec)?;
-        let dt = dt.unwrap_or_else(|| self.problem.planner.dt());
-        let samples = traj
-            .sample(dt)
-            .map_err(|e| Failure::at("dt", e.to_string()))?;
+        let (_, samples) = self.sampled(dt)?;
         let out = PyDict::new(py);
         out.set_item("t", vector(py, &samples.t))?;
         for (k, name) in ["position", "velocity", "acceleration", "jerk", "snap"]
@@ -176,12 +188,8 @@ impl PyProblem {
     /// s, default the planner's step), `{shape: (samples,) array of radians}`.
     #[pyo3(signature = (dt=None))]
     fn profiles<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
-        let desired = self.problem.desired().map_err(spec)?;
-        let dt = dt.unwrap_or_else(|| self.problem.planner.dt());
-        let t = desired
-            .sample(dt)
-            .map_err(|e| Failure::at("dt", e.to_string()))?
-            .t;
+        let (desired, samples) = self.sampled(dt)?;
+        let t = samples.t;
         let out = PyDict::new(py);
         for (i, c) in self.problem.constraints.iter().enumerate() {
             let traj = c

@@ -2,7 +2,7 @@
 //! and parameter overrides, and its Γ (Eq. 9), Γ' (Eq. 15), K⁰_qs (Eq. 16) and K⁰_qx
 //! (Eqs. 19, 24) with the checks of `shapeplan inspect`.
 
-use crate::convert::{json_to_py, matrix, numbers, vector};
+use crate::convert::{json_to_py, matrix, named_numbers, numbers, vector};
 use crate::error::Failure;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -32,17 +32,10 @@ pub fn contributions(value: Option<&Bound<'_, PyAny>>) -> Result<Contributions, 
     let d = v
         .cast::<PyDict>()
         .map_err(|_| Failure::at("contributions", "expected a dict {shape set: ratio}"))?;
-    let mut pairs = Vec::new();
-    for (k, r) in d.iter() {
-        let name: String = k
-            .extract()
-            .map_err(|_| Failure::at("contributions", "shape-set names must be strings"))?;
-        let ratio: f64 = r
-            .extract()
-            .map_err(|_| Failure::at(format!("contributions.{name}"), "ratio must be a number"))?;
-        shapeplan_core::check_finite(&format!("contributions.{name}"), &[ratio])
+    let pairs = named_numbers(d, "contributions")?;
+    for (name, ratio) in &pairs {
+        shapeplan_core::check_finite(&format!("contributions.{name}"), &[*ratio])
             .map_err(|e| Failure::from(&e))?;
-        pairs.push((name, ratio));
     }
     Ok(Contributions::new(pairs))
 }
@@ -100,16 +93,10 @@ impl System {
     #[pyo3(signature = (name, preset=None, set=None))]
     fn new(name: &str, preset: Option<String>, set: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let entry = registry::find(name).map_err(|e| Failure::from(&e))?;
-        let mut overrides = Vec::new();
-        for (k, v) in set.into_iter().flat_map(|d| d.iter()) {
-            let name: String = k
-                .extract()
-                .map_err(|_| Failure::at("set", "parameter names must be strings"))?;
-            let value: f64 = v
-                .extract()
-                .map_err(|_| Failure::at(format!("set.{name}"), "must be a number"))?;
-            overrides.push((name, value));
-        }
+        let overrides = match set {
+            Some(d) => named_numbers(d, "set")?,
+            None => Vec::new(),
+        };
         let choice = SystemChoice {
             entry,
             preset,

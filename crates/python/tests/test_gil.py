@@ -30,14 +30,16 @@ def timed(f):
 
 
 def test_python_runs_while_a_solve_runs():
-    # One long plan (about 50 ms; the planner may use both cores, that does not matter here).
-    long = {"system": "ballbot-arms", "trajectory": shapeplan.line([2.0], 8.0),
-            "planner": {"dt": 0.002}}
-    one = min(timed(lambda: shapeplan.plan(long)) for _ in range(3))
+    # One long call (ten 50 ms plans; the planner may use both cores, that does not matter).
+    long = shapeplan.Problem(system="ballbot-arms", trajectory=shapeplan.line([2.0], 8.0),
+                             planner={"dt": 0.002})
     done = threading.Event()
+    span = []
 
     def work():
-        shapeplan.plan(long)
+        t = time.perf_counter()
+        shapeplan.plan_many([long] * 10)
+        span.append(time.perf_counter() - t)
         done.set()
 
     stamps = [time.perf_counter()]
@@ -46,9 +48,10 @@ def test_python_runs_while_a_solve_runs():
     while not done.is_set():
         stamps.append(time.perf_counter())
     th.join()
-    # With the GIL held during the solve this loop would stop for the whole plan.
+    # With the GIL held during the solve this loop would stop for the whole call; the OS may
+    # still pause it for a time slice on a busy machine, far less than half the call.
     gaps = [b - a for a, b in zip(stamps, stamps[1:])]
-    assert len(stamps) > 100 and max(gaps) < one / 2, (len(stamps), max(gaps), one)
+    assert len(stamps) > 100 and max(gaps) < span[0] / 2, (len(stamps), max(gaps), span)
 
 
 def both_threads():
