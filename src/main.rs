@@ -20,6 +20,10 @@
 //!                  [--out FILE.md] [--no-write] [--json]
 //! ```
 
+// First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
+#[macro_use]
+mod output;
+
 mod args;
 mod collocate_cmd;
 mod plan_cmd;
@@ -42,6 +46,11 @@ use shapeplan_problem::{ShapeState, SystemChoice, registry};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Raise (or lower) a resource cap for this run, e.g. `--limit samples=1000000`; names:
+    /// samples, collocation-points, bezier-points, simulation-steps, sweep-points, monte-carlo-trials,
+    /// input-bytes, memory-bytes (defaults in docs/reliability.md). Repeatable.
+    #[arg(long = "limit", value_name = "NAME=N", global = true)]
+    limits: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -108,15 +117,11 @@ struct InspectArgs {
 }
 
 fn main() -> std::process::ExitCode {
-    // Piping into `head` must end the program quietly, as for any Unix tool: Rust ignores
-    // SIGPIPE, so a closed stdout would otherwise make `println!` panic.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of a signal, before any thread is spawned.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
+    // SIGPIPE stays ignored (Rust's default), so a closed pipe is an `io::Error` like any
+    // other: on stdout it ends the command quietly (below), on stderr it is ignored and the
+    // work and its files go on (docs/reliability.md, "Streams").
     let cli = Cli::parse();
-    let outcome = match cli.command {
+    let outcome = args::set_limits(&cli.limits).and_then(|()| match cli.command {
         Command::Systems { json } => systems(json),
         Command::Inspect(args) => inspect(&args),
         Command::Plan(args) => plan_cmd::run(&args),
@@ -126,11 +131,14 @@ fn main() -> std::process::ExitCode {
         Command::Experiments(args) => sim_cmd::experiments(&args),
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
-    };
-    match outcome {
+    });
+    // A result still buffered must reach stdout too: a failed flush is a failed run.
+    match outcome.and_then(|()| Ok(output::flush()?)) {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) if output::is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Never `eprintln!`: with stderr full or closed it would panic (exit 101).
+            note!("error: {}", output::one_line(&e));
             std::process::ExitCode::FAILURE
         }
     }
@@ -147,17 +155,20 @@ fn systems(json: bool) -> Result<()> {
         if json {
             continue;
         }
-        println!("{}  ({})", e.name, e.about);
-        println!(
+        outln!("{}  ({})", e.name, e.about)?;
+        outln!(
             "  n = {}, n_x = {}, n_s = {} (n_sa = {})",
-            d.n, d.nx, d.ns, d.nsa
-        );
+            d.n,
+            d.nx,
+            d.ns,
+            d.nsa
+        )?;
         let coords: Vec<String> = info
             .coordinates
             .iter()
             .map(|c| format!("{} [{}]", c.name, c.unit))
             .collect();
-        println!("  coordinates: {}", coords.join(", "));
+        outln!("  coordinates: {}", coords.join(", "))?;
         let sets: Vec<String> = info
             .shape_sets
             .iter()
@@ -169,48 +180,54 @@ fn systems(json: bool) -> Result<()> {
                 )
             })
             .collect();
-        println!("  shape sets:  {}", sets.join(", "));
-        println!(
+        outln!("  shape sets:  {}", sets.join(", "))?;
+        outln!(
             "  presets:     {} (default {})",
             e.presets.join(", "),
             e.default_preset
-        );
-        println!(
+        )?;
+        outln!(
             "  parameters:  {}",
             e.params
                 .iter()
                 .map(|p| p.name)
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!();
+        )?;
+        outln!()?;
     }
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&json!({ "systems": out }))?
-        );
+        )?;
     }
     Ok(())
 }
 
-fn print_matrix(title: &str, row_names: &[&str], col_names: &[&str], m: &DMatrix<f64>) {
-    println!("{title}");
-    print!("{:>12}", "");
+fn print_matrix(
+    title: &str,
+    row_names: &[&str],
+    col_names: &[&str],
+    m: &DMatrix<f64>,
+) -> Result<()> {
+    outln!("{title}")?;
+    out!("{:>12}", "")?;
     for c in col_names {
-        print!("{c:>14}");
+        out!("{c:>14}")?;
     }
-    println!();
+    outln!()?;
     for (r, name) in m.row_iter().zip(row_names) {
-        print!("{name:>12}");
+        out!("{name:>12}")?;
         for &v in r.iter() {
             // Print an exact zero as 0, not -0 (AD yields signed zeros).
             let v = if v == 0.0 { 0.0 } else { v };
-            print!("{v:>14.6}");
+            out!("{v:>14.6}")?;
         }
-        println!();
+        outln!()?;
     }
-    println!();
+    outln!()?;
+    Ok(())
 }
 
 fn inspect(a: &InspectArgs) -> Result<()> {
@@ -246,22 +263,22 @@ fn inspect(a: &InspectArgs) -> Result<()> {
     let (position, shape) = (sys.positions(), sys.shapes());
     if a.json {
         let obj = shapeplan_report::inspect::inspection_json(&r, &contributions, state.as_ref());
-        println!("{}", serde_json::to_string_pretty(&obj)?);
+        outln!("{}", serde_json::to_string_pretty(&obj)?)?;
         return Ok(());
     }
-    println!("system {} (preset {})", sys.name, sys.preset);
+    outln!("system {} (preset {})", sys.name, sys.preset)?;
     let params: Vec<String> = sys
         .parameters
         .iter()
         .map(|(k, v)| format!("{k} = {v}"))
         .collect();
-    println!("parameters: {}\n", params.join(", "));
+    outln!("parameters: {}\n", params.join(", "))?;
     print_matrix(
         "K0_qs (Eq. 16): q̈_x = K0_qs q_s",
         &position,
         &shape,
         &r.k0_qs,
-    );
+    )?;
     let contrib: Vec<String> = contributions
         .pairs()
         .iter()
@@ -275,17 +292,20 @@ fn inspect(a: &InspectArgs) -> Result<()> {
         &shape,
         &position,
         &r.k0_qx,
-    );
+    )?;
     if let (Some(st), Some(gamma), Some(gamma_static)) = (&state, &r.gamma, &r.gamma_static) {
-        println!(
+        outln!(
             "at q_s = {:?}, q̇_s = {:?}, q̈_s = {:?}:",
-            st.qs, st.qs_dot, st.qs_ddot
-        );
+            st.qs,
+            st.qs_dot,
+            st.qs_ddot
+        )?;
         for (i, name) in position.iter().enumerate() {
-            println!(
+            outln!(
                 "  Γ[{name}] = {:.9} rad/s²   Γ'[{name}] = {:.9} rad/s²",
-                gamma[i], gamma_static[i]
-            );
+                gamma[i],
+                gamma_static[i]
+            )?;
         }
     }
     Ok(())

@@ -51,23 +51,33 @@ pub fn run(a: &Table2Args) -> Result<()> {
     };
     let rows = table.run(progress, &mut |what| {
         if progress {
-            eprintln!("{what}");
+            note!("{what}");
         }
     })?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&table.json(&rows))?);
+        outln!("{}", serde_json::to_string_pretty(&table.json(&rows))?)?;
     } else {
-        print!("{}", table.text(&rows));
+        out!("{}", table.text(&rows))?;
     }
     if !a.no_write {
         let md = table.markdown(&rows, &a.out, &command);
-        if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        }
-        std::fs::write(&a.out, md).with_context(|| format!("writing {}", a.out.display()))?;
+        // Through the one atomic writer: the folder is the file's parent (`.` when none).
+        let dir = a
+            .out
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        let name = a
+            .out
+            .file_name()
+            .with_context(|| format!("--out {}: not a file name", a.out.display()))?;
+        shapeplan_report::write_files(
+            dir,
+            &[shapeplan_report::File::new(name.to_string_lossy(), md)],
+        )?;
         if !a.json {
-            println!("wrote {}", a.out.display());
+            outln!("wrote {}", a.out.display())?;
         }
     }
     Ok(())

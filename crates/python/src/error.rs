@@ -8,6 +8,7 @@ use shapeplan_collocation::CollocationError;
 use shapeplan_core::ModelError;
 use shapeplan_planner::PlanError;
 use shapeplan_problem::ProblemError;
+use shapeplan_problem::limits::LimitError;
 use shapeplan_scenario::ScenarioError;
 use shapeplan_sim::SimError;
 use shapeplan_trajectory::TrajectoryError;
@@ -124,6 +125,12 @@ impl From<&ProblemError> for Failure {
                 _ => None,
             },
             ProblemError::Infeasible { .. } => None,
+            ProblemError::Limit(l) => match l {
+                LimitError::Count { field, .. }
+                | LimitError::Memory { field, .. }
+                | LimitError::TooFew { field, .. } => Some(field.clone()),
+                _ => None,
+            },
         };
         Self {
             message: e.to_string(),
