@@ -24,6 +24,7 @@
 pub mod atomic;
 pub mod collocation;
 mod figure;
+pub mod inspect;
 pub mod plan;
 pub mod simulation;
 mod table;
