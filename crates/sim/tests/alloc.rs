@@ -1,6 +1,8 @@
 //! The hot loop allocates nothing per step: a longer run makes no more allocations than a
-//! shorter one (a counting global allocator; one test only in this binary, so no other thread
-//! allocates meanwhile).
+//! shorter one (a counting global allocator). Only this thread's allocations are counted: the
+//! plan made before the runs leaves rayon's workers alive, and they allocate when they wake or
+//! go to sleep, at times the test does not control (a process-wide count was off by 2 in about
+//! one run in ten on a loaded machine).
 
 use nalgebra::Vector2;
 use shapeplan_ballbot_arms::BallbotArms;
@@ -8,14 +10,26 @@ use shapeplan_planner::{Request, plan};
 use shapeplan_sim::{Friction, PlanReference, PlantOptions, Push, Settings, simulate};
 use shapeplan_trajectory::Trajectory;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static COUNT: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // `const` initialisation and a type without `Drop`: reading it never allocates, so the
+    // allocator may use it.
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far by the calling thread.
+fn count_here() -> usize {
+    COUNT.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        COUNT.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: during thread teardown the slot may be gone; such allocations are not
+        // the simulation's.
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -51,16 +65,12 @@ fn simulation_steps_do_not_allocate() {
             tail,
             ..Default::default()
         };
-        let before = COUNT.load(Ordering::Relaxed);
+        let before = count_here();
         let r = simulate(&sys, &sys, &reference, &plant, &s).unwrap();
-        let n = COUNT.load(Ordering::Relaxed) - before;
+        let n = count_here() - before;
         assert_eq!(r.status.as_str(), "completed");
         (n, r.samples.len())
     };
-    // A first run absorbs one-time work: the plan above split its samples over rayon's
-    // workers, which may still be allocating (going to sleep) when the first count starts
-    // (seen once in ~11 runs on a loaded machine: 4416 vs 4414).
-    count(0.0);
     let (short, n1) = count(0.0);
     let (long, n2) = count(1.0);
     assert_eq!(n2 - n1, 500, "1 s more at 500 Hz");
