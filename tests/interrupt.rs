@@ -8,6 +8,7 @@
 //! and each it installs, so the signal lands inside the write, not before or after it.
 
 use shapeplan_report::atomic::{COMMIT, PAUSE_ENV, STAGING, recover};
+use std::os::unix::process::CommandExt as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -116,13 +117,23 @@ fn interrupt(kind: &Kind, signal: i32, phase: &str, root: &Path) -> Result<(), S
     }
     let out = dir.to_str().unwrap();
     let args: Vec<String> = kind.args.iter().map(|a| a.replace("{OUT}", out)).collect();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_shapeplan"));
+    command
         .args(&args)
         .env(PAUSE_ENV, "40")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        .stderr(Stdio::null());
+    // A job started in the background by a non-interactive shell (`cmd &`, `nohup`, some CI
+    // runners) inherits SIGINT ignored, and exec keeps it ignored: give the child the default
+    // disposition a terminal user's Ctrl-C meets.
+    // SAFETY: `signal` is async-signal-safe, as `pre_exec` requires.
+    unsafe {
+        command.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            Ok(())
+        });
+    }
+    let mut child = command.spawn().unwrap();
     if !wait_for(&dir, phase, &mut child) {
         return Err(format!("{}: never reached {phase}", kind.name));
     }
