@@ -19,6 +19,8 @@ ARMS_THIRDS = {"body": 0.3334, "left-arm": 0.3333, "right-arm": 0.3333}
 
 # (what as in tests/bad_input.rs, call, text the message contains, field)
 ROWS = [
+    ("animate of the wrong type (file)", lambda: S.Problem({"output": {"animate": "yes"}}),
+     'animate: invalid type: string "yes", expected a boolean', "animate"),
     ("non-finite parameter (flag)", lambda: S.System("ballbot", set={"m_b": NAN}),
      "m_b: value NaN is not finite", "m_b"),
     ("non-finite parameter (file)", lambda: S.Problem({"set": {"m_b": INF}}),

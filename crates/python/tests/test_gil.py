@@ -3,6 +3,7 @@ plans) and Ctrl-C interrupts a long call."""
 
 import _thread
 import statistics
+import signal
 import threading
 import time
 
@@ -85,6 +86,10 @@ def test_two_threads_finish_in_well_under_twice_one():
 
 def test_ctrl_c_interrupts_a_long_call():
     problems = [shapeplan.Problem(HEAVY)] * 5000  # seconds of planning
+    # Python installs its KeyboardInterrupt handler only when SIGINT is not ignored at start,
+    # and a job started in the background (`cmd &`, nohup, some CI runners) inherits it
+    # ignored: install the handler a terminal session has, for this test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     t = time.perf_counter()
     timer.start()
@@ -92,6 +97,7 @@ def test_ctrl_c_interrupts_a_long_call():
         shapeplan.plan_many(problems)
     elapsed = time.perf_counter() - t
     timer.cancel()
+    signal.signal(signal.SIGINT, previous)
     assert elapsed < 1.5, elapsed
     # The module is still usable afterwards.
     assert shapeplan.plan(system="cart-pole").status == "converged"
