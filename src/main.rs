@@ -18,6 +18,10 @@
 //!                  [--lean-limit-deg D] [--torque-limit U] [--rest-at-end] [--init zeros|plan]
 //! shapeplan table2 [--runs R] [--points N] [--transcription trapezoidal|hermite-simpson]
 //!                  [--out FILE.md] [--no-write] [--json]
+//! shapeplan montecarlo [plan's problem options] [--trials N] [--seed S] [--shard K/N]
+//!                  [--mismatch P] [--push-max F] [--push-duration D] [--noise DEG,DEG_S]
+//!                  [--friction on|off] [--offset M] [--replan-hz HZ] [--out DIR] [--json]
+//! shapeplan montecarlo merge DIR... --out DIR [--json]
 //! ```
 
 // First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
@@ -26,6 +30,7 @@ mod output;
 
 mod args;
 mod collocate_cmd;
+mod montecarlo_cmd;
 mod plan_cmd;
 mod sim_cmd;
 mod sweep_cmd;
@@ -85,6 +90,10 @@ enum Command {
     /// Table II side by side: the shape planner against the direct-collocation baseline
     /// (SQP with clarabel, full dynamics) on the four systems; writes docs/results/table2.md.
     Table2(table2_cmd::Table2Args),
+    /// A Monte Carlo robustness study: N seeded trials (mismatch, push, noise, friction,
+    /// offset) under open loop, Fig. 4 and replanning; `--shard K/N` and `montecarlo merge`
+    /// split it across machines (docs/montecarlo.md).
+    Montecarlo(montecarlo_cmd::MonteCarloArgs),
 }
 
 #[derive(clap::Args)]
@@ -131,6 +140,7 @@ fn main() -> std::process::ExitCode {
         Command::Experiments(args) => sim_cmd::experiments(&args),
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
+        Command::Montecarlo(args) => montecarlo_cmd::run(&args),
     });
     // A result still buffered must reach stdout too: a failed flush is a failed run.
     match outcome.and_then(|()| Ok(output::flush()?)) {

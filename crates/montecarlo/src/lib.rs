@@ -1,0 +1,56 @@
+//! # shapeplan-montecarlo
+//!
+//! A Monte Carlo robustness study of the control architectures of Nagarajan & Hollis (IJRR
+//! 2013) on any registered system (docs/montecarlo.md): `N` trials of a scenario, each with a
+//! seeded random plant mismatch (body mass, CoM height, inertia within ±P %), a push (random
+//! time, direction and magnitude up to F N for D s), sensor noise, friction and an initial
+//! offset, run under four architectures on the same trials: open loop (the plan only), the
+//! paper's Fig. 4 (plan + outer-loop PD), and replanning from the measured state with and
+//! without the outer loop.
+//!
+//! - [`Study`], [`Ranges`], [`Architecture`]: what is run;
+//! - [`Draw`]: a trial's disturbances, from `(seed, trial index)` only ([`trial_seed`]), so
+//!   results are identical whatever the thread count or sharding;
+//! - [`Study::run`]: trials in parallel (rayon) through the problem's system visitor;
+//! - [`Outcome`], [`Row`]: per-trial metrics; [`Summary`]: per architecture;
+//! - [`Shard`], [`files`](files::files), [`merge`](merge::merge): shards and their merge into
+//!   a summary byte-identical to a single run's.
+//!
+//! ```
+//! use shapeplan_montecarlo::{Architecture, Shard, Study, Summary};
+//! use shapeplan_problem::Problem;
+//!
+//! // Two trials of a short Table II line on the ballbot.
+//! let mut problem = Problem::default();
+//! problem.trajectory.set_duration(2.0).unwrap();
+//! problem.simulation.settings.tail = 0.5;
+//! let mut study = Study::new(problem, 2, 1);
+//! study.ranges.push_max = 10.0;
+//! let trials = study.run(Shard::WHOLE.range(2), &|| {}).unwrap();
+//! assert_eq!(trials.rows.len(), 2 * Architecture::ALL.len());
+//! let summary = Summary::of(&trials.rows);
+//! assert_eq!(summary[1].architecture, Architecture::Fig4);
+//! assert_eq!(summary[1].trials, 2);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod draw;
+pub mod error;
+pub mod files;
+pub mod merge;
+pub mod outcome;
+pub mod run;
+pub mod shard;
+pub mod study;
+pub mod summary;
+
+pub use draw::{Draw, trial_seed};
+pub use error::StudyError;
+pub use files::{Manifest, files};
+pub use merge::merge;
+pub use outcome::{Outcome, Row, Timing};
+pub use run::Trials;
+pub use shard::Shard;
+pub use study::{Architecture, Ranges, Study};
+pub use summary::{Quantiles, Summary};

@@ -1,0 +1,212 @@
+//! One trial under one architecture: the reproducible figures (a CSV row) and the measured
+//! planning times (machine-dependent, kept apart so that the study's tables are identical on
+//! every machine and shard layout).
+
+use crate::draw::Draw;
+use crate::error::StudyError;
+use crate::study::Architecture;
+use shapeplan_sim::{SimResult, SimStatus};
+use shapeplan_trajectory::Trajectory;
+
+/// The reproducible figures of one trial under one architecture. Distances in metres, angles
+/// in degrees; over the run until it ended (a fall ends it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// `completed`, `fell` or `failed` ([`SimStatus::as_str`]).
+    pub status: &'static str,
+    /// RMS distance to the *desired* path (the user's intent) over every tick.
+    pub rmse_desired: f64,
+    /// RMS distance to the plan being tracked (the newest one when replanning).
+    pub rmse_plan: f64,
+    /// Distance to the desired goal (the desired position at the last tick).
+    pub final_error: f64,
+    /// Largest distance to the desired path.
+    pub max_deviation: f64,
+    /// Largest body lean.
+    pub peak_lean_deg: f64,
+    /// Largest input magnitude over the actuated coordinates, N·m.
+    pub peak_torque: f64,
+    /// Share of control ticks with a clipped compensation.
+    pub saturated: f64,
+    /// Replans attempted (0 without replanning).
+    pub replans: usize,
+    /// Replans the planner refused or found not executable.
+    pub replan_failures: usize,
+}
+
+/// Measured replanning times of one trial under one architecture (depend on the machine).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Timing {
+    /// Median replan time, ms.
+    pub median_ms: f64,
+    /// Longest replan, ms.
+    pub max_ms: f64,
+    /// Replans longer than the replan period.
+    pub deadline_misses: usize,
+}
+
+impl Outcome {
+    /// The figures of `run`, a run of the plan of `desired`.
+    pub fn of<const NX: usize, const NS: usize, const N: usize>(
+        run: &SimResult<NX, NS, N>,
+        desired: &Trajectory,
+    ) -> (Self, Timing) {
+        let s = &run.samples;
+        let mut square = 0.0;
+        let mut max_dev = 0.0_f64;
+        let mut last = 0.0;
+        for x in s {
+            let d = desired.eval(x.t).d[0];
+            let e = (0..NX)
+                .map(|i| (x.world[i] - d[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            square += e * e;
+            max_dev = max_dev.max(e);
+            last = e;
+        }
+        let m = &run.metrics;
+        let replan = m.replan.as_ref();
+        let outcome = Outcome {
+            status: run.status.as_str(),
+            rmse_desired: (square / s.len().max(1) as f64).sqrt(),
+            rmse_plan: m.rmse_world,
+            final_error: last,
+            max_deviation: max_dev,
+            peak_lean_deg: m.max_lean_deg,
+            peak_torque: m.peak_torque.iter().fold(0.0, |a: f64, b| a.max(*b)),
+            saturated: m.saturated_ticks as f64 / m.ticks.max(1) as f64,
+            replans: replan.map_or(0, |r| r.replans),
+            replan_failures: replan.map_or(0, |r| r.failures),
+        };
+        let timing = replan.map_or(Timing::default(), |r| Timing {
+            median_ms: 1e3 * r.time_quantile(0.5),
+            max_ms: 1e3 * r.time_quantile(1.0),
+            deadline_misses: r.deadline_misses,
+        });
+        (outcome, timing)
+    }
+
+    /// Whether the run ended without a fall or a failure.
+    pub fn survived(&self) -> bool {
+        self.status == SimStatus::Completed.as_str()
+    }
+}
+
+/// One row of `trials.csv`: a trial's draw, an architecture and its outcome.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row {
+    /// The trial's disturbances.
+    pub draw: Draw,
+    /// The architecture.
+    pub architecture: Architecture,
+    /// What happened.
+    pub outcome: Outcome,
+}
+
+/// The columns of `trials.csv`.
+pub const HEADER: &str = "trial,architecture,mass,com_height,inertia,push_n,push_dir_deg,push_start_s,offset_x_m,offset_y_m,noise_seed,status,rmse_desired_m,rmse_plan_m,final_error_m,max_deviation_m,peak_lean_deg,peak_torque_nm,saturated,replans,replan_failures";
+
+impl Row {
+    /// The row as CSV (no newline). Numbers in Rust's shortest round-trip form, so a row read
+    /// back ([`Row::parse`]) is the same row, bit for bit.
+    pub fn csv(&self) -> String {
+        let d = &self.draw;
+        let o = &self.outcome;
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            d.trial,
+            self.architecture.as_str(),
+            d.mismatch.mass,
+            d.mismatch.com_height,
+            d.mismatch.inertia,
+            d.push_n,
+            d.push_dir_deg,
+            d.push_start,
+            d.offset[0],
+            d.offset[1],
+            d.noise_seed,
+            o.status,
+            o.rmse_desired,
+            o.rmse_plan,
+            o.final_error,
+            o.max_deviation,
+            o.peak_lean_deg,
+            o.peak_torque,
+            o.saturated,
+            o.replans,
+            o.replan_failures
+        )
+    }
+
+    /// A row written by [`Row::csv`]; `at` names it in errors (`file:line`).
+    pub fn parse(line: &str, at: &str) -> Result<Self, StudyError> {
+        let f: Vec<&str> = line.split(',').collect();
+        let columns = HEADER.split(',').count();
+        if f.len() != columns {
+            return Err(StudyError::field(
+                at,
+                format!("expected {columns} columns, got {}", f.len()),
+            ));
+        }
+        let num = |i: usize| -> Result<f64, StudyError> {
+            f[i].parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    StudyError::field(
+                        format!("{at}: {}", HEADER.split(',').nth(i).unwrap_or("?")),
+                        format!("expected a finite number, got `{}`", f[i]),
+                    )
+                })
+        };
+        let whole = |i: usize| -> Result<u64, StudyError> {
+            f[i].parse::<u64>().map_err(|_| {
+                StudyError::field(
+                    format!("{at}: {}", HEADER.split(',').nth(i).unwrap_or("?")),
+                    format!("expected a whole number, got `{}`", f[i]),
+                )
+            })
+        };
+        let architecture = Architecture::parse(f[1]).ok_or_else(|| {
+            StudyError::field(
+                format!("{at}: architecture"),
+                format!("unknown `{}`", f[1]),
+            )
+        })?;
+        let status = ["completed", "fell", "failed"]
+            .into_iter()
+            .find(|s| *s == f[11])
+            .ok_or_else(|| {
+                StudyError::field(format!("{at}: status"), format!("unknown `{}`", f[11]))
+            })?;
+        Ok(Row {
+            draw: Draw {
+                trial: whole(0)? as usize,
+                mismatch: shapeplan_sim::Mismatch {
+                    mass: num(2)?,
+                    com_height: num(3)?,
+                    inertia: num(4)?,
+                },
+                push_n: num(5)?,
+                push_dir_deg: num(6)?,
+                push_start: num(7)?,
+                offset: [num(8)?, num(9)?],
+                noise_seed: whole(10)?,
+            },
+            architecture,
+            outcome: Outcome {
+                status,
+                rmse_desired: num(12)?,
+                rmse_plan: num(13)?,
+                final_error: num(14)?,
+                max_deviation: num(15)?,
+                peak_lean_deg: num(16)?,
+                peak_torque: num(17)?,
+                saturated: num(18)?,
+                replans: whole(19)? as usize,
+                replan_failures: whole(20)? as usize,
+            },
+        })
+    }
+}

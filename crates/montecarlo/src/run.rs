@@ -1,0 +1,142 @@
+//! Running a study's trials on its system (through the problem's [`SystemVisitor`], so on any
+//! registered system), in parallel over trials.
+
+use crate::draw::Draw;
+use crate::error::StudyError;
+use crate::outcome::{Outcome, Row, Timing};
+use crate::study::{Architecture, Study};
+use rayon::prelude::*;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_problem::{SystemVisitor, info_of, limits};
+use shapeplan_sim::{PlanReference, Replan, Settings};
+use std::ops::Range;
+
+/// The trials of a study (or of one shard of it): one row per trial and architecture, in trial
+/// then [`Architecture::ALL`] order, and the measured replan times of each row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trials {
+    /// The trial indices run.
+    pub range: Range<usize>,
+    /// One per trial and architecture.
+    pub rows: Vec<Row>,
+    /// The measured planning times, one per row.
+    pub timing: Vec<Timing>,
+}
+
+impl Study {
+    /// Runs trials `range` (within `0..trials`) under every architecture: the problem is
+    /// planned once on the nominal model, then each trial's plant (mismatch, push, noise,
+    /// friction, offset, [`Draw`]) runs each architecture. The problem's own mismatch and
+    /// plant options are replaced by each trial's; its simulation settings are kept, with the
+    /// outer loop and replanning set per architecture. Replanning charges the reproducible
+    /// budget timing ([`shapeplan_sim::Timing::Budget`]), so results do not depend on the
+    /// machine's load. `progress` is called once per finished trial (from any thread).
+    pub fn run(
+        &self,
+        range: Range<usize>,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Trials, StudyError> {
+        self.validate()?;
+        if range.end > self.trials || range.start > range.end {
+            return Err(StudyError::field(
+                "range",
+                format!("{range:?} is not within 0..{}", self.trials),
+            ));
+        }
+        let desired = self.problem.desired().map_err(shapeplan_problem::ProblemError::from)?;
+        self.problem.system.visit(RunOn {
+            study: self,
+            desired: &desired,
+            range,
+            progress,
+        })?
+    }
+}
+
+struct RunOn<'a> {
+    study: &'a Study,
+    desired: &'a shapeplan_trajectory::Trajectory,
+    range: Range<usize>,
+    progress: &'a (dyn Fn() + Sync),
+}
+
+impl SystemVisitor for RunOn<'_> {
+    type Output = Result<Trials, StudyError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, model: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let study = self.study;
+        let problem = &study.problem;
+        let desired = self.desired;
+        let info = info_of(model, problem.system.preset_name().to_string());
+        let request = problem.request_for(&info.shapes(), desired.duration())?;
+        limits::check_samples(desired.duration(), request.dt())?;
+        let plan = shapeplan_problem::run::feasible(
+            shapeplan_planner::plan(model, desired, &request)
+                .map_err(shapeplan_problem::ProblemError::from)?,
+        )?;
+        let reference = PlanReference::<NX, NS, N>::from_plan(&plan)?;
+        // One settings value per architecture, checked before any trial runs.
+        let settings: Vec<Settings> = Architecture::ALL
+            .iter()
+            .map(|a| {
+                let mut s = problem.simulation.settings.clone();
+                s.control.contributions = request.contributions().clone();
+                s.control.outer_loop = a.outer_loop();
+                s.replan = a.replans().then(|| {
+                    let base = s.replan.clone().unwrap_or_else(|| Replan::at(study.replan_hz));
+                    Replan {
+                        hz: study.replan_hz,
+                        timing: shapeplan_sim::Timing::Budget,
+                        ..base
+                    }
+                });
+                s.validate()?;
+                Ok(s)
+            })
+            .collect::<Result<_, StudyError>>()?;
+        limits::check_simulation_steps(
+            reference.duration() + settings[0].tail,
+            settings[0].integration_hz,
+        )?;
+        // Trials in parallel; `collect` keeps index order, and each trial depends on its
+        // index only, so the rows are the same whatever the thread count.
+        let per_trial: Vec<Vec<(Row, Timing)>> = self
+            .range
+            .clone()
+            .into_par_iter()
+            .map(|i| {
+                let draw = Draw::new(study, i, NX, desired.duration());
+                let plant = draw.mismatch.plant(model)?;
+                let options = draw.plant(&study.ranges);
+                let rows = Architecture::ALL
+                    .iter()
+                    .zip(&settings)
+                    .map(|(&architecture, s)| {
+                        let run = shapeplan_sim::simulate_replanning(
+                            &plant, model, &reference, desired, &request, &options, s,
+                        )?;
+                        let (outcome, timing) = Outcome::of(&run, desired);
+                        Ok((
+                            Row {
+                                draw,
+                                architecture,
+                                outcome,
+                            },
+                            timing,
+                        ))
+                    })
+                    .collect::<Result<Vec<_>, StudyError>>()?;
+                (self.progress)();
+                Ok(rows)
+            })
+            .collect::<Result<_, StudyError>>()?;
+        let (rows, timing) = per_trial.into_iter().flatten().unzip();
+        Ok(Trials {
+            range: self.range,
+            rows,
+            timing,
+        })
+    }
+}

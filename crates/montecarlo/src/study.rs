@@ -1,0 +1,202 @@
+//! A study: the scenario, how many trials, the seed, and the ranges each trial's disturbances
+//! are drawn from.
+
+use crate::error::StudyError;
+use shapeplan_problem::Problem;
+
+/// The ranges trial disturbances are drawn from (uniformly unless said otherwise). Plain struct
+/// with documented defaults (the study: ±20 %, 50 N for 0.5 s, noise, friction).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ranges {
+    /// Relative plant mismatch bound `P`: body mass, CoM height and body inertia are each
+    /// scaled by `1 + u`, `u` uniform in `[−P, P]`. Default 0.2 (±20 %); in `[0, 0.9)`.
+    pub mismatch: f64,
+    /// Largest push magnitude `F`, N: each trial is pushed with a magnitude uniform in
+    /// `[0, F]`, in a uniform direction, at a uniform time within the desired motion. Default
+    /// 50; 0 for no push.
+    pub push_max: f64,
+    /// Push duration `D`, s. Default 0.5; > 0.
+    pub push_duration: f64,
+    /// Sensor noise standard deviation on every angle, degrees (0: none). Default 0.05.
+    pub noise_angle_deg: f64,
+    /// Sensor noise standard deviation on every rate, degrees/s (0: none). Default 0.5.
+    pub noise_rate_deg_s: f64,
+    /// Ball friction (the CMU values, [`shapeplan_sim::Friction::CMU`]) on every trial.
+    /// Default true.
+    pub friction: bool,
+    /// Largest initial position offset per world coordinate, m (uniform in `[−o, o]`).
+    /// Default 0.02.
+    pub offset: f64,
+}
+
+impl Default for Ranges {
+    fn default() -> Self {
+        Self {
+            mismatch: 0.2,
+            push_max: 50.0,
+            push_duration: 0.5,
+            noise_angle_deg: 0.05,
+            noise_rate_deg_s: 0.5,
+            friction: true,
+            offset: 0.02,
+        }
+    }
+}
+
+/// One Monte Carlo study: `trials` runs of `problem` (planned once on its nominal model), each
+/// with disturbances drawn from `ranges` by a generator seeded from `(seed, trial index)` only,
+/// run under every [`Architecture`].
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The scenario (system, desired motion, planner request, simulation settings).
+    pub problem: Problem,
+    /// Number of trials (≥ 1, at most [`shapeplan_problem::limits::MAX_MONTE_CARLO_TRIALS`]
+    /// unless raised with `--limit monte-carlo-trials=N`).
+    pub trials: usize,
+    /// The study's seed.
+    pub seed: u64,
+    /// The disturbance ranges.
+    pub ranges: Ranges,
+    /// Replan rate of the replanning architectures, Hz. Default 50.
+    pub replan_hz: f64,
+}
+
+impl Study {
+    /// A study of `problem` with the default ranges, 50 Hz replanning.
+    pub fn new(problem: Problem, trials: usize, seed: u64) -> Self {
+        Self {
+            problem,
+            trials,
+            seed,
+            ranges: Ranges::default(),
+            replan_hz: 50.0,
+        }
+    }
+
+    /// Checks the study's own fields (the scenario is checked when it is planned).
+    pub fn validate(&self) -> Result<(), StudyError> {
+        if self.trials == 0 {
+            return Err(StudyError::field("trials", "must be at least 1, got 0"));
+        }
+        shapeplan_problem::limits::check_monte_carlo_trials(self.trials)?;
+        let r = &self.ranges;
+        let check = |field: &str, v: f64, ok: bool, want: &str| {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(StudyError::field(field, format!("must be {want}, got {v}")))
+            }
+        };
+        check(
+            "ranges.mismatch",
+            r.mismatch,
+            (0.0..0.9).contains(&r.mismatch),
+            "in [0, 0.9)",
+        )?;
+        check(
+            "ranges.push_max",
+            r.push_max,
+            r.push_max >= 0.0,
+            "non-negative and finite",
+        )?;
+        check(
+            "ranges.push_duration",
+            r.push_duration,
+            r.push_duration > 0.0,
+            "positive and finite",
+        )?;
+        check(
+            "ranges.noise_angle_deg",
+            r.noise_angle_deg,
+            r.noise_angle_deg >= 0.0,
+            "non-negative and finite",
+        )?;
+        check(
+            "ranges.noise_rate_deg_s",
+            r.noise_rate_deg_s,
+            r.noise_rate_deg_s >= 0.0,
+            "non-negative and finite",
+        )?;
+        check(
+            "ranges.offset",
+            r.offset,
+            r.offset >= 0.0,
+            "non-negative and finite",
+        )?;
+        check(
+            "replan_hz",
+            self.replan_hz,
+            self.replan_hz > 0.0,
+            "positive and finite",
+        )
+    }
+
+    /// Everything that decides the trials' results, as text: two folders with the same
+    /// description (and version and seed) hold parts of the same study. The typed problem's
+    /// `Debug` form is complete (every field), and stable within a version.
+    pub fn description(&self) -> String {
+        format!(
+            "trials={} replan_hz={} ranges={:?} problem={:?}",
+            self.trials, self.replan_hz, self.ranges, self.problem
+        )
+    }
+
+    /// FNV-1a (64 bit) of [`Study::description`], hex: a short settings fingerprint for
+    /// manifests (not a security hash; the description is stored next to it).
+    pub fn settings_hash(&self) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in self.description().bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}
+
+/// How the robot is controlled in a trial; every trial runs under each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Architecture {
+    /// The plan only: the balancing controller tracks it, no outer position loop.
+    OpenLoop,
+    /// The paper's Fig. 4: plan + outer-loop PD (compensation shapes, Eq. 36).
+    Fig4,
+    /// Replanning from the measured state at [`Study::replan_hz`], with the outer loop.
+    Replan,
+    /// Replanning without the outer loop.
+    ReplanOpenLoop,
+}
+
+impl Architecture {
+    /// Every architecture, in report order.
+    pub const ALL: [Architecture; 4] = [
+        Architecture::OpenLoop,
+        Architecture::Fig4,
+        Architecture::Replan,
+        Architecture::ReplanOpenLoop,
+    ];
+
+    /// The name in files: `open-loop`, `fig4`, `replan`, `replan-open-loop`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Architecture::OpenLoop => "open-loop",
+            Architecture::Fig4 => "fig4",
+            Architecture::Replan => "replan",
+            Architecture::ReplanOpenLoop => "replan-open-loop",
+        }
+    }
+
+    /// From [`Architecture::as_str`]'s names.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| a.as_str() == name)
+    }
+
+    /// Whether the outer-loop PD runs.
+    pub fn outer_loop(self) -> bool {
+        matches!(self, Architecture::Fig4 | Architecture::Replan)
+    }
+
+    /// Whether the planner runs in the loop.
+    pub fn replans(self) -> bool {
+        matches!(self, Architecture::Replan | Architecture::ReplanOpenLoop)
+    }
+}
