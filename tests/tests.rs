@@ -6,6 +6,7 @@ mod cli;
 mod cross_system;
 mod golden;
 mod interrupt;
+mod montecarlo;
 mod plot;
 mod replan;
 mod sweep;

@@ -18,11 +18,11 @@
 //!
 //! ```
 //! use shapeplan_montecarlo::{Architecture, Shard, Study, Summary};
-//! use shapeplan_problem::Problem;
+//! use shapeplan_problem::{Problem, TrajectorySpec};
 //!
-//! // Two trials of a short Table II line on the ballbot.
+//! // Two trials of a 0.5 m line in 2 s on the ballbot (the default system).
 //! let mut problem = Problem::default();
-//! problem.trajectory.set_duration(2.0).unwrap();
+//! problem.trajectory = TrajectorySpec::Line { from: None, to: vec![0.5, 0.0], duration: 2.0, offset: None };
 //! problem.simulation.settings.tail = 0.5;
 //! let mut study = Study::new(problem, 2, 1);
 //! study.ranges.push_max = 10.0;

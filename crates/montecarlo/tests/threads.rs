@@ -1,0 +1,45 @@
+//! A study's results do not depend on the thread count or on how its trials are split.
+
+use shapeplan_montecarlo::{Shard, Study};
+use shapeplan_problem::Problem;
+
+fn study() -> Study {
+    let mut problem = Problem::default();
+    problem.trajectory = shapeplan_problem::TrajectorySpec::Line {
+        from: None,
+        to: vec![0.5, 0.0],
+        duration: 2.0,
+        offset: None,
+    };
+    problem.simulation.settings.tail = 0.5;
+    let mut s = Study::new(problem, 6, 11);
+    s.ranges.push_max = 30.0;
+    s
+}
+
+#[test]
+fn one_thread_two_threads_and_three_shards_give_the_same_rows() {
+    let s = study();
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| s.run(0..s.trials, &|| {}).unwrap())
+    };
+    let one = on(1);
+    let two = on(2);
+    assert_eq!(one.rows, two.rows);
+    assert_eq!(one.rows.len(), 6 * 4);
+    let mut parts = Vec::new();
+    for k in 1..=3 {
+        parts.extend(s.run(Shard::new(k, 3).unwrap().range(6), &|| {}).unwrap().rows);
+    }
+    assert_eq!(parts, one.rows);
+    // The trials differ from one another (the draws are not all the same).
+    assert_ne!(one.rows[0].outcome, one.rows[4].outcome);
+    // And the seed matters.
+    let mut other = study();
+    other.seed = 12;
+    assert_ne!(other.run(0..2, &|| {}).unwrap().rows, one.rows[..8].to_vec());
+}

@@ -1,0 +1,147 @@
+//! `shapeplan montecarlo`: shards merged equal one run byte for byte; merges of parts of
+//! different studies, missing or partial shards are refused with one line naming the field,
+//! and write no summary.
+
+use crate::cli::{run, scratch};
+use std::path::Path;
+
+/// A short study: 8 trials of a 0.5 m line in 2 s on the ballbot.
+const STUDY: &[&str] = &[
+    "montecarlo", "--to", "0.5", "--duration", "2", "--trials", "8", "--push-max", "20",
+];
+
+fn ok(args: &[&str]) {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn study(extra: &[&str], out: &Path) {
+    let mut args = STUDY.to_vec();
+    args.extend_from_slice(extra);
+    let o = out.to_str().unwrap();
+    args.extend_from_slice(&["--out", o]);
+    ok(&args);
+}
+
+fn fails(args: &[&str], want: &str, out: &Path) {
+    let o = run(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+    assert!(
+        err.starts_with("error: ") && err.lines().count() == 1 && err.contains(want),
+        "{args:?}: `{err}`, wanted `{want}`"
+    );
+    assert!(!out.join("summary.json").exists(), "a summary was written");
+}
+
+#[test]
+fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused() {
+    let dir = scratch("montecarlo", "shards");
+    let single = dir.join("single");
+    study(&[], &single);
+    let shards: Vec<_> = (1..=4).map(|k| dir.join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        study(&["--shard", &format!("{}/4", k + 1)], s);
+        assert!(!s.join("summary.json").exists(), "a shard is not a summary");
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["montecarlo", "merge"];
+    // Given out of order on purpose: the merge orders by shard index.
+    let names: Vec<String> = shards.iter().rev().map(|s| s.to_str().unwrap().to_string()).collect();
+    args.extend(names.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    ok(&args);
+    for f in [
+        "summary.json",
+        "summary.md",
+        "trials.csv",
+        "manifest.json",
+        "final_error_cdf.svg",
+        "survival.svg",
+    ] {
+        let a = std::fs::read(single.join(f)).unwrap();
+        let b = std::fs::read(merged.join(f)).unwrap();
+        assert!(a == b, "{f} differs between one run and 4 shards merged");
+    }
+    // The summary is not empty: 8 trials under each of the 4 architectures.
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(single.join("summary.json")).unwrap()).unwrap();
+    let archs = summary["architectures"].as_array().unwrap();
+    assert_eq!(archs.len(), 4);
+    assert!(archs.iter().all(|a| a["trials"] == 8));
+
+    let s = |k: usize| shards[k - 1].to_str().unwrap();
+    let bad_out = dir.join("bad");
+    let b = bad_out.to_str().unwrap();
+    // A missing shard.
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), "--out", b],
+        "shard: shard 4/4 is missing",
+        &bad_out,
+    );
+    // A shard twice.
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), s(3), "--out", b],
+        "shard: shard 3/4 is given 2 times",
+        &bad_out,
+    );
+    // A shard of a study with another seed.
+    let other = dir.join("other-seed");
+    study(&["--shard", "4/4", "--seed", "2"], &other);
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        "manifest.seed: ",
+        &bad_out,
+    );
+    // A shard of a study with other settings.
+    let other = dir.join("other-settings");
+    study(&["--shard", "4/4", "--mismatch", "10"], &other);
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        "manifest.settings_hash: ",
+        &bad_out,
+    );
+    // A shard of another version.
+    let other = dir.join("other-version");
+    copy_dir(&shards[3], &other);
+    let m = std::fs::read_to_string(other.join("manifest.json")).unwrap();
+    let version = format!("\"version\": \"{}\"", env!("CARGO_PKG_VERSION"));
+    assert!(m.contains(&version), "{m}");
+    std::fs::write(other.join("manifest.json"), m.replace(&version, "\"version\": \"0.0.0-other\"")).unwrap();
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        "manifest.version: ",
+        &bad_out,
+    );
+    // A partial shard: its table cut short.
+    let partial = dir.join("partial");
+    copy_dir(&shards[3], &partial);
+    let t = std::fs::read_to_string(partial.join("trials.csv")).unwrap();
+    let cut: Vec<&str> = t.lines().take(3).collect();
+    std::fs::write(partial.join("trials.csv"), cut.join("\n") + "\n").unwrap();
+    fails(
+        &["montecarlo", "merge", s(1), s(2), s(3), partial.to_str().unwrap(), "--out", b],
+        "trials.csv: expected 8 rows for trials 6..8 in order, got 2",
+        &bad_out,
+    );
+    // A folder that is no shard.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    fails(
+        &["montecarlo", "merge", s(1), empty.to_str().unwrap(), "--out", b],
+        "manifest.json: cannot read",
+        &bad_out,
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().flatten() {
+        std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+    }
+}
