@@ -121,7 +121,10 @@ fn study_of(a: &StudyArgs) -> Result<Study> {
     if let Some(n) = &a.noise {
         let v = parse_vector("--noise", n)?;
         let [angle, rate] = v[..] else {
-            bail!("--noise: expected ANGLE_DEG,RATE_DEG_S, got {} values", v.len());
+            bail!(
+                "--noise: expected ANGLE_DEG,RATE_DEG_S, got {} values",
+                v.len()
+            );
         };
         (r.noise_angle_deg, r.noise_rate_deg_s) = (angle, rate);
     }
@@ -177,7 +180,12 @@ fn study(a: &StudyArgs) -> Result<()> {
 
 /// Writes the folder's files (one atomic set) and prints the summary (whole studies) or the
 /// shard's range.
-fn finish(manifest: &Manifest, trials: &Trials, out: &std::path::Path, as_json: bool) -> Result<()> {
+fn finish(
+    manifest: &Manifest,
+    trials: &Trials,
+    out: &std::path::Path,
+    as_json: bool,
+) -> Result<()> {
     shapeplan_report::write_files(out, &files(manifest, trials)?)?;
     let whole = manifest.range == (0..manifest.trials);
     let summaries = Summary::of(&trials.rows);

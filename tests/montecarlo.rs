@@ -7,7 +7,15 @@ use std::path::Path;
 
 /// A short study: 8 trials of a 0.5 m line in 2 s on the ballbot.
 const STUDY: &[&str] = &[
-    "montecarlo", "--to", "0.5", "--duration", "2", "--trials", "8", "--push-max", "20",
+    "montecarlo",
+    "--to",
+    "0.5",
+    "--duration",
+    "2",
+    "--trials",
+    "8",
+    "--push-max",
+    "20",
 ];
 
 fn ok(args: &[&str]) {
@@ -51,7 +59,11 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let merged = dir.join("merged");
     let mut args = vec!["montecarlo", "merge"];
     // Given out of order on purpose: the merge orders by shard index.
-    let names: Vec<String> = shards.iter().rev().map(|s| s.to_str().unwrap().to_string()).collect();
+    let names: Vec<String> = shards
+        .iter()
+        .rev()
+        .map(|s| s.to_str().unwrap().to_string())
+        .collect();
     args.extend(names.iter().map(String::as_str));
     args.extend(["--out", merged.to_str().unwrap()]);
     ok(&args);
@@ -93,7 +105,16 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let other = dir.join("other-seed");
     study(&["--shard", "4/4", "--seed", "2"], &other);
     fails(
-        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        &[
+            "montecarlo",
+            "merge",
+            s(1),
+            s(2),
+            s(3),
+            other.to_str().unwrap(),
+            "--out",
+            b,
+        ],
         "manifest.seed: ",
         &bad_out,
     );
@@ -101,7 +122,16 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let other = dir.join("other-settings");
     study(&["--shard", "4/4", "--mismatch", "10"], &other);
     fails(
-        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        &[
+            "montecarlo",
+            "merge",
+            s(1),
+            s(2),
+            s(3),
+            other.to_str().unwrap(),
+            "--out",
+            b,
+        ],
         "manifest.settings_hash: ",
         &bad_out,
     );
@@ -111,9 +141,22 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let m = std::fs::read_to_string(other.join("manifest.json")).unwrap();
     let version = format!("\"version\": \"{}\"", env!("CARGO_PKG_VERSION"));
     assert!(m.contains(&version), "{m}");
-    std::fs::write(other.join("manifest.json"), m.replace(&version, "\"version\": \"0.0.0-other\"")).unwrap();
+    std::fs::write(
+        other.join("manifest.json"),
+        m.replace(&version, "\"version\": \"0.0.0-other\""),
+    )
+    .unwrap();
     fails(
-        &["montecarlo", "merge", s(1), s(2), s(3), other.to_str().unwrap(), "--out", b],
+        &[
+            "montecarlo",
+            "merge",
+            s(1),
+            s(2),
+            s(3),
+            other.to_str().unwrap(),
+            "--out",
+            b,
+        ],
         "manifest.version: ",
         &bad_out,
     );
@@ -124,7 +167,16 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let cut: Vec<&str> = t.lines().take(3).collect();
     std::fs::write(partial.join("trials.csv"), cut.join("\n") + "\n").unwrap();
     fails(
-        &["montecarlo", "merge", s(1), s(2), s(3), partial.to_str().unwrap(), "--out", b],
+        &[
+            "montecarlo",
+            "merge",
+            s(1),
+            s(2),
+            s(3),
+            partial.to_str().unwrap(),
+            "--out",
+            b,
+        ],
         "trials.csv: expected 8 rows for trials 6..8 in order, got 2",
         &bad_out,
     );
@@ -132,7 +184,14 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let empty = dir.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     fails(
-        &["montecarlo", "merge", s(1), empty.to_str().unwrap(), "--out", b],
+        &[
+            "montecarlo",
+            "merge",
+            s(1),
+            empty.to_str().unwrap(),
+            "--out",
+            b,
+        ],
         "manifest.json: cannot read",
         &bad_out,
     );

@@ -107,7 +107,10 @@ mod tests {
         let a = Draw::new(&study, 42, 2, 5.0);
         assert_eq!(a, Draw::new(&study, 42, 2, 5.0));
         assert_ne!(a, Draw::new(&study, 43, 2, 5.0));
-        assert_ne!(a, Draw::new(&Study::new(Problem::default(), 100, 8), 42, 2, 5.0));
+        assert_ne!(
+            a,
+            Draw::new(&Study::new(Problem::default(), 100, 8), 42, 2, 5.0)
+        );
         let r = &study.ranges;
         for i in 0..500 {
             let d = Draw::new(&study, i, 2, 5.0);
@@ -119,7 +122,9 @@ mod tests {
             assert!(d.offset.iter().all(|o| o.abs() <= r.offset));
         }
         // On one position coordinate the push is along it, either way.
-        let dirs: Vec<f64> = (0..50).map(|i| Draw::new(&study, i, 1, 5.0).push_dir_deg).collect();
+        let dirs: Vec<f64> = (0..50)
+            .map(|i| Draw::new(&study, i, 1, 5.0).push_dir_deg)
+            .collect();
         assert!(dirs.contains(&0.0) && dirs.contains(&180.0));
         assert!(dirs.iter().all(|d| *d == 0.0 || *d == 180.0));
     }

@@ -95,7 +95,12 @@ impl Manifest {
             .map_err(|e| StudyError::field(format!("{at}: shard"), e.to_string()))?;
         let range = match field("range")?.as_array().map(Vec::as_slice) {
             Some([a, b]) => count(a, "range")?..count(b, "range")?,
-            _ => return Err(StudyError::field(format!("{at}: range"), "expected [start, end]")),
+            _ => {
+                return Err(StudyError::field(
+                    format!("{at}: range"),
+                    "expected [start, end]",
+                ));
+            }
         };
         Ok(Self {
             version: text("version")?,
@@ -107,7 +112,9 @@ impl Manifest {
             push_max: field("push_max_n")?
                 .as_f64()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| StudyError::field(format!("{at}: push_max_n"), "expected a number"))?,
+                .ok_or_else(|| {
+                    StudyError::field(format!("{at}: push_max_n"), "expected a number")
+                })?,
             settings_hash: text("settings_hash")?,
             settings: text("settings")?,
         })
@@ -154,9 +161,17 @@ pub fn files(manifest: &Manifest, trials: &Trials) -> Result<Vec<File>, StudyErr
     ];
     if manifest.range == (0..manifest.trials) {
         let summaries = Summary::of(&trials.rows);
-        out.push(File::json("summary.json", &summary_json(manifest, &summaries))?);
+        out.push(File::json(
+            "summary.json",
+            &summary_json(manifest, &summaries),
+        )?);
         out.push(File::new("summary.md", summary_md(manifest, &summaries)));
-        out.push(File::new("final_error_cdf.svg", cdf_chart(&trials.rows).to_svg().map_err(shapeplan_report::ReportError::from)?));
+        out.push(File::new(
+            "final_error_cdf.svg",
+            cdf_chart(&trials.rows)
+                .to_svg()
+                .map_err(shapeplan_report::ReportError::from)?,
+        ));
         out.push(File::new(
             "survival.svg",
             survival_chart(&trials.rows, manifest.push_max)

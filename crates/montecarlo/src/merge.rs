@@ -41,7 +41,10 @@ fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
     let text = read(dir, "trials.csv")?;
     let mut lines = text.lines();
     if lines.next() != Some(HEADER) {
-        return Err(StudyError::field(&csv_at, "not a trials table (header differs)"));
+        return Err(StudyError::field(
+            &csv_at,
+            "not a trials table (header differs)",
+        ));
     }
     let rows = lines
         .enumerate()

@@ -169,10 +169,7 @@ impl Row {
             })
         };
         let architecture = Architecture::parse(f[1]).ok_or_else(|| {
-            StudyError::field(
-                format!("{at}: architecture"),
-                format!("unknown `{}`", f[1]),
-            )
+            StudyError::field(format!("{at}: architecture"), format!("unknown `{}`", f[1]))
         })?;
         let status = ["completed", "fell", "failed"]
             .into_iter()

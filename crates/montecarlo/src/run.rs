@@ -43,7 +43,10 @@ impl Study {
                 format!("{range:?} is not within 0..{}", self.trials),
             ));
         }
-        let desired = self.problem.desired().map_err(shapeplan_problem::ProblemError::from)?;
+        let desired = self
+            .problem
+            .desired()
+            .map_err(shapeplan_problem::ProblemError::from)?;
         self.problem.system.visit(RunOn {
             study: self,
             desired: &desired,
@@ -85,7 +88,10 @@ impl SystemVisitor for RunOn<'_> {
                 s.control.contributions = request.contributions().clone();
                 s.control.outer_loop = a.outer_loop();
                 s.replan = a.replans().then(|| {
-                    let base = s.replan.clone().unwrap_or_else(|| Replan::at(study.replan_hz));
+                    let base = s
+                        .replan
+                        .clone()
+                        .unwrap_or_else(|| Replan::at(study.replan_hz));
                     Replan {
                         hz: study.replan_hz,
                         timing: shapeplan_sim::Timing::Budget,

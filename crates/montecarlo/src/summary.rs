@@ -4,8 +4,11 @@
 use crate::outcome::{Outcome, Row};
 use crate::study::Architecture;
 
+/// A metric's value in an outcome.
+pub type Metric = fn(&Outcome) -> f64;
+
 /// The metrics summarised, with their names in files.
-pub const METRICS: [(&str, fn(&Outcome) -> f64); 7] = [
+pub const METRICS: [(&str, Metric); 7] = [
     ("rmse_desired_m", |o| o.rmse_desired),
     ("rmse_plan_m", |o| o.rmse_plan),
     ("final_error_m", |o| o.final_error),

@@ -4,12 +4,14 @@ use shapeplan_montecarlo::{Shard, Study};
 use shapeplan_problem::Problem;
 
 fn study() -> Study {
-    let mut problem = Problem::default();
-    problem.trajectory = shapeplan_problem::TrajectorySpec::Line {
-        from: None,
-        to: vec![0.5, 0.0],
-        duration: 2.0,
-        offset: None,
+    let mut problem = Problem {
+        trajectory: shapeplan_problem::TrajectorySpec::Line {
+            from: None,
+            to: vec![0.5, 0.0],
+            duration: 2.0,
+            offset: None,
+        },
+        ..Problem::default()
     };
     problem.simulation.settings.tail = 0.5;
     let mut s = Study::new(problem, 6, 11);
@@ -33,7 +35,11 @@ fn one_thread_two_threads_and_three_shards_give_the_same_rows() {
     assert_eq!(one.rows.len(), 6 * 4);
     let mut parts = Vec::new();
     for k in 1..=3 {
-        parts.extend(s.run(Shard::new(k, 3).unwrap().range(6), &|| {}).unwrap().rows);
+        parts.extend(
+            s.run(Shard::new(k, 3).unwrap().range(6), &|| {})
+                .unwrap()
+                .rows,
+        );
     }
     assert_eq!(parts, one.rows);
     // The trials differ from one another (the draws are not all the same).
@@ -41,5 +47,8 @@ fn one_thread_two_threads_and_three_shards_give_the_same_rows() {
     // And the seed matters.
     let mut other = study();
     other.seed = 12;
-    assert_ne!(other.run(0..2, &|| {}).unwrap().rows, one.rows[..8].to_vec());
+    assert_ne!(
+        other.run(0..2, &|| {}).unwrap().rows,
+        one.rows[..8].to_vec()
+    );
 }
