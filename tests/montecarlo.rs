@@ -89,6 +89,15 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     let s = |k: usize| shards[k - 1].to_str().unwrap();
     let bad_out = dir.join("bad");
     let b = bad_out.to_str().unwrap();
+    // Shards 1–3 and `fourth` in place of shard 4 must be refused with `want`.
+    let with_fourth = |fourth: &Path, want: &str| {
+        let f = fourth.to_str().unwrap();
+        fails(
+            &["montecarlo", "merge", s(1), s(2), s(3), f, "--out", b],
+            want,
+            &bad_out,
+        );
+    };
     // A missing shard.
     fails(
         &["montecarlo", "merge", s(1), s(2), s(3), "--out", b],
@@ -104,37 +113,11 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     // A shard of a study with another seed.
     let other = dir.join("other-seed");
     study(&["--shard", "4/4", "--seed", "2"], &other);
-    fails(
-        &[
-            "montecarlo",
-            "merge",
-            s(1),
-            s(2),
-            s(3),
-            other.to_str().unwrap(),
-            "--out",
-            b,
-        ],
-        "manifest.seed: ",
-        &bad_out,
-    );
+    with_fourth(&other, "manifest.seed: ");
     // A shard of a study with other settings.
     let other = dir.join("other-settings");
     study(&["--shard", "4/4", "--mismatch", "10"], &other);
-    fails(
-        &[
-            "montecarlo",
-            "merge",
-            s(1),
-            s(2),
-            s(3),
-            other.to_str().unwrap(),
-            "--out",
-            b,
-        ],
-        "manifest.settings_hash: ",
-        &bad_out,
-    );
+    with_fourth(&other, "manifest.settings_hash: ");
     // A shard of another version.
     let other = dir.join("other-version");
     copy_dir(&shards[3], &other);
@@ -146,39 +129,16 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
         m.replace(&version, "\"version\": \"0.0.0-other\""),
     )
     .unwrap();
-    fails(
-        &[
-            "montecarlo",
-            "merge",
-            s(1),
-            s(2),
-            s(3),
-            other.to_str().unwrap(),
-            "--out",
-            b,
-        ],
-        "manifest.version: ",
-        &bad_out,
-    );
+    with_fourth(&other, "manifest.version: ");
     // A partial shard: its table cut short.
     let partial = dir.join("partial");
     copy_dir(&shards[3], &partial);
     let t = std::fs::read_to_string(partial.join("trials.csv")).unwrap();
     let cut: Vec<&str> = t.lines().take(3).collect();
     std::fs::write(partial.join("trials.csv"), cut.join("\n") + "\n").unwrap();
-    fails(
-        &[
-            "montecarlo",
-            "merge",
-            s(1),
-            s(2),
-            s(3),
-            partial.to_str().unwrap(),
-            "--out",
-            b,
-        ],
+    with_fourth(
+        &partial,
         "trials.csv: expected 8 rows for trials 6..8 in order, got 2",
-        &bad_out,
     );
     // A folder that is no shard.
     let empty = dir.join("empty");

@@ -84,15 +84,7 @@ fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
         })
         .filter(|t| t.len() == rows.len())
         .unwrap_or_else(|| vec![Timing::default(); rows.len()]);
-    let range = manifest.range.clone();
-    Ok((
-        manifest,
-        Trials {
-            range,
-            rows,
-            timing,
-        },
-    ))
+    Ok(with_trials(manifest, rows, timing))
 }
 
 /// Reads and checks the shard folders `dirs` and combines them into the whole study: its
@@ -148,13 +140,18 @@ pub fn merge(dirs: &[impl AsRef<Path>]) -> Result<(Manifest, Trials), StudyError
         rows.extend(t.rows);
         timing.extend(t.timing);
     }
+    Ok(with_trials(manifest, rows, timing))
+}
+
+/// A folder's manifest with its rows (the trials of the manifest's range).
+fn with_trials(manifest: Manifest, rows: Vec<Row>, timing: Vec<Timing>) -> (Manifest, Trials) {
     let range = manifest.range.clone();
-    Ok((
+    (
         manifest,
         Trials {
             range,
             rows,
             timing,
         },
-    ))
+    )
 }
