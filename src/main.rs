@@ -18,6 +18,10 @@
 //!                  [--lean-limit-deg D] [--torque-limit U] [--rest-at-end] [--init zeros|plan]
 //! shapeplan table2 [--runs R] [--points N] [--transcription trapezoidal|hermite-simpson]
 //!                  [--out FILE.md] [--no-write] [--json]
+//! shapeplan montecarlo [plan's problem options] [--trials N] [--seed S] [--shard K/N]
+//!                  [--mismatch P] [--push-max F] [--push-duration D] [--noise DEG,DEG_S]
+//!                  [--friction on|off] [--offset M] [--replan-hz HZ] [--out DIR] [--json]
+//! shapeplan montecarlo merge DIR... --out DIR [--json]
 //! ```
 
 // First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
@@ -27,6 +31,7 @@ mod output;
 mod animate_cmd;
 mod args;
 mod collocate_cmd;
+mod montecarlo_cmd;
 mod plan_cmd;
 mod sim_cmd;
 mod sweep_cmd;
@@ -89,6 +94,10 @@ enum Command {
     /// Write the animated view of a plan or simulation (an output folder, plan.json,
     /// plan.csv or signals.csv) as one self-contained HTML file (docs/animation.md).
     Animate(animate_cmd::AnimateArgs),
+    /// A Monte Carlo robustness study: N seeded trials (mismatch, push, noise, friction,
+    /// offset) under open loop, Fig. 4 and replanning; `--shard K/N` and `montecarlo merge`
+    /// split it across machines (docs/montecarlo.md).
+    Montecarlo(montecarlo_cmd::MonteCarloArgs),
 }
 
 #[derive(clap::Args)]
@@ -136,6 +145,7 @@ fn main() -> std::process::ExitCode {
         Command::Table2(args) => table2_cmd::run(&args),
         Command::Collocate(args) => collocate_cmd::run(&args),
         Command::Animate(args) => animate_cmd::run(&args),
+        Command::Montecarlo(args) => montecarlo_cmd::run(&args),
     });
     // A result still buffered must reach stdout too: a failed flush is a failed run.
     match outcome.and_then(|()| Ok(output::flush()?)) {
