@@ -10,6 +10,7 @@ use serde_json::Value;
 use shapeplan_core::ShapeAcceleratedSystem;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 const W: u32 = 1200;
 const H: u32 = 800;
@@ -36,7 +37,12 @@ fn chromium() -> PathBuf {
 /// Runs Chromium headless on `page` at `#t=time` with `what` (`--dump-dom` or
 /// `--screenshot=FILE`), in a fresh profile, with the flags that keep it off the network.
 fn browse(page: &Path, time: f64, what: &str, scratch_dir: &Path) -> String {
-    let profile = scratch_dir.join(format!("profile-{}", what.len() as f64 + time * 1000.0));
+    // A fresh profile per launch: the tests launch several browsers at once.
+    static LAUNCHES: AtomicUsize = AtomicUsize::new(0);
+    let profile = scratch_dir.join(format!(
+        "profile-{}",
+        LAUNCHES.fetch_add(1, Ordering::Relaxed)
+    ));
     std::fs::create_dir_all(&profile).unwrap();
     let url = format!("file://{}#t={time}", page.canonicalize().unwrap().display());
     let out = Command::new(chromium())
@@ -120,6 +126,25 @@ fn screenshot(page: &Path, time: f64, dir: &Path) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, rgb)
 }
 
+/// `f` on every item, each on its own thread, results in order. A browser launch mostly waits
+/// (on its own start-up and on the page), so the launches of one test overlap.
+fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    std::thread::scope(|scope| {
+        let f = &f;
+        let runs: Vec<_> = items.iter().map(|x| scope.spawn(move || f(x))).collect();
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
+    })
+}
+
+/// The page at `#t=time`: its DOM attributes and its screenshot (two browser launches, at once).
+fn view(page: &Path, time: f64, dir: &Path) -> (Dom, (u32, u32, Vec<u8>)) {
+    std::thread::scope(|scope| {
+        let shot = scope.spawn(|| screenshot(page, time, dir));
+        let d = dom(page, time, dir);
+        (d, shot.join().unwrap())
+    })
+}
+
 /// Mean column of the pixels of colour `rgb` (within 40 per channel) inside `rect`.
 fn centroid_x(shot: &(u32, u32, Vec<u8>), rect: [f64; 4], rgb: [u8; 3]) -> Option<f64> {
     let (w, h, px) = shot;
@@ -168,14 +193,14 @@ fn the_ballbot_is_drawn_where_the_plan_puts_it_leaning_the_planned_way() {
         .collect();
     let l_b = shapeplan_ballbot::Ballbot::default().params().l_b;
     let mut leaned = 0;
-    for time in [0.5, 1.5, 2.5, 3.5, 4.5] {
+    let times = [0.5, 1.5, 2.5, 3.5, 4.5];
+    let views = par_map(&times, |&time| view(&page, time, &dir));
+    for (time, (d, shot)) in times.into_iter().zip(views) {
         let k = t
             .iter()
             .position(|x| (x - time).abs() < 1e-9)
             .expect("a sample time");
-        let d = dom(&page, time, &dir);
         assert_eq!(d.status, "ok", "t = {time}: the page logged a script error");
-        let shot = screenshot(&page, time, &dir);
         // The ball's centre is the planned world position (the ground reference).
         let x = column(&plan, "world", k, 0);
         let ball = centroid_x(&shot, d.rect, CYAN).expect("the ball's centre is drawn");
@@ -232,7 +257,9 @@ fn a_simulation_shows_the_simulated_ball_and_its_signals() {
     let csv = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
     let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let xi = head.iter().position(|h| *h == "x_sim").unwrap();
-    for time in [1.2, 2.0] {
+    let times = [1.2, 2.0];
+    let views = par_map(&times, |&time| view(&page, time, &dir));
+    for (time, (d, shot)) in times.into_iter().zip(views) {
         let row: Vec<f64> = csv
             .lines()
             .skip(1)
@@ -243,9 +270,7 @@ fn a_simulation_shows_the_simulated_ball_and_its_signals() {
             })
             .find(|r| (r[0] - time).abs() < 1e-9)
             .expect("a logged tick");
-        let d = dom(&page, time, &dir);
         assert_eq!(d.status, "ok");
-        let shot = screenshot(&page, time, &dir);
         let ball = centroid_x(&shot, d.rect, CYAN).expect("the ball is drawn");
         let want = d.ox + d.s * row[xi];
         assert!(
@@ -259,7 +284,8 @@ fn a_simulation_shows_the_simulated_ball_and_its_signals() {
 #[test]
 fn every_system_is_drawn_without_script_errors() {
     let dir = scratch("animation", "systems");
-    for name in shapeplan_problem::registry::names() {
+    let names = shapeplan_problem::registry::names();
+    par_map(&names, |name| {
         let out_dir = dir.join(name);
         let out = run(&[
             "plan",
@@ -275,9 +301,8 @@ fn every_system_is_drawn_without_script_errors() {
             String::from_utf8_lossy(&out.stderr)
         );
         let page = out_dir.join("animation.html");
-        let d = dom(&page, 1.0, &dir);
+        let (d, shot) = view(&page, 1.0, &out_dir);
         assert_eq!(d.status, "ok", "{name}: the page logged a script error");
-        let shot = screenshot(&page, 1.0, &dir);
         assert!(
             centroid_x(&shot, d.rect, CYAN).is_some(),
             "{name}: no ground reference drawn"
@@ -286,7 +311,7 @@ fn every_system_is_drawn_without_script_errors() {
             centroid_x(&shot, d.rect, MAGENTA).is_some(),
             "{name}: no body drawn"
         );
-    }
+    });
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -188,10 +188,10 @@ fn interrupt(kind: &Kind, signal: i32, phase: &str, root: &Path) -> Result<(), S
 #[test]
 fn sigint_and_sigkill_during_each_kind_of_write_leave_the_old_or_the_new_complete_set() {
     let root = std::env::temp_dir().join(format!("shapeplan-interrupt-{}", std::process::id()));
-    let mut failures = Vec::new();
+    let mut cases = Vec::new();
     for kind in KINDS {
         // Experiments take seconds to compute: one signal per phase there, both elsewhere.
-        let cases: &[(i32, &str)] = if kind.name == "experiments" {
+        let signals: &[(i32, &str)] = if kind.name == "experiments" {
             &[(libc::SIGINT, STAGING), (libc::SIGKILL, COMMIT)]
         } else {
             &[
@@ -201,12 +201,22 @@ fn sigint_and_sigkill_during_each_kind_of_write_leave_the_old_or_the_new_complet
                 (libc::SIGKILL, COMMIT),
             ]
         };
-        for &(signal, phase) in cases {
-            if let Err(e) = interrupt(kind, signal, phase, &root) {
-                failures.push(e);
-            }
-        }
+        cases.extend(signals.iter().map(|&(signal, phase)| (kind, signal, phase)));
     }
+    // All cases at once, each in its own folder: most of a case's time is the writer's pauses,
+    // so running them one after another would make this the test command's longest test.
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let runs: Vec<_> = cases
+            .iter()
+            .map(|&(kind, signal, phase)| {
+                let root = &root;
+                scope.spawn(move || interrupt(kind, signal, phase, root))
+            })
+            .collect();
+        runs.into_iter()
+            .filter_map(|run| run.join().unwrap().err())
+            .collect()
+    });
     let _ = std::fs::remove_dir_all(&root);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -5,9 +5,12 @@
 use crate::cli::{run, scratch};
 use std::path::Path;
 
-/// A short study: 8 trials of a 0.5 m line in 2 s on the ballbot.
+/// A short study: 8 trials of a 0.5 m line in 2 s on the planar ballbot (a fifth of the
+/// ballbot's cost; which system does not matter to sharding).
 const STUDY: &[&str] = &[
     "montecarlo",
+    "--system",
+    "planar-ballbot",
     "--to",
     "0.5",
     "--duration",

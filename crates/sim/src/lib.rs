@@ -18,7 +18,7 @@
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
 //!   plant options and settings ([`Setup`]).
 //!
-//! ## Example: the ballbot follows a planned 1 m line, closed loop
+//! ## Example: the ballbot follows a planned 0.5 m line, closed loop
 //!
 //! ```
 //! use nalgebra::Vector2;
@@ -28,12 +28,14 @@
 //! use shapeplan_trajectory::Trajectory;
 //!
 //! let sys = Ballbot::default();
-//! let line = Trajectory::line(Vector2::zeros(), Vector2::new(1.0, 0.0), 4.0).unwrap();
+//! let line = Trajectory::line(Vector2::zeros(), Vector2::new(0.5, 0.0), 2.5).unwrap();
 //! let p = plan(&sys, &line, &Request::default()).unwrap();
 //! let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
 //! // Start 3 cm behind the plan: the outer loop pulls the robot back onto it.
 //! let plant = PlantOptions { initial_offset: [-0.03, 0.0], ..Default::default() };
-//! let run = simulate(&sys, &sys, &reference, &plant, &Settings::default()).unwrap();
+//! // 1 s of standing still after the plan ends (the default is 2 s).
+//! let settings = Settings { tail: 1.0, ..Settings::default() };
+//! let run = simulate(&sys, &sys, &reference, &plant, &settings).unwrap();
 //! assert_eq!(run.status.as_str(), "completed");
 //! assert!(run.metrics.final_error < 0.005, "{:?}", run.metrics);
 //! ```

@@ -1,0 +1,4 @@
+//! The integration tests of shapeplan-planner, one binary; each file is a module.
+
+mod moving_start;
+mod planner;

@@ -1,0 +1,5 @@
+//! The integration tests of shapeplan-sim, one binary; each file is a module.
+
+mod alloc;
+mod replan;
+mod sim;
