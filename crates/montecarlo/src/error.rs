@@ -39,9 +39,3 @@ impl From<shapeplan_sim::SimError> for StudyError {
         Self::Problem(e.into())
     }
 }
-
-impl From<shapeplan_core::ModelError> for StudyError {
-    fn from(e: shapeplan_core::ModelError) -> Self {
-        Self::Problem(e.into())
-    }
-}

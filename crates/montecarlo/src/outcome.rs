@@ -5,8 +5,8 @@
 use crate::draw::Draw;
 use crate::error::StudyError;
 use crate::study::Architecture;
-use shapeplan_sim::{SimResult, SimStatus};
-use shapeplan_trajectory::Trajectory;
+use shapeplan_problem::Simulated;
+use shapeplan_sim::SimStatus;
 
 /// The reproducible figures of one trial under one architecture. Distances in metres, angles
 /// in degrees; over the run until it ended (a fall ends it).
@@ -46,19 +46,15 @@ pub struct Timing {
 }
 
 impl Outcome {
-    /// The figures of `run`, a run of the plan of `desired`.
-    pub fn of<const NX: usize, const NS: usize, const N: usize>(
-        run: &SimResult<NX, NS, N>,
-        desired: &Trajectory,
-    ) -> (Self, Timing) {
-        let s = &run.samples;
+    /// The figures of `run` (a run of a plan of the desired motion its signals log).
+    pub fn of(run: &Simulated) -> (Self, Timing) {
+        let s = &run.signals;
         let mut square = 0.0;
         let mut max_dev = 0.0_f64;
         let mut last = 0.0;
-        for x in s {
-            let d = desired.eval(x.t).d[0];
-            let e = (0..NX)
-                .map(|i| (x.world[i] - d[i]).powi(2))
+        for k in 0..s.t.len() {
+            let e = (0..s.world.ncols())
+                .map(|i| (s.world[(k, i)] - s.world_desired[(k, i)]).powi(2))
                 .sum::<f64>()
                 .sqrt();
             square += e * e;
@@ -69,7 +65,7 @@ impl Outcome {
         let replan = m.replan.as_ref();
         let outcome = Outcome {
             status: run.status.as_str(),
-            rmse_desired: (square / s.len().max(1) as f64).sqrt(),
+            rmse_desired: (square / s.t.len().max(1) as f64).sqrt(),
             rmse_plan: m.rmse_world,
             final_error: last,
             max_deviation: max_dev,

@@ -1,14 +1,13 @@
-//! Running a study's trials on its system (through the problem's [`SystemVisitor`], so on any
-//! registered system), in parallel over trials.
+//! Running a study's trials on its system (any registered system: the problem plans once and
+//! simulates each trial, [`shapeplan_problem::Prepared`]), in parallel over trials.
 
 use crate::draw::Draw;
 use crate::error::StudyError;
 use crate::outcome::{Outcome, Row, Timing};
 use crate::study::{Architecture, Study};
 use rayon::prelude::*;
-use shapeplan_core::ShapeAcceleratedSystem;
-use shapeplan_problem::{SystemVisitor, info_of, limits};
-use shapeplan_sim::{PlanReference, Replan, Settings};
+use shapeplan_problem::limits;
+use shapeplan_sim::{Replan, Settings, Setup};
 use std::ops::Range;
 
 /// The trials of a study (or of one shard of it): one row per trial and architecture, in trial
@@ -43,57 +42,25 @@ impl Study {
                 format!("{range:?} is not within 0..{}", self.trials),
             ));
         }
-        let desired = self
-            .problem
-            .desired()
-            .map_err(shapeplan_problem::ProblemError::from)?;
-        self.problem.system.visit(RunOn {
-            study: self,
-            desired: &desired,
-            range,
-            progress,
-        })?
-    }
-}
-
-struct RunOn<'a> {
-    study: &'a Study,
-    desired: &'a shapeplan_trajectory::Trajectory,
-    range: Range<usize>,
-    progress: &'a (dyn Fn() + Sync),
-}
-
-impl SystemVisitor for RunOn<'_> {
-    type Output = Result<Trials, StudyError>;
-    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, model: &S) -> Self::Output
-    where
-        S: ShapeAcceleratedSystem<NX, NS, N>,
-    {
-        let study = self.study;
-        let problem = &study.problem;
-        let desired = self.desired;
-        let info = info_of(model, problem.system.preset_name().to_string());
-        let request = problem.request_for(&info.shapes(), desired.duration())?;
-        limits::check_samples(desired.duration(), request.dt())?;
-        let plan = shapeplan_problem::run::feasible(
-            shapeplan_planner::plan(model, desired, &request)
-                .map_err(shapeplan_problem::ProblemError::from)?,
-        )?;
-        let reference = PlanReference::<NX, NS, N>::from_plan(&plan)?;
+        // Planned once on the nominal model; each trial simulates that plan on its own plant
+        // through the problem crate (which compiles the simulator for every system once).
+        let prepared = self.problem.prepare()?;
+        let desired = prepared.desired();
+        let nx = prepared.system().positions().len();
         // One settings value per architecture, checked before any trial runs.
         let settings: Vec<Settings> = Architecture::ALL
             .iter()
             .map(|a| {
-                let mut s = problem.simulation.settings.clone();
-                s.control.contributions = request.contributions().clone();
+                let mut s = self.problem.simulation.settings.clone();
+                s.control.contributions = prepared.request().contributions().clone();
                 s.control.outer_loop = a.outer_loop();
                 s.replan = a.replans().then(|| {
                     let base = s
                         .replan
                         .clone()
-                        .unwrap_or_else(|| Replan::at(study.replan_hz));
+                        .unwrap_or_else(|| Replan::at(self.replan_hz));
                     Replan {
-                        hz: study.replan_hz,
+                        hz: self.replan_hz,
                         timing: shapeplan_sim::Timing::Budget,
                         ..base
                     }
@@ -103,27 +70,27 @@ impl SystemVisitor for RunOn<'_> {
             })
             .collect::<Result<_, StudyError>>()?;
         limits::check_simulation_steps(
-            reference.duration() + settings[0].tail,
+            desired.duration() + settings[0].tail,
             settings[0].integration_hz,
         )?;
         // Trials in parallel; `collect` keeps index order, and each trial depends on its
         // index only, so the rows are the same whatever the thread count.
-        let per_trial: Vec<Vec<(Row, Timing)>> = self
-            .range
+        let per_trial: Vec<Vec<(Row, Timing)>> = range
             .clone()
             .into_par_iter()
             .map(|i| {
-                let draw = Draw::new(study, i, NX, desired.duration());
-                let plant = draw.mismatch.plant(model)?;
-                let options = draw.plant(&study.ranges);
+                let draw = Draw::new(self, i, nx, desired.duration());
+                let plant = draw.plant(&self.ranges);
                 let rows = Architecture::ALL
                     .iter()
                     .zip(&settings)
                     .map(|(&architecture, s)| {
-                        let run = shapeplan_sim::simulate_replanning(
-                            &plant, model, &reference, desired, &request, &options, s,
-                        )?;
-                        let (outcome, timing) = Outcome::of(&run, desired);
+                        let run = prepared.simulate(&Setup {
+                            mismatch: draw.mismatch,
+                            plant,
+                            settings: s.clone(),
+                        })?;
+                        let (outcome, timing) = Outcome::of(&run);
                         Ok((
                             Row {
                                 draw,
@@ -134,13 +101,13 @@ impl SystemVisitor for RunOn<'_> {
                         ))
                     })
                     .collect::<Result<Vec<_>, StudyError>>()?;
-                (self.progress)();
+                progress();
                 Ok(rows)
             })
             .collect::<Result<_, StudyError>>()?;
         let (rows, timing) = per_trial.into_iter().flatten().unzip();
         Ok(Trials {
-            range: self.range,
+            range,
             rows,
             timing,
         })

@@ -1,0 +1,151 @@
+//! A problem planned once on its nominal model and then simulated on many plants (a Monte
+//! Carlo study's trials), through a system-independent value.
+//!
+//! Why here and not in the caller: the simulator is generic over the system, and Rust compiles
+//! a generic function once per crate that instantiates it. [`Prepared::simulate`] runs the
+//! simulation this crate already instantiates for `simulate` on every registered system, so a
+//! caller of it (crates/montecarlo) compiles no simulator of its own.
+
+use crate::choice::{SystemChoice, SystemInfo};
+use crate::error::ProblemError;
+use crate::problem::Problem;
+use crate::run::{feasible, plan_checked, prepare, simulate_reference};
+use crate::simulation::{PlanSummary, Simulated};
+use crate::visitor::SystemVisitor;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::{Plan, Request};
+use shapeplan_sim::{PlanReference, Setup};
+use shapeplan_trajectory::Trajectory;
+
+/// A problem's plan on its nominal model (checked executable), with what simulating it needs.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    choice: SystemChoice,
+    system: SystemInfo,
+    desired: Trajectory,
+    request: Request,
+    plan: Plan,
+}
+
+impl Problem {
+    /// Plans the problem once on its nominal model (the sample cap and memory estimate
+    /// checked) for [`Prepared::simulate`]; a plan that is not executable is an error, as for
+    /// [`Problem::simulate`].
+    pub fn prepare(&self) -> Result<Prepared, ProblemError> {
+        let desired = self.desired()?;
+        self.system.visit(PrepareOn {
+            problem: self,
+            desired,
+        })?
+    }
+}
+
+impl Prepared {
+    /// The system planned on.
+    pub fn system(&self) -> &SystemInfo {
+        &self.system
+    }
+
+    /// The desired trajectory.
+    pub fn desired(&self) -> &Trajectory {
+        &self.desired
+    }
+
+    /// The request planned with (constraints resolved).
+    pub fn request(&self) -> &Request {
+        &self.request
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Simulates the plan closed loop on the plant `setup`'s mismatch makes of the nominal
+    /// model, with `setup`'s plant options and settings (their contributions replaced by the
+    /// request's, as for [`Problem::simulate`]); with replanning, the planner runs in the loop
+    /// on the nominal model.
+    pub fn simulate(&self, setup: &Setup) -> Result<Simulated, ProblemError> {
+        self.choice.visit(SimulateOn {
+            prepared: self,
+            setup,
+        })?
+    }
+}
+
+struct PrepareOn<'a> {
+    problem: &'a Problem,
+    desired: Trajectory,
+}
+
+impl SystemVisitor for PrepareOn<'_> {
+    type Output = Result<Prepared, ProblemError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let (system, request) = prepare(self.problem, sys, &self.desired)?;
+        let plan = feasible(plan_checked(sys, &self.desired, &request)?)?;
+        Ok(Prepared {
+            choice: self.problem.system.clone(),
+            system,
+            desired: self.desired,
+            request,
+            plan,
+        })
+    }
+}
+
+struct SimulateOn<'a> {
+    prepared: &'a Prepared,
+    setup: &'a Setup,
+}
+
+impl SystemVisitor for SimulateOn<'_> {
+    type Output = Result<Simulated, ProblemError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let p = self.prepared;
+        let reference = PlanReference::<NX, NS, N>::from_plan(&p.plan)?;
+        let summary = PlanSummary::of(&p.plan, p.desired.duration());
+        simulate_reference(
+            p.system.clone(),
+            sys,
+            &p.desired,
+            &reference,
+            summary,
+            &p.request,
+            self.setup,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Simulating a prepared problem is simulating the problem: the same run, bit for bit.
+    #[test]
+    fn prepared_then_simulated_is_the_problem_simulated() {
+        let mut problem = Problem {
+            trajectory: crate::TrajectorySpec::Line {
+                from: None,
+                to: vec![0.5, 0.0],
+                duration: 2.0,
+                offset: None,
+            },
+            ..Problem::default()
+        };
+        problem.simulation.settings.tail = 0.5;
+        problem.simulation.plant.initial_offset = [0.02, -0.01];
+        let direct = problem.simulate().unwrap();
+        let prepared = problem.prepare().unwrap();
+        let twice = prepared.simulate(&problem.simulation).unwrap();
+        assert_eq!(twice.signals.world, direct.signals.world);
+        assert_eq!(twice.signals.tau, direct.signals.tau);
+        assert_eq!(twice.metrics, direct.metrics);
+        assert_eq!(prepared.plan().rmse_world, direct.plan.rmse);
+    }
+}
