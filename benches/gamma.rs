@@ -14,24 +14,16 @@
 //! Run: `cargo bench --bench gamma`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{Const, DMatrix, DVector, SVector, Vector3};
-use num_dual::{Dual2_64, Dual64, DualVec};
+use nalgebra::{DMatrix, DVector, SVector, Vector3};
+use num_dual::{Dual2_64, Dual64};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_benches::{gamma_jacobian, state};
 use shapeplan_cart_pole::CartPole;
 use shapeplan_core::{Body, Mechanism, ShapeAcceleratedSystem, derived_gamma, vee};
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_two_wheeled::TwoWheeled;
 use std::hint::black_box;
-
-/// A representative state near the origin: small leans, rates and accelerations.
-fn state<const NS: usize>() -> [SVector<f64, NS>; 3] {
-    [
-        SVector::from_fn(|i, _| 0.05 + 0.01 * i as f64),
-        SVector::from_fn(|i, _| 0.2 - 0.03 * i as f64),
-        SVector::from_fn(|i, _| -0.5 + 0.1 * i as f64),
-    ]
-}
 
 fn bench_system<Sys, const NX: usize, const NS: usize, const N: usize, const D: usize>(
     c: &mut Criterion,
@@ -39,7 +31,6 @@ fn bench_system<Sys, const NX: usize, const NS: usize, const N: usize, const D: 
 ) where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    const { assert!(D == 3 * NS) };
     let [qs, qsd, qsdd] = state::<NS>();
     let name = sys.name();
     let mut g = c.benchmark_group(format!("gamma/{name}"));
@@ -53,16 +44,7 @@ fn bench_system<Sys, const NX: usize, const NS: usize, const N: usize, const D: 
         b.iter(|| derived_gamma(sys, black_box(&qs), black_box(&qsd), black_box(&qsdd)).unwrap())
     });
     g.bench_function("jacobian", |b| {
-        b.iter(|| {
-            let seed =
-                |v: &SVector<f64, NS>, off: usize| -> SVector<DualVec<f64, f64, Const<D>>, NS> {
-                    SVector::from_fn(|i, _| {
-                        DualVec::<f64, f64, Const<D>>::from_re(v[i]).derivative(off + i)
-                    })
-                };
-            let (a, bb, cc) = (seed(black_box(&qs), 0), seed(&qsd, NS), seed(&qsdd, 2 * NS));
-            sys.gamma(&a, &bb, &cc).unwrap()
-        })
+        b.iter(|| gamma_jacobian::<Sys, NX, NS, N, D>(sys, black_box(&[qs, qsd, qsdd])))
     });
     let (qs_d, qsd_d, qsdd_d) = (
         DVector::from_column_slice(qs.as_slice()),

@@ -47,7 +47,7 @@ pub use lm::LevenbergMarquardt;
 pub use prepare::prepare;
 pub use problem::{Bound, Objective, PlanProblem, Prepared, cost_and_gradient, integrate};
 pub use request::{Method, NetSign, Request, ShapeConstraint};
-pub use result::{Plan, Status};
+pub use result::{Evaluations, Plan, Status};
 pub use solve::plan;
 pub use start::Start;
 

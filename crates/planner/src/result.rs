@@ -43,6 +43,9 @@ pub struct Plan {
     pub j: f64,
     /// Wall time of the optimisation (preparation included).
     pub wall_time: Duration,
+    /// How often the plan evaluated Γ over all samples (what its compute limit counts,
+    /// docs/benchmarks.md "Compute limit").
+    pub evaluations: Evaluations,
     /// The objective used.
     pub objective: Objective,
     /// The optimised gain (n_s × n_x).
@@ -78,6 +81,19 @@ pub struct Plan {
     pub warnings: Vec<String>,
 }
 
+/// How many passes over the samples a plan made: each residual (or cost) evaluation evaluates
+/// Γ (Eq. 9) once per sample, each Jacobian evaluation its derivatives once per sample. The
+/// plan's compute limit is `samples × (residuals · t_Γ + jacobians · t_∂Γ)` with the times of
+/// the `gamma` bench (docs/benchmarks.md "Compute limit").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Evaluations {
+    /// Residual evaluations: Γ on every sample (the initial gain's and the final plan's
+    /// included).
+    pub residuals: u64,
+    /// Jacobian evaluations: Γ's derivatives on every sample.
+    pub jacobians: u64,
+}
+
 /// What the optimiser reports: everything of a [`Plan`] that is not sampled from the gain.
 pub(crate) struct Outcome {
     /// How it ended.
@@ -88,6 +104,8 @@ pub(crate) struct Outcome {
     pub j_history: Vec<f64>,
     /// J at the optimised gain.
     pub j: f64,
+    /// Passes over the samples so far (the final plan's own pass is added when it is built).
+    pub evaluations: Evaluations,
 }
 
 fn to_dmatrix<const K: usize>(rows: &[SVector<f64, K>]) -> DMatrix<f64> {
@@ -154,6 +172,7 @@ impl Plan {
             iterations,
             j_history,
             j,
+            evaluations,
         } = outcome;
         Ok(Plan {
             status,
@@ -176,6 +195,11 @@ impl Plan {
             peak_acceleration,
             feasible,
             warnings,
+            // The accelerations above are one more pass of Γ over the samples.
+            evaluations: Evaluations {
+                residuals: evaluations.residuals + 1,
+                ..evaluations
+            },
             // Last, so the wall time includes building this result (fields are evaluated in
             // the order written).
             wall_time: start.elapsed(),

@@ -1,7 +1,7 @@
 //! The driver of Algorithm 1: prepare, optimise the free entries of `K` from `K⁰_qx` under
 //! argmin's executor (LM, Nelder–Mead, or none), then build the [`Plan`].
 
-use crate::result::Outcome;
+use crate::result::{Evaluations, Outcome};
 use crate::{
     Bound, LevenbergMarquardt, Method, Plan, PlanError, PlanProblem, Request, Status, prepare,
 };
@@ -37,6 +37,11 @@ where
             iterations: 0,
             j_history: vec![j0],
             j: j0,
+            // r0, the residuals at K⁰.
+            evaluations: Evaluations {
+                residuals: 1,
+                jacobians: 0,
+            },
         };
         (p0.clone(), outcome)
     };
@@ -56,6 +61,9 @@ where
                         .residuals(r0)
                         .max_iters(req.max_iters())
                         .target_cost(req.target_j())
+                        // Evaluation counts for `Plan::evaluations` (a few map updates per
+                        // iteration, nothing per sample).
+                        .counting(true)
                 })
                 .run();
             match res {
@@ -81,6 +89,7 @@ where
                 .configure(|s| {
                     s.max_iters(req.max_iters().saturating_mul(20))
                         .target_cost(req.target_j())
+                        .counting(true)
                 })
                 .run();
             match res {
@@ -111,11 +120,17 @@ where
         Some(p) => (p.clone(), st.get_best_cost()),
         None => (p0.clone(), j0),
     };
+    // argmin counts the calls its executor makes; r0 (the residuals at K⁰) is one more.
+    let count = |name: &str| st.get_func_counts().get(name).copied().unwrap_or(0);
     let outcome = Outcome {
         status: status_of(st.get_termination_reason()),
         iterations: st.get_iter(),
         j_history: history(j),
         j,
+        evaluations: Evaluations {
+            residuals: 1 + count("operator_count") + count("cost_count"),
+            jacobians: count("jacobian_count"),
+        },
     };
     (p, outcome)
 }

@@ -552,3 +552,28 @@ fn bad_input_is_typed() {
     assert!(matches!(e, PlanError::NotPlanar { .. }), "{e}");
     let _ = SVector::<f64, 1>::zeros();
 }
+
+/// The plan's pass counts (its compute limit, docs/benchmarks.md): LM evaluates one Jacobian
+/// per iteration and at least one trial step's residuals, besides K⁰'s residuals and the final
+/// plan's pass; without optimisation only those two passes happen.
+#[test]
+fn evaluations_count_the_passes_over_the_samples() {
+    let lm = plan(&Ballbot::default(), &table2(), &Request::default()).unwrap();
+    let e = lm.evaluations;
+    assert!(lm.iterations >= 2, "{lm:?}");
+    assert_eq!(e.jacobians, lm.iterations, "{e:?}");
+    assert!(e.residuals >= lm.iterations + 2, "{e:?}");
+    let k0 = plan(
+        &Ballbot::default(),
+        &table2(),
+        &Request::default().with_method(Method::InitialGuess),
+    )
+    .unwrap();
+    assert_eq!(
+        k0.evaluations,
+        Evaluations {
+            residuals: 2,
+            jacobians: 0
+        }
+    );
+}
