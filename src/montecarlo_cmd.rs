@@ -4,7 +4,9 @@
 
 use crate::args::{ProblemArgs, parse_vector};
 use anyhow::{Result, bail};
-use shapeplan_montecarlo::{Architecture, Manifest, Shard, Study, Summary, Trials, files, merge};
+use shapeplan_montecarlo::{
+    Architecture, Manifest, Options, Shard, Study, Summary, Trials, files, merge,
+};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -48,10 +50,10 @@ pub struct StudyArgs {
     #[command(flatten)]
     pub problem: ProblemArgs,
     /// Number of trials. Default 100.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = shapeplan_montecarlo::DEFAULT_TRIALS)]
     pub trials: usize,
     /// The study's seed (trial i's draws depend on the seed and i only). Default 1.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = shapeplan_montecarlo::DEFAULT_SEED)]
     pub seed: u64,
     /// Run only part K of N (1-based, `--shard 2/4`) into `--out`; merge the parts with
     /// `montecarlo merge`.
@@ -99,50 +101,39 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<f64> {
-    if !v.is_finite() {
-        bail!("{field}: must be finite, got {v}");
-    }
-    Ok(v)
-}
-
 fn study_of(a: &StudyArgs) -> Result<Study> {
-    let mut s = Study::new(a.problem.problem()?, a.trials, a.seed);
-    let r = &mut s.ranges;
-    if let Some(p) = a.mismatch {
-        r.mismatch = finite("--mismatch", p)? / 100.0;
-    }
-    if let Some(f) = a.push_max {
-        r.push_max = finite("--push-max", f)?;
-    }
-    if let Some(d) = a.push_duration {
-        r.push_duration = finite("--push-duration", d)?;
-    }
-    if let Some(n) = &a.noise {
-        let v = parse_vector("--noise", n)?;
-        let [angle, rate] = v[..] else {
-            bail!(
-                "--noise: expected ANGLE_DEG,RATE_DEG_S, got {} values",
-                v.len()
-            );
-        };
-        (r.noise_angle_deg, r.noise_rate_deg_s) = (angle, rate);
-    }
-    if let Some(f) = &a.friction {
-        r.friction = match f.as_str() {
-            "on" => true,
-            "off" => false,
-            other => bail!("--friction: expected on or off, got `{other}`"),
-        };
-    }
-    if let Some(o) = a.offset {
-        r.offset = finite("--offset", o)?;
-    }
-    if let Some(hz) = a.replan_hz {
-        s.replan_hz = finite("--replan-hz", hz)?;
-    }
-    s.validate()?;
-    Ok(s)
+    let problem = a.problem.problem()?;
+    let noise = match &a.noise {
+        Some(n) => {
+            let v = parse_vector("--noise", n)?;
+            let [angle, rate] = v[..] else {
+                bail!(
+                    "--noise: expected ANGLE_DEG,RATE_DEG_S, got {} values",
+                    v.len()
+                );
+            };
+            Some([angle, rate])
+        }
+        None => None,
+    };
+    let friction = match a.friction.as_deref() {
+        None => None,
+        Some("on") => Some(true),
+        Some("off") => Some(false),
+        Some(other) => bail!("--friction: expected on or off, got `{other}`"),
+    };
+    let options = Options {
+        mismatch_percent: a.mismatch,
+        push_max: a.push_max,
+        push_duration: a.push_duration,
+        noise,
+        friction,
+        offset: a.offset,
+        replan_hz: a.replan_hz,
+    };
+    // The library's checks, naming the flags (`--push-max`).
+    let flag = |name: &str| format!("--{}", name.replace('_', "-"));
+    Ok(options.study(problem, a.trials, a.seed, &flag)?)
 }
 
 fn study(a: &StudyArgs) -> Result<()> {

@@ -22,6 +22,9 @@ pub enum StudyError {
     /// An output could not be made or written.
     #[error(transparent)]
     Report(#[from] shapeplan_report::ReportError),
+    /// The caller asked the run to stop ([`Study::run_until`](crate::Study::run_until)).
+    #[error("the study was stopped before it finished")]
+    Stopped,
 }
 
 impl StudyError {

@@ -11,7 +11,9 @@
 //! - [`Study`], [`Ranges`], [`Architecture`]: what is run;
 //! - [`Draw`]: a trial's disturbances, from `(seed, trial index)` only ([`trial_seed`]), so
 //!   results are identical whatever the thread count or sharding;
-//! - [`Study::run`]: trials in parallel (rayon) through the problem's system visitor;
+//! - [`Options`]: the settings as the CLI and the Python package take them, into a [`Study`];
+//! - [`Study::run`]: trials in parallel (rayon) through the problem's system visitor
+//!   ([`Study::run_until`]: the same, stoppable between trials);
 //! - [`Outcome`], [`Row`]: per-trial metrics; [`Summary`]: per architecture;
 //! - [`Shard`], [`files`](files::files), [`merge`](merge::merge): shards and their merge into
 //!   a summary byte-identical to a single run's.
@@ -39,6 +41,7 @@ pub mod draw;
 pub mod error;
 pub mod files;
 pub mod merge;
+pub mod options;
 pub mod outcome;
 pub mod run;
 pub mod shard;
@@ -49,6 +52,7 @@ pub use draw::{Draw, trial_seed};
 pub use error::StudyError;
 pub use files::{Manifest, files};
 pub use merge::merge;
+pub use options::{DEFAULT_SEED, DEFAULT_TRIALS, Options};
 pub use outcome::{Outcome, Row, Timing};
 pub use run::Trials;
 pub use shard::Shard;

@@ -36,6 +36,20 @@ impl Study {
         range: Range<usize>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<Trials, StudyError> {
+        self.run_until(range, progress, &|| false)
+    }
+
+    /// [`Study::run`], stopped with [`StudyError::Stopped`] once `stop` returns true: it is
+    /// asked before each trial's run of each architecture (from any thread), so a stop takes
+    /// effect within one simulation. The Python package's Ctrl-C stops a study this way; the
+    /// CLI needs no such hook, a SIGINT ends the process and its outputs are written
+    /// atomically (docs/reliability.md).
+    pub fn run_until(
+        &self,
+        range: Range<usize>,
+        progress: &(dyn Fn() + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Trials, StudyError> {
         self.validate()?;
         if range.end > self.trials || range.start > range.end {
             return Err(StudyError::field(
@@ -52,6 +66,7 @@ impl Study {
             desired: &desired,
             range,
             progress,
+            stop,
         })?
     }
 }
@@ -61,6 +76,7 @@ struct RunOn<'a> {
     desired: &'a shapeplan_trajectory::Trajectory,
     range: Range<usize>,
     progress: &'a (dyn Fn() + Sync),
+    stop: &'a (dyn Fn() -> bool + Sync),
 }
 
 impl SystemVisitor for RunOn<'_> {
@@ -120,6 +136,9 @@ impl SystemVisitor for RunOn<'_> {
                     .iter()
                     .zip(&settings)
                     .map(|(&architecture, s)| {
+                        if (self.stop)() {
+                            return Err(StudyError::Stopped);
+                        }
                         let run = shapeplan_sim::simulate_replanning(
                             &plant, model, &reference, desired, &request, &options, s,
                         )?;

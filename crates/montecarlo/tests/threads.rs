@@ -52,3 +52,29 @@ fn one_thread_two_threads_and_three_shards_give_the_same_rows() {
         one.rows[..8].to_vec()
     );
 }
+
+#[test]
+fn a_stopped_study_ends_early_with_stopped() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let s = study();
+    let (asked, done) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    // Stop once four runs (one trial's architectures) have started: the study does not run
+    // its other trials and says it was stopped, not that it failed.
+    let got = s.run_until(
+        0..s.trials,
+        &|| {
+            done.fetch_add(1, Ordering::SeqCst);
+        },
+        &|| asked.fetch_add(1, Ordering::SeqCst) >= 4,
+    );
+    assert!(
+        matches!(got, Err(shapeplan_montecarlo::StudyError::Stopped)),
+        "{got:?}"
+    );
+    assert!(done.load(Ordering::SeqCst) < s.trials);
+    // Never stopped, it is `run` (the measured replan times aside).
+    assert_eq!(
+        s.run_until(0..2, &|| {}, &|| false).unwrap().rows,
+        s.run(0..2, &|| {}).unwrap().rows
+    );
+}

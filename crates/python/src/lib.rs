@@ -29,6 +29,7 @@
 
 mod convert;
 mod error;
+mod montecarlo;
 mod problem;
 mod results;
 mod solve;
@@ -45,11 +46,14 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::PyPlan>()?;
     m.add_class::<results::PyCollocation>()?;
     m.add_class::<results::PySimulation>()?;
+    m.add_class::<montecarlo::PyMonteCarlo>()?;
     m.add_function(wrap_pyfunction!(system::systems, m)?)?;
     m.add_function(wrap_pyfunction!(solve::plan, m)?)?;
     m.add_function(wrap_pyfunction!(solve::collocate, m)?)?;
     m.add_function(wrap_pyfunction!(solve::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(solve::plan_many, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo::montecarlo, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo::montecarlo_merge, m)?)?;
     m.add_function(wrap_pyfunction!(solve::time_rust_plan, m)?)?;
     Ok(())
 }

@@ -24,7 +24,7 @@ const POLL: Duration = Duration::from_millis(20);
 /// Runs `work` on a worker thread with the GIL released, checking for signals while it
 /// runs. When a signal handler raises (Ctrl-C), the flag given to `work` is set so that work
 /// made of many solves (`plan_many`) starts no new one.
-fn off_gil<T: Send + 'static>(
+pub(crate) fn off_gil<T: Send + 'static>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool) -> T + Send + 'static,
 ) -> PyResult<T> {

@@ -21,6 +21,14 @@ dict goes down the file's path, so its checks and error messages are the file's.
 raises :class:`Error` (a ``ValueError``) whose ``field`` attribute names the field. Every
 solve releases the GIL and can be interrupted with Ctrl-C; :func:`plan_many` plans a list of
 problems in parallel in Rust.
+
+A Monte Carlo robustness study (docs/montecarlo.md), with the settings of ``shapeplan
+montecarlo``::
+
+    mc = shapeplan.montecarlo(p, trials=20, seed=1, push_max=30.0, out="out/mc")
+    mc.summary[1]["success_rate"]              # fig4; per metric median / p95 / max
+    cols = mc.columns("fig4")                  # numpy arrays, one entry per trial
+    cols["push_n"], cols["final_error_m"], cols["status"]
 """
 
 from __future__ import annotations
@@ -31,11 +39,14 @@ from . import _core
 from ._core import (
     Collocation,
     Error,
+    MonteCarlo,
     Plan,
     Problem,
     Simulation,
     System,
     collocate,
+    montecarlo,
+    montecarlo_merge,
     plan,
     plan_many,
     simulate,
@@ -50,6 +61,7 @@ Error.index = None
 __all__ = [
     "Collocation",
     "Error",
+    "MonteCarlo",
     "Plan",
     "Problem",
     "Simulation",
@@ -61,6 +73,8 @@ __all__ = [
     "goals",
     "hold",
     "line",
+    "montecarlo",
+    "montecarlo_merge",
     "plan",
     "plan_many",
     "pulse",

@@ -1,7 +1,7 @@
 """Type stubs of the Rust extension `shapeplan._core` (re-exported by `shapeplan`)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -145,3 +145,43 @@ def plan(problem: ProblemLike = None, **kwargs: Any) -> Plan: ...
 def collocate(problem: ProblemLike = None, **kwargs: Any) -> Collocation: ...
 def simulate(problem: ProblemLike = None, **kwargs: Any) -> Simulation: ...
 def plan_many(problems: Sequence[Union[Problem, Spec]]) -> List[Plan]: ...
+
+class MonteCarlo:
+    """A Monte Carlo study's result (whole, a shard, or shards merged)."""
+
+    system: str
+    seed: int
+    trials: int
+    shard: str
+    range: Tuple[int, int]
+    whole: bool
+    settings_hash: str
+    settings: str
+    manifest: Dict[str, Any]
+    summary: List[Dict[str, Any]]
+    """Per architecture: survival and per metric ``{median, p95, max}`` (summary.json's list)."""
+    def columns(self, architecture: Optional[str] = None) -> Dict[str, npt.NDArray[Any]]:
+        """trials.csv's columns as numpy arrays, one entry per row (trial, architecture)."""
+    def timing(self, architecture: Optional[str] = None) -> Dict[str, npt.NDArray[Any]]:
+        """timing.csv's columns (measured replan times) as numpy arrays."""
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``shapeplan montecarlo --json`` prints."""
+    def write(self, out: Union[str, "PathLike[str]"]) -> None:
+        """Writes the CLI's files into folder ``out`` (one atomic set)."""
+    def __len__(self) -> int: ...
+
+def montecarlo(problem: Union[Problem, Spec, str, "PathLike[str]", None] = None, *,
+               trials: Optional[int] = None, seed: Optional[int] = None,
+               mismatch: Optional[float] = None, push_max: Optional[float] = None,
+               push_duration: Optional[float] = None,
+               noise: Optional[Sequence[float]] = None,
+               friction: Union[bool, str, None] = None, offset: Optional[float] = None,
+               replan_hz: Optional[float] = None,
+               shard: Union[str, Tuple[int, int], None] = None,
+               out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
+    """A Monte Carlo study with the settings of ``shapeplan montecarlo`` (defaults: 100
+    trials, seed 1, ±20 % mismatch, 50 N pushes for 0.5 s, noise (0.05°, 0.5°/s), friction
+    on, 0.02 m offset, 50 Hz replanning)."""
+def montecarlo_merge(dirs: Sequence[Union[str, "PathLike[str]"]],
+                     out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
+    """Shard folders of one study merged, as ``shapeplan montecarlo merge``."""

@@ -1,0 +1,523 @@
+//! The Monte Carlo study from Python (crates/montecarlo, docs/montecarlo.md):
+//! `shapeplan.montecarlo(...)` with the settings of `shapeplan montecarlo` (the same
+//! [`Options`], so the same defaults, checks and messages), a shard of it, and
+//! `shapeplan.montecarlo_merge(dirs)`. The study runs with the GIL released and stops at
+//! Ctrl-C ([`Study::run_until`]); its files are the CLI's ([`files`] through
+//! [`shapeplan_report::write_files`], one atomic set), so a Python run and the CLI's with the
+//! same settings write the same bytes.
+
+use crate::convert::{json_to_py, numbers};
+use crate::error::Failure;
+use crate::problem::PyProblem;
+use crate::solve::off_gil;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyInt, PyString, PyTuple};
+use shapeplan_montecarlo::files::summary_json;
+use shapeplan_montecarlo::{
+    Architecture, Manifest, Options, Row, Shard, Study, StudyError, Summary, Trials, files,
+};
+use shapeplan_scenario::Scenario;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+impl From<&StudyError> for Failure {
+    fn from(e: &StudyError) -> Self {
+        match e {
+            StudyError::Field { field, reason } => Failure::at(field.clone(), reason),
+            StudyError::Problem(p) => Failure::from(p),
+            StudyError::Limit(l) => {
+                Failure::from(&shapeplan_problem::ProblemError::Limit(l.clone()))
+            }
+            StudyError::Report(_) | StudyError::Stopped => Failure {
+                message: e.to_string(),
+                field: None,
+            },
+        }
+    }
+}
+
+fn study_failure(e: StudyError) -> PyErr {
+    Failure::from(&e).into()
+}
+
+/// A study's result: the folder's manifest (what it is part of) and its trials' rows.
+#[pyclass(module = "shapeplan", name = "MonteCarlo", frozen)]
+pub struct PyMonteCarlo {
+    manifest: Manifest,
+    trials: Trials,
+}
+
+/// A column of `trials.csv` from a row.
+enum Column {
+    Whole(fn(&Row) -> u64),
+    Number(fn(&Row) -> f64),
+    Text(fn(&Row) -> &'static str),
+}
+
+/// The columns of `trials.csv`, in its order ([`HEADER`]; the pytest suite checks the names
+/// and the values against the file).
+const COLUMNS: [(&str, Column); 21] = [
+    ("trial", Column::Whole(|r| r.draw.trial as u64)),
+    ("architecture", Column::Text(|r| r.architecture.as_str())),
+    ("mass", Column::Number(|r| r.draw.mismatch.mass)),
+    ("com_height", Column::Number(|r| r.draw.mismatch.com_height)),
+    ("inertia", Column::Number(|r| r.draw.mismatch.inertia)),
+    ("push_n", Column::Number(|r| r.draw.push_n)),
+    ("push_dir_deg", Column::Number(|r| r.draw.push_dir_deg)),
+    ("push_start_s", Column::Number(|r| r.draw.push_start)),
+    ("offset_x_m", Column::Number(|r| r.draw.offset[0])),
+    ("offset_y_m", Column::Number(|r| r.draw.offset[1])),
+    ("noise_seed", Column::Whole(|r| r.draw.noise_seed)),
+    ("status", Column::Text(|r| r.outcome.status)),
+    ("rmse_desired_m", Column::Number(|r| r.outcome.rmse_desired)),
+    ("rmse_plan_m", Column::Number(|r| r.outcome.rmse_plan)),
+    ("final_error_m", Column::Number(|r| r.outcome.final_error)),
+    (
+        "max_deviation_m",
+        Column::Number(|r| r.outcome.max_deviation),
+    ),
+    ("peak_lean_deg", Column::Number(|r| r.outcome.peak_lean_deg)),
+    ("peak_torque_nm", Column::Number(|r| r.outcome.peak_torque)),
+    ("saturated", Column::Number(|r| r.outcome.saturated)),
+    ("replans", Column::Whole(|r| r.outcome.replans as u64)),
+    (
+        "replan_failures",
+        Column::Whole(|r| r.outcome.replan_failures as u64),
+    ),
+];
+
+impl PyMonteCarlo {
+    /// The indices of the rows of `architecture` (every row for None), checked.
+    fn selected(&self, architecture: Option<&str>) -> Result<Vec<usize>, Failure> {
+        let only = match architecture {
+            None => None,
+            Some(name) => Some(Architecture::parse(name).ok_or_else(|| {
+                Failure::at(
+                    "architecture",
+                    format!(
+                        "unknown `{name}`; allowed: {}",
+                        Architecture::ALL.map(Architecture::as_str).join(", ")
+                    ),
+                )
+            })?),
+        };
+        Ok((0..self.trials.rows.len())
+            .filter(|&i| only.is_none_or(|a| self.trials.rows[i].architecture == a))
+            .collect())
+    }
+
+    /// Writes the folder's files (the CLI's set, atomically) into `out`.
+    fn write_to(manifest: &Manifest, trials: &Trials, out: &Path) -> Result<(), StudyError> {
+        shapeplan_report::write_files(out, &files(manifest, trials)?)?;
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PyMonteCarlo {
+    /// The system's registry name.
+    #[getter]
+    fn system(&self) -> &str {
+        &self.manifest.system
+    }
+    /// The study's seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.manifest.seed
+    }
+    /// The study's trial count (all shards together).
+    #[getter]
+    fn trials(&self) -> usize {
+        self.manifest.trials
+    }
+    /// Which part of the study this is, `"K/N"` (`"1/1"`: the whole study).
+    #[getter]
+    fn shard(&self) -> String {
+        self.manifest.shard.to_string()
+    }
+    /// The trial indices held, `(start, end)` (end excluded).
+    #[getter]
+    fn range(&self) -> (usize, usize) {
+        (self.manifest.range.start, self.manifest.range.end)
+    }
+    /// Whether every trial of the study is here (a whole run, or the shards merged).
+    #[getter]
+    fn whole(&self) -> bool {
+        self.manifest.range == (0..self.manifest.trials)
+    }
+    /// The settings' fingerprint (FNV-1a of `settings`), as in manifest.json.
+    #[getter]
+    fn settings_hash(&self) -> &str {
+        &self.manifest.settings_hash
+    }
+    /// Everything that decides the trials' results, as text (the manifest's `settings`).
+    #[getter]
+    fn settings(&self) -> &str {
+        &self.manifest.settings
+    }
+    /// manifest.json, as a dict.
+    #[getter]
+    fn manifest<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.manifest.json())
+    }
+
+    /// The per-trial results, one entry per row of trials.csv (trial then architecture
+    /// order), as `{column: numpy array}` with trials.csv's column names: `trial`,
+    /// `architecture`, the draw (`mass`, `com_height`, `inertia` relative errors, `push_n`,
+    /// `push_dir_deg`, `push_start_s`, `offset_x_m`, `offset_y_m`, `noise_seed`), and the
+    /// outcome (`status`: `completed`, `fell` or `failed`; `rmse_desired_m`, `rmse_plan_m`,
+    /// `final_error_m`, `max_deviation_m`, `peak_lean_deg`, `peak_torque_nm`, `saturated`,
+    /// `replans`, `replan_failures`). Numbers are float64, counts uint64, names str arrays.
+    /// `architecture="fig4"` keeps that architecture's rows only (`open-loop`, `fig4`,
+    /// `replan`, `replan-open-loop`).
+    #[pyo3(signature = (architecture=None))]
+    fn columns<'py>(
+        &self,
+        py: Python<'py>,
+        architecture: Option<&str>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let rows = self.selected(architecture)?;
+        let rows: Vec<&Row> = rows.iter().map(|&i| &self.trials.rows[i]).collect();
+        let numpy = py.import("numpy")?;
+        let out = PyDict::new(py);
+        for (name, column) in &COLUMNS {
+            let array = match column {
+                Column::Whole(f) => {
+                    let v: Vec<u64> = rows.iter().map(|r| f(r)).collect();
+                    PyArray1::from_vec(py, v).into_any()
+                }
+                Column::Number(f) => {
+                    let v: Vec<f64> = rows.iter().map(|r| f(r)).collect();
+                    PyArray1::from_vec(py, v).into_any()
+                }
+                Column::Text(f) => {
+                    let v: Vec<&str> = rows.iter().map(|r| f(r)).collect();
+                    numpy.call_method1("array", (v, "U"))?
+                }
+            };
+            out.set_item(*name, array)?;
+        }
+        Ok(out)
+    }
+
+    /// The measured replanning times per row (timing.csv: `trial`, `architecture`,
+    /// `replan_median_ms`, `replan_max_ms`, `deadline_misses`). They depend on the machine
+    /// and its load and are in no summary; `architecture` selects as in `columns`.
+    #[pyo3(signature = (architecture=None))]
+    fn timing<'py>(
+        &self,
+        py: Python<'py>,
+        architecture: Option<&str>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let rows = self.selected(architecture)?;
+        let t = &self.trials;
+        let out = PyDict::new(py);
+        let trial: Vec<u64> = rows.iter().map(|&i| t.rows[i].draw.trial as u64).collect();
+        out.set_item("trial", PyArray1::from_vec(py, trial))?;
+        let names: Vec<&str> = rows
+            .iter()
+            .map(|&i| t.rows[i].architecture.as_str())
+            .collect();
+        out.set_item(
+            "architecture",
+            py.import("numpy")?.call_method1("array", (names, "U"))?,
+        )?;
+        let median: Vec<f64> = rows.iter().map(|&i| t.timing[i].median_ms).collect();
+        out.set_item("replan_median_ms", PyArray1::from_vec(py, median))?;
+        let max: Vec<f64> = rows.iter().map(|&i| t.timing[i].max_ms).collect();
+        out.set_item("replan_max_ms", PyArray1::from_vec(py, max))?;
+        let misses: Vec<u64> = rows
+            .iter()
+            .map(|&i| t.timing[i].deadline_misses as u64)
+            .collect();
+        out.set_item("deadline_misses", PyArray1::from_vec(py, misses))?;
+        Ok(out)
+    }
+
+    /// Per architecture (open-loop, fig4, replan, replan-open-loop), over the rows held:
+    /// `trials`, `survived`, `success_rate`, `falls`, `failures`, `replan_failures` and, per
+    /// metric, `{median, p95, max}` (nearest rank) over the trials that survived (None if
+    /// none did): the `architectures` list of summary.json.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let doc = summary_json(&self.manifest, &Summary::of(&self.trials.rows));
+        json_to_py(py, &doc["architectures"])
+    }
+
+    /// What `shapeplan montecarlo --json` prints: summary.json for a whole study, the
+    /// manifest for a shard.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if self.whole() {
+            let summaries = Summary::of(&self.trials.rows);
+            json_to_py(py, &summary_json(&self.manifest, &summaries))
+        } else {
+            json_to_py(py, &self.manifest.json())
+        }
+    }
+
+    /// Writes the study's files into folder `out`, as `shapeplan montecarlo --out` does
+    /// (manifest.json, trials.csv, timing.csv and, for a whole study, summary.json,
+    /// summary.md and the two SVG figures), as one atomic set.
+    fn write(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
+        py.detach(|| Self::write_to(&self.manifest, &self.trials, &out))
+            .map_err(study_failure)
+    }
+
+    fn __len__(&self) -> usize {
+        self.trials.rows.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "MonteCarlo(system={:?}, trials={}, seed={}, shard={:?}, rows={})",
+            self.manifest.system,
+            self.manifest.trials,
+            self.manifest.seed,
+            self.manifest.shard.to_string(),
+            self.trials.rows.len()
+        )
+    }
+}
+
+/// A whole number ≥ 0 from Python (`trials`, `seed`, a shard's parts), `field` named when it
+/// is not one.
+fn whole(field: &str, v: &Bound<'_, PyAny>) -> Result<u64, Failure> {
+    let bad = || {
+        Failure::at(
+            field,
+            format!("expected a whole number >= 0, got {}", repr(v)),
+        )
+    };
+    if v.is_instance_of::<PyBool>() || !v.is_instance_of::<PyInt>() {
+        return Err(bad());
+    }
+    v.extract::<u64>().map_err(|_| bad())
+}
+
+fn repr(v: &Bound<'_, PyAny>) -> String {
+    v.repr().map_or_else(|_| "?".to_string(), |r| r.to_string())
+}
+
+/// A number from Python, `field` named when it is not one.
+fn number(field: &str, v: Option<&Bound<'_, PyAny>>) -> Result<Option<f64>, Failure> {
+    match v.filter(|v| !v.is_none()) {
+        None => Ok(None),
+        Some(v) if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() => Err(
+            Failure::at(field, format!("expected a number, got {}", repr(v))),
+        ),
+        Some(v) => v
+            .extract::<f64>()
+            .map(Some)
+            .map_err(|_| Failure::at(field, format!("expected a number, got {}", repr(v)))),
+    }
+}
+
+/// `shard`: None (the whole study), `"K/N"` as `--shard` takes it, or `(k, n)`.
+fn shard_of(v: Option<&Bound<'_, PyAny>>) -> Result<Shard, Failure> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(Shard::WHOLE);
+    };
+    let checked = |r: Result<Shard, StudyError>| r.map_err(|e| Failure::from(&e));
+    if let Ok(text) = v.cast::<PyString>() {
+        return checked(Shard::parse(&text.to_string()));
+    }
+    if let Ok(t) = v.cast::<PyTuple>()
+        && let Ok((k, n)) = t.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>()
+    {
+        return checked(Shard::new(
+            whole("shard", &k)? as usize,
+            whole("shard", &n)? as usize,
+        ));
+    }
+    Err(Failure::at(
+        "shard",
+        format!("expected \"K/N\" or (k, n), got {}", repr(v)),
+    ))
+}
+
+/// The study's problem: a `Problem`, a dict of the scenario schema, None (Table II's), or the
+/// path of a scenario file (`--scenario FILE`).
+fn problem_of(v: Option<&Bound<'_, PyAny>>) -> PyResult<shapeplan_problem::Problem> {
+    if let Some(v) =
+        v.filter(|v| v.is_instance_of::<PyString>() || v.hasattr("__fspath__").unwrap_or(false))
+    {
+        let path: PathBuf = v.extract()?;
+        return Scenario::read(&path)
+            .and_then(|s| s.problem())
+            .map_err(|e| Failure::from_scenario(&e, true).into());
+    }
+    Ok(PyProblem::coerce(v, None)?.problem)
+}
+
+/// The settings of `montecarlo(...)`, read from Python in one place.
+struct Settings {
+    trials: usize,
+    seed: u64,
+    options: Options,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn settings(
+    trials: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
+    mismatch: Option<&Bound<'_, PyAny>>,
+    push_max: Option<&Bound<'_, PyAny>>,
+    push_duration: Option<&Bound<'_, PyAny>>,
+    noise: Option<&Bound<'_, PyAny>>,
+    friction: Option<&Bound<'_, PyAny>>,
+    offset: Option<&Bound<'_, PyAny>>,
+    replan_hz: Option<&Bound<'_, PyAny>>,
+) -> Result<Settings, Failure> {
+    let noise = match noise.filter(|v| !v.is_none()) {
+        None => None,
+        Some(v) => match numbers("noise", v)?[..] {
+            [angle, rate] => Some([angle, rate]),
+            ref other => {
+                return Err(Failure::at(
+                    "noise",
+                    format!(
+                        "expected (angle_deg, rate_deg_s), got {} values",
+                        other.len()
+                    ),
+                ));
+            }
+        },
+    };
+    let friction = match friction.filter(|v| !v.is_none()) {
+        None => None,
+        Some(v) => {
+            if let Ok(b) = v.cast::<PyBool>() {
+                Some(b.is_true())
+            } else {
+                match v.extract::<String>().ok().as_deref() {
+                    Some("on") => Some(true),
+                    Some("off") => Some(false),
+                    _ => {
+                        return Err(Failure::at(
+                            "friction",
+                            format!("expected True, False, \"on\" or \"off\", got {}", repr(v)),
+                        ));
+                    }
+                }
+            }
+        }
+    };
+    Ok(Settings {
+        trials: match trials.filter(|v| !v.is_none()) {
+            Some(v) => whole("trials", v)? as usize,
+            None => shapeplan_montecarlo::DEFAULT_TRIALS,
+        },
+        seed: match seed.filter(|v| !v.is_none()) {
+            Some(v) => whole("seed", v)?,
+            None => shapeplan_montecarlo::DEFAULT_SEED,
+        },
+        options: Options {
+            mismatch_percent: number("mismatch", mismatch)?,
+            push_max: number("push_max", push_max)?,
+            push_duration: number("push_duration", push_duration)?,
+            noise,
+            friction,
+            offset: number("offset", offset)?,
+            replan_hz: number("replan_hz", replan_hz)?,
+        },
+    })
+}
+
+/// Runs a Monte Carlo robustness study (docs/montecarlo.md), as `shapeplan montecarlo` does,
+/// and returns a `MonteCarlo` (per-trial columns as numpy arrays, the per-architecture
+/// summary, `to_dict()`).
+///
+/// `problem` is the scenario: a `shapeplan.Problem`, a dict of the scenario schema, the path
+/// of a scenario file, or None (Table II's 2 m line on the ballbot). It is planned once on the
+/// nominal model; then each of `trials` trials draws, from `(seed, trial index)` only, a
+/// plant mismatch, a push, sensor noise and an initial offset, and runs under the four
+/// architectures `open-loop`, `fig4` (the paper's Fig. 4), `replan` and `replan-open-loop`.
+///
+/// The settings are the CLI's flags, with the same defaults and checks (None keeps the
+/// default): `trials` (100), `seed` (1), `mismatch` (percent, body mass, CoM height and
+/// inertia each within ±P %; 20), `push_max` (N, magnitude uniform in [0, F]; 50),
+/// `push_duration` (s; 0.5), `noise` ((angle_deg, rate_deg_s) standard deviations;
+/// (0.05, 0.5)), `friction` (True/False or "on"/"off"; on), `offset` (m per coordinate;
+/// 0.02), `replan_hz` (Hz; 50).
+///
+/// `shard="K/N"` or `(k, n)` runs only part K of N (merge the parts' folders with
+/// `montecarlo_merge`). `out`: a folder to write the CLI's files into (manifest.json,
+/// trials.csv, timing.csv, and for a whole study summary.json, summary.md and the figures),
+/// atomically: the CLI run with the same settings writes the same bytes (but timing.csv,
+/// which holds measured times). The GIL is released while the trials run (in parallel on
+/// the Rust side) and Ctrl-C stops the study. Bad settings raise `shapeplan.Error` naming
+/// the field (`shard`, `trials`, `ranges.push_max`, …) before any trial runs.
+#[pyfunction]
+#[pyo3(signature = (
+    problem=None, *, trials=None, seed=None, mismatch=None, push_max=None, push_duration=None,
+    noise=None, friction=None, offset=None, replan_hz=None, shard=None, out=None
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn montecarlo(
+    py: Python<'_>,
+    problem: Option<&Bound<'_, PyAny>>,
+    trials: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
+    mismatch: Option<&Bound<'_, PyAny>>,
+    push_max: Option<&Bound<'_, PyAny>>,
+    push_duration: Option<&Bound<'_, PyAny>>,
+    noise: Option<&Bound<'_, PyAny>>,
+    friction: Option<&Bound<'_, PyAny>>,
+    offset: Option<&Bound<'_, PyAny>>,
+    replan_hz: Option<&Bound<'_, PyAny>>,
+    shard: Option<&Bound<'_, PyAny>>,
+    out: Option<PathBuf>,
+) -> PyResult<PyMonteCarlo> {
+    // Every check before any trial runs or any file is written, in the CLI's order.
+    let shard = shard_of(shard)?;
+    let problem = problem_of(problem)?;
+    let s = settings(
+        trials,
+        seed,
+        mismatch,
+        push_max,
+        push_duration,
+        noise,
+        friction,
+        offset,
+        replan_hz,
+    )?;
+    let study: Study = s
+        .options
+        .study(problem, s.trials, s.seed, &str::to_string)
+        .map_err(study_failure)?;
+    let result = off_gil(py, move |cancel| {
+        let range = shard.range(study.trials);
+        let trials = study.run_until(range, &|| {}, &|| cancel.load(Ordering::Relaxed))?;
+        let manifest = Manifest::of(&study, shard);
+        if let Some(out) = &out {
+            PyMonteCarlo::write_to(&manifest, &trials, out)?;
+        }
+        Ok::<_, StudyError>(PyMonteCarlo { manifest, trials })
+    })?;
+    result.map_err(study_failure)
+}
+
+/// Merges the shard folders `dirs` of one study (written by `montecarlo(..., shard=...,
+/// out=...)` or `shapeplan montecarlo --shard K/N --out DIR`) into the whole study, as
+/// `shapeplan montecarlo merge` does: every shard 1/N … N/N exactly once, complete, with the
+/// same version, seed, settings and trial count, or `shapeplan.Error` naming the folder and
+/// field. Returns a `MonteCarlo`; `out` writes the whole study's files (byte-identical to a
+/// single run's, but timing.csv).
+#[pyfunction]
+#[pyo3(signature = (dirs, out=None))]
+pub fn montecarlo_merge(
+    py: Python<'_>,
+    dirs: Vec<PathBuf>,
+    out: Option<PathBuf>,
+) -> PyResult<PyMonteCarlo> {
+    py.detach(move || {
+        let (manifest, trials) = shapeplan_montecarlo::merge(&dirs)?;
+        if let Some(out) = &out {
+            PyMonteCarlo::write_to(&manifest, &trials, out)?;
+        }
+        Ok(PyMonteCarlo { manifest, trials })
+    })
+    .map_err(study_failure)
+}
