@@ -350,78 +350,39 @@ fn problem_of(v: Option<&Bound<'_, PyAny>>) -> PyResult<shapeplan_problem::Probl
     Ok(PyProblem::coerce(v, None)?.problem)
 }
 
-/// The settings of `montecarlo(...)`, read from Python in one place.
-struct Settings {
-    trials: usize,
-    seed: u64,
-    options: Options,
+/// `noise`: `(angle_deg, rate_deg_s)`, as `--noise ANGLE_DEG,RATE_DEG_S`.
+fn noise_of(v: Option<&Bound<'_, PyAny>>) -> Result<Option<[f64; 2]>, Failure> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    match numbers("noise", v)?[..] {
+        [angle, rate] => Ok(Some([angle, rate])),
+        ref other => Err(Failure::at(
+            "noise",
+            format!(
+                "expected (angle_deg, rate_deg_s), got {} values",
+                other.len()
+            ),
+        )),
+    }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn settings(
-    trials: Option<&Bound<'_, PyAny>>,
-    seed: Option<&Bound<'_, PyAny>>,
-    mismatch: Option<&Bound<'_, PyAny>>,
-    push_max: Option<&Bound<'_, PyAny>>,
-    push_duration: Option<&Bound<'_, PyAny>>,
-    noise: Option<&Bound<'_, PyAny>>,
-    friction: Option<&Bound<'_, PyAny>>,
-    offset: Option<&Bound<'_, PyAny>>,
-    replan_hz: Option<&Bound<'_, PyAny>>,
-) -> Result<Settings, Failure> {
-    let noise = match noise.filter(|v| !v.is_none()) {
-        None => None,
-        Some(v) => match numbers("noise", v)?[..] {
-            [angle, rate] => Some([angle, rate]),
-            ref other => {
-                return Err(Failure::at(
-                    "noise",
-                    format!(
-                        "expected (angle_deg, rate_deg_s), got {} values",
-                        other.len()
-                    ),
-                ));
-            }
-        },
+/// `friction`: True/False, or `"on"`/`"off"` as `--friction` takes it.
+fn friction_of(v: Option<&Bound<'_, PyAny>>) -> Result<Option<bool>, Failure> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
     };
-    let friction = match friction.filter(|v| !v.is_none()) {
-        None => None,
-        Some(v) => {
-            if let Ok(b) = v.cast::<PyBool>() {
-                Some(b.is_true())
-            } else {
-                match v.extract::<String>().ok().as_deref() {
-                    Some("on") => Some(true),
-                    Some("off") => Some(false),
-                    _ => {
-                        return Err(Failure::at(
-                            "friction",
-                            format!("expected True, False, \"on\" or \"off\", got {}", repr(v)),
-                        ));
-                    }
-                }
-            }
-        }
-    };
-    Ok(Settings {
-        trials: match trials.filter(|v| !v.is_none()) {
-            Some(v) => whole("trials", v)? as usize,
-            None => shapeplan_montecarlo::DEFAULT_TRIALS,
-        },
-        seed: match seed.filter(|v| !v.is_none()) {
-            Some(v) => whole("seed", v)?,
-            None => shapeplan_montecarlo::DEFAULT_SEED,
-        },
-        options: Options {
-            mismatch_percent: number("mismatch", mismatch)?,
-            push_max: number("push_max", push_max)?,
-            push_duration: number("push_duration", push_duration)?,
-            noise,
-            friction,
-            offset: number("offset", offset)?,
-            replan_hz: number("replan_hz", replan_hz)?,
-        },
-    })
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(Some(b.is_true()));
+    }
+    match v.extract::<String>().ok().as_deref() {
+        Some("on") => Ok(Some(true)),
+        Some("off") => Ok(Some(false)),
+        _ => Err(Failure::at(
+            "friction",
+            format!("expected True, False, \"on\" or \"off\", got {}", repr(v)),
+        )),
+    }
 }
 
 /// Runs a Monte Carlo robustness study (docs/montecarlo.md), as `shapeplan montecarlo` does,
@@ -472,20 +433,27 @@ pub fn montecarlo(
     // Every check before any trial runs or any file is written, in the CLI's order.
     let shard = shard_of(shard)?;
     let problem = problem_of(problem)?;
-    let s = settings(
-        trials,
-        seed,
-        mismatch,
-        push_max,
-        push_duration,
+    let noise = noise_of(noise)?;
+    let friction = friction_of(friction)?;
+    let trials = match trials.filter(|v| !v.is_none()) {
+        Some(v) => whole("trials", v)? as usize,
+        None => shapeplan_montecarlo::DEFAULT_TRIALS,
+    };
+    let seed = match seed.filter(|v| !v.is_none()) {
+        Some(v) => whole("seed", v)?,
+        None => shapeplan_montecarlo::DEFAULT_SEED,
+    };
+    let options = Options {
+        mismatch_percent: number("mismatch", mismatch)?,
+        push_max: number("push_max", push_max)?,
+        push_duration: number("push_duration", push_duration)?,
         noise,
         friction,
-        offset,
-        replan_hz,
-    )?;
-    let study: Study = s
-        .options
-        .study(problem, s.trials, s.seed, &str::to_string)
+        offset: number("offset", offset)?,
+        replan_hz: number("replan_hz", replan_hz)?,
+    };
+    let study: Study = options
+        .study(problem, trials, seed, &str::to_string)
         .map_err(study_failure)?;
     let result = off_gil(py, move |cancel| {
         let range = shard.range(study.trials);

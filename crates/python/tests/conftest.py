@@ -7,6 +7,8 @@ import math
 import os
 import pathlib
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -54,3 +56,25 @@ def assert_close(a, b, path="", tol=1e-12, skip=("wall_time_s",)):
         assert math.isclose(a, b, rel_tol=tol, abs_tol=tol), f"{path}: {a} != {b}"
     else:
         assert a == b, f"{path}: {a!r} != {b!r}"
+
+
+def assert_python_runs_during(work):
+    """Runs `work()` in a thread while this one keeps stamping the clock: with the GIL held
+    during the call the loop would stop for all of it; the OS may still pause it for a time
+    slice on a busy machine, far less than half the call."""
+    done, span = threading.Event(), []
+
+    def run():
+        t = time.perf_counter()
+        work()
+        span.append(time.perf_counter() - t)
+        done.set()
+
+    stamps = [time.perf_counter()]
+    th = threading.Thread(target=run)
+    th.start()
+    while not done.is_set():
+        stamps.append(time.perf_counter())
+    th.join()
+    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    assert len(stamps) > 100 and max(gaps) < span[0] / 2, (len(stamps), max(gaps), span)

@@ -10,6 +10,7 @@ import time
 import pytest
 
 import shapeplan
+from conftest import assert_python_runs_during
 
 # Long enough to time, short enough for CI, and below the planner's own parallel threshold
 # (planner::PARALLEL_MIN_WORK: 1001 samples of the ballbot stay on one core), so that two
@@ -34,25 +35,7 @@ def test_python_runs_while_a_solve_runs():
     # One long call (ten 50 ms plans; the planner may use both cores, that does not matter).
     long = shapeplan.Problem(system="ballbot-arms", trajectory=shapeplan.line([2.0], 8.0),
                              planner={"dt": 0.002})
-    done = threading.Event()
-    span = []
-
-    def work():
-        t = time.perf_counter()
-        shapeplan.plan_many([long] * 10)
-        span.append(time.perf_counter() - t)
-        done.set()
-
-    stamps = [time.perf_counter()]
-    th = threading.Thread(target=work)
-    th.start()
-    while not done.is_set():
-        stamps.append(time.perf_counter())
-    th.join()
-    # With the GIL held during the solve this loop would stop for the whole call; the OS may
-    # still pause it for a time slice on a busy machine, far less than half the call.
-    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
-    assert len(stamps) > 100 and max(gaps) < span[0] / 2, (len(stamps), max(gaps), span)
+    assert_python_runs_during(lambda: shapeplan.plan_many([long] * 10))
 
 
 def both_threads():

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import shapeplan
-from conftest import REPO, _cli, assert_close
+from conftest import REPO, _cli, assert_close, assert_python_runs_during
 
 # A short study (a 0.5 m line in 2 s on the cart-pole): 5 trials take a fraction of a second.
 SCENARIO = {"system": "cart-pole", "trajectory": {"kind": "line", "to": [0.5], "duration": 2.0}}
@@ -251,22 +251,7 @@ def test_python_values_of_the_wrong_kind_are_errors_naming_the_keyword(tmp_path)
 
 
 def test_python_runs_while_a_study_runs():
-    done, span = threading.Event(), []
-
-    def work():
-        t = time.perf_counter()
-        shapeplan.montecarlo(SCENARIO, trials=8)
-        span.append(time.perf_counter() - t)
-        done.set()
-
-    stamps = [time.perf_counter()]
-    th = threading.Thread(target=work)
-    th.start()
-    while not done.is_set():
-        stamps.append(time.perf_counter())
-    th.join()
-    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
-    assert len(stamps) > 100 and max(gaps) < span[0] / 2, (len(stamps), max(gaps), span)
+    assert_python_runs_during(lambda: shapeplan.montecarlo(SCENARIO, trials=8))
 
 
 def test_ctrl_c_stops_a_long_study():
