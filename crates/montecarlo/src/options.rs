@@ -1,8 +1,8 @@
 //! A study's settings as a front end takes them (the CLI's flags, the Python keywords): each
-//! optional, the [`Ranges`] default applying when it is absent, the mismatch in percent as
-//! people give it. One place turns them into a [`Study`], so the CLI and the Python package
-//! make the same study from the same settings, with the same checks and messages (only the
-//! names differ: `--push-max` there, `push_max` in Python).
+//! optional, the [`Ranges`](crate::Ranges) default applying when it is absent, the mismatch
+//! in percent as people give it. One place turns them into a [`Study`], so the CLI and the
+//! Python package make the same study from the same settings, with the same checks and
+//! messages (only the names differ: `--push-max` there, `push_max` in Python).
 
 use crate::error::StudyError;
 use crate::study::Study;
