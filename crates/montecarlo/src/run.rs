@@ -35,6 +35,20 @@ impl Study {
         range: Range<usize>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<Trials, StudyError> {
+        self.run_until(range, progress, &|| false)
+    }
+
+    /// [`Study::run`], stopped with [`StudyError::Stopped`] once `stop` returns true: it is
+    /// asked before each trial's run of each architecture (from any thread), so a stop takes
+    /// effect within one simulation. The Python package's Ctrl-C stops a study this way; the
+    /// CLI needs no such hook, a SIGINT ends the process and its outputs are written
+    /// atomically (docs/reliability.md).
+    pub fn run_until(
+        &self,
+        range: Range<usize>,
+        progress: &(dyn Fn() + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Trials, StudyError> {
         self.validate()?;
         if range.end > self.trials || range.start > range.end {
             return Err(StudyError::field(
@@ -85,6 +99,9 @@ impl Study {
                     .iter()
                     .zip(&settings)
                     .map(|(&architecture, s)| {
+                        if stop() {
+                            return Err(StudyError::Stopped);
+                        }
                         let run = prepared.simulate(&Setup {
                             mismatch: draw.mismatch,
                             plant,
