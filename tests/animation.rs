@@ -34,9 +34,9 @@ fn chromium() -> PathBuf {
     );
 }
 
-/// Runs Chromium headless on `page` at `#t=time` with `what` (`--dump-dom` or
+/// Runs Chromium headless on `page` at `#t=time` with `what` (`--dump-dom`, and or
 /// `--screenshot=FILE`), in a fresh profile, with the flags that keep it off the network.
-fn browse(page: &Path, time: f64, what: &str, scratch_dir: &Path) -> String {
+fn browse(page: &Path, time: f64, what: &[&str], scratch_dir: &Path) -> String {
     // A fresh profile per launch: the tests launch several browsers at once.
     static LAUNCHES: AtomicUsize = AtomicUsize::new(0);
     let profile = scratch_dir.join(format!(
@@ -60,22 +60,21 @@ fn browse(page: &Path, time: f64, what: &str, scratch_dir: &Path) -> String {
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--window-size={W},{H}"))
-        .arg(what)
+        .args(what)
         .arg(&url)
         .output()
         .expect("chromium runs");
     assert!(
         out.status.success(),
-        "chromium {what} {url}: {}",
+        "chromium {what:?} {url}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     let _ = std::fs::remove_dir_all(&profile);
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// The page's `<body>` attributes after load: its status and the side view's map. (A
-/// `--dump-dom` run's viewport is shorter than a screenshot's of the same window size; the
-/// side view's size follows the width alone unless the window is short, so both see one map.)
+/// The page's `<body>` attributes after load: its status and the side view's map (dumped by
+/// the launch that takes the screenshot, so both see one layout).
 struct Dom {
     status: String,
     /// Page pixels of world (x, z): px = ox + s·x, py = oy − s·z.
@@ -98,12 +97,11 @@ fn numbers(s: &str) -> Vec<f64> {
     s.split(',').map(|x| x.parse().unwrap()).collect()
 }
 
-fn dom(page: &Path, time: f64, dir: &Path) -> Dom {
-    let text = browse(page, time, "--dump-dom", dir);
-    let side = numbers(&attribute(&text, "data-side"));
-    let rect = numbers(&attribute(&text, "data-side-rect"));
+fn parse_dom(text: &str) -> Dom {
+    let side = numbers(&attribute(text, "data-side"));
+    let rect = numbers(&attribute(text, "data-side-rect"));
     Dom {
-        status: attribute(&text, "data-status"),
+        status: attribute(text, "data-status"),
         s: side[0],
         ox: side[1],
         rect: [rect[0], rect[1], rect[2], rect[3]],
@@ -111,10 +109,8 @@ fn dom(page: &Path, time: f64, dir: &Path) -> Dom {
 }
 
 /// The screenshot's RGB pixels.
-fn screenshot(page: &Path, time: f64, dir: &Path) -> (u32, u32, Vec<u8>) {
-    let file = dir.join(format!("shot-{time}.png"));
-    browse(page, time, &format!("--screenshot={}", file.display()), dir);
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&file).unwrap()));
+fn read_png(file: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(file).unwrap()));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
@@ -136,13 +132,12 @@ fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> 
     })
 }
 
-/// The page at `#t=time`: its DOM attributes and its screenshot (two browser launches, at once).
+/// The page at `#t=time`: its DOM attributes and its screenshot, from one browser launch.
 fn view(page: &Path, time: f64, dir: &Path) -> (Dom, (u32, u32, Vec<u8>)) {
-    std::thread::scope(|scope| {
-        let shot = scope.spawn(|| screenshot(page, time, dir));
-        let d = dom(page, time, dir);
-        (d, shot.join().unwrap())
-    })
+    let file = dir.join(format!("shot-{time}.png"));
+    let shot = format!("--screenshot={}", file.display());
+    let text = browse(page, time, &["--dump-dom", &shot], dir);
+    (parse_dom(&text), read_png(&file))
 }
 
 /// Mean column of the pixels of colour `rgb` (within 40 per channel) inside `rect`.
@@ -333,7 +328,7 @@ fn a_script_error_is_seen_by_the_test() {
     let broken = html.replacen("\"shapes\":[", "\"shapes\":[}", 1);
     assert_ne!(html, broken);
     std::fs::write(&page, broken).unwrap();
-    let text = browse(&page, 0.5, "--dump-dom", &dir);
+    let text = browse(&page, 0.5, &["--dump-dom"], &dir);
     assert_eq!(attribute(&text, "data-status"), "error", "{text:.500}");
     let _ = std::fs::remove_dir_all(&dir);
 }

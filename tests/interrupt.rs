@@ -190,9 +190,10 @@ fn sigint_and_sigkill_during_each_kind_of_write_leave_the_old_or_the_new_complet
     let root = std::env::temp_dir().join(format!("shapeplan-interrupt-{}", std::process::id()));
     let mut cases = Vec::new();
     for kind in KINDS {
-        // Experiments take seconds to compute: one signal per phase there, both elsewhere.
+        // Experiments take seconds of CPU to compute: there only the case the others do not
+        // cover (a kill during the installation of files in subfolders), all four elsewhere.
         let signals: &[(i32, &str)] = if kind.name == "experiments" {
-            &[(libc::SIGINT, STAGING), (libc::SIGKILL, COMMIT)]
+            &[(libc::SIGKILL, COMMIT)]
         } else {
             &[
                 (libc::SIGINT, STAGING),

@@ -167,3 +167,29 @@ fn copy_dir(from: &Path, to: &Path) {
         std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
     }
 }
+
+/// The study's trials run through `Problem::prepare` and `Prepared::simulate`: simulating a
+/// prepared problem is simulating the problem, the same run bit for bit. (Here, not in the
+/// problem crate's unit tests: those would compile the simulator for every system once more.)
+#[test]
+fn a_prepared_problem_simulates_as_the_problem_does() {
+    use shapeplan_problem::{Problem, TrajectorySpec};
+    let mut problem = Problem {
+        trajectory: TrajectorySpec::Line {
+            from: None,
+            to: vec![0.5, 0.0],
+            duration: 2.0,
+            offset: None,
+        },
+        ..Problem::default()
+    };
+    problem.simulation.settings.tail = 0.5;
+    problem.simulation.plant.initial_offset = [0.02, -0.01];
+    let direct = problem.simulate().unwrap();
+    let prepared = problem.prepare().unwrap();
+    let again = prepared.simulate(&problem.simulation).unwrap();
+    assert_eq!(again.signals.world, direct.signals.world);
+    assert_eq!(again.signals.tau, direct.signals.tau);
+    assert_eq!(again.metrics, direct.metrics);
+    assert_eq!(prepared.plan().rmse_world, direct.plan.rmse);
+}

@@ -121,31 +121,3 @@ impl SystemVisitor for SimulateOn<'_> {
         )
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Simulating a prepared problem is simulating the problem: the same run, bit for bit.
-    #[test]
-    fn prepared_then_simulated_is_the_problem_simulated() {
-        let mut problem = Problem {
-            trajectory: crate::TrajectorySpec::Line {
-                from: None,
-                to: vec![0.5, 0.0],
-                duration: 2.0,
-                offset: None,
-            },
-            ..Problem::default()
-        };
-        problem.simulation.settings.tail = 0.5;
-        problem.simulation.plant.initial_offset = [0.02, -0.01];
-        let direct = problem.simulate().unwrap();
-        let prepared = problem.prepare().unwrap();
-        let twice = prepared.simulate(&problem.simulation).unwrap();
-        assert_eq!(twice.signals.world, direct.signals.world);
-        assert_eq!(twice.signals.tau, direct.signals.tau);
-        assert_eq!(twice.metrics, direct.metrics);
-        assert_eq!(prepared.plan().rmse_world, direct.plan.rmse);
-    }
-}
