@@ -55,7 +55,15 @@ const KINDS: &[Kind] = &[
     },
     Kind {
         name: "table2",
-        args: &["table2", "--runs", "1", "--out", "{OUT}/table2.md"],
+        args: &[
+            "table2",
+            "--runs",
+            "1",
+            "--points",
+            "21",
+            "--out",
+            "{OUT}/table2.md",
+        ],
         files: &["table2.md"],
     },
     Kind {

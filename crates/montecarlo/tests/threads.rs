@@ -3,8 +3,11 @@
 use shapeplan_montecarlo::{Shard, Study};
 use shapeplan_problem::Problem;
 
+/// Six trials of a 0.5 m line in 2 s on the planar ballbot (a fifth of the ballbot's cost;
+/// which system does not matter to the order of the trials).
 fn study() -> Study {
     let mut problem = Problem {
+        system: shapeplan_problem::SystemChoice::new(shapeplan_problem::registry::PLANAR_BALLBOT),
         trajectory: shapeplan_problem::TrajectorySpec::Line {
             from: None,
             to: vec![0.5, 0.0],

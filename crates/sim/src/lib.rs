@@ -18,19 +18,19 @@
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
 //!   plant options and settings ([`Setup`]).
 //!
-//! ## Example: the ballbot follows a planned 0.5 m line, closed loop
+//! ## Example: the planar ballbot follows a planned 0.5 m line, closed loop
 //!
 //! ```
 //! use nalgebra::Vector2;
-//! use shapeplan_ballbot::Ballbot;
+//! use shapeplan_planar_ballbot::PlanarBallbot;
 //! use shapeplan_planner::{plan, Request};
 //! use shapeplan_sim::{simulate, PlanReference, PlantOptions, Settings};
 //! use shapeplan_trajectory::Trajectory;
 //!
-//! let sys = Ballbot::default();
+//! let sys = PlanarBallbot::default();
 //! let line = Trajectory::line(Vector2::zeros(), Vector2::new(0.5, 0.0), 2.5).unwrap();
 //! let p = plan(&sys, &line, &Request::default()).unwrap();
-//! let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
+//! let reference = PlanReference::<1, 1, 2>::from_plan(&p).unwrap();
 //! // Start 3 cm behind the plan: the outer loop pulls the robot back onto it.
 //! let plant = PlantOptions { initial_offset: [-0.03, 0.0], ..Default::default() };
 //! // 1 s of standing still after the plan ends (the default is 2 s).
