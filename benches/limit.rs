@@ -92,7 +92,10 @@ where
         black_box(plan(sys, black_box(&line), &req).unwrap());
     });
     let t_value = timed(&mut g, "gamma-value", || {
-        black_box(sys.gamma(black_box(&x[0]), &x[1], &x[2]).unwrap());
+        black_box(
+            sys.gamma(black_box(&x[0]), black_box(&x[1]), black_box(&x[2]))
+                .unwrap(),
+        );
     });
     let t_jacobian = timed(&mut g, "gamma-jacobian", || {
         black_box(gamma_jacobian::<Sys, NX, NS, N, D>(sys, black_box(&x)));
