@@ -9,7 +9,7 @@
 use crate::choice::{SystemChoice, SystemInfo};
 use crate::error::ProblemError;
 use crate::problem::Problem;
-use crate::run::{feasible, plan_checked, prepare, simulate_reference};
+use crate::run::{feasible, simulate_reference};
 use crate::simulation::{PlanSummary, Simulated};
 use crate::visitor::SystemVisitor;
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -32,11 +32,14 @@ impl Problem {
     /// checked) for [`Prepared::simulate`]; a plan that is not executable is an error, as for
     /// [`Problem::simulate`].
     pub fn prepare(&self) -> Result<Prepared, ProblemError> {
-        let desired = self.desired()?;
-        self.system.visit(PrepareOn {
-            problem: self,
-            desired,
-        })?
+        let planned = self.plan()?;
+        Ok(Prepared {
+            choice: self.system.clone(),
+            system: planned.system,
+            desired: planned.desired,
+            request: planned.request,
+            plan: feasible(planned.plan)?,
+        })
     }
 }
 
@@ -70,29 +73,6 @@ impl Prepared {
             prepared: self,
             setup,
         })?
-    }
-}
-
-struct PrepareOn<'a> {
-    problem: &'a Problem,
-    desired: Trajectory,
-}
-
-impl SystemVisitor for PrepareOn<'_> {
-    type Output = Result<Prepared, ProblemError>;
-    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
-    where
-        S: ShapeAcceleratedSystem<NX, NS, N>,
-    {
-        let (system, request) = prepare(self.problem, sys, &self.desired)?;
-        let plan = feasible(plan_checked(sys, &self.desired, &request)?)?;
-        Ok(Prepared {
-            choice: self.problem.system.clone(),
-            system,
-            desired: self.desired,
-            request,
-            plan,
-        })
     }
 }
 

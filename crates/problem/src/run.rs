@@ -74,7 +74,7 @@ impl Problem {
 }
 
 /// The system's info and the problem's request for it.
-pub(crate) fn prepare<S, const NX: usize, const NS: usize, const N: usize>(
+fn prepare<S, const NX: usize, const NS: usize, const N: usize>(
     problem: &Problem,
     sys: &S,
     desired: &Trajectory,
@@ -89,7 +89,7 @@ where
 
 /// [`shapeplan_planner::plan`] after the sample cap and memory estimate ([`limits`]): every
 /// plan a problem makes goes through here, so no request allocates beyond the caps.
-pub(crate) fn plan_checked<S, const NX: usize, const NS: usize, const N: usize>(
+fn plan_checked<S, const NX: usize, const NS: usize, const N: usize>(
     sys: &S,
     desired: &Trajectory,
     request: &Request,
