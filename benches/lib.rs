@@ -3,9 +3,46 @@
 //! library holds what two of them share. Run them from the workspace root:
 //! `cargo bench --bench planner`.
 
-use nalgebra::{Const, SVector};
+use nalgebra::{Const, SVector, Vector2};
 use num_dual::DualVec;
 use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::{Request, Start, plan};
+use shapeplan_trajectory::Trajectory;
+
+/// Table II's problem: a 2 m straight line along x in 5 s.
+pub fn table2() -> Trajectory {
+    Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap()
+}
+
+/// One replan as the closed loop makes it (docs/replanning.md): Table II's line, from the
+/// rest-to-rest plan's own state 1 s in, perturbed (2 cm behind, 0.05 m/s slow, shapes 0.5°
+/// and 2°/s off), over a 2 s horizon.
+pub fn replan_problem<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> (Trajectory, Request)
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let line = table2();
+    let base = plan(sys, &line, &Request::default()).unwrap();
+    let (i, dt) = (100, base.t[1]);
+    let r_w = sys.world_position(&SVector::from_element(1.0), &SVector::zeros())[0];
+    let mut q = vec![0.0; N];
+    let mut qd = vec![0.0; N];
+    for c in 0..NX {
+        let v: f64 = (1..=i)
+            .map(|k| 0.5 * dt * (base.qx_ddot[(k - 1, c)] + base.qx_ddot[(k, c)]))
+            .sum();
+        q[c] = base.qx[(i, c)] - 0.02 / r_w;
+        qd[c] = v - 0.05 / r_w;
+    }
+    for s in 0..NS {
+        q[NX + s] = base.qs[0][(i, s)] + 0.5f64.to_radians();
+        qd[NX + s] = base.qs[1][(i, s)] + 2f64.to_radians();
+    }
+    let start = Start::new(1.0, 2.0, q, qd).unwrap();
+    (line, Request::default().with_start(Some(start)))
+}
 
 /// A representative state near the origin: small leans, rates and accelerations.
 pub fn state<const NS: usize>() -> [SVector<f64, NS>; 3] {

@@ -4,14 +4,13 @@
 //! Run: `cargo bench --bench planner`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Vector2;
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_benches::table2;
 use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
-use shapeplan_trajectory::Trajectory;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -19,7 +18,7 @@ fn bench_one<Sys, const NX: usize, const NS: usize, const N: usize>(c: &mut Crit
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap();
+    let line = table2();
     let req = Request::default();
     let mut g = c.benchmark_group("planner");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
