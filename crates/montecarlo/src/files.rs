@@ -3,7 +3,7 @@
 //! shards merged), the summary JSON and Markdown and the figures.
 
 use crate::error::StudyError;
-use crate::outcome::{HEADER, Row, Timing};
+use crate::outcome::{Row, Timing, header};
 use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::{Architecture, Study};
@@ -124,7 +124,7 @@ impl Manifest {
 /// `trials.csv`.
 pub fn trials_csv(rows: &[Row]) -> String {
     let mut s = String::with_capacity(200 * (rows.len() + 1));
-    s.push_str(HEADER);
+    s.push_str(&header());
     s.push('\n');
     for r in rows {
         s.push_str(&r.csv());

@@ -12,8 +12,9 @@
 //! - [`Draw`]: a trial's disturbances, from `(seed, trial index)` only ([`trial_seed`]), so
 //!   results are identical whatever the thread count or sharding;
 //! - [`Options`]: the settings as the CLI and the Python package take them, into a [`Study`];
-//! - [`Study::run`]: trials in parallel (rayon) through the problem's system visitor
-//!   ([`Study::run_until`]: the same, stoppable between trials);
+//! - [`Study::run`]: trials in parallel (rayon), each a simulation of the problem's plan on
+//!   the trial's plant ([`shapeplan_problem::Prepared`]; [`Study::run_until`]: the same,
+//!   stoppable between trials);
 //! - [`Outcome`], [`Row`]: per-trial metrics; [`Summary`]: per architecture;
 //! - [`Shard`], [`files`](files::files), [`merge`](merge::merge): shards and their merge into
 //!   a summary byte-identical to a single run's.

@@ -4,7 +4,7 @@
 
 use crate::error::StudyError;
 use crate::files::Manifest;
-use crate::outcome::{HEADER, Row, Timing};
+use crate::outcome::{Row, Timing, header};
 use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::Architecture;
@@ -40,7 +40,7 @@ fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
     let csv_at = dir.join("trials.csv").display().to_string();
     let text = read(dir, "trials.csv")?;
     let mut lines = text.lines();
-    if lines.next() != Some(HEADER) {
+    if lines.next() != Some(header().as_str()) {
         return Err(StudyError::field(
             &csv_at,
             "not a trials table (header differs)",

@@ -100,45 +100,71 @@ pub struct Row {
     pub outcome: Outcome,
 }
 
-/// The columns of `trials.csv`.
-pub const HEADER: &str = "trial,architecture,mass,com_height,inertia,push_n,push_dir_deg,push_start_s,offset_x_m,offset_y_m,noise_seed,status,rmse_desired_m,rmse_plan_m,final_error_m,max_deviation_m,peak_lean_deg,peak_torque_nm,saturated,replans,replan_failures";
+/// How a column of `trials.csv` reads its value from a [`Row`].
+#[derive(Clone, Copy, Debug)]
+pub enum Column {
+    /// A count or an index.
+    Whole(fn(&Row) -> u64),
+    /// A number (metres, degrees, newtons, relative errors, shares).
+    Number(fn(&Row) -> f64),
+    /// A name (architecture, status).
+    Text(fn(&Row) -> &'static str),
+}
+
+/// The columns of `trials.csv`, in order: the one list the CSV writer, its header and the
+/// Python package's per-column arrays are made from.
+pub const COLUMNS: [(&str, Column); 21] = [
+    ("trial", Column::Whole(|r| r.draw.trial as u64)),
+    ("architecture", Column::Text(|r| r.architecture.as_str())),
+    ("mass", Column::Number(|r| r.draw.mismatch.mass)),
+    ("com_height", Column::Number(|r| r.draw.mismatch.com_height)),
+    ("inertia", Column::Number(|r| r.draw.mismatch.inertia)),
+    ("push_n", Column::Number(|r| r.draw.push_n)),
+    ("push_dir_deg", Column::Number(|r| r.draw.push_dir_deg)),
+    ("push_start_s", Column::Number(|r| r.draw.push_start)),
+    ("offset_x_m", Column::Number(|r| r.draw.offset[0])),
+    ("offset_y_m", Column::Number(|r| r.draw.offset[1])),
+    ("noise_seed", Column::Whole(|r| r.draw.noise_seed)),
+    ("status", Column::Text(|r| r.outcome.status)),
+    ("rmse_desired_m", Column::Number(|r| r.outcome.rmse_desired)),
+    ("rmse_plan_m", Column::Number(|r| r.outcome.rmse_plan)),
+    ("final_error_m", Column::Number(|r| r.outcome.final_error)),
+    (
+        "max_deviation_m",
+        Column::Number(|r| r.outcome.max_deviation),
+    ),
+    ("peak_lean_deg", Column::Number(|r| r.outcome.peak_lean_deg)),
+    ("peak_torque_nm", Column::Number(|r| r.outcome.peak_torque)),
+    ("saturated", Column::Number(|r| r.outcome.saturated)),
+    ("replans", Column::Whole(|r| r.outcome.replans as u64)),
+    (
+        "replan_failures",
+        Column::Whole(|r| r.outcome.replan_failures as u64),
+    ),
+];
+
+/// The header line of `trials.csv` (no newline).
+pub fn header() -> String {
+    COLUMNS.map(|(name, _)| name).join(",")
+}
 
 impl Row {
     /// The row as CSV (no newline). Numbers in Rust's shortest round-trip form, so a row read
     /// back ([`Row::parse`]) is the same row, bit for bit.
     pub fn csv(&self) -> String {
-        let d = &self.draw;
-        let o = &self.outcome;
-        format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            d.trial,
-            self.architecture.as_str(),
-            d.mismatch.mass,
-            d.mismatch.com_height,
-            d.mismatch.inertia,
-            d.push_n,
-            d.push_dir_deg,
-            d.push_start,
-            d.offset[0],
-            d.offset[1],
-            d.noise_seed,
-            o.status,
-            o.rmse_desired,
-            o.rmse_plan,
-            o.final_error,
-            o.max_deviation,
-            o.peak_lean_deg,
-            o.peak_torque,
-            o.saturated,
-            o.replans,
-            o.replan_failures
-        )
+        COLUMNS
+            .map(|(_, column)| match column {
+                Column::Whole(f) => f(self).to_string(),
+                Column::Number(f) => f(self).to_string(),
+                Column::Text(f) => f(self).to_string(),
+            })
+            .join(",")
     }
 
     /// A row written by [`Row::csv`]; `at` names it in errors (`file:line`).
     pub fn parse(line: &str, at: &str) -> Result<Self, StudyError> {
         let f: Vec<&str> = line.split(',').collect();
-        let columns = HEADER.split(',').count();
+        let columns = COLUMNS.len();
         if f.len() != columns {
             return Err(StudyError::field(
                 at,
@@ -151,7 +177,7 @@ impl Row {
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
                     StudyError::field(
-                        format!("{at}: {}", HEADER.split(',').nth(i).unwrap_or("?")),
+                        format!("{at}: {}", COLUMNS.get(i).map_or("?", |c| c.0)),
                         format!("expected a finite number, got `{}`", f[i]),
                     )
                 })
@@ -159,7 +185,7 @@ impl Row {
         let whole = |i: usize| -> Result<u64, StudyError> {
             f[i].parse::<u64>().map_err(|_| {
                 StudyError::field(
-                    format!("{at}: {}", HEADER.split(',').nth(i).unwrap_or("?")),
+                    format!("{at}: {}", COLUMNS.get(i).map_or("?", |c| c.0)),
                     format!("expected a whole number, got `{}`", f[i]),
                 )
             })

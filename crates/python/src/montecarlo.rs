@@ -14,6 +14,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyInt, PyString, PyTuple};
 use shapeplan_montecarlo::files::summary_json;
+use shapeplan_montecarlo::outcome::{COLUMNS, Column};
 use shapeplan_montecarlo::{
     Architecture, Manifest, Options, Row, Shard, Study, StudyError, Summary, Trials, files,
 };
@@ -47,45 +48,6 @@ pub struct PyMonteCarlo {
     manifest: Manifest,
     trials: Trials,
 }
-
-/// A column of `trials.csv` from a row.
-enum Column {
-    Whole(fn(&Row) -> u64),
-    Number(fn(&Row) -> f64),
-    Text(fn(&Row) -> &'static str),
-}
-
-/// The columns of `trials.csv`, in its order ([`HEADER`]; the pytest suite checks the names
-/// and the values against the file).
-const COLUMNS: [(&str, Column); 21] = [
-    ("trial", Column::Whole(|r| r.draw.trial as u64)),
-    ("architecture", Column::Text(|r| r.architecture.as_str())),
-    ("mass", Column::Number(|r| r.draw.mismatch.mass)),
-    ("com_height", Column::Number(|r| r.draw.mismatch.com_height)),
-    ("inertia", Column::Number(|r| r.draw.mismatch.inertia)),
-    ("push_n", Column::Number(|r| r.draw.push_n)),
-    ("push_dir_deg", Column::Number(|r| r.draw.push_dir_deg)),
-    ("push_start_s", Column::Number(|r| r.draw.push_start)),
-    ("offset_x_m", Column::Number(|r| r.draw.offset[0])),
-    ("offset_y_m", Column::Number(|r| r.draw.offset[1])),
-    ("noise_seed", Column::Whole(|r| r.draw.noise_seed)),
-    ("status", Column::Text(|r| r.outcome.status)),
-    ("rmse_desired_m", Column::Number(|r| r.outcome.rmse_desired)),
-    ("rmse_plan_m", Column::Number(|r| r.outcome.rmse_plan)),
-    ("final_error_m", Column::Number(|r| r.outcome.final_error)),
-    (
-        "max_deviation_m",
-        Column::Number(|r| r.outcome.max_deviation),
-    ),
-    ("peak_lean_deg", Column::Number(|r| r.outcome.peak_lean_deg)),
-    ("peak_torque_nm", Column::Number(|r| r.outcome.peak_torque)),
-    ("saturated", Column::Number(|r| r.outcome.saturated)),
-    ("replans", Column::Whole(|r| r.outcome.replans as u64)),
-    (
-        "replan_failures",
-        Column::Whole(|r| r.outcome.replan_failures as u64),
-    ),
-];
 
 impl PyMonteCarlo {
     /// The indices of the rows of `architecture` (every row for None), checked.
