@@ -43,9 +43,16 @@ pub struct SimulateArgs {
     /// Replanning window, s (with `--replan`). Default: to the end of the reference.
     #[arg(long, allow_hyphen_values = true)]
     replan_horizon: Option<f64>,
-    /// Blend time from the measured state into each new plan, s (with `--replan`). Default 1.
+    /// Blend time from the measured state into each new plan, s (with `--replan`). Default 2.
     #[arg(long, allow_hyphen_values = true)]
     replan_blend: Option<f64>,
+    /// How each new plan blends from the measured state (with `--replan`): `responsive`
+    /// (default; feedback from the errors) or `smooth` (flat start, no feedback).
+    #[arg(long, value_enum)]
+    replan_kind: Option<ReplanKindArg>,
+    /// Shape blend time of the responsive blend, s (with `--replan`). Default 0.5.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_shape_blend: Option<f64>,
     /// Control rate, Hz. Default 500.
     #[arg(long)]
     control_hz: Option<f64>,
@@ -183,8 +190,35 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
             None => bail!("--replan-blend: give --replan HZ too"),
         }
     }
+    if a.replan_kind.is_some() || a.replan_shape_blend.is_some() {
+        let Some(r) = o.settings.replan.as_mut() else {
+            bail!("--replan-kind/--replan-shape-blend: give --replan HZ too");
+        };
+        let current = match r.kind {
+            shapeplan_sim::BlendKind::Responsive { shape_blend } => Some(shape_blend),
+            shapeplan_sim::BlendKind::Smooth => None,
+        };
+        r.kind = match (a.replan_kind, a.replan_shape_blend) {
+            (Some(ReplanKindArg::Smooth), Some(_)) => {
+                bail!("--replan-shape-blend: applies to --replan-kind responsive only")
+            }
+            (Some(ReplanKindArg::Smooth), None) => shapeplan_sim::BlendKind::Smooth,
+            (_, ts) => shapeplan_sim::BlendKind::Responsive {
+                shape_blend: ts.or(current).unwrap_or(shapeplan_sim::SHAPE_BLEND),
+            },
+        };
+    }
     o.validate()?;
     Ok(o)
+}
+
+/// `--replan-kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ReplanKindArg {
+    /// The responsive blend.
+    Responsive,
+    /// The smooth (flat-start) blend.
+    Smooth,
 }
 
 fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {

@@ -28,6 +28,66 @@ fn simulate_replans_from_the_flag_and_from_the_file() {
     let b = json(&["simulate", "--scenario", file, "--json"]);
     assert_eq!(a["final_error_m"], b["final_error_m"]);
     assert_eq!(a["rmse_world_m"], b["rmse_world_m"]);
+    // The blend's kind and shape time, from the flags and from the file, reach the planner.
+    let with = |extra: &[&str]| {
+        let mut all = vec!["simulate", "--scenario", file, "--json"];
+        all.extend(extra);
+        json(&all)["rmse_world_m"].as_f64().unwrap()
+    };
+    let responsive = with(&["--replan-shape-blend", "0.5", "--replan-blend", "2"]);
+    assert_eq!(
+        responsive,
+        a["rmse_world_m"].as_f64().unwrap(),
+        "the defaults"
+    );
+    assert_ne!(with(&["--replan-shape-blend", "0.3"]), responsive);
+    assert_ne!(with(&["--replan-kind", "smooth"]), responsive);
+}
+
+#[test]
+fn the_scenario_file_sets_the_blend_kind() {
+    let dir = std::env::temp_dir().join(format!("shapeplan-replan-kind-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string("examples/scenarios/body-line-replanned.toml").unwrap();
+    let write = |name: &str, table: &str| {
+        let path = dir.join(name);
+        let text = base.replace(
+            r#"replan = { hz = 2.0, timing = "budget" }"#,
+            &format!(r#"replan = {{ hz = 2.0, timing = "budget", {table} }}"#),
+        );
+        assert_ne!(text, base);
+        std::fs::write(&path, text).unwrap();
+        path.to_string_lossy().into_owned()
+    };
+    let rmse =
+        |path: &str| json(&["simulate", "--scenario", path, "--json"])["rmse_world_m"].clone();
+    let smooth = write("smooth.toml", r#"kind = "smooth""#);
+    let flag = json(&[
+        "simulate",
+        "--scenario",
+        "examples/scenarios/body-line-replanned.toml",
+        "--replan-kind",
+        "smooth",
+        "--json",
+    ]);
+    assert_eq!(rmse(&smooth), flag["rmse_world_m"]);
+    let short = write("short.toml", "shape_blend = 0.3");
+    let flag = json(&[
+        "simulate",
+        "--scenario",
+        "examples/scenarios/body-line-replanned.toml",
+        "--replan-shape-blend",
+        "0.3",
+        "--json",
+    ]);
+    assert_eq!(rmse(&short), flag["rmse_world_m"]);
+    // A shape blend on the smooth kind is a one-line error naming the key.
+    let bad = write("bad.toml", r#"kind = "smooth", shape_blend = 0.3"#);
+    let out = run(&["simulate", "--scenario", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("simulation.replan.shape_blend"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -40,6 +100,26 @@ fn bad_replan_input_is_a_one_line_error() {
             vec!["--replan", "50", "--replan-blend", "nan"],
             "replan.blend",
         ),
+        (
+            vec!["--replan", "50", "--replan-shape-blend", "0"],
+            "replan.shape_blend",
+        ),
+        (
+            vec!["--replan", "50", "--replan-shape-blend", "inf"],
+            "replan.shape_blend",
+        ),
+        (
+            vec![
+                "--replan",
+                "50",
+                "--replan-kind",
+                "smooth",
+                "--replan-shape-blend",
+                "0.3",
+            ],
+            "--replan-shape-blend",
+        ),
+        (vec!["--replan-kind", "smooth"], "--replan-kind"),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
         all.extend(args.iter().copied());

@@ -49,7 +49,7 @@ pub use problem::{Bound, Objective, PlanProblem, Prepared, cost_and_gradient, in
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Evaluations, Plan, Status};
 pub use solve::plan;
-pub use start::Start;
+pub use start::{BlendKind, Start};
 
 #[cfg(all(test, feature = "serde"))]
 mod serde_names {

@@ -3,8 +3,8 @@
 //! initial gain `K⁰_qx` (Eqs. 19/24), refusing an initial plan outside the linear region.
 
 use crate::limits::excursions;
-use crate::start::{blend_weight, rate_weight};
-use crate::{NetSign, PlanError, Prepared, Request, Start};
+use crate::start::{blend_weight, rate_weight, responsive_weights};
+use crate::{BlendKind, NetSign, PlanError, Prepared, Request, Start};
 use nalgebra::{DVector, SMatrix, SVector, Vector2};
 use num_dual::{Dual2, Dual64};
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -122,6 +122,7 @@ where
     // Moving start: the desired motion's position and velocity errors at the start, blended
     // out (docs/replanning.md).
     let tb = req.start().map_or(1.0, |s| s.blend().min(s.horizon()));
+    let kind = req.start().map_or(BlendKind::Smooth, Start::kind);
     let errors = req.start().map(|s| {
         let (d0, d1) = (to_qx(&samples.jets[0].d[0]), to_qx(&samples.jets[0].d[1]));
         let e0 = SVector::<f64, NX>::from_fn(|i, _| s.q()[i] - d0[i]);
@@ -131,14 +132,24 @@ where
     for (i, &t) in samples.t.iter().enumerate() {
         let jet = &samples.jets[i];
         let mut d: [SVector<f64, NX>; 5] = std::array::from_fn(|k| to_qx(&jet.d[k]));
-        if let Some((e0, e1)) = &errors {
-            // (e₀ + e₁ t) w(t) and its derivatives (Leibniz: f'' = 0).
-            let w = blend_weight(t, tb);
-            let f = e0 + e1 * t;
-            d[0] += f * w[0];
-            for k in 1..5 {
-                d[k] += f * w[k] + e1 * (k as f64 * w[k - 1]);
+        match (&errors, kind) {
+            (Some((e0, e1)), BlendKind::Smooth) => {
+                // (e₀ + e₁ t) w(t) and its derivatives (Leibniz: f'' = 0).
+                let w = blend_weight(t, tb);
+                let f = e0 + e1 * t;
+                d[0] += f * w[0];
+                for k in 1..5 {
+                    d[k] += f * w[k] + e1 * (k as f64 * w[k - 1]);
+                }
             }
+            (Some((e0, e1)), BlendKind::Responsive { .. }) => {
+                // e₀ a(t) + e₁ b(t): curves back towards the desired motion from t = 0 on.
+                let (a, b) = responsive_weights(t, tb);
+                for k in 0..5 {
+                    d[k] += e0 * a[k] + e1 * b[k];
+                }
+            }
+            (None, _) => {}
         }
         // Constrained shapes and q̈_ac = Γ(q_ac, q̇_ac, q̈_ac) (Eq. 34) with its first two time
         // derivatives, by a second-order jet in time through Γ.
@@ -229,6 +240,11 @@ fn moving_samples(desired: &Trajectory, dt: f64, start: &Start) -> Result<Sample
 /// `C` the linearisation `Γ ≈ A q_s + C q̈_s` at rest, the gain multiplies
 /// `n = g − w g(0) − v ġ(0) + u₁ γ₁ + u₂ γ₂`, `g = q̈_net − A Δ − C Δ̈`, with `γ` chosen so the
 /// leftover `−w g(0) − v ġ(0) + u₁ γ₁ + u₂ γ₂` changes neither velocity nor position.
+///
+/// [`BlendKind::Responsive`]: `w`, `v` are the responsive pair over `T_s`, `g = q̈_net − A Δ`
+/// (inverting `C Δ̈`, the non-minimum-phase coupling, over a short `T_s` asks for more lean
+/// than the linear region allows), and the bumps (from the smooth blend over `T_b`) also
+/// cancel the velocity and position change of the `C Δ̈` left in.
 fn blend_shapes<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     prep: &mut Prepared<NX, NS>,
@@ -242,22 +258,39 @@ where
     let d0 = SVector::<f64, NS>::from_fn(|r, _| start.q()[NX + r] - c0[r]);
     let d1 = SVector::<f64, NS>::from_fn(|r, _| start.qd()[NX + r] - c1[r]);
     let (a, c) = linearisation::<Sys, NX, NS, N>(sys)?;
+    let (ts, responsive) = match start.kind() {
+        BlendKind::Smooth => (tb, false),
+        BlendKind::Responsive { shape_blend } => (shape_blend.min(tb), true),
+    };
+    // Responsive: `C Δ̈` is left in the motion (`c_left`) and only its velocity and position
+    // change are cancelled, by the bumps; smooth: it is inverted in `g` (`c_in_g`).
+    let (c_in_g, c_left) = if responsive {
+        (SMatrix::zeros(), c)
+    } else {
+        (c, SMatrix::zeros())
+    };
     let m = prep.net.len();
-    // g = q̈_net − A Δ − C Δ̈ and its first two derivatives, per sample.
+    // g = q̈_net − A Δ − C Δ̈ and its first two derivatives, per sample; the weights of the
+    // shape offsets (w, v), of the bumps (the smooth blend over T_b) and the coupling left in.
     let mut weights = Vec::with_capacity(m);
     for i in 0..m {
         let t = i as f64 * prep.dt;
-        let w = blend_weight(t, tb);
-        let v = rate_weight(t, &w);
+        let smooth = blend_weight(t, tb);
+        let (w, v) = if responsive {
+            responsive_weights(t, ts)
+        } else {
+            (smooth, rate_weight(t, &smooth))
+        };
         let delta: [SVector<f64, NS>; 5] = std::array::from_fn(|k| d0 * w[k] + d1 * v[k]);
         for o in 0..3 {
-            prep.net[i][o] -= a * delta[o] + c * delta[o + 2];
+            prep.net[i][o] -= a * delta[o] + c_in_g * delta[o + 2];
             prep.constrained[i][o] += delta[o];
         }
-        weights.push((t, w, v));
+        weights.push((t, w, v, smooth, c_left * delta[2]));
     }
     let (g0, g1) = (prep.net[0][0], prep.net[0][1]);
-    // The leftover's bumps u₁ = w(1 − w), u₂ = t u₁ (zero value and rate at t = 0).
+    // The leftover's bumps u₁ = w(1 − w), u₂ = t u₁ (zero value and rate at t = 0), from the
+    // smooth blend.
     let bumps = |t: f64, w: &[f64; 5]| {
         let u = [
             w[0] * (1.0 - w[0]),
@@ -270,27 +303,31 @@ where
     // ∫ and ∫ t · of the leftover's parts (trapezoid on the samples): the velocity and the
     // position change they cause after the blend.
     let mut ints = [[0.0_f64; 2]; 4]; // rows: w, v, u₁, u₂; columns: ∫·, ∫t·
-    for (i, (t, w, v)) in weights.iter().enumerate() {
+    let mut left = [SVector::<f64, NX>::zeros(); 2]; // ∫ and ∫ t · of the coupling left in
+    for (i, (t, w, v, smooth, coupling)) in weights.iter().enumerate() {
         let h = if i == 0 || i == m - 1 { 0.5 } else { 1.0 } * prep.dt;
-        let (u, tu) = bumps(*t, w);
+        let (u, tu) = bumps(*t, smooth);
         for (row, f) in [w[0], v[0], u[0], tu[0]].into_iter().enumerate() {
             ints[row][0] += h * f;
             ints[row][1] += h * t * f;
         }
+        left[0] += coupling * h;
+        left[1] += coupling * (h * t);
     }
     let det = ints[2][0] * ints[3][1] - ints[3][0] * ints[2][1];
     let (gam1, gam2) = if det.is_finite() && det.abs() > 1e-300 {
-        // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1; ∫t w g0 + ∫t v g1].
-        let rhs0 = g0 * ints[0][0] + g1 * ints[1][0];
-        let rhs1 = g0 * ints[0][1] + g1 * ints[1][1];
+        // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1 − ∫L; ∫t w g0 + ∫t v g1 − ∫t L],
+        // L the coupling left in (zero on the smooth blend).
+        let rhs0 = g0 * ints[0][0] + g1 * ints[1][0] - left[0];
+        let rhs1 = g0 * ints[0][1] + g1 * ints[1][1] - left[1];
         let gam1 = (rhs0 * ints[3][1] - rhs1 * ints[3][0]) / det;
         let gam2 = (rhs1 * ints[2][0] - rhs0 * ints[2][1]) / det;
         (gam1, gam2)
     } else {
         (SVector::zeros(), SVector::zeros())
     };
-    for (i, (t, w, v)) in weights.iter().enumerate() {
-        let (u, tu) = bumps(*t, w);
+    for (i, (t, w, v, smooth, _)) in weights.iter().enumerate() {
+        let (u, tu) = bumps(*t, smooth);
         for o in 0..3 {
             prep.net[i][o] += gam1 * u[o] + gam2 * tu[o] - (g0 * w[o] + g1 * v[o]);
         }

@@ -12,20 +12,32 @@
 //!   v (q̇_s⁰ − ċ(0))`, `a = q̈_x^net`, `c` the constrained shapes: at `t = 0`, `q_s = q_s⁰` and
 //!   `q̇_s = q̇_s⁰` for *every* `K`, and the plan is still linear in `K`, so the optimiser and its
 //!   exact Jacobian are unchanged.
+//!
+//! That smooth blend ([`BlendKind::Smooth`]) is flat at `t = 0`, so a plan's first shape
+//! accelerations (and the torques they feed forward) do not depend on the measured errors: a
+//! replanning loop built on it has no feedback. [`BlendKind::Responsive`] replaces `w` and `v`
+//! by `a(s) = (1 − s)⁵ (1 + 5s)` and `b(t) = t (1 − s)⁵` (`a(0) = 1`, `ȧ(0) = 0`, `ä(0) =
+//! −30/T²`; `b(0) = 0`, `ḃ(0) = 1`, `b̈(0) = −10/T`; both C⁴ into zero at `s = 1`), blends the
+//! shapes over a shorter time `T_s` and leaves out the blend's `C Δ̈` coupling (docs/replanning.md,
+//! "A blend with feedback").
 
 use crate::PlanError;
 
 /// The state a plan starts from, when it is not at rest at the start of the desired motion.
-/// Built with [`Start::new`] (checked) and [`Start::with_blend`].
+/// Built with [`Start::new`] (checked), [`Start::with_blend`] and [`Start::with_kind`].
 ///
 /// ```
-/// use shapeplan_planner::{PlanError, Start};
+/// use shapeplan_planner::{BlendKind, PlanError, Start};
 ///
 /// // 1 s into the desired motion, 2 s horizon, state of a 4-coordinate system.
 /// let s = Start::new(1.0, 2.0, vec![0.1, 0.0, 0.0, 0.02], vec![0.3, 0.0, 0.0, 0.01])?;
 /// assert_eq!((s.time(), s.horizon(), s.blend()), (1.0, 2.0, 1.0));
 /// let e = Start::new(-1.0, 2.0, vec![0.0; 4], vec![0.0; 4]).unwrap_err();
 /// assert!(matches!(e, PlanError::Setting { field: "start.time", .. }));
+/// let r = s.with_kind(BlendKind::Responsive { shape_blend: 0.4 })?;
+/// assert_eq!(r.kind(), BlendKind::Responsive { shape_blend: 0.4 });
+/// let e = r.with_kind(BlendKind::Responsive { shape_blend: 0.0 }).unwrap_err();
+/// assert!(matches!(e, PlanError::Setting { field: "start.shape_blend", .. }));
 /// # Ok::<(), PlanError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +47,26 @@ pub struct Start {
     q: Vec<f64>,
     qd: Vec<f64>,
     blend: f64,
+    kind: BlendKind,
+}
+
+/// How a plan from a moving start blends from the measured state into the desired motion
+/// (docs/replanning.md).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum BlendKind {
+    /// `w = 1 − S(t/T_b)`, `v = t w` for both the position errors and the shape offsets: flat at
+    /// the start, so the first shape accelerations do not depend on the errors (the default;
+    /// what earlier versions did, kept bit for bit).
+    #[default]
+    Smooth,
+    /// The position errors blend out along `a`, `b` (module doc), which start curving at once
+    /// against the error, over `T_b`; the shape offsets along the same pair over
+    /// `T_s = min(shape_blend, T_b)` s, without their `C Δ̈` coupling. Gives a replanning loop
+    /// feedback from the measured position, velocity and lean.
+    Responsive {
+        /// Shape blend time `T_s`, s (finite, > 0).
+        shape_blend: f64,
+    },
 }
 
 fn check(field: &'static str, v: f64, positive: bool) -> Result<f64, PlanError> {
@@ -69,6 +101,7 @@ impl Start {
             q,
             qd,
             blend: 1.0,
+            kind: BlendKind::Smooth,
         })
     }
 
@@ -76,6 +109,16 @@ impl Start {
     /// the blend ends with the horizon (`T_b = min(T_b, horizon)`, docs/replanning.md).
     pub fn with_blend(mut self, blend: f64) -> Result<Self, PlanError> {
         self.blend = check("start.blend", blend, true)?;
+        Ok(self)
+    }
+
+    /// Sets how the blend responds to the measured errors. Default [`BlendKind::Smooth`];
+    /// `shape_blend` is checked (finite, > 0; field `start.shape_blend`).
+    pub fn with_kind(mut self, kind: BlendKind) -> Result<Self, PlanError> {
+        if let BlendKind::Responsive { shape_blend } = kind {
+            check("start.shape_blend", shape_blend, true)?;
+        }
+        self.kind = kind;
         Ok(self)
     }
 
@@ -103,31 +146,53 @@ impl Start {
     pub fn blend(&self) -> f64 {
         self.blend
     }
+
+    /// How the blend responds to the measured errors.
+    pub fn kind(&self) -> BlendKind {
+        self.kind
+    }
 }
 
 /// `w(t)` and its derivatives up to the 4th order for blend time `tb`: `1 − S(t/tb)` on
 /// `[0, tb]`, zero after.
 pub(crate) fn blend_weight(t: f64, tb: f64) -> [f64; 5] {
+    // −S(s), S(s) = 126 s⁵ − 420 s⁶ + 540 s⁷ − 315 s⁸ + 70 s⁹, then 1 added to the value (in
+    // this order: the smooth blend's plans stay bit-identical to earlier versions').
+    let s_coeffs = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
+    let mut out = poly_jet(s_coeffs, t, tb, -1.0);
+    if t < tb {
+        out[0] += 1.0;
+    }
+    out
+}
+
+/// `c(s) · factor`, `s = t/tb`, for the polynomial `c` (coefficients by power), and its first
+/// four derivatives in `t`, on `[0, tb]`; zero after.
+fn poly_jet<const P: usize>(mut c: [f64; P], t: f64, tb: f64, factor: f64) -> [f64; 5] {
     if t >= tb {
         return [0.0; 5];
     }
     let s = (t / tb).max(0.0);
-    // S(s) = 126 s⁵ − 420 s⁶ + 540 s⁷ − 315 s⁸ + 70 s⁹, coefficients by power.
-    let mut c = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
     let mut out = [0.0; 5];
-    let mut scale = 1.0;
+    let mut scale = factor;
     for slot in &mut out {
         // Horner on the current derivative's coefficients.
-        let v = c.iter().rev().fold(0.0, |acc, &a| acc * s + a);
-        *slot = -v * scale;
-        for p in 0..c.len() - 1 {
+        *slot = c.iter().rev().fold(0.0, |acc, &a| acc * s + a) * scale;
+        for p in 0..P - 1 {
             c[p] = c[p + 1] * (p + 1) as f64;
         }
-        c[c.len() - 1] = 0.0;
+        c[P - 1] = 0.0;
         scale /= tb;
     }
-    out[0] += 1.0;
     out
+}
+
+/// The responsive pair and their derivatives up to the 4th order for blend time `tb`:
+/// `a = (1 − s)⁵ (1 + 5s)` and `b = t (1 − s)⁵`, `s = t/tb` (module doc).
+pub(crate) fn responsive_weights(t: f64, tb: f64) -> ([f64; 5], [f64; 5]) {
+    let a = poly_jet([1.0, 0.0, -15.0, 40.0, -45.0, 24.0, -5.0], t, tb, 1.0);
+    let b = poly_jet([0.0, 1.0, -5.0, 10.0, -10.0, 5.0, -1.0], t, tb, tb);
+    (a, b)
 }
 
 /// `v = t·w` and its derivatives up to the 4th order from `w`'s (`v⁽ᵏ⁾ = t w⁽ᵏ⁾ + k w⁽ᵏ⁻¹⁾`).
@@ -167,6 +232,46 @@ mod tests {
     }
 
     #[test]
+    fn responsive_pair_curves_at_once_and_ends_flat() {
+        let tb = 0.7;
+        let (a, b) = responsive_weights(0.0, tb);
+        let close = |x: f64, y: f64| (x - y).abs() < 1e-9 * y.abs().max(1.0);
+        assert_eq!((a[0], b[0]), (1.0, 0.0));
+        assert!(close(a[1], 0.0) && close(b[1], 1.0), "{a:?} {b:?}");
+        // The curvature that gives a replanning loop its feedback (module doc).
+        assert!(close(a[2], -30.0 / (tb * tb)), "{}", a[2]);
+        assert!(close(b[2], -10.0 / tb), "{}", b[2]);
+        // C⁴ into zero at the end (the 4th derivative goes as 1 − s), and zero after.
+        let (a1, b1) = responsive_weights(tb * (1.0 - 1e-9), tb);
+        assert!(
+            a1.iter().chain(&b1).all(|d| d.abs() < 1e-4),
+            "{a1:?} {b1:?}"
+        );
+        assert_eq!(responsive_weights(tb, tb), ([0.0; 5], [0.0; 5]));
+        // Each derivative is the central difference of the one below it, and the closed forms
+        // (1 − s)⁵ (1 + 5s), t (1 − s)⁵ hold.
+        let (t, h) = (0.25, 1e-5);
+        let (lo, hi, m) = (
+            responsive_weights(t - h, tb),
+            responsive_weights(t + h, tb),
+            responsive_weights(t, tb),
+        );
+        let s = t / tb;
+        assert!(close(m.0[0], (1.0 - s).powi(5) * (1.0 + 5.0 * s)));
+        assert!(close(m.1[0], t * (1.0 - s).powi(5)));
+        for k in 1..5 {
+            for (l, u, c) in [(&lo.0, &hi.0, &m.0), (&lo.1, &hi.1, &m.1)] {
+                let fd = (u[k - 1] - l[k - 1]) / (2.0 * h);
+                assert!(
+                    (fd - c[k]).abs() < 1e-4 * c[k].abs().max(1.0),
+                    "order {k}: {fd} vs {}",
+                    c[k]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn bad_settings_name_their_field() {
         let f = |r: Result<Start, PlanError>| match r {
             Err(PlanError::Setting { field, .. }) => field,
@@ -180,6 +285,10 @@ mod tests {
         );
         assert_eq!(f(Start::new(0.0, 1.0, vec![], vec![f64::NAN])), "start.qd");
         let s = Start::new(0.0, 1.0, vec![], vec![]).unwrap();
-        assert_eq!(f(s.with_blend(-1.0)), "start.blend");
+        assert_eq!(f(s.clone().with_blend(-1.0)), "start.blend");
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let kind = BlendKind::Responsive { shape_blend: bad };
+            assert_eq!(f(s.clone().with_kind(kind)), "start.shape_blend");
+        }
     }
 }

@@ -115,6 +115,86 @@ fn a_moving_start_with_arms_is_continuous_in_every_shape() {
     check_continuity(&p, &q, &qd);
 }
 
+const RESPONSIVE: BlendKind = BlendKind::Responsive { shape_blend: 0.5 };
+
+/// The first planned shape acceleration `q̈_s(0)` for gain `K⁰`, from a ballbot state 1.5 s into
+/// Table II's line with a position error of `ex` (m along x) and blend `kind`.
+fn first_shape_acceleration(kind: BlendKind, ex: f64) -> SVector<f64, 2> {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let r_w = sys.world_position(&SVector::from([1.0, 0.0]), &SVector::zeros())[0];
+    let (q, qd) = state_of(&base, 150, &[ex / r_w, 0.0, 0.0, 0.0], &[0.0; 4]);
+    let start = Start::new(1.5, 3.5, q, qd)
+        .unwrap()
+        .with_kind(kind)
+        .unwrap();
+    // The gain-K⁰ plan of a 2 cm error is at the 10° linear region; only its start matters.
+    let req = Request::default()
+        .with_allow_nonlinear(true)
+        .with_start(Some(start));
+    let (prep, k0) = prepare::<_, 2, 2, 4>(&sys, &table2(), &req).unwrap();
+    prep.shapes(&k0, 0)[2]
+}
+
+#[test]
+fn the_smooth_blend_gives_no_feedback_and_the_responsive_one_does() {
+    // The diagnosis of docs/replanning.md ("A blend with feedback"): with the smooth blend, a
+    // plan's first shape acceleration (what the torque feedforward follows when the plan
+    // starts at the measured state) is the same whatever the position error.
+    let smooth = [0.0, 0.02, -0.02].map(|e| first_shape_acceleration(BlendKind::Smooth, e));
+    for s in &smooth[1..] {
+        assert!((s - smooth[0]).norm() < 1e-9, "{s} vs {}", smooth[0]);
+    }
+    // The responsive blend's reacts, linearly in the error (whether it feeds back with the
+    // right sign over a loop is what the closed-loop test in crates/sim/tests/replan.rs and
+    // the study of docs/replanning.md measure: its sign at t = 0 alone depends on T_s/T_b).
+    let r = [0.0, 0.02, -0.02].map(|e| first_shape_acceleration(RESPONSIVE, e));
+    let (up, down) = (r[1] - r[0], r[2] - r[0]);
+    assert!(up.norm() > 1e-3, "{up}");
+    assert!((up + down).norm() < 1e-6 * up.norm(), "{up} vs {down}");
+}
+
+#[test]
+fn a_responsive_moving_start_is_continuous_and_reaches_the_goal() {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let r_w = sys.world_position(&SVector::from([1.0, 0.0]), &SVector::zeros())[0];
+    let dq = [
+        -0.05 / r_w,
+        0.02 / r_w,
+        0.5f64.to_radians(),
+        1f64.to_radians(),
+    ];
+    let dqd = [-0.1 / r_w, 0.0, 0.0, 5f64.to_radians()];
+    let (q, qd) = state_of(&base, 150, &dq, &dqd);
+    let start = Start::new(1.5, 3.5, q.clone(), qd.clone())
+        .unwrap()
+        .with_kind(RESPONSIVE)
+        .unwrap();
+    let p = plan(&sys, &table2(), &Request::default().with_start(Some(start))).unwrap();
+    assert!(matches!(p.status, Status::Converged(_)), "{:?}", p.status);
+    assert!(p.feasible, "{:?}", p.warnings);
+    check_continuity(&p, &q, &qd);
+    let last = p.t.len() - 1;
+    let goal_err = (p.world[(last, 0)] - 2.0).hypot(p.world[(last, 1)]);
+    let base_err = (base.world[(500, 0)] - 2.0).hypot(base.world[(500, 1)]);
+    // A single responsive plan from this large error ends up to 2 cm further than the
+    // rest-to-rest plan (measured 1.5 cm); the loop's next replans remove it.
+    assert!(
+        goal_err < base_err + 0.02,
+        "ends {goal_err} m from the goal, the rest-to-rest plan {base_err} m"
+    );
+    // The errors are gone by the end of the blend (1 s): the plan is back on the desired line
+    // to within the rest-to-rest plan's own tracking error.
+    let i = 150;
+    let off = (p.world[(i, 0)] - p.world_desired[(i, 0)])
+        .hypot(p.world[(i, 1)] - p.world_desired[(i, 1)]);
+    assert!(
+        off < 2.0 * base.rmse_world + 0.01,
+        "{off} m off at t = 1.5 s"
+    );
+}
+
 #[test]
 fn a_start_of_the_wrong_size_names_its_field() {
     let start = Start::new(0.0, 1.0, vec![0.0; 3], vec![0.0; 4]).unwrap();

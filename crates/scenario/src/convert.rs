@@ -247,7 +247,23 @@ impl Scenario {
             o.settings.replan = Some(shapeplan_sim::Replan {
                 hz: r.hz,
                 horizon: r.horizon,
-                blend: r.blend.unwrap_or(1.0),
+                blend: r.blend.unwrap_or(shapeplan_sim::BLEND),
+                kind: match (r.kind, r.shape_blend) {
+                    (Some(crate::schema::ReplanKind::Smooth), None) => {
+                        shapeplan_sim::BlendKind::Smooth
+                    }
+                    (Some(crate::schema::ReplanKind::Smooth), Some(_)) => {
+                        return Err(self.error_at_key_as(
+                            "simulation",
+                            "replan",
+                            "simulation.replan.shape_blend",
+                            "applies to kind = \"responsive\" only",
+                        ));
+                    }
+                    (_, ts) => shapeplan_sim::BlendKind::Responsive {
+                        shape_blend: ts.unwrap_or(shapeplan_sim::SHAPE_BLEND),
+                    },
+                },
                 timing: match r.timing {
                     Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
                     _ => shapeplan_sim::Timing::Measured,

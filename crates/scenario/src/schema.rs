@@ -119,11 +119,26 @@ pub struct ReplanTable {
     pub hz: f64,
     /// Fixed planning window, s. Default: to the end of the reference.
     pub horizon: Option<f64>,
-    /// Blend time from the measured state, s. Default 1.
+    /// Blend time from the measured state, s. Default 2.
     pub blend: Option<f64>,
+    /// `responsive` (default: the plan curves back against the measured errors at once) or
+    /// `smooth` (flat start; no feedback, docs/replanning.md).
+    pub kind: Option<ReplanKind>,
+    /// Shape blend time of the responsive blend, s. Default 0.5.
+    pub shape_blend: Option<f64>,
     /// `measured` (real time on this machine, default) or `budget` (each plan charged the
     /// whole period: reproducible).
     pub timing: Option<ReplanTiming>,
+}
+
+/// How a replan blends from the measured state (`kind = "responsive"` or `"smooth"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanKind {
+    /// Responsive blend (feedback from the errors).
+    Responsive,
+    /// Smooth blend (flat start).
+    Smooth,
 }
 
 /// How planning time is charged (`timing = "measured"` or `"budget"`).

@@ -56,8 +56,11 @@ pub use control::{
 };
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantOptions, Push, Rng};
-pub use replan::{Replan, ReplanStats, ShapeStart, Timing, simulate_replanning};
+pub use replan::{
+    BLEND, Replan, ReplanStats, SHAPE_BLEND, ShapeStart, Timing, simulate_replanning,
+};
 pub use setup::{Mismatch, Setup};
+pub use shapeplan_planner::BlendKind;
 
 use shapeplan_core::ModelError;
 use shapeplan_planner::PlanError;

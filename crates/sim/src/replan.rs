@@ -9,7 +9,7 @@ use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop, whole_mul
 use crate::plant::{PlantOptions, positive};
 use nalgebra::SVector;
 use shapeplan_core::ShapeAcceleratedSystem;
-use shapeplan_planner::{Request, Start};
+use shapeplan_planner::{BlendKind, Request, Start};
 use shapeplan_trajectory::Trajectory;
 use std::time::Instant;
 
@@ -36,8 +36,12 @@ pub struct Replan {
     /// Planning window, s. `None` (the default): to the end of the reference (after its end, a
     /// window of `blend` s holding the goal).
     pub horizon: Option<f64>,
-    /// Blend time `T_b` from the measured state into the plan, s. Default 1.
+    /// Blend time `T_b` from the measured state into the plan, s. Default [`BLEND`] (2 s).
     pub blend: f64,
+    /// How each plan blends from the measured state: default
+    /// [`BlendKind::Responsive`] with a shape blend of [`SHAPE_BLEND`] s (the smooth blend
+    /// gives the loop no feedback: docs/replanning.md, "A blend with feedback").
+    pub kind: BlendKind,
     /// How planning time is charged. Default [`Timing::Measured`].
     pub timing: Timing,
     /// Where the new plan's shapes start. Default [`ShapeStart::Measured`].
@@ -57,13 +61,26 @@ pub enum ShapeStart {
     Commanded,
 }
 
+/// The default blend time `T_b` of a replan, s (docs/replanning.md, "Choosing the blend
+/// times": 2 s against 1 s and 1.5 s halved the p95 of the largest deviation from the desired
+/// path in a 40-trial study at 50 Hz).
+pub const BLEND: f64 = 2.0;
+
+/// The default shape blend time `T_s` of a replan, s: short against [`BLEND`] (the lean must
+/// settle before the position does; `T_s/T_b = 0.4` already fails replans on the ballbot at
+/// 50 Hz, docs/replanning.md).
+pub const SHAPE_BLEND: f64 = 0.5;
+
 impl Replan {
     /// Replanning at `hz` with the other defaults.
     pub fn at(hz: f64) -> Self {
         Self {
             hz,
             horizon: None,
-            blend: 1.0,
+            blend: BLEND,
+            kind: BlendKind::Responsive {
+                shape_blend: SHAPE_BLEND,
+            },
             timing: Timing::Measured,
             shapes_from: ShapeStart::Measured,
         }
@@ -73,6 +90,9 @@ impl Replan {
     pub fn validate(&self, control_hz: f64) -> Result<usize, SimError> {
         positive("replan.hz", self.hz)?;
         positive("replan.blend", self.blend)?;
+        if let BlendKind::Responsive { shape_blend } = self.kind {
+            positive("replan.shape_blend", shape_blend)?;
+        }
         if let Some(h) = self.horizon {
             positive("replan.horizon", h)?;
         }
@@ -173,6 +193,7 @@ where
                 }
                 let made = Start::new(t, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
                     .and_then(|s| s.with_blend(replan.blend))
+                    .and_then(|s| s.with_kind(replan.kind))
                     .and_then(|s| {
                         shapeplan_planner::plan(
                             model,

@@ -42,8 +42,11 @@ fn budget_timing_replans_reproducibly_and_recovers_an_offset() {
         initial_offset: [-0.05, 0.0],
         ..Default::default()
     };
+    // A 1 s blend: the last replan (at the end of the motion, t = 4 s) has settled by the end of
+    // the 1 s tail.
     let replan = Replan {
         timing: Timing::Budget,
+        blend: 1.0,
         ..Replan::at(1.0)
     };
     let a = run(Some(replan.clone()), &options);
@@ -90,5 +93,75 @@ fn replan_settings_are_checked() {
             ..Replan::at(50.0)
         }),
         "replan.blend"
+    );
+    assert_eq!(
+        bad(Replan {
+            kind: BlendKind::Responsive { shape_blend: -0.1 },
+            ..Replan::at(50.0)
+        }),
+        "replan.shape_blend"
+    );
+}
+
+/// body-line (Sec. V-A: the ballbot 1.414 m along the diagonal in 4 s, 2 s tail) on the ideal
+/// plant; returns the run and its final distance from the goal.
+fn body_line(replan: Option<Replan>) -> (SimResult<2, 2, 4>, f64) {
+    let sys = Ballbot::default();
+    let goal = Vector2::new(1.0, 1.0);
+    let line = Trajectory::line(Vector2::zeros(), goal, 4.0).unwrap();
+    let req = Request::default();
+    let p = plan(&sys, &line, &req).unwrap();
+    let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
+    let settings = Settings {
+        replan,
+        tail: 2.0,
+        ..Default::default()
+    };
+    let r = simulate_replanning(
+        &sys,
+        &sys,
+        &reference,
+        &line,
+        &req,
+        &PlantOptions::default(),
+        &settings,
+    )
+    .unwrap();
+    let off = (r.samples.last().unwrap().world - goal).norm();
+    (r, off)
+}
+
+#[test]
+fn replanning_at_50_hz_feeds_back_with_the_responsive_blend_only() {
+    // docs/replanning.md, "A blend with feedback". The plan alone (Fig. 4) ends where the
+    // rest-to-rest plan ends, ~5 cm short of the goal (a constant K).
+    let (fig4, fig4_off) = body_line(None);
+    assert_eq!(fig4.status, SimStatus::Completed);
+    assert!(fig4_off > 0.03, "{fig4_off}");
+    let at50 = |kind| Replan {
+        timing: Timing::Budget,
+        kind,
+        ..Replan::at(50.0)
+    };
+    // The default (responsive) blend: every replan succeeds, and the loop brings the robot to
+    // the goal, well inside the plan's own terminal error, with little lean.
+    let (r, off) = body_line(Some(at50(Replan::at(50.0).kind)));
+    let stats = r.metrics.replan.as_ref().unwrap();
+    assert_eq!((stats.replans, stats.failures), (300, 0));
+    assert_eq!(r.status, SimStatus::Completed);
+    assert!(
+        off < 0.2 * fig4_off,
+        "{off} m from the goal, Fig. 4 {fig4_off} m"
+    );
+    assert!(r.metrics.max_lean_deg < 8.0, "{}", r.metrics.max_lean_deg);
+    // The smooth blend (no feedback at the start of each plan): many replans fail, and the
+    // run ends far from the goal or falls.
+    let (s, s_off) = body_line(Some(at50(BlendKind::Smooth)));
+    let stats = s.metrics.replan.as_ref().unwrap();
+    assert!(
+        stats.failures > 30 || s.status != SimStatus::Completed || s_off > fig4_off,
+        "smooth: {} failures, {:?}, {s_off} m",
+        stats.failures,
+        s.status
     );
 }
