@@ -264,6 +264,7 @@ impl Scenario {
                         shape_blend: ts.unwrap_or(shapeplan_sim::SHAPE_BLEND),
                     },
                 },
+                predict: r.predict.unwrap_or(true),
                 timing: match r.timing {
                     Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
                     _ => shapeplan_sim::Timing::Measured,

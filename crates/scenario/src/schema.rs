@@ -126,6 +126,9 @@ pub struct ReplanTable {
     pub kind: Option<ReplanKind>,
     /// Shape blend time of the responsive blend, s. Default 0.5.
     pub shape_blend: Option<f64>,
+    /// With `timing = "budget"`: plan for the instant the plan takes over, from the predicted
+    /// state. Default true.
+    pub predict: Option<bool>,
     /// `measured` (real time on this machine, default) or `budget` (each plan charged the
     /// whole period: reproducible).
     pub timing: Option<ReplanTiming>,

@@ -46,6 +46,12 @@ pub struct Replan {
     pub timing: Timing,
     /// Where the new plan's shapes start. Default [`ShapeStart::Measured`].
     pub shapes_from: ShapeStart,
+    /// With [`Timing::Budget`]: plan for the instant the plan takes over (one period after the
+    /// measurement), from the measured state plus the current plan's change over that period
+    /// (the usual delay compensation; without it the one-period-old start makes every hand-over
+    /// a jump, docs/replanning.md). Default `true`; no effect with [`Timing::Measured`], whose
+    /// plans take over as soon as they are computed.
+    pub predict: bool,
 }
 
 /// Where a replan's shapes (and shape rates) start; its position and velocity always start at
@@ -83,6 +89,7 @@ impl Replan {
             },
             timing: Timing::Measured,
             shapes_from: ShapeStart::Measured,
+            predict: true,
         }
     }
 
@@ -177,21 +184,30 @@ where
                 current = next;
             }
             if k > 0 && k % every == 0 && error.is_none() {
-                let horizon = replan.horizon.unwrap_or(if end - t > replan.blend {
-                    end - t
+                // Budget timing hands the plan over one period later: plan for that instant,
+                // from the measured state moved on by what the current plan does meanwhile.
+                let predict = replan.predict && replan.timing == Timing::Budget;
+                let tp = if predict { t + period } else { t };
+                let horizon = replan.horizon.unwrap_or(if end - tp > replan.blend {
+                    end - tp
                 } else {
                     replan.blend
                 });
                 let clock = Instant::now();
                 let (mut q0, mut qd0) = (*qm, *qdm);
+                if predict {
+                    let (now, then) = (current.at(t), current.at(tp));
+                    q0 += then.q - now.q;
+                    qd0 += then.qd - now.qd;
+                }
                 if replan.shapes_from == ShapeStart::Commanded {
-                    let now = current.at(t);
+                    let now = current.at(tp);
                     for i in NX..N {
                         q0[i] = now.q[i];
                         qd0[i] = now.qd[i];
                     }
                 }
-                let made = Start::new(t, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
+                let made = Start::new(tp, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
                     .and_then(|s| s.with_blend(replan.blend))
                     .and_then(|s| s.with_kind(replan.kind))
                     .and_then(|s| {
@@ -208,10 +224,10 @@ where
                 stats.deadline_misses += usize::from(missed);
                 match made {
                     Ok(p) if p.feasible => {
-                        let v0 = SVector::<f64, NX>::from_fn(|i, _| qdm[i]);
+                        let v0 = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
                         match PlanReference::from_plan_moving(&p, &v0) {
                             Ok(r) => {
-                                let r = r.starting_at(t);
+                                let r = r.starting_at(tp);
                                 let from = match replan.timing {
                                     Timing::Budget => Some(k + every),
                                     Timing::Measured if missed => None,

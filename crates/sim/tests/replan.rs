@@ -42,11 +42,13 @@ fn budget_timing_replans_reproducibly_and_recovers_an_offset() {
         initial_offset: [-0.05, 0.0],
         ..Default::default()
     };
-    // A 1 s blend: the last replan (at the end of the motion, t = 4 s) has settled by the end of
-    // the 1 s tail.
+    // A 1 s blend, and no prediction: a prediction a whole second ahead assumes the tracking
+    // error constant for that second (measured: the run then ends 3.7 cm from the goal, against
+    // under 2 cm without; docs/replanning.md).
     let replan = Replan {
         timing: Timing::Budget,
         blend: 1.0,
+        predict: false,
         ..Replan::at(1.0)
     };
     let a = run(Some(replan.clone()), &options);
@@ -106,6 +108,11 @@ fn replan_settings_are_checked() {
 /// body-line (Sec. V-A: the ballbot 1.414 m along the diagonal in 4 s, 2 s tail) on the ideal
 /// plant; returns the run and its final distance from the goal.
 fn body_line(replan: Option<Replan>) -> (SimResult<2, 2, 4>, f64) {
+    body_line_with(replan, &PlantOptions::default())
+}
+
+/// [`body_line`] with plant `options`.
+fn body_line_with(replan: Option<Replan>, options: &PlantOptions) -> (SimResult<2, 2, 4>, f64) {
     let sys = Ballbot::default();
     let goal = Vector2::new(1.0, 1.0);
     let line = Trajectory::line(Vector2::zeros(), goal, 4.0).unwrap();
@@ -117,16 +124,7 @@ fn body_line(replan: Option<Replan>) -> (SimResult<2, 2, 4>, f64) {
         tail: 2.0,
         ..Default::default()
     };
-    let r = simulate_replanning(
-        &sys,
-        &sys,
-        &reference,
-        &line,
-        &req,
-        &PlantOptions::default(),
-        &settings,
-    )
-    .unwrap();
+    let r = simulate_replanning(&sys, &sys, &reference, &line, &req, options, &settings).unwrap();
     let off = (r.samples.last().unwrap().world - goal).norm();
     (r, off)
 }
@@ -164,4 +162,30 @@ fn replanning_at_50_hz_feeds_back_with_the_responsive_blend_only() {
         stats.failures,
         s.status
     );
+}
+
+#[test]
+fn budget_replans_plan_for_the_instant_they_take_over() {
+    // From a 5 cm initial offset at 25 Hz: planned from the one-period-old measured state,
+    // every hand-over is a jump and the loop rings about the goal (docs/replanning.md:
+    // 14 cm off at the end); planned from the predicted state, it settles.
+    let options = PlantOptions {
+        initial_offset: [-0.05, 0.0],
+        ..Default::default()
+    };
+    let at25 = |predict| Replan {
+        timing: Timing::Budget,
+        predict,
+        ..Replan::at(25.0)
+    };
+    let (stale, stale_off) = body_line_with(Some(at25(false)), &options);
+    let (r, off) = body_line_with(Some(at25(true)), &options);
+    assert_eq!(r.metrics.replan.as_ref().unwrap().failures, 0);
+    assert!(off < 0.01, "predicted: {off} m from the goal");
+    assert!(
+        stale_off > 5.0 * off,
+        "stale: {stale_off} m, predicted {off} m"
+    );
+    let peak = |r: &SimResult<2, 2, 4>| r.metrics.peak_torque.iter().copied().fold(0.0, f64::max);
+    assert!(peak(&r) < peak(&stale), "{} vs {}", peak(&r), peak(&stale));
 }
