@@ -13,6 +13,8 @@
 //!   independent derivation);
 //! - Eq. 6 blocks ([`UnactuatedRows`](shapeplan_core::UnactuatedRows)) consistent with `M` and Γ;
 //! - a system's own Γ (a closed-form fast path) equal to the derived one, with its derivatives;
+//! - the Jacobian pass (`gamma_directional`, a closed-form override if any) equal to AD of the
+//!   derived Γ, value and every column;
 //! - the coordinates' roles and the shape sets agree with the partition `q = [q_x, q_sa, q_su]`
 //!   (every shape in one set of `n_x`, a set actuated exactly when it lies in `q_sa`, the
 //!   unactuated one named `body`);
@@ -344,6 +346,102 @@ where
                 fd[i].eps,
                 sd[i].eps
             );
+        }
+        Ok(())
+    })
+}
+
+/// The system's Jacobian pass, [`ShapeAcceleratedSystem::gamma_directional`] (a closed-form
+/// override, if it has one), equals forward-mode AD (`Dual64`) of [`derived_gamma`]: Γ's value,
+/// and every one of the 3·n_s columns of `∂Γ/∂(q_s, q̇_s, q̈_s)`, asked for one at a time and
+/// all in one call, and the derivative along random dense directions (several per call, as the
+/// planner hands them). Relative tolerance [`Settings::tolerance`] (absolute below 1).
+pub fn check_gamma_jacobian<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<NS>(s.shape_range),
+        vector::<NS>(s.rate_range),
+        vector::<NS>(s.accel_range),
+        proptest::collection::vec(
+            (vector::<NS>(1.0), vector::<NS>(1.0), vector::<NS>(1.0)),
+            1..4,
+        ),
+    );
+    run(s.cases, strat, |(qs, qsd, qsdd, dense)| {
+        let fail = |e: shapeplan_core::ModelError| TestCaseError::fail(e.to_string());
+        let x = [qs, qsd, qsdd];
+        // AD of the derived Γ along `d`: (value, derivative).
+        let ad = |d: &[SVector<f64, NS>; 3]| {
+            let seed = |v: &SVector<f64, NS>, t: &SVector<f64, NS>| -> SVector<Dual64, NS> {
+                SVector::from_fn(|i, _| Dual64::new(v[i], t[i]))
+            };
+            derived_gamma(
+                sys,
+                &seed(&qs, &d[0]),
+                &seed(&qsd, &d[1]),
+                &seed(&qsdd, &d[2]),
+            )
+            .map(|g| (g.map(|v| v.re), g.map(|v| v.eps)))
+        };
+        let value = derived_gamma(sys, &qs, &qsd, &qsdd).map_err(fail)?;
+        let vscale = max_abs(&value).max(1.0);
+        let compare = |what: &str,
+                       got: &SVector<f64, NX>,
+                       want: &SVector<f64, NX>,
+                       scale: f64|
+         -> Result<(), TestCaseError> {
+            for i in 0..NX {
+                prop_assert!(
+                    close(got[i], want[i], scale, s.tolerance),
+                    "{what}[{i}]: gamma_directional {} vs AD of derived_gamma {} at \
+                     x = {x:?}",
+                    got[i],
+                    want[i]
+                );
+            }
+            Ok(())
+        };
+        // No direction: the value alone.
+        let v0 = sys.gamma_directional(&x, &[], &mut []).map_err(fail)?;
+        compare("Γ (no direction)", &v0, &value, vscale)?;
+        // Each column alone, then all of them in one call.
+        let units: Vec<[SVector<f64, NS>; 3]> = (0..3 * NS)
+            .map(|c| std::array::from_fn(|o| SVector::from_fn(|r, _| f64::from(o * NS + r == c))))
+            .collect();
+        let mut wants = Vec::with_capacity(units.len());
+        for (c, u) in units.iter().enumerate() {
+            let (_, want) = ad(u).map_err(fail)?;
+            let mut out = [SVector::zeros()];
+            let v = sys
+                .gamma_directional(&x, std::slice::from_ref(u), &mut out)
+                .map_err(fail)?;
+            let what = ["∂Γ/∂q_s", "∂Γ/∂q̇_s", "∂Γ/∂q̈_s"][c / NS];
+            let scale = max_abs(&want).max(1.0);
+            compare(&format!("Γ (with column {c})"), &v, &value, vscale)?;
+            compare(&format!("{what} column {}", c % NS), &out[0], &want, scale)?;
+            wants.push(want);
+        }
+        let mut all = vec![SVector::zeros(); units.len()];
+        let v = sys.gamma_directional(&x, &units, &mut all).map_err(fail)?;
+        compare("Γ (all columns)", &v, &value, vscale)?;
+        for (c, (got, want)) in all.iter().zip(&wants).enumerate() {
+            let scale = max_abs(want).max(1.0);
+            compare(&format!("column {c} (all in one call)"), got, want, scale)?;
+        }
+        // Random dense directions, several per call.
+        let dirs: Vec<[SVector<f64, NS>; 3]> = dense.iter().map(|(a, b, c)| [*a, *b, *c]).collect();
+        let mut out = vec![SVector::zeros(); dirs.len()];
+        let v = sys.gamma_directional(&x, &dirs, &mut out).map_err(fail)?;
+        compare("Γ (dense directions)", &v, &value, vscale)?;
+        for (k, (got, d)) in out.iter().zip(&dirs).enumerate() {
+            let (_, want) = ad(d).map_err(fail)?;
+            let scale = max_abs(&want).max(1.0);
+            compare(&format!("dense direction {k}"), got, &want, scale)?;
         }
         Ok(())
     })
@@ -875,6 +973,7 @@ where
         ("theorem1", check_theorem1(sys, s)),
         ("unactuated_rows", check_unactuated_rows(sys, s)),
         ("gamma_fast_path", check_gamma_fast_path(sys, s)),
+        ("gamma_jacobian", check_gamma_jacobian(sys, s)),
         ("world_position", check_world_position(sys, s)),
         ("structure", check_structure(sys)),
         ("lean_body", check_lean_body(sys)),
@@ -940,6 +1039,13 @@ macro_rules! conformance_tests {
                 $crate::assert_ok(
                     "gamma_fast_path",
                     $crate::check_gamma_fast_path(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn gamma_jacobian_equals_ad() {
+                $crate::assert_ok(
+                    "gamma_jacobian",
+                    $crate::check_gamma_jacobian(&$make, &settings()),
                 );
             }
             #[test]

@@ -2,7 +2,8 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_conformance::{
-    Settings, check_all, check_appearance, check_lean_body, check_structure, check_world_position,
+    Settings, check_all, check_appearance, check_gamma_jacobian, check_lean_body, check_structure,
+    check_world_position,
 };
 use shapeplan_core::{
     Body, Coordinate, Mechanism, ModelError, Role, Scalar, ShapeAcceleratedSystem, ShapeSet,
@@ -33,6 +34,8 @@ struct Toy {
     /// Which shapes `appearance` drops (by body index), and a size to put on the pole's.
     hide: Option<usize>,
     pole_radius: Option<f64>,
+    /// Added to `gamma_directional`'s `∂Γ/∂q̇_s` (a wrong closed-form Jacobian).
+    jacobian_error: f64,
 }
 
 impl Default for Toy {
@@ -46,6 +49,7 @@ impl Default for Toy {
             wrong_role: false,
             hide: None,
             pole_radius: None,
+            jacobian_error: 0.0,
         }
     }
 }
@@ -137,6 +141,18 @@ impl ShapeAcceleratedSystem<1, 1, 2> for Toy {
     fn position_at_rest(&self, p: &SVector<f64, 1>) -> SVector<f64, 1> {
         p * self.at_rest_gain
     }
+    fn gamma_directional(
+        &self,
+        x: &[SVector<f64, 1>; 3],
+        directions: &[[SVector<f64, 1>; 3]],
+        out: &mut [SVector<f64, 1>],
+    ) -> Result<SVector<f64, 1>, ModelError> {
+        let value = shapeplan_core::gamma_directional_ad(self, x, directions, out)?;
+        for (o, d) in out.iter_mut().zip(directions) {
+            o[0] += self.jacobian_error * d[1][0];
+        }
+        Ok(value)
+    }
 }
 
 fn fails(outcome: Result<(), String>, says: &str) {
@@ -216,4 +232,17 @@ fn appearance_must_draw_every_massive_body_with_real_sizes() {
         "has a size NaN",
     );
     fails(check_appearance(&with(None, Some(-0.1))), "has a size -0.1");
+}
+
+#[test]
+fn a_closed_form_jacobian_must_equal_ad() {
+    let s = Settings {
+        cases: 8,
+        ..Settings::default()
+    };
+    let wrong = Toy {
+        jacobian_error: 1e-6,
+        ..Toy::default()
+    };
+    fails(check_gamma_jacobian(&wrong, &s), "∂Γ/∂q̇_s column 0");
 }

@@ -224,6 +224,27 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
         derived_gamma(self, qs, qsd, qsdd)
     }
 
+    /// Γ (Eq. 9) at `x = [q_s, q̇_s, q̈_s]` and its directional derivatives: `out[i]` becomes
+    /// `∂Γ/∂x · directions[i]` for each `directions[i] = [δq_s, δq̇_s, δq̈_s]` (`out` as long
+    /// as `directions`). This is the planner's Jacobian pass (Algorithm 1, once per sample and
+    /// Levenberg–Marquardt iteration, one direction per active gain entry), on `f64` only.
+    ///
+    /// The default, [`gamma_directional_ad`](crate::gamma_directional_ad), runs one `Dual64`
+    /// pass of [`Self::gamma`] per direction (exact, forward-mode AD; with no direction, one
+    /// `f64` pass). A system with a closed-form Γ may override it with a closed-form
+    /// [`GammaJacobian`](crate::GammaJacobian) computed once per call and applied to every
+    /// direction ([`GammaJacobian::along_each`](crate::GammaJacobian::along_each)), as
+    /// ballbot-arms does; the conformance kit checks any override against AD of
+    /// [`derived_gamma`], value and every column.
+    fn gamma_directional(
+        &self,
+        x: &[SVector<f64, NS>; 3],
+        directions: &[[SVector<f64, NS>; 3]],
+        out: &mut [SVector<f64, NX>],
+    ) -> Result<SVector<f64, NX>, ModelError> {
+        crate::jacobian::gamma_directional_ad(self, x, directions, out)
+    }
+
     /// Γ'(q_s) = −M_sux⁻¹ G_su of Eq. 15: the acceleration a constant shape holds.
     fn gamma_static<S: Scalar>(&self, qs: &SVector<S, NS>) -> Result<SVector<S, NX>, ModelError> {
         let z = SVector::zeros();

@@ -3,7 +3,6 @@
 
 use argmin::core::{CostFunction, Error, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-use num_dual::Dual64;
 use shapeplan_core::ShapeAcceleratedSystem;
 
 /// Work (samples × forward passes per sample × n_s²: Γ's cost grows about with the square of
@@ -231,6 +230,21 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
             .collect()
     }
 
+    /// The tangent directions of the parameters `active` at sample `i`, into `out` (cleared
+    /// first): `θ_p = K[f, c]` (p = fi·n_x + c) moves `q_s[f]` by `q̈_net[c]`, `q̇_s[f]` by
+    /// `q⃛_net[c]` and `q̈_s[f]` by `q⁗_net[c]` (the chain rule through `q_s = K a(t)`). What
+    /// the Jacobian pass hands [`ShapeAcceleratedSystem::gamma_directional`] per sample (public
+    /// so that the `limit` bench times exactly that call).
+    pub fn directions(&self, i: usize, active: &[usize], out: &mut Vec<[SVector<f64, NS>; 3]>) {
+        let prep = self.prep;
+        let net = &prep.net[i];
+        out.clear();
+        out.extend(active.iter().map(|&p| {
+            let (f, c) = (prep.free[p / NX], p % NX);
+            std::array::from_fn(|o| SVector::from_fn(|r, _| if r == f { net[o][c] } else { 0.0 }))
+        }));
+    }
+
     /// Rows of `∂(q̈_x^p scaled)/∂θ` for the samples in `range`, row-major into `out`
     /// (`range.len() · n_x` rows × n_params; the columns not in `active` are left untouched).
     fn acceleration_jacobian_rows<const N: usize>(
@@ -242,26 +256,28 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
     ) where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
-        // One scalar dual pass per parameter: num-dual's `Dual64` carries its tangent without
-        // the `Option` that `DualVec` wraps it in, which makes n `Dual64` passes cheaper than
-        // one n-wide `DualVec` pass at these sizes (docs/planner.md, "Speed", step 1).
+        // One call per sample for all the active parameters: the system's default is one
+        // `Dual64` pass per direction (docs/planner.md, "Speed", step 1); a closed-form fast
+        // path computes Γ's Jacobian once and applies it to each direction. The buffers are
+        // allocated once per range, not per sample.
         let prep = self.prep;
         let np = prep.n_params();
+        let mut dirs = Vec::with_capacity(active.len());
+        let mut tangents = vec![SVector::<f64, NX>::zeros(); active.len()];
         for (local, i) in range.enumerate() {
-            let [q, qd, qdd] = prep.shapes(k, i);
-            let net = &prep.net[i];
-            for &p in active {
-                // θ_p = K[f, c] (p = fi·n_x + c) moves q_s[f] by q̈_net[c], q̇_s[f] by q⃛_net[c]
-                // and q̈_s[f] by q⁗_net[c]: the chain rule through q_s = K a(t).
-                let (f, c) = (prep.free[p / NX], p % NX);
-                let seed = |o: usize, v: &SVector<f64, NS>| -> SVector<Dual64, NS> {
-                    SVector::from_fn(|r, _| Dual64::new(v[r], if r == f { net[o][c] } else { 0.0 }))
-                };
-                let Ok(g) = self.sys.gamma(&seed(0, &q), &seed(1, &qd), &seed(2, &qdd)) else {
-                    continue;
-                };
+            let x = prep.shapes(k, i);
+            self.directions(i, active, &mut dirs);
+            if self
+                .sys
+                .gamma_directional(&x, &dirs, &mut tangents)
+                .is_err()
+            {
+                // Γ undefined here: the residuals are infinite, and LM rejects the point.
+                continue;
+            }
+            for (&p, t) in active.iter().zip(&tangents) {
                 for r in 0..NX {
-                    out[(local * NX + r) * np + p] = g[r].eps * prep.scale[r];
+                    out[(local * NX + r) * np + p] = t[r] * prep.scale[r];
                 }
             }
         }
