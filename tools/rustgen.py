@@ -34,6 +34,15 @@ class Printer(RustCodePrinter):
             return f"(k(1.0) / ({self._print(b)}).powi({-int(x)}))"
         return super()._print_Pow(e)
 
+    def _print_TypeCast(self, e):
+        # sympy's Rust printer (1.14) casts every factor of a product that has a real factor
+        # (a parameter declared positive) and prints an implicit cast's expression bare, so
+        # `r_w*(a + b)` came out as `r_w*a + b`. A sum inside a cast is a factor of a product
+        # (a sum's own terms are never sums): parenthesize it.
+        if not e.explicit and isinstance(e.expr, sp.Add):
+            return f"({self._print(e.expr)})"
+        return super()._print_TypeCast(e)
+
 
 def statements(exprs, names):
     """`let` statements for `names[i] = exprs[i]`, common subexpressions `x0, x1, ...` first."""

@@ -6,13 +6,14 @@
 //! modulo sin² + cos² = 1), and the whole file is written by `tools/derive_gamma.py`
 //! (`python3 tools/derive_gamma.py`). It is not edited by hand. The conformance kit
 //! (`gamma_equals_the_derived_one`) checks this Γ against the one the core derives by AD, in
-//! value and in its derivatives.
+//! value and in its derivatives, and (`gamma_jacobian_equals_ad`) `gamma_jacobian`, Γ's
+//! closed-form Jacobian for the planner's Jacobian pass, against AD of the derived Γ.
 
 // Generated code: lints about its shape do not apply.
 #![allow(clippy::all, unused_variables)]
 
-use nalgebra::{SVector, Vector2};
-use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+use nalgebra::{SMatrix, SVector, Vector2};
+use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [α_lx, α_ly, α_rx, α_ry, φx, φy]`.
 pub(crate) fn gamma<S: Scalar>(
@@ -596,4 +597,3622 @@ pub(crate) fn gamma<S: Scalar>(
     let [x0, x1] =
         engine::solve2([[m0_0, m0_1], [m1_0, m1_1]], [b0, b1]).ok_or_else(|| singular(qs))?;
     Ok(Vector2::new(x0, x1))
+}
+
+/// Γ and its Jacobian (Eq. 9 differentiated) on `f64`, in closed form: with `body_only`, the
+/// columns of the body's shapes (`φx`, `φy`, what the planner moves with body-only
+/// contributions) alone, the others zero; otherwise all six columns. The rows' coefficients
+/// and their partial derivatives are generated together (shared subexpressions).
+pub(crate) fn gamma_jacobian(
+    p: &crate::Params,
+    qs: &SVector<f64, 6>,
+    qsd: &SVector<f64, 6>,
+    qsdd: &SVector<f64, 6>,
+    body_only: bool,
+) -> Result<GammaJacobian<2, 6>, ModelError> {
+    let k = |x: f64| lit::<f64>(x);
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
+    let (m_a, l_a, d_ay, d_az) = (k(p.m_a), k(p.l_a), k(p.d_ay), k(p.d_az));
+    let (ixx_a, iyy_a, izz_a) = (k(p.Ixx_a), k(p.Iyy_a), k(p.Izz_a));
+    let (s2, c2) = qs[0].sin_cos();
+    let (s3, c3) = qs[1].sin_cos();
+    let (s4, c4) = qs[2].sin_cos();
+    let (s5, c5) = qs[3].sin_cos();
+    let (s6, c6) = qs[4].sin_cos();
+    let (s7, c7) = qs[5].sin_cos();
+    let (d2, d3, d4, d5, d6, d7) = (qsd[0], qsd[1], qsd[2], qsd[3], qsd[4], qsd[5]);
+    // Generated: the coefficients m{r}_{k} as in `gamma`; q{i}_m{r}_{k} = ∂m{r}_{k}/∂q[i],
+    // d{i}_h{r} = ∂m{r}_h/∂q̇[i].
+    if body_only {
+        let x0 = l_a * m_a;
+        let x1 = s2 * x0;
+        let x2 = c6 * x1;
+        let x3 = s4 * x0;
+        let x4 = c6 * x3;
+        let x5 = c2 * c3;
+        let x6 = x0 * x5;
+        let x7 = s6 * x6;
+        let x8 = c4 * c5;
+        let x9 = x0 * x8;
+        let x10 = s6 * x9;
+        let x11 = l_b * m_b;
+        let x12 = k(2.0) * m_a;
+        let x13 = d_az * x12;
+        let x14 = x11 + x13;
+        let x15 = s6 * x14;
+        let x16 = r_w * (x10 - x15 + x2 + x4 + x7);
+        let x17 = r_w * s6;
+        let x18 = x1 * x17;
+        let x19 = x17 * x3;
+        let x20 = r_w * x6;
+        let x21 = c6 * x20;
+        let x22 = r_w * x9;
+        let x23 = c6 * x22;
+        let x24 = r_w * x14;
+        let x25 = c6 * x24;
+        let x26 = x18 + x19 - x21 - x23 + x25;
+        let x27 = (r_w).powi(2);
+        let x28 = i_w + m_b * x27 + m_w * x27 + x12 * x27;
+        let x29 = d_az * x0;
+        let x30 = c2 * x29;
+        let x31 = d_ay * x0;
+        let x32 = s2 * x31;
+        let x33 = r_w * x0;
+        let x34 = c2 * c6;
+        let x35 = (l_a).powi(2) * m_a;
+        let x36 = ixx_a + x35;
+        let x37 = x0 * x17;
+        let x38 = iyy_a - izz_a;
+        let x39 = x35 + x38;
+        let x40 = s2 * x39;
+        let x41 = c2 * s3;
+        let x42 = c4 * x29;
+        let x43 = c4 * x33;
+        let x44 = s4 * x31;
+        let x45 = s4 * x39;
+        let x46 = c4 * s5;
+        let x47 = k(2.0) * iyy_a;
+        let x48 = (l_b).powi(2);
+        let x49 = (c2).powi(2);
+        let x50 = -x39;
+        let x51 = x49 * x50;
+        let x52 = (c3).powi(2);
+        let x53 = ixx_a - iyy_a;
+        let x54 = x52 * x53;
+        let x55 = (c4).powi(2);
+        let x56 = x50 * x55;
+        let x57 = (c5).powi(2);
+        let x58 = x53 * x57;
+        let x59 = (d_az).powi(2);
+        let x60 = x39 * x49;
+        let x61 = x52 * x60;
+        let x62 = x39 * x55;
+        let x63 = x57 * x62;
+        let x64 = l_a * x13;
+        let x65 = x5 * x64;
+        let x66 = x64 * x8;
+        let x67 = l_a * x12;
+        let x68 = x17 * x67;
+        let x69 = s2 * x68;
+        let x70 = s4 * x68;
+        let x71 = r_w * x67;
+        let x72 = x5 * x71;
+        let x73 = c6 * x72;
+        let x74 = x71 * x8;
+        let x75 = c6 * x74;
+        let x76 = k(2.0) * x25;
+        let x77 = x69 + x70 - x73 - x75 + x76;
+        let x78 = k(2.0) * x35;
+        let x79 = (d_ay).powi(2) * x12 + x78;
+        let x80 = d_ay * x67;
+        let x81 = s4 * x80;
+        let x82 = s2 * x80;
+        let x83 = x28 - x81 + x82;
+        let x84 = x31 * x41;
+        let x85 = c6 * s7;
+        let x86 = r_w * x85;
+        let x87 = x1 * x86;
+        let x88 = x3 * x86;
+        let x89 = x29 * x41;
+        let x90 = x31 * x46;
+        let x91 = x29 * x46;
+        let x92 = x37 * x5;
+        let x93 = x37 * x8;
+        let x94 = c3 * s3;
+        let x95 = x53 * x94;
+        let x96 = c5 * s5;
+        let x97 = x53 * x96;
+        let x98 = r_w * x15;
+        let x99 = x40 * x41;
+        let x100 = x45 * x46;
+        let x101 = x60 * x94;
+        let x102 = x62 * x96;
+        let x103 = c6 * x100 + c6 * x84 - c6 * x90 + c6 * x99 + s6 * x101 + s6 * x102
+            - s6 * x89
+            - s6 * x91
+            + s6 * x95
+            + s6 * x97
+            + s7 * x92
+            + s7 * x93
+            - s7 * x98
+            + x87
+            + x88;
+        let x104 = c7 * g;
+        let x105 = c2 * d2;
+        let x106 = x105 * x80;
+        let x107 = c4 * d4;
+        let x108 = x107 * x80;
+        let x109 = x105 * x68;
+        let x110 = d6 * x64;
+        let x111 = d3 * x41;
+        let x112 = c3 * d2;
+        let x113 = s2 * x110;
+        let x114 = x107 * x68;
+        let x115 = d5 * x46;
+        let x116 = c5 * d4;
+        let x117 = s4 * x110;
+        let x118 = d2 * d3;
+        let x119 = s3 * x118;
+        let x120 = d4 * d5;
+        let x121 = s5 * x120;
+        let x122 = c6 * x80;
+        let x123 = x122 * x5;
+        let x124 = d3 * x123;
+        let x125 = d3 * r_w;
+        let x126 = x125 * x41;
+        let x127 = c6 * d6;
+        let x128 = x127 * x67;
+        let x129 = s2 * x71;
+        let x130 = x127 * x129;
+        let x131 = x122 * x8;
+        let x132 = d5 * x131;
+        let x133 = d5 * r_w;
+        let x134 = x133 * x46;
+        let x135 = s4 * x71;
+        let x136 = x127 * x135;
+        let x137 = d2 * s3;
+        let x138 = d7 * x137;
+        let x139 = x138 * x82;
+        let x140 = d4 * s5;
+        let x141 = d7 * x140;
+        let x142 = x141 * x81;
+        let x143 = d3 * x94;
+        let x144 = -x53;
+        let x145 = k(2.0) * d6;
+        let x146 = x144 * x145;
+        let x147 = d5 * x96;
+        let x148 = (d7).powi(2);
+        let x149 = c6 * x148;
+        let x150 = x149 * x82;
+        let x151 = x149 * x81;
+        let x152 = (d2).powi(2);
+        let x153 = d_az * x1;
+        let x154 = (d4).powi(2);
+        let x155 = d_az * x3;
+        let x156 = (c6).powi(2);
+        let x157 = x148 * x156;
+        let x158 = s2 * x64;
+        let x159 = s4 * x64;
+        let x160 = x149 * x65;
+        let x161 = x149 * x66;
+        let x162 = k(2.0) * d7;
+        let x163 = d3 * x54;
+        let x164 = x162 * x163;
+        let x165 = d5 * x58;
+        let x166 = x162 * x165;
+        let x167 = (d6).powi(2);
+        let x168 = x152 + x167;
+        let x169 = r_w * x2;
+        let x170 = x154 + x167;
+        let x171 = r_w * x4;
+        let x172 = x157 * x80;
+        let x173 = x149 * x54;
+        let x174 = x149 * x58;
+        let x175 = d2 * x40;
+        let x176 = c2 * x145;
+        let x177 = d4 * x45;
+        let x178 = c4 * x145;
+        let x179 = -d7 * d_az;
+        let x180 = s2 * x67;
+        let x181 = x137 * x180;
+        let x182 = x181 * (-x125 - x179);
+        let x183 = s4 * x67;
+        let x184 = x140 * x183;
+        let x185 = x184 * (-x133 - x179);
+        let x186 = ixx_a + x38 + x78;
+        let x187 = -x186;
+        let x188 = s3 * x187;
+        let x189 = s5 * x187;
+        let x190 = -x148;
+        let x191 = (d3).powi(2);
+        let x192 = x152 + x191;
+        let x193 = x31 * x5;
+        let x194 = k(2.0) * c6;
+        let x195 = d7 * x194;
+        let x196 = x40 * x5;
+        let x197 = d3 * x196;
+        let x198 = x45 * x8;
+        let x199 = d5 * x198;
+        let x200 = c6 * x60;
+        let x201 = x148 * x200;
+        let x202 = c6 * x62;
+        let x203 = x148 * x202;
+        let x204 = d2 * x188;
+        let x205 = d7 * x204;
+        let x206 = d4 * x189;
+        let x207 = d7 * x206;
+        let x208 = k(2.0) * x200;
+        let x209 = x137 * x208;
+        let x210 = k(2.0) * x202;
+        let x211 = x140 * x210;
+        let x212 = s2 * x50;
+        let x213 = d2 * x212;
+        let x214 = x213 * x52;
+        let x215 = d3 * x51;
+        let x216 = x145 * x215;
+        let x217 = (d5).powi(2);
+        let x218 = x154 + x217;
+        let x219 = x31 * x8;
+        let x220 = s4 * x50;
+        let x221 = x220 * x57;
+        let x222 = d5 * x56;
+        let x223 = x145 * x222;
+        let x224 = s2 * x41;
+        let x225 = x112 * x224;
+        let x226 = s6 * x162;
+        let x227 = x226 * x50;
+        let x228 = s4 * x46;
+        let x229 = x116 * x228;
+        let x230 = k(2.0) * x157;
+        let x231 = d3 * x61;
+        let x232 = x162 * x231;
+        let x233 = d5 * x63;
+        let x234 = x162 * x233;
+        let x235 = x149 * x61;
+        let x236 = x149 * x63;
+        let x237 = d7 * d_az;
+        let x238 = k(2.0) * x237;
+        let x239 = r_w * x167;
+        let x240 = r_w * x152;
+        let x241 = r_w * x191 + x240;
+        let x242 = x239 + x241;
+        let x243 = -d3 * x238 + x242;
+        let x244 = r_w * x154;
+        let x245 = r_w * x217 + x244;
+        let x246 = x239 + x245;
+        let x247 = -d5 * x238 + x246;
+        let x248 = k(2.0) * ixx_a + izz + x79;
+        let x249 = -iyy - k(2.0) * izz_a + x248 - k(2.0) * m_a * x59 - m_b * x48;
+        let x250 = -x249;
+        let x251 = x148 * x250;
+        let x252 = c6 * x251;
+        let x253 = -iyy_a * x148 + izz_a * x148 - x148 * x35;
+        let x254 = iyy_a * x191 - izz_a * x191 + x191 * x35;
+        let x255 = s2 * x5;
+        let x256 = iyy_a * x217 - izz_a * x217 + x217 * x35;
+        let x257 = s4 * x8;
+        let x258 = d3 * ixx_a;
+        let x259 = d7 * x258;
+        let x260 = d5 * ixx_a;
+        let x261 = d7 * x260;
+        let x262 = x11 * x239;
+        let x263 = x13 * x239;
+        let x264 = x262 + x263;
+        let x265 = s7 * x33;
+        let x266 = x265 * x41;
+        let x267 = x265 * x46;
+        let x268 = c2 * x37;
+        let x269 = r_w * x1;
+        let x270 = c7 * x269;
+        let x271 = s3 * x32;
+        let x272 = s3 * x36;
+        let x273 = c6 * izz_a;
+        let x274 = c3 * x30;
+        let x275 = c6 * x274;
+        let x276 = c7 * x20;
+        let x277 = x0 * x41;
+        let x278 = x255 * x50;
+        let x279 = s6 * x278;
+        let x280 = c4 * x37;
+        let x281 = r_w * x3;
+        let x282 = c7 * x281;
+        let x283 = s5 * x44;
+        let x284 = s5 * x36;
+        let x285 = c5 * x42;
+        let x286 = c6 * x285;
+        let x287 = c7 * x22;
+        let x288 = x0 * x46;
+        let x289 = x257 * x50;
+        let x290 = s6 * x289;
+        let x291 = x144 * x52;
+        let x292 = x144 * x57;
+        let x293 = x51 * x52;
+        let x294 = x56 * x57;
+        let x295 = x41 * x71;
+        let x296 = x46 * x71;
+        let x297 = c6 * x64;
+        let x298 = s2 * x297;
+        let x299 = s4 * x297;
+        let x300 = d7 * x106;
+        let x301 = d7 * x108;
+        let x302 = x237 * x67;
+        let x303 = s2 * x302;
+        let x304 = s4 * x302;
+        let x305 = d6 * d7;
+        let x306 = x305 * x80;
+        let x307 = d7 * x67;
+        let x308 = x125 * x5;
+        let x309 = d6 * x67;
+        let x310 = x309 * x86;
+        let x311 = d2 * x34;
+        let x312 = x302 * x311;
+        let x313 = c7 * d7;
+        let x314 = c3 * x118;
+        let x315 = x112 * x180;
+        let x316 = x125 * x315;
+        let x317 = x314 * x82;
+        let x318 = x133 * x8;
+        let x319 = x107 * x302;
+        let x320 = c6 * x319;
+        let x321 = c5 * x120;
+        let x322 = x116 * x183;
+        let x323 = x133 * x322;
+        let x324 = x321 * x81;
+        let x325 = c7 * x129;
+        let x326 = x305 * x325;
+        let x327 = c7 * x135;
+        let x328 = x305 * x327;
+        let x329 = d7 * s6;
+        let x330 = k(4.0) * c6;
+        let x331 = x32 * x330;
+        let x332 = x329 * x331;
+        let x333 = x330 * x44;
+        let x334 = x329 * x333;
+        let x335 = x129 * x138;
+        let x336 = x135 * x141;
+        let x337 = d3 * x95;
+        let x338 = d5 * x97;
+        let x339 = izz_a + x53;
+        let x340 = d6 * x339;
+        let x341 = x137 * x340;
+        let x342 = x140 * x340;
+        let x343 = k(4.0) * x237;
+        let x344 = x156 * x343;
+        let x345 = x1 * x344;
+        let x346 = x3 * x344;
+        let x347 = x127 * x343;
+        let x348 = x305 * x68;
+        let x349 = x348 * x5;
+        let x350 = c6 * x67;
+        let x351 = x126 * x350;
+        let x352 = x122 * x329;
+        let x353 = x126 * x309;
+        let x354 = s7 * x353;
+        let x355 = c6 * d7;
+        let x356 = x325 * x355;
+        let x357 = c6 * x82;
+        let x358 = x112 * x357;
+        let x359 = s7 * x17;
+        let x360 = d6 * x359;
+        let x361 = x180 * x360;
+        let x362 = x348 * x8;
+        let x363 = x134 * x350;
+        let x364 = x134 * x309;
+        let x365 = s7 * x364;
+        let x366 = x327 * x355;
+        let x367 = c6 * x81;
+        let x368 = x116 * x367;
+        let x369 = x183 * x360;
+        let x370 = x125 * x181;
+        let x371 = x133 * x184;
+        let x372 = x167 * x95;
+        let x373 = x167 * x97;
+        let x374 = k(4.0) * x156;
+        let x375 = x305 * x374;
+        let x376 = x156 * x302;
+        let x377 = x145 * x163;
+        let x378 = x145 * x165;
+        let x379 = x156 * x162;
+        let x380 = x144 * x379;
+        let x381 = s6 * x195;
+        let x382 = x291 * x381;
+        let x383 = x292 * x381;
+        let x384 = x162 * x98;
+        let x385 = c7 * x384;
+        let x386 = x186 * x314;
+        let x387 = x186 * x321;
+        let x388 = x162 * x196;
+        let x389 = x112 * x39;
+        let x390 = x162 * x198;
+        let x391 = x116 * x39;
+        let x392 = x162 * x52;
+        let x393 = d3 * x101;
+        let x394 = d5 * x102;
+        let x395 = -x167;
+        let x396 = x192 + x395;
+        let x397 = x396 * x89;
+        let x398 = x396 * x84;
+        let x399 = x218 + x395;
+        let x400 = x399 * x91;
+        let x401 = d3 * x99;
+        let x402 = d5 * x100;
+        let x403 = x105 * x212;
+        let x404 = k(2.0) * s6;
+        let x405 = x314 * x51;
+        let x406 = x381 * x51;
+        let x407 = x107 * x220;
+        let x408 = x321 * x56;
+        let x409 = x381 * x56;
+        let x410 = x145 * x50;
+        let x411 = x225 * x410;
+        let x412 = x229 * x410;
+        let x413 = x145 * x231;
+        let x414 = x145 * x233;
+        let x415 = x112 * x51;
+        let x416 = x329 * x330;
+        let x417 = -x399 * x90;
+        let x418 = x116 * x56;
+        let x419 = r_w * x148;
+        let x420 = g + x419;
+        let x421 = x277 * (x241 + x420);
+        let x422 = x288 * (x245 + x420);
+        let x423 = x215 * x94;
+        let x424 = x293 * x381;
+        let x425 = x107 * x221;
+        let x426 = x222 * x96;
+        let x427 = x294 * x381;
+        let x428 = x239 + x420;
+        let x429 = x1 * (x240 + x428);
+        let x430 = s7 * x429;
+        let x431 = x3 * (x244 + x428);
+        let x432 = s7 * x431;
+        let x433 = d3 * izz_a;
+        let x434 = d5 * izz_a;
+        let x435 = x433 + x434;
+        let x436 = d3 * iyy_a + d5 * iyy_a - x258 - x260 - x435;
+        let x437 = d6 * x436;
+        let x438 = x242 + x420;
+        let x439 = x438 * x6;
+        let x440 = x246 + x420;
+        let x441 = x440 * x9;
+        let x442 = d6 * x249;
+        let x443 = x195 * x442;
+        let x444 = g * x11 + g * x13 + x11 * x419 + x13 * x419 + x264;
+        let x445 = s7 * x444;
+        let x446 = -iyy_a * x167 + izz_a * x167 - x167 * x35;
+        let x447 = x224 * (x254 + x446);
+        let x448 = x228 * (x256 + x446);
+        let x449 = c3 * x169 + x268;
+        let x450 = x33 * x41;
+        let x451 = c6 * x450;
+        let x452 = c5 * x171 + x280;
+        let x453 = x33 * x46;
+        let x454 = c6 * x453;
+        let x455 = s7 * x269;
+        let x456 = s7 * x281;
+        let x457 = s7 * x20;
+        let x458 = s7 * x22;
+        let x459 = c6 * (-s7 * x24 + x101 + x102 + x457 + x458 - x89 - x91 + x95 + x97)
+            - s6 * (x100 + x455 + x456 + x84 - x90 + x99);
+        let x460 = d3 * iyy_a;
+        let x461 = d5 * iyy_a;
+        let x462 = d6 * x71;
+        let x463 = x105 * x462;
+        let x464 = x107 * x462;
+        let x465 = x162 * x50;
+        let x466 = d7 * x80;
+        let x467 = x466 * x5;
+        let x468 = x112 * x129;
+        let x469 = d6 * x468;
+        let x470 = x466 * x8;
+        let x471 = x116 * x135;
+        let x472 = d6 * x471;
+        let x473 = k(4.0) * d_az;
+        let x474 = x148 * x473;
+        let x475 = s6 * x148;
+        let x476 = k(4.0) * x149;
+        let x477 = x137 * x60;
+        let x478 = x140 * x62;
+        let x479 = s6 * x64;
+        let x480 = s2 * x479;
+        let x481 = s4 * x479;
+        let x482 = k(4.0) * x275;
+        let x483 = c7 * x72;
+        let x484 = s6 * x80;
+        let x485 = k(4.0) * x286;
+        let x486 = c7 * x74;
+        let x487 = x194 * x54;
+        let x488 = x194 * x58;
+        let x489 = k(2.0) * c7 * x24;
+        let x490 = x194 * x61;
+        let x491 = x194 * x63;
+        let x492 = x194 * x250;
+        let x493 = x313 * x71;
+        let x494 = d7 * x122;
+        let x495 = x112 * x82;
+        let x496 = x116 * x81;
+        let x497 = d6 * x195;
+        let x498 = x195 * x39;
+        let x499 = d7 * x330;
+        let x500 = k(4.0) * d7;
+        let x501 = x34 * x500;
+        let x502 = k(8.0) * d6 * x237;
+        let x503 = k(4.0) * x329;
+        let x504 = d6 * x503;
+        let x505 = c6 * x305;
+        let x506 = k(8.0) * x505;
+        let x507 = d6 * x343;
+        let x508 = c6 * x343;
+        let x509 = x313 * x67;
+        let x510 = x329 * x80;
+        let x511 = x112 * x325;
+        let x512 = x116 * x327;
+        let x513 = x144 * x499;
+        let x514 = d6 * x226;
+        let x515 = k(2.0) * c2;
+        let x516 = x212 * x515;
+        let x517 = k(2.0) * c4;
+        let x518 = x220 * x517;
+        let x519 = s6 * x442;
+        let x520 = m_a * r_w;
+        let x521 = r_w * x11;
+        let x522 = d6 * x473 * x520 + x145 * x521;
+        let x523 = x175 * x515;
+        let x524 = k(2.0) * x144;
+        let x525 = x143 * x524;
+        let x526 = x177 * x517;
+        let x527 = x147 * x524;
+        let x528 = d2 * x516;
+        let x529 = x52 * x528;
+        let x530 = k(2.0) * x423;
+        let x531 = d4 * x518;
+        let x532 = x531 * x57;
+        let x533 = k(2.0) * x426;
+        let x534 = x111 * x64;
+        let x535 = x112 * x158;
+        let x536 = x115 * x64;
+        let x537 = x116 * x159;
+        let x538 = d6 * x68;
+        let x539 = x5 * x538;
+        let x540 = c6 * x468;
+        let x541 = x538 * x8;
+        let x542 = c6 * x471;
+        let x543 = x106 - x108;
+        let x544 = c6 * x339;
+        let x545 = s6 * (k(2.0) * d6 * izz_a - d6 * x47 - d6 * x78);
+        let x546 = d6 * x194;
+        let x547 = x156 * x500;
+        let x548 = x193 * x547;
+        let x549 = d6 * x41;
+        let x550 = d6 * x46;
+        let x551 = x67 * x86;
+        let x552 = x219 * x547;
+        let x553 = s7 * x67;
+        let x554 = s6 * x553;
+        let x555 = x313 * x68;
+        let x556 = x508 * x7;
+        let x557 = x10 * x508;
+        let x558 = x404 * x50;
+        let x559 = x163 * x404
+            + x165 * x404
+            + x209
+            + x211
+            + x225 * x558
+            + x229 * x558
+            + x231 * x404
+            + x233 * x404;
+        let x560 = c7 * (x169 + x171 + x92 + x93 - x98);
+        let x561 = k(2.0) * d7 * izz_a - d7 * x47 - d7 * x78;
+        let x562 = s6 * x194;
+        let x563 = s6 * x546;
+        let x564 = d6 * x80;
+        let x565 = d6 * x374;
+        let x566 = s6 * x330;
+        let x567 = d6 * s6;
+        let x568 = d7 * x359;
+        let x569 = s6 * x122;
+        let x570 = d7 * x551;
+        let m0_0 = s7 * x16;
+        let m0_1 = -x26 - x28;
+        let m0_2 = c3 * x18 + c3 * x32 + c3 * x36 - x30 - x33 * x34;
+        let m0_3 = x41 * (x31 + x37 + x40);
+        let m0_4 = c5 * l_a * m_a * r_w * s4 * s6 + c5 * x36 - c5 * x44 - c6 * x43 - x42;
+        let m0_5 = x46 * (-x31 + x37 + x45);
+        let m0_6 = ixx + x47 + x51 + x54 + x56 + x58 + x61 + x63 - x65 - x66
+            + x77
+            + x79
+            + x83
+            + m_b * x48
+            + x12 * x59;
+        let m0_7 = x103;
+        let m0_h = -c6 * x139 + c6 * x142 + c6 * x205 + c6 * x207 + d4 * x178 * x221 + d6 * x106
+            - d6 * x108
+            + d6 * x109
+            + d6 * x114
+            + d7 * x124
+            - d7 * x132
+            + d7 * x209
+            + d7 * x211
+            - s6 * x150
+            + s6 * x151
+            - s6 * x160
+            - s6 * x161
+            + s6 * x164
+            + s6 * x166
+            + s6 * x173
+            + s6 * x174
+            + s6 * x182
+            + s6 * x185
+            + s6 * x201
+            + s6 * x203
+            + s6 * x232
+            + s6 * x234
+            + s6 * x235
+            + s6 * x236
+            + s6 * x252
+            + s6 * (d3 * d7 * iyy_a + d3 * d7 * izz_a + d5 * d7 * iyy_a + d5 * d7 * izz_a
+                - x259
+                - x261
+                - x264)
+            + x10 * x104
+            + x10 * x247
+            - x104 * x15
+            + x104 * x2
+            + x104 * x4
+            + x104 * x7
+            + x110 * x111
+            + x110 * x115
+            + x112 * x113
+            + x112 * x130
+            + x116 * x117
+            + x116 * x136
+            + x118 * x188
+            + k(2.0) * x119 * x60
+            - x119 * x82
+            + x120 * x189
+            + k(2.0) * x121 * x62
+            + x121 * x81
+            + x126 * x128
+            + x128 * x134
+            + x143 * x146
+            + x146 * x147
+            + x153 * (x148 + x152)
+            + x155 * (x148 + x154)
+            - x157 * x158
+            - x157 * x159
+            + x168 * x169
+            + x170 * x171
+            + x172 * x5
+            - x172 * x8
+            + x175 * x176
+            + x176 * x214
+            + x177 * x178
+            + x193 * (x190 + x192)
+            + x195 * x197
+            + x195 * x199
+            + x196 * x230
+            + x198 * x230
+            + x216 * x94
+            + x219 * (-x190 - x218)
+            + x223 * x96
+            + x225 * x227
+            + x227 * x229
+            + x243 * x7
+            + x255 * (x253 + x254)
+            + x257 * (x253 + x256);
+        let m1_0 = c7 * x18 + c7 * x19 - c7 * x21 - c7 * x23 + c7 * x25 + x266 + x267 + x28;
+        let m1_1 = k(0.0);
+        let m1_2 = c3 * x87 + d_az * s3 * x2 + s3 * x270 + s6 * x271 + s6 * x272 + s7 * x268;
+        let m1_3 = -s6 * x193 + x200 + x273 - x275 - x276 + x277 * x86 + x279;
+        let m1_4 = c5 * x88 + d_az * s5 * x4 + s5 * x282 - s6 * x283 + s6 * x284 + s7 * x280;
+        let m1_5 = s6 * x219 + x202 + x273 - x286 - x287 + x288 * x86 + x290;
+        let m1_6 = x103;
+        let m1_7 = c7 * x69 + c7 * x70 - c7 * x73 - c7 * x75 + c7 * x76 - s6 * x123
+            + s6 * x131
+            + s6 * x298
+            + s6 * x299
+            + s7 * x295
+            + s7 * x296
+            + x156 * x250
+            + x156 * x54
+            + x156 * x58
+            + x156 * x60
+            + x156 * x61
+            + x156 * x62
+            + x156 * x63
+            - x156 * x65
+            - x156 * x66
+            + x156 * x81
+            - x156 * x82
+            + x194 * x279
+            + x194 * x290
+            + x248
+            + x291
+            + x292
+            + x293
+            + x294
+            + x83;
+        let m1_h = c2 * x118 * x194 * x212
+            + c2 * x175 * x392
+            + c4 * x120 * x194 * x220
+            + c4 * x162 * x177 * x57
+            + c6 * x326
+            + c6 * x328
+            + c6 * x341
+            + c6 * x342
+            + c6 * x372
+            + c6 * x373
+            + c6 * x397
+            + c6 * x400
+            - c6 * x445
+            + c7 * x316
+            + c7 * x323
+            + c7 * x349
+            + c7 * x362
+            + c7 * x421
+            + c7 * x422
+            + d6 * x209
+            + d6 * x211
+            - d6 * x303
+            - d6 * x304
+            + d6 * x332
+            - d6 * x334
+            + d6 * x345
+            + d6 * x346
+            + d6 * x382
+            + d6 * x383
+            - d6 * x385
+            + d6 * x388
+            + d6 * x390
+            + d6 * x406
+            + d6 * x409
+            + d6 * x424
+            + d6 * x427
+            + s6 * x216
+            + s6 * x223
+            + s6 * x312
+            + s6 * x317
+            + s6 * x320
+            - s6 * x324
+            - s6 * x354
+            - s6 * x365
+            + s6 * x377
+            + s6 * x378
+            + s6 * x386
+            + s6 * x387
+            + s6 * x398
+            + s6 * x411
+            + s6 * x412
+            + s6 * x413
+            + s6 * x414
+            + s6 * x417
+            - s6 * x430
+            - s6 * x432
+            + s6 * x437
+            + s6 * x443
+            + s6 * x447
+            + s6 * x448
+            + s7 * x307 * x308
+            + s7 * x307 * x318
+            - s7 * x335
+            - s7 * x336
+            + x10 * x347
+            + x105 * x310
+            + x107 * x310
+            + x109 * x313
+            + x111 * x352
+            + x111 * x376
+            + x112 * x156 * x303
+            + x112 * x356
+            - x112 * x361
+            + x114 * x313
+            - x115 * x352
+            + x115 * x376
+            + x116 * x156 * x304
+            + x116 * x366
+            - x116 * x369
+            + x143 * x380
+            + x147 * x380
+            - x156 * x300
+            + x156 * x301
+            + x156 * x392 * x403
+            + x162 * x337
+            + x162 * x338
+            + x162 * x393
+            + x162 * x394
+            + x167 * x200 * x94
+            + x167 * x202 * x96
+            - x193 * x375
+            + x219 * x375
+            + x278 * x375
+            + x289 * x375
+            + x298 * x314
+            + x299 * x321
+            + x300
+            - x301
+            + x306 * x5
+            - x306 * x8
+            + x313 * x351
+            + x313 * x363
+            + x329 * x358
+            - x329 * x368
+            + x347 * x7
+            - x370 * x85
+            - x371 * x85
+            + x379 * x403
+            + x379 * x407
+            + x379 * x423
+            + x379 * x425
+            + x379 * x426
+            + x381 * x389
+            + x381 * x391
+            + x381 * x401
+            + x381 * x402
+            + x404 * x405
+            + x404 * x408
+            + x415 * x416
+            + x416 * x418
+            + x439 * x85
+            + x441 * x85;
+        let q6_m0_0 = -x359 * (x1 + x3) + x86 * (-x11 - x13 + x6 + x9);
+        let q6_m0_1 = c6 * (-x269 - x281) - s6 * (x20 + x22 - x24);
+        let q6_m0_2 = x449;
+        let q6_m0_3 = x451;
+        let q6_m0_4 = x452;
+        let q6_m0_5 = x454;
+        let q6_m0_6 = c6 * (x129 + x135) - s6 * (k(2.0) * r_w * x14 - x72 - x74);
+        let q6_m0_7 = x459;
+        let q6_m0_h = c6
+            * (d7 * x433 + d7 * x434 + d7 * x460 + d7 * x461 - x104 * x14 + x104 * x6 + x104 * x9
+                - x150
+                + x151
+                - x160
+                - x161
+                + x164
+                + x166
+                + x173
+                + x174
+                + x182
+                + x185
+                + x201
+                + x203
+                + x225 * x465
+                + x229 * x465
+                + x232
+                + x234
+                + x235
+                + x236
+                + x243 * x6
+                + x247 * x9
+                + x252
+                - x259
+                - x261
+                - x262
+                - x263
+                + x463
+                + x464)
+            - s6 * (d3 * x388 + d3 * x467 + d5 * x390 - d5 * x470
+                + s6 * x251
+                + x1 * x104
+                + x104 * x3
+                - x139
+                + x142
+                + x162 * x477
+                + x162 * x478
+                + x168 * x269
+                + x170 * x281
+                + x193 * x476
+                + x196 * x476
+                + x198 * x476
+                - x2 * x474
+                + x205
+                + x207
+                - x219 * x476
+                + x353
+                + x364
+                - x4 * x474
+                + x469
+                + x472
+                + x475 * x54
+                + x475 * x58
+                + x475 * x60
+                + x475 * x61
+                + x475 * x62
+                + x475 * x63
+                - x475 * x65
+                - x475 * x66
+                + x475 * x81
+                - x475 * x82);
+        let q6_m1_0 = c6 * (x270 + x282) - s6 * (c7 * r_w * x14 - x276 - x287);
+        let q6_m1_1 = k(0.0);
+        let q6_m1_2 = c6 * (c2 * x265 + x271 + x272) - s6 * (c3 * x455 + s3 * x153);
+        let q6_m1_3 = c6 * (c2 * c3 * s2 * x50 - x193) - s6 * (izz_a + x266 - x274 + x60);
+        let q6_m1_4 = c6 * (s7 * x43 - x283 + x284) - s6 * (c5 * x456 + s5 * x155);
+        let q6_m1_5 = c6 * (x219 + x289) - s6 * (izz_a + x267 - x285 + x62);
+        let q6_m1_6 = x459;
+        let q6_m1_7 = c6 * (-x123 + x131 + x194 * x278 + x194 * x289 + x298 + x299 + x325 + x327)
+            - s6 * (x208 + x210 + k(2.0) * x279 + k(2.0) * x290 - x331 + x333 + x480 + x481
+                - x482
+                - x483
+                - x484 * x5
+                + x484 * x8
+                - x485
+                - x486
+                + x487
+                + x488
+                + x489
+                + x490
+                + x491
+                + x492);
+        let q6_m1_h = c6
+            * (-s7 * x469 - s7 * x472 + x105 * x493 + x107 * x493 + x111 * x494 + x112 * x498
+                - x115 * x494
+                + x116 * x498
+                + x195 * x401
+                + x195 * x402
+                + x216
+                + x223
+                + x291 * x497
+                + x292 * x497
+                + x293 * x497
+                + x294 * x497
+                + x305 * x331
+                - x305 * x333
+                + x305 * x483
+                + x305 * x486
+                - x305 * x489
+                + x312
+                + x317
+                + x320
+                - x324
+                + x347 * x6
+                + x347 * x9
+                - x354
+                + x355 * x495
+                - x355 * x496
+                - x365
+                + x377
+                + x378
+                + x386
+                + x387
+                + x398
+                + k(2.0) * x405
+                + k(2.0) * x408
+                + x411
+                + x412
+                + x413
+                + x414
+                + x415 * x499
+                + x417
+                + x418 * x499
+                - x430
+                - x432
+                + x437
+                + x443
+                + x447
+                + x448
+                + x497 * x51
+                + x497 * x56)
+            - s6 * (-d2 * x31 * x501
+                + d3 * x277 * x508
+                + d5 * x288 * x508
+                + d7 * x511
+                + d7 * x512
+                + s6 * x105 * x302
+                + s6 * x319
+                - s7 * x370
+                - s7 * x371
+                + s7 * x439
+                + s7 * x441
+                + s7 * x463
+                + s7 * x464
+                + x10 * x507
+                + x101 * x167
+                + x102 * x167
+                + x107 * x31 * x499
+                + x111 * x510
+                + x112 * x2 * x343
+                - x115 * x510
+                + x116 * x343 * x4
+                + x118 * x516
+                + x120 * x518
+                + x126 * x509
+                + x134 * x509
+                + x143 * x513
+                + x145 * x477
+                + x145 * x478
+                + x147 * x513
+                + x158 * x314
+                + x159 * x321
+                + x162 * x519
+                - x193 * x506
+                + x2 * x502
+                + x213 * x501
+                + x214 * x501
+                + x219 * x506
+                + x226 * x389
+                + x226 * x391
+                + x226 * x401
+                + x226 * x402
+                + x278 * x506
+                + x289 * x506
+                + x291 * x514
+                + x292 * x514
+                + x293 * x514
+                + x294 * x514
+                + x32 * x504
+                + x326
+                + x328
+                + x329 * x495
+                - x329 * x496
+                + x341
+                + x342
+                + x372
+                + x373
+                + x397
+                + x4 * x502
+                + x400
+                + x407 * x499
+                + x415 * x503
+                + x418 * x503
+                + x423 * x499
+                + x425 * x499
+                + x426 * x499
+                - x44 * x504
+                - x445
+                + x507 * x7
+                + x51 * x514
+                + x514 * x56);
+        let d6_h0 = -s6 * x522
+            + x109
+            + x114
+            + x130
+            + x136
+            + x351
+            + x363
+            + x523
+            + x525
+            + x526
+            + x527
+            + x529
+            + x530
+            + x532
+            + x533
+            + x534
+            + x535
+            + x536
+            + x537
+            + x539
+            + x540
+            + x541
+            + x542
+            + x543;
+        let d6_h1 = d6 * x208 * x94 + d6 * x210 * x96 + s6 * x436 + x105 * x551 + x107 * x551
+            - x126 * x554
+            - x134 * x554
+            + x137 * x544
+            + x140 * x544
+            + x215 * x404
+            + x222 * x404
+            + x224 * x545
+            + x228 * x545
+            + x249 * x381
+            + x278 * x547
+            + x289 * x547
+            - x297 * x549
+            - x297 * x550
+            - x303
+            - x304
+            + x310 * x5
+            + x310 * x8
+            - x315 * x359
+            - x322 * x359
+            + x332
+            - x334
+            + x345
+            + x346
+            + x356
+            - x361
+            + x366
+            - x369
+            + x382
+            + x383
+            - x385
+            + x388
+            + x390
+            + x406
+            + x409
+            + x424
+            + x427
+            + x467
+            - x470
+            - x484 * x549
+            + x484 * x550
+            + x5 * x555
+            - x522 * x85
+            + x546 * x95
+            + x546 * x97
+            - x548
+            + x552
+            + x555 * x8
+            + x556
+            + x557
+            + x559;
+        let q7_m0_0 = c7 * x16;
+        let q7_m0_1 = k(0.0);
+        let q7_m0_2 = k(0.0);
+        let q7_m0_3 = k(0.0);
+        let q7_m0_4 = k(0.0);
+        let q7_m0_5 = k(0.0);
+        let q7_m0_6 = k(0.0);
+        let q7_m0_7 = x560;
+        let q7_m0_h = -s7 * (g * x10 - g * x15 + g * x2 + g * x4 + g * x7);
+        let q7_m1_0 = c7 * (x450 + x453) - s7 * x26;
+        let q7_m1_1 = k(0.0);
+        let q7_m1_2 = c7 * x449 - s3 * x455;
+        let q7_m1_3 = c7 * x451 + x457;
+        let q7_m1_4 = c7 * x452 - s5 * x456;
+        let q7_m1_5 = c7 * x454 + x458;
+        let q7_m1_6 = x560;
+        let q7_m1_7 = c7 * (x295 + x296) - s7 * x77;
+        let q7_m1_h = c7
+            * (c2 * c3 * c6 * l_a * m_a * x438
+                + k(2.0) * c2 * c3 * d3 * d7 * l_a * m_a * r_w
+                + k(2.0) * c2 * c6 * d2 * d6 * l_a * m_a * r_w
+                + c4 * c5 * c6 * l_a * m_a * x440
+                + k(2.0) * c4 * c5 * d5 * d7 * l_a * m_a * r_w
+                + k(2.0) * c4 * c6 * d4 * d6 * l_a * m_a * r_w
+                - c6 * x370
+                - c6 * x371
+                - c6 * x444
+                - d6 * x112 * x69
+                - d6 * x116 * x70
+                - s6 * x353
+                - s6 * x364
+                - s6 * x429
+                - s6 * x431
+                - x335
+                - x336)
+            - s7 * (-d6 * x384
+                + d7 * x109
+                + d7 * x114
+                + d7 * x351
+                + d7 * x363
+                + d7 * x540
+                + d7 * x542
+                + x129 * x505
+                + x135 * x505
+                + x316
+                + x323
+                + x349
+                + x362
+                + x421
+                + x422);
+        let d7_h0 = c6 * x204 + c6 * x206 - d3 * s6 * x65 - d5 * s6 * x66
+            + s6 * (-x258 - x260 + x435 + x460 + x461)
+            + x124
+            - x132
+            - x137 * x357
+            + x137 * x480
+            + x140 * x367
+            + x140 * x481
+            + x194 * x197
+            + x194 * x199
+            + x196 * x547
+            + x198 * x547
+            + x208 * x329
+            + x210 * x329
+            + x255 * x561
+            + x257 * x561
+            + x303
+            + x304
+            + x329 * x487
+            + x329 * x488
+            + x329 * x490
+            + x329 * x491
+            + x329 * x492
+            - x332
+            + x334
+            - x345
+            - x346
+            - x467
+            + x470
+            + x548
+            - x552
+            - x556
+            - x557
+            + x559;
+        let d7_h1 = c6 * x511 + c6 * x512 + c7 * x109 + c7 * x114 - c7 * x145 * x98
+            + c7 * x351
+            + c7 * x363
+            + c7 * x539
+            + c7 * x541
+            + s6 * x107 * x297
+            + s6 * x358
+            - s6 * x368
+            - s7 * x129 * x137
+            - s7 * x135 * x140
+            - x106 * x156
+            + x108 * x156
+            + x111 * x569
+            - x113
+            - x115 * x569
+            - x117
+            + x127 * x325
+            + x127 * x327
+            + x145 * x196
+            + x145 * x198
+            + x153 * x565
+            + x155 * x565
+            + x156 * x525
+            + x156 * x527
+            + x156 * x528
+            + x156 * x529
+            + x156 * x530
+            + x156 * x531
+            + x156 * x532
+            + x156 * x533
+            + x156 * x534
+            + x156 * x535
+            + x156 * x536
+            + x156 * x537
+            - x180 * x568
+            - x183 * x568
+            - x193 * x565
+            + x194 * x519
+            + x219 * x565
+            + x278 * x565
+            + x289 * x565
+            + x291 * x563
+            + x292 * x563
+            + x293 * x563
+            + x294 * x563
+            + x295 * x313
+            + x296 * x313
+            + x308 * x553
+            + x311 * x479
+            + x318 * x553
+            + x331 * x567
+            - x333 * x567
+            + k(2.0) * x337
+            + k(2.0) * x338
+            + x389 * x562
+            + x391 * x562
+            + k(2.0) * x393
+            + k(2.0) * x394
+            + x401 * x562
+            + x402 * x562
+            + x415 * x566
+            + x418 * x566
+            + x482 * x567
+            + x485 * x567
+            + x5 * x564
+            + x5 * x570
+            + x51 * x563
+            + x52 * x523
+            + x526 * x57
+            + x543
+            + x56 * x563
+            - x564 * x8
+            + x570 * x8
+            - x85 * (x162 * x521 + x343 * x520);
+        columns(
+            qs,
+            qsdd,
+            [
+                [m0_0, m0_1, m0_2, m0_3, m0_4, m0_5, m0_6, m0_7, m0_h],
+                [m1_0, m1_1, m1_2, m1_3, m1_4, m1_5, m1_6, m1_7, m1_h],
+            ],
+            [4, 5],
+            [
+                [
+                    [
+                        q6_m0_0, q6_m0_1, q6_m0_2, q6_m0_3, q6_m0_4, q6_m0_5, q6_m0_6, q6_m0_7,
+                        q6_m0_h,
+                    ],
+                    [
+                        q6_m1_0, q6_m1_1, q6_m1_2, q6_m1_3, q6_m1_4, q6_m1_5, q6_m1_6, q6_m1_7,
+                        q6_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q7_m0_0, q7_m0_1, q7_m0_2, q7_m0_3, q7_m0_4, q7_m0_5, q7_m0_6, q7_m0_7,
+                        q7_m0_h,
+                    ],
+                    [
+                        q7_m1_0, q7_m1_1, q7_m1_2, q7_m1_3, q7_m1_4, q7_m1_5, q7_m1_6, q7_m1_7,
+                        q7_m1_h,
+                    ],
+                ],
+            ],
+            [[d6_h0, d6_h1], [d7_h0, d7_h1]],
+        )
+    } else {
+        let x0 = l_a * m_a;
+        let x1 = s2 * x0;
+        let x2 = c6 * x1;
+        let x3 = s4 * x0;
+        let x4 = c6 * x3;
+        let x5 = c2 * c3;
+        let x6 = x0 * x5;
+        let x7 = s6 * x6;
+        let x8 = c4 * c5;
+        let x9 = x0 * x8;
+        let x10 = s6 * x9;
+        let x11 = l_b * m_b;
+        let x12 = k(2.0) * m_a;
+        let x13 = d_az * x12;
+        let x14 = x11 + x13;
+        let x15 = s6 * x14;
+        let x16 = r_w * (x10 - x15 + x2 + x4 + x7);
+        let x17 = r_w * s6;
+        let x18 = x1 * x17;
+        let x19 = x17 * x3;
+        let x20 = r_w * x0;
+        let x21 = c6 * x20;
+        let x22 = x21 * x5;
+        let x23 = x21 * x8;
+        let x24 = r_w * x14;
+        let x25 = c6 * x24;
+        let x26 = x18 + x19 - x22 - x23 + x25;
+        let x27 = (r_w).powi(2);
+        let x28 = i_w + m_b * x27 + m_w * x27 + x12 * x27;
+        let x29 = d_az * x0;
+        let x30 = c2 * x29;
+        let x31 = d_ay * x0;
+        let x32 = c3 * x31;
+        let x33 = c3 * s6;
+        let x34 = r_w * x1;
+        let x35 = (l_a).powi(2) * m_a;
+        let x36 = ixx_a + x35;
+        let x37 = s6 * x20;
+        let x38 = iyy_a - izz_a;
+        let x39 = x35 + x38;
+        let x40 = s2 * x39;
+        let x41 = x31 + x37 + x40;
+        let x42 = s3 * x41;
+        let x43 = c4 * x29;
+        let x44 = c5 * x31;
+        let x45 = s4 * x39;
+        let x46 = -x31 + x37 + x45;
+        let x47 = s5 * x46;
+        let x48 = k(2.0) * iyy_a;
+        let x49 = (l_b).powi(2);
+        let x50 = (c2).powi(2);
+        let x51 = -x39;
+        let x52 = x50 * x51;
+        let x53 = (c3).powi(2);
+        let x54 = ixx_a - iyy_a;
+        let x55 = x53 * x54;
+        let x56 = (c4).powi(2);
+        let x57 = x51 * x56;
+        let x58 = (c5).powi(2);
+        let x59 = x54 * x58;
+        let x60 = (d_az).powi(2);
+        let x61 = x39 * x50;
+        let x62 = x53 * x61;
+        let x63 = x39 * x56;
+        let x64 = x58 * x63;
+        let x65 = l_a * x13;
+        let x66 = x5 * x65;
+        let x67 = x65 * x8;
+        let x68 = l_a * x12;
+        let x69 = x17 * x68;
+        let x70 = s2 * x69;
+        let x71 = s4 * x69;
+        let x72 = r_w * x68;
+        let x73 = c6 * x72;
+        let x74 = x5 * x73;
+        let x75 = x73 * x8;
+        let x76 = k(2.0) * x25;
+        let x77 = x70 + x71 - x74 - x75 + x76;
+        let x78 = k(2.0) * x35;
+        let x79 = (d_ay).powi(2) * x12 + x78;
+        let x80 = d_ay * x68;
+        let x81 = s4 * x80;
+        let x82 = s2 * x80;
+        let x83 = x28 - x81 + x82;
+        let x84 = c6 * s3;
+        let x85 = x31 * x84;
+        let x86 = c6 * s7;
+        let x87 = r_w * x86;
+        let x88 = x1 * x87;
+        let x89 = x3 * x87;
+        let x90 = s3 * s6;
+        let x91 = c6 * s5;
+        let x92 = x31 * x91;
+        let x93 = s5 * s6;
+        let x94 = x37 * x5;
+        let x95 = x37 * x8;
+        let x96 = c3 * x54;
+        let x97 = s6 * x96;
+        let x98 = s6 * x54;
+        let x99 = c5 * x98;
+        let x100 = r_w * x15;
+        let x101 = x40 * x84;
+        let x102 = x45 * x91;
+        let x103 = s3 * x61;
+        let x104 = s5 * x63;
+        let x105 = c5 * s6;
+        let x106 = c2 * x101 + c2 * x85 + c4 * x102 - c4 * x92 + s3 * x97 + s5 * x99 - s7 * x100
+            + s7 * x94
+            + s7 * x95
+            + x103 * x33
+            + x104 * x105
+            - x30 * x90
+            - x43 * x93
+            + x88
+            + x89;
+        let x107 = c7 * g;
+        let x108 = d2 * d6;
+        let x109 = x108 * x80;
+        let x110 = d4 * d6;
+        let x111 = x110 * x80;
+        let x112 = d6 * s6;
+        let x113 = x112 * x72;
+        let x114 = d2 * x113;
+        let x115 = c2 * s3;
+        let x116 = d3 * d6;
+        let x117 = x116 * x65;
+        let x118 = c3 * x65;
+        let x119 = x108 * x118;
+        let x120 = d4 * x113;
+        let x121 = c4 * s5;
+        let x122 = d5 * d6;
+        let x123 = x122 * x65;
+        let x124 = c5 * x65;
+        let x125 = x110 * x124;
+        let x126 = d2 * s3;
+        let x127 = x126 * x82;
+        let x128 = d4 * s5;
+        let x129 = d5 * x128;
+        let x130 = c6 * d7;
+        let x131 = d3 * x80;
+        let x132 = x131 * x5;
+        let x133 = d6 * x84;
+        let x134 = d3 * r_w;
+        let x135 = x134 * x68;
+        let x136 = x133 * x135;
+        let x137 = s2 * x72;
+        let x138 = c3 * c6;
+        let x139 = x137 * x138;
+        let x140 = d5 * x8;
+        let x141 = x140 * x80;
+        let x142 = d6 * x91;
+        let x143 = d5 * r_w;
+        let x144 = x143 * x68;
+        let x145 = x142 * x144;
+        let x146 = s4 * x72;
+        let x147 = c5 * c6;
+        let x148 = x146 * x147;
+        let x149 = d2 * x84;
+        let x150 = d7 * x82;
+        let x151 = x128 * x81;
+        let x152 = -x54;
+        let x153 = k(2.0) * x152;
+        let x154 = c3 * x153;
+        let x155 = x116 * x154;
+        let x156 = c5 * x153;
+        let x157 = x122 * x156;
+        let x158 = (d7).powi(2);
+        let x159 = c6 * x158;
+        let x160 = s6 * x159;
+        let x161 = (d2).powi(2);
+        let x162 = x29 * (x158 + x161);
+        let x163 = (d4).powi(2);
+        let x164 = x29 * (x158 + x163);
+        let x165 = (c6).powi(2);
+        let x166 = x165 * x65;
+        let x167 = x158 * x166;
+        let x168 = k(2.0) * d3;
+        let x169 = d7 * x168;
+        let x170 = x169 * x55;
+        let x171 = k(2.0) * d5;
+        let x172 = d7 * s6;
+        let x173 = x172 * x59;
+        let x174 = (d6).powi(2);
+        let x175 = x161 + x174;
+        let x176 = r_w * x2;
+        let x177 = x163 + x174;
+        let x178 = r_w * x4;
+        let x179 = x165 * x80;
+        let x180 = x158 * x179;
+        let x181 = x159 * x55;
+        let x182 = x159 * x59;
+        let x183 = c2 * x40;
+        let x184 = k(2.0) * d6;
+        let x185 = d2 * x184;
+        let x186 = c4 * x45;
+        let x187 = d4 * x184;
+        let x188 = -d7 * d_az;
+        let x189 = x68 * (-x134 - x188);
+        let x190 = s6 * x189;
+        let x191 = x126 * x190;
+        let x192 = x68 * (-x143 - x188);
+        let x193 = s6 * x192;
+        let x194 = x128 * x193;
+        let x195 = ixx_a + x38 + x78;
+        let x196 = -x195;
+        let x197 = d3 * x196;
+        let x198 = s3 * x197;
+        let x199 = d5 * x196;
+        let x200 = s5 * x199;
+        let x201 = x103 * x168;
+        let x202 = x104 * x171;
+        let x203 = -x158;
+        let x204 = (d3).powi(2);
+        let x205 = x161 + x204;
+        let x206 = x203 + x205;
+        let x207 = x31 * x5;
+        let x208 = x40 * x5;
+        let x209 = k(2.0) * c6;
+        let x210 = d3 * d7;
+        let x211 = x209 * x210;
+        let x212 = x45 * x8;
+        let x213 = d5 * d7;
+        let x214 = x209 * x213;
+        let x215 = c6 * x61;
+        let x216 = x158 * x215;
+        let x217 = c6 * x63;
+        let x218 = x158 * x217;
+        let x219 = s3 * x196;
+        let x220 = d2 * x219;
+        let x221 = s5 * x196;
+        let x222 = d4 * x221;
+        let x223 = k(2.0) * x215;
+        let x224 = x126 * x223;
+        let x225 = k(2.0) * x217;
+        let x226 = x128 * x225;
+        let x227 = k(2.0) * x51;
+        let x228 = c2 * x227;
+        let x229 = x228 * x53;
+        let x230 = x108 * x229;
+        let x231 = k(2.0) * c3;
+        let x232 = x231 * x52;
+        let x233 = x116 * x232;
+        let x234 = (d5).powi(2);
+        let x235 = x163 + x234;
+        let x236 = -x203 - x235;
+        let x237 = x31 * x8;
+        let x238 = c4 * x227;
+        let x239 = x238 * x58;
+        let x240 = x110 * x239;
+        let x241 = k(2.0) * c5;
+        let x242 = x241 * x57;
+        let x243 = x122 * x242;
+        let x244 = s2 * x228;
+        let x245 = d2 * x33;
+        let x246 = d7 * s3;
+        let x247 = x245 * x246;
+        let x248 = s4 * x238;
+        let x249 = d4 * x105;
+        let x250 = d7 * s5;
+        let x251 = x249 * x250;
+        let x252 = k(2.0) * x165;
+        let x253 = x158 * x252;
+        let x254 = x253 * x40;
+        let x255 = x169 * x62;
+        let x256 = x253 * x45;
+        let x257 = x171 * x172;
+        let x258 = x159 * x62;
+        let x259 = x159 * x64;
+        let x260 = d7 * d_az;
+        let x261 = k(2.0) * x260;
+        let x262 = r_w * x174;
+        let x263 = r_w * x161;
+        let x264 = r_w * x204 + x263;
+        let x265 = x262 + x264;
+        let x266 = -d3 * x261 + x265;
+        let x267 = r_w * x163;
+        let x268 = r_w * x234 + x267;
+        let x269 = x262 + x268;
+        let x270 = -d5 * x261 + x269;
+        let x271 = k(2.0) * ixx_a + izz + x79;
+        let x272 = -iyy - k(2.0) * izz_a + x271 - k(2.0) * m_a * x60 - m_b * x49;
+        let x273 = -x272;
+        let x274 = x158 * x273;
+        let x275 = c6 * x274;
+        let x276 = -iyy_a * x158 + izz_a * x158 - x158 * x35;
+        let x277 = iyy_a * x204 - izz_a * x204 + x204 * x35;
+        let x278 = x276 + x277;
+        let x279 = c3 * x278;
+        let x280 = c2 * x279;
+        let x281 = iyy_a * x234 - izz_a * x234 + x234 * x35;
+        let x282 = x276 + x281;
+        let x283 = c5 * x282;
+        let x284 = c4 * x283;
+        let x285 = d3 * ixx_a;
+        let x286 = d7 * x285;
+        let x287 = d5 * ixx_a;
+        let x288 = d7 * x287;
+        let x289 = x11 * x262;
+        let x290 = x13 * x262;
+        let x291 = x289 + x290;
+        let x292 = s7 * x20;
+        let x293 = x115 * x292;
+        let x294 = x121 * x292;
+        let x295 = c2 * x37;
+        let x296 = s7 * x295;
+        let x297 = x29 * x84;
+        let x298 = c7 * x34;
+        let x299 = s2 * x31;
+        let x300 = s6 * x36;
+        let x301 = c6 * izz_a;
+        let x302 = c6 * x29;
+        let x303 = x302 * x5;
+        let x304 = c7 * x20;
+        let x305 = x304 * x5;
+        let x306 = x20 * x86;
+        let x307 = s2 * x51;
+        let x308 = x307 * x5;
+        let x309 = c4 * x37;
+        let x310 = s7 * x309;
+        let x311 = x29 * x91;
+        let x312 = r_w * x3;
+        let x313 = c7 * x312;
+        let x314 = s4 * x31;
+        let x315 = x302 * x8;
+        let x316 = x304 * x8;
+        let x317 = s6 * x51;
+        let x318 = s4 * x317;
+        let x319 = x152 * x53;
+        let x320 = x152 * x58;
+        let x321 = x52 * x53;
+        let x322 = x165 * x61;
+        let x323 = x57 * x58;
+        let x324 = x165 * x63;
+        let x325 = c6 * x33;
+        let x326 = x228 * x325;
+        let x327 = s7 * x72;
+        let x328 = x115 * x327;
+        let x329 = c6 * x105;
+        let x330 = x238 * x329;
+        let x331 = x121 * x327;
+        let x332 = c6 * s6;
+        let x333 = x332 * x65;
+        let x334 = x332 * x80;
+        let x335 = d2 * d7;
+        let x336 = x335 * x80;
+        let x337 = d4 * d7;
+        let x338 = x337 * x80;
+        let x339 = x260 * x68;
+        let x340 = d6 * x339;
+        let x341 = d6 * d7;
+        let x342 = x341 * x80;
+        let x343 = d7 * s7;
+        let x344 = x135 * x5;
+        let x345 = x68 * x87;
+        let x346 = x108 * x345;
+        let x347 = c2 * s6;
+        let x348 = c6 * x339;
+        let x349 = x347 * x348;
+        let x350 = c7 * x69;
+        let x351 = x335 * x350;
+        let x352 = c6 * d3;
+        let x353 = d2 * x352;
+        let x354 = s2 * x118;
+        let x355 = d2 * s2;
+        let x356 = c7 * x135;
+        let x357 = c3 * x356;
+        let x358 = d3 * x82;
+        let x359 = x144 * x343;
+        let x360 = x110 * x345;
+        let x361 = c4 * d4;
+        let x362 = x332 * x339;
+        let x363 = x337 * x350;
+        let x364 = c6 * d5;
+        let x365 = s4 * x124;
+        let x366 = d4 * x365;
+        let x367 = c5 * s4;
+        let x368 = c7 * x144;
+        let x369 = x367 * x368;
+        let x370 = d5 * x249;
+        let x371 = c7 * x137;
+        let x372 = d6 * x130;
+        let x373 = c7 * x146;
+        let x374 = k(4.0) * x130;
+        let x375 = x112 * x374;
+        let x376 = x126 * x137;
+        let x377 = x128 * x146;
+        let x378 = k(2.0) * x96;
+        let x379 = d7 * x378;
+        let x380 = d3 * x379;
+        let x381 = c5 * x54;
+        let x382 = k(2.0) * x381;
+        let x383 = d7 * x382;
+        let x384 = d5 * x383;
+        let x385 = izz_a + x54;
+        let x386 = d6 * x385;
+        let x387 = x386 * x84;
+        let x388 = c6 * x386;
+        let x389 = s5 * x388;
+        let x390 = x179 * x335;
+        let x391 = x179 * x337;
+        let x392 = k(4.0) * d6;
+        let x393 = x165 * x392;
+        let x394 = x260 * x393;
+        let x395 = k(4.0) * x260;
+        let x396 = x112 * x395;
+        let x397 = c6 * x6;
+        let x398 = x5 * x72;
+        let x399 = c7 * x398;
+        let x400 = d7 * x112;
+        let x401 = d7 * x84;
+        let x402 = x356 * x401;
+        let x403 = x347 * x84;
+        let x404 = x115 * x135;
+        let x405 = s7 * x112;
+        let x406 = c3 * x130;
+        let x407 = d2 * x406;
+        let x408 = x130 * x82;
+        let x409 = s7 * x137;
+        let x410 = c3 * x112;
+        let x411 = d2 * x410;
+        let x412 = c6 * x9;
+        let x413 = x72 * x8;
+        let x414 = c7 * x413;
+        let x415 = x121 * x368;
+        let x416 = s6 * x80;
+        let x417 = d5 * x121;
+        let x418 = x416 * x417;
+        let x419 = x121 * x144;
+        let x420 = c5 * d4;
+        let x421 = x373 * x420;
+        let x422 = x130 * x81;
+        let x423 = s7 * x146;
+        let x424 = c5 * x112;
+        let x425 = d4 * x424;
+        let x426 = x135 * x86;
+        let x427 = x126 * x426;
+        let x428 = x144 * x86;
+        let x429 = x128 * x428;
+        let x430 = s3 * x96;
+        let x431 = c6 * x174;
+        let x432 = s5 * x381;
+        let x433 = d7 * x165;
+        let x434 = x392 * x433;
+        let x435 = d3 * x115;
+        let x436 = x165 * x339;
+        let x437 = c3 * d2;
+        let x438 = s2 * x339;
+        let x439 = x165 * x438;
+        let x440 = s4 * x339;
+        let x441 = x165 * x440;
+        let x442 = x112 * x168;
+        let x443 = k(2.0) * x112;
+        let x444 = x443 * x59;
+        let x445 = s3 * x154;
+        let x446 = d3 * x445;
+        let x447 = x112 * x209;
+        let x448 = x319 * x447;
+        let x449 = s5 * x156;
+        let x450 = d5 * x449;
+        let x451 = x320 * x447;
+        let x452 = d7 * x184;
+        let x453 = c7 * x100;
+        let x454 = d3 * x195;
+        let x455 = x33 * x454;
+        let x456 = d5 * x195;
+        let x457 = x105 * x456;
+        let x458 = x209 * x39;
+        let x459 = d7 * x458;
+        let x460 = d2 * x228;
+        let x461 = x352 * x460;
+        let x462 = d4 * x238;
+        let x463 = x364 * x462;
+        let x464 = x443 * x57;
+        let x465 = k(2.0) * x53;
+        let x466 = x335 * x465;
+        let x467 = d7 * x231;
+        let x468 = x103 * x467;
+        let x469 = k(2.0) * x58;
+        let x470 = x337 * x469;
+        let x471 = d7 * x241;
+        let x472 = x104 * x471;
+        let x473 = -x174;
+        let x474 = x205 + x473;
+        let x475 = x115 * x31;
+        let x476 = x474 * x475;
+        let x477 = x235 + x473;
+        let x478 = x115 * x40;
+        let x479 = x172 * x209;
+        let x480 = d3 * x479;
+        let x481 = x121 * x45;
+        let x482 = d5 * x479;
+        let x483 = x433 * x460;
+        let x484 = x174 * x215;
+        let x485 = c3 * x484;
+        let x486 = x33 * x52;
+        let x487 = d2 * x168;
+        let x488 = x447 * x52;
+        let x489 = x433 * x462;
+        let x490 = x174 * x217;
+        let x491 = c5 * x490;
+        let x492 = x105 * x57;
+        let x493 = d4 * x171;
+        let x494 = x447 * x57;
+        let x495 = x126 * x410;
+        let x496 = x128 * x424;
+        let x497 = x443 * x64;
+        let x498 = x374 * x486;
+        let x499 = s4 * x8;
+        let x500 = x499 * x51;
+        let x501 = -x477;
+        let x502 = x121 * x31;
+        let x503 = x501 * x502;
+        let x504 = x374 * x492;
+        let x505 = r_w * x158;
+        let x506 = g + x505;
+        let x507 = x264 + x506;
+        let x508 = c7 * x0;
+        let x509 = x507 * x508;
+        let x510 = x268 + x506;
+        let x511 = x508 * x510;
+        let x512 = x165 * x335;
+        let x513 = s2 * x229;
+        let x514 = d3 * s3;
+        let x515 = d7 * x514;
+        let x516 = x252 * x52;
+        let x517 = c3 * x516;
+        let x518 = x321 * x447;
+        let x519 = s4 * x239;
+        let x520 = d4 * x519;
+        let x521 = d5 * s5;
+        let x522 = d7 * x521;
+        let x523 = x252 * x57;
+        let x524 = c5 * x523;
+        let x525 = x323 * x447;
+        let x526 = x262 + x506;
+        let x527 = x263 + x526;
+        let x528 = s7 * x527;
+        let x529 = x1 * x528;
+        let x530 = x267 + x526;
+        let x531 = s7 * x530;
+        let x532 = x3 * x531;
+        let x533 = d3 * izz_a;
+        let x534 = d5 * izz_a;
+        let x535 = x533 + x534;
+        let x536 = d3 * iyy_a + d5 * iyy_a - x285 - x287 - x535;
+        let x537 = d6 * x536;
+        let x538 = x265 + x506;
+        let x539 = x538 * x6;
+        let x540 = x269 + x506;
+        let x541 = x540 * x9;
+        let x542 = d7 * x272;
+        let x543 = x209 * x542;
+        let x544 = g * x11 + g * x13 + x11 * x505 + x13 * x505 + x291;
+        let x545 = s7 * x544;
+        let x546 = c2 * s2;
+        let x547 = -iyy_a * x174 + izz_a * x174 - x174 * x35;
+        let x548 = x277 + x547;
+        let x549 = s6 * x548;
+        let x550 = s3 * x549;
+        let x551 = c4 * s4;
+        let x552 = x281 + x547;
+        let x553 = s6 * x552;
+        let x554 = s5 * x553;
+        let x555 = s7 * x34;
+        let x556 = c3 * x176 + x295;
+        let x557 = c3 * x37;
+        let x558 = -x21 - x29;
+        let x559 = c3 * x73;
+        let x560 = c2 * x39;
+        let x561 = x465 * x560;
+        let x562 = x560 * x84;
+        let x563 = x39 * x5;
+        let x564 =
+            c2 * (x306 + x562) - s2 * (s7 * x557 + x101 - x29 * x90 + k(2.0) * x563 * x90 + x85);
+        let x565 = x160 * x80;
+        let x566 = d7 * x80;
+        let x567 = x0 * x107;
+        let x568 = c6 * x567 - x167;
+        let x569 = x159 * x65;
+        let x570 = k(4.0) * d3;
+        let x571 = x560 * x570;
+        let x572 = k(4.0) * x335;
+        let x573 = x211 * x40;
+        let x574 = x209 * x560;
+        let x575 = s6 * x158;
+        let x576 = x574 * x575;
+        let x577 = k(4.0) * x116;
+        let x578 = x5 * x51;
+        let x579 = s2 * x227;
+        let x580 = x53 * x579;
+        let x581 = x53 * x571;
+        let x582 = x0 * x266;
+        let x583 = c7 * x21;
+        let x584 = s7 * x17;
+        let x585 = x31 * x90;
+        let x586 = x333 + x350;
+        let x587 = x118 * x165;
+        let x588 = s6 * x0;
+        let x589 = d7 * x327;
+        let x590 = x31 * x375;
+        let x591 = c7 * x72;
+        let x592 = x130 * x80;
+        let x593 = x0 * x394 - x340 + x372 * x591;
+        let x594 = c3 * x135;
+        let x595 = x0 * x396;
+        let x596 = c7 * d7;
+        let x597 = x113 * x596;
+        let x598 = x131 * x84;
+        let x599 = x112 * x51;
+        let x600 = c2 * x599;
+        let x601 = d2 * x392;
+        let x602 = d2 * x5;
+        let x603 = x317 * x602;
+        let x604 = x374 * x600;
+        let x605 = k(8.0) * x130;
+        let x606 = k(4.0) * x433;
+        let x607 = x0 * x86;
+        let x608 = x538 * x607;
+        let x609 = c2 * x80;
+        let x610 = d6 * x609;
+        let x611 = s2 * x65;
+        let x612 = c2 * x113;
+        let x613 = c6 * x137;
+        let x614 = x183 * x184;
+        let x615 = s2 * x189;
+        let x616 = s3 * x223;
+        let x617 = d7 * x33;
+        let x618 = s3 * x244;
+        let x619 = d7 * x609;
+        let x620 = c2 * x65;
+        let x621 = c2 * d6;
+        let x622 = x115 * x72;
+        let x623 = c7 * x622;
+        let x624 = d7 * x350;
+        let x625 = x584 * x68;
+        let x626 = d7 * x179;
+        let x627 = x183 * x465;
+        let x628 = s7 * x37;
+        let x629 = x115 * x21;
+        let x630 = c2 * x73;
+        let x631 = x231 * x61;
+        let x632 = c2 * x31;
+        let x633 = x33 * x61;
+        let x634 = c3 * (c6 * x183 + c6 * x632 - s6 * x30 + x633 + x97)
+            - s3 * (s3 * x98 + s6 * x103 + x296);
+        let x635 = d2 * d3;
+        let x636 = x635 * x82;
+        let x637 = d2 * x408;
+        let x638 = x130 * x196;
+        let x639 = d7 * x244;
+        let x640 = s3 * x153;
+        let x641 = d7 * x570;
+        let x642 = d3 * x184;
+        let x643 = x52 * x642;
+        let x644 = x126 * x244;
+        let x645 = x292 * x5;
+        let x646 = x115 * x583 + x645;
+        let x647 = s6 * x299;
+        let x648 = c6 * x30;
+        let x649 = s6 * x632;
+        let x650 = x327 * x5;
+        let x651 = c6 * x80;
+        let x652 = c2 * x356;
+        let x653 = c2 * x135;
+        let x654 = c2 * d3;
+        let x655 = d3 * x433;
+        let x656 = s2 * x460;
+        let x657 = c6 * x595;
+        let x658 = x130 * x371;
+        let x659 = x112 * x409;
+        let x660 = x152 * x374;
+        let x661 = d2 * x454;
+        let x662 = x172 * x458;
+        let x663 = s6 * x52;
+        let x664 = x434 * x51;
+        let x665 = d2 * x374;
+        let x666 = d6 * x65;
+        let x667 = c2 * x72;
+        let x668 = k(2.0) * x55;
+        let x669 = s6 * (-d7 * ixx_a + d7 * iyy_a + d7 * izz_a);
+        let x670 = -x261;
+        let x671 = k(2.0) * d2;
+        let x672 = x103 * x671;
+        let x673 = d7 * x209;
+        let x674 = d6 * s3;
+        let x675 = k(2.0) * izz_a;
+        let x676 = d3 * x48 - d3 * x675 + d3 * x78;
+        let x677 = s2 * x5;
+        let x678 = k(2.0) * x172;
+        let x679 = d3 * x84;
+        let x680 = x115 * x356;
+        let x681 = x115 * x131;
+        let x682 = d2 * x354;
+        let x683 = x245 * x82;
+        let x684 = c7 * x667;
+        let x685 = s2 * x126;
+        let x686 = -x112 * x385;
+        let x687 = x443 * x52;
+        let x688 = s3 * x546;
+        let x689 = s6 * x688;
+        let x690 = s7 * x312;
+        let x691 = c5 * x178 + x309;
+        let x692 = c5 * x73;
+        let x693 = c4 * x39;
+        let x694 = x469 * x693;
+        let x695 = x693 * x91;
+        let x696 = x39 * x8;
+        let x697 = c4 * (x306 + x695)
+            - s4 * (c5 * s7 * x37 + x102 - x29 * x93 + k(2.0) * x696 * x93 - x92);
+        let x698 = d5 * x592;
+        let x699 = k(4.0) * d5;
+        let x700 = x128 * x693;
+        let x701 = x209 * x693;
+        let x702 = x575 * x701;
+        let x703 = k(4.0) * x122;
+        let x704 = s5 * x8;
+        let x705 = s4 * x227;
+        let x706 = x58 * x705;
+        let x707 = x58 * x693 * x699;
+        let x708 = x31 * x93;
+        let x709 = x124 * x165;
+        let x710 = x252 * x693;
+        let x711 = d4 * x433;
+        let x712 = x130 * x420;
+        let x713 = x130 * x368;
+        let x714 = c4 * x599;
+        let x715 = d4 * x705;
+        let x716 = d4 * x392;
+        let x717 = d4 * x8;
+        let x718 = x317 * x717;
+        let x719 = x374 * x714;
+        let x720 = x540 * x607;
+        let x721 = c4 * x80;
+        let x722 = d6 * x721;
+        let x723 = s4 * x65;
+        let x724 = d4 * x723;
+        let x725 = c4 * x113;
+        let x726 = c6 * x146;
+        let x727 = x184 * x186;
+        let x728 = s4 * x192;
+        let x729 = s5 * x225;
+        let x730 = x105 * x248;
+        let x731 = d4 * x91;
+        let x732 = c4 * x65;
+        let x733 = c4 * d6;
+        let x734 = x121 * x72;
+        let x735 = c7 * x734;
+        let x736 = x121 * x416;
+        let x737 = d4 * s4;
+        let x738 = x130 * x373;
+        let x739 = x186 * x469;
+        let x740 = s5 * x248;
+        let x741 = x121 * x21;
+        let x742 = c4 * x73;
+        let x743 = x241 * x63;
+        let x744 = c4 * x31;
+        let x745 = x105 * x63;
+        let x746 = c5 * (c6 * x186 - c6 * x744 - s6 * x43 + x745 + x99)
+            - s5 * (s5 * x98 + s6 * x104 + x310);
+        let x747 = d4 * d5;
+        let x748 = x747 * x81;
+        let x749 = d4 * x422;
+        let x750 = d7 * x248;
+        let x751 = c4 * s6;
+        let x752 = d5 * x721;
+        let x753 = x130 * x752;
+        let x754 = s5 * x153;
+        let x755 = d7 * x699;
+        let x756 = d5 * x184;
+        let x757 = x57 * x756;
+        let x758 = x128 * x248;
+        let x759 = x292 * x8;
+        let x760 = x121 * x583 + x759;
+        let x761 = s6 * x314;
+        let x762 = c6 * x43;
+        let x763 = x327 * x8;
+        let x764 = c4 * x144;
+        let x765 = c4 * d5;
+        let x766 = d5 * x433;
+        let x767 = s4 * x462;
+        let x768 = s5 * x54;
+        let x769 = d7 * x171;
+        let x770 = x112 * x423;
+        let x771 = d4 * x456;
+        let x772 = k(4.0) * x212;
+        let x773 = s6 * x57;
+        let x774 = d4 * x374;
+        let x775 = c4 * x72;
+        let x776 = k(2.0) * d4;
+        let x777 = x104 * x776;
+        let x778 = d6 * s5;
+        let x779 = d5 * x48 - d5 * x675 + d5 * x78;
+        let x780 = x249 * x81;
+        let x781 = x144 * x8;
+        let x782 = s4 * x128;
+        let x783 = s5 * x551;
+        let x784 = s6 * x783;
+        let x785 = s3 * x30;
+        let x786 = s5 * x43;
+        let x787 = c3 * x103;
+        let x788 = c5 * x104;
+        let x789 = c6 * (-s7 * x24 + x430 + x432 + x645 + x759 - x785 - x786 + x787 + x788)
+            - s6 * (x475 + x478 + x481 - x502 + x555 + x690);
+        let x790 = d3 * iyy_a;
+        let x791 = d5 * iyy_a;
+        let x792 = x5 * x80;
+        let x793 = d6 * x404;
+        let x794 = c3 * x108;
+        let x795 = x8 * x80;
+        let x796 = d6 * x419;
+        let x797 = c5 * x110;
+        let x798 = s2 * x29;
+        let x799 = k(4.0) * x159;
+        let x800 = s4 * x29;
+        let x801 = k(4.0) * c6;
+        let x802 = x299 * x801;
+        let x803 = x314 * x801;
+        let x804 = s6 * x611;
+        let x805 = s6 * x723;
+        let x806 = k(4.0) * x303;
+        let x807 = k(4.0) * x315;
+        let x808 = x209 * x55;
+        let x809 = x209 * x59;
+        let x810 = k(2.0) * c7 * x24;
+        let x811 = x209 * x62;
+        let x812 = x209 * x64;
+        let x813 = x209 * x273;
+        let x814 = c2 * d2;
+        let x815 = x130 * x392;
+        let x816 = x260 * x392;
+        let x817 = x209 * x341;
+        let x818 = c3 * x335;
+        let x819 = c5 * x337;
+        let x820 = c3 * x52;
+        let x821 = c5 * x57;
+        let x822 = k(8.0) * d6 * x260;
+        let x823 = k(4.0) * x400;
+        let x824 = k(8.0) * x372;
+        let x825 = x0 * x395;
+        let x826 = x641 * x84;
+        let x827 = d7 * x443;
+        let x828 = k(2.0) * d7;
+        let x829 = x39 * x828;
+        let x830 = x51 * x546 * x665;
+        let x831 = x51 * x551 * x774;
+        let x832 = s6 * x478;
+        let x833 = m_a * r_w;
+        let x834 = r_w * x11;
+        let x835 = d_az * x392 * x833 + x184 * x834;
+        let x836 = d2 * x513;
+        let x837 = x653 * x84;
+        let x838 = d2 * x609 - d4 * x721;
+        let x839 = x209 * x272;
+        let x840 = s6 * x168;
+        let x841 = s6 * x171;
+        let x842 = k(2.0) * d6 * izz_a - d6 * x48 - d6 * x78;
+        let x843 = x566 * x8;
+        let x844 = x5 * x566;
+        let x845 = x165 * x395;
+        let x846 = x1 * x845;
+        let x847 = x3 * x845;
+        let x848 = x207 * x606;
+        let x849 = x374 * x761;
+        let x850 = x112 * x80;
+        let x851 = x237 * x606;
+        let x852 = x374 * x647;
+        let x853 = s6 * s7;
+        let x854 = d6 * x345;
+        let x855 = c6 * x395;
+        let x856 = x7 * x855;
+        let x857 = x10 * x855;
+        let x858 = x224
+            + x226
+            + x245 * x618
+            + x249 * x740
+            + x55 * x840
+            + x59 * x841
+            + x62 * x840
+            + x64 * x841;
+        let x859 = c7 * (-x100 + x176 + x178 + x94 + x95);
+        let x860 = k(2.0) * d7 * izz_a - d7 * x48 - d7 * x78;
+        let x861 = d3 * x209;
+        let x862 = d5 * x209;
+        let x863 = d6 * x80;
+        let x864 = d7 * x625;
+        let x865 = c6 * d6;
+        let x866 = d7 * x345;
+        let m0_0 = s7 * x16;
+        let m0_1 = -x26 - x28;
+        let m0_2 = -c2 * x21 + c3 * x36 + s2 * x32 - x30 + x33 * x34;
+        let m0_3 = c2 * x42;
+        let m0_4 = -c4 * x21 + c5 * l_a * m_a * r_w * s4 * s6 + c5 * x36 - s4 * x44 - x43;
+        let m0_5 = c4 * x47;
+        let m0_6 = ixx + x48 + x52 + x55 + x57 + x59 + x62 + x64 - x66 - x67
+            + x77
+            + x79
+            + x83
+            + m_b * x49
+            + x12 * x60;
+        let m0_7 = x106;
+        let m0_h = c2 * x109 + c2 * x114 + c2 * x136 - c4 * x111
+            + c4 * x120
+            + c4 * x145
+            + d2 * x198
+            + d2 * x201
+            - d3 * x127
+            + d4 * x200
+            + d4 * x202
+            + d7 * x224
+            + d7 * x226
+            + s2 * x119
+            + s2 * x162
+            - s2 * x167
+            + s2 * x191
+            + s2 * x230
+            + s2 * x280
+            + s3 * x155
+            + s3 * x233
+            + s4 * x125
+            + s4 * x164
+            - s4 * x167
+            + s4 * x194
+            + s4 * x240
+            + s4 * x284
+            + s5 * x157
+            + s5 * x243
+            + s6 * x170
+            + s6 * x181
+            + s6 * x182
+            + s6 * x216
+            + s6 * x218
+            + s6 * x255
+            + s6 * x258
+            + s6 * x259
+            + s6 * x275
+            + s6 * (d3 * d7 * iyy_a + d3 * d7 * izz_a + d5 * d7 * iyy_a + d5 * d7 * izz_a
+                - x286
+                - x288
+                - x291)
+            + x10 * x107
+            + x10 * x270
+            - x107 * x15
+            + x107 * x2
+            + x107 * x4
+            + x107 * x7
+            + x108 * x139
+            + x110 * x148
+            + x115 * x117
+            + x121 * x123
+            + x129 * x81
+            + x130 * x132
+            - x130 * x141
+            + x130 * x151
+            + x130 * x220
+            + x130 * x222
+            - x149 * x150
+            - x160 * x66
+            - x160 * x67
+            + x160 * x81
+            - x160 * x82
+            + x171 * x173
+            + x175 * x176
+            + x177 * x178
+            + x180 * x5
+            - x180 * x8
+            + x183 * x185
+            + x186 * x187
+            + x206 * x207
+            + x208 * x211
+            + x212 * x214
+            + x236 * x237
+            + x244 * x247
+            + x248 * x251
+            + x254 * x5
+            + x256 * x8
+            + x257 * x64
+            + x266 * x7;
+        let m1_0 = c7 * x18 + c7 * x19 - c7 * x22 - c7 * x23 + c7 * x25 + x28 + x293 + x294;
+        let m1_1 = k(0.0);
+        let m1_2 = c3 * x88 + s2 * x297 + s3 * x298 + s3 * x300 + x296 + x299 * x90;
+        let m1_3 = -s6 * x207 + s6 * x308 + x115 * x306 + x215 + x301 - x303 - x305;
+        let m1_4 = c5 * x89 + s4 * x311 + s5 * x300 + s5 * x313 + x310 - x314 * x93;
+        let m1_5 = s6 * x237 + x121 * x306 + x217 + x301 - x315 - x316 + x318 * x8;
+        let m1_6 = x106;
+        let m1_7 = c7 * x70 + c7 * x71 - c7 * x74 - c7 * x75
+            + c7 * x76
+            + s2 * x326
+            + s2 * x333
+            + s4 * x330
+            + s4 * x333
+            + x165 * x273
+            + x165 * x55
+            + x165 * x59
+            + x165 * x62
+            + x165 * x64
+            - x165 * x66
+            - x165 * x67
+            + x165 * x81
+            - x165 * x82
+            + x271
+            + x319
+            + x320
+            + x321
+            + x322
+            + x323
+            + x324
+            + x328
+            + x331
+            - x334 * x5
+            + x334 * x8
+            + x83;
+        let m1_h = c2 * x336 + c2 * x346 + c2 * x351 - c2 * x390 + c2 * x402 - c4 * x338
+            + c4 * x360
+            + c4 * x363
+            + c4 * x391
+            - c6 * x545
+            + d2 * x349
+            + d2 * x387
+            + d2 * x455
+            + d2 * x498
+            + d3 * x468
+            + d4 * x369
+            + d4 * x389
+            + d4 * x457
+            + d4 * x504
+            + d5 * x444
+            + d5 * x464
+            + d5 * x472
+            + d5 * x497
+            + d6 * x224
+            + d6 * x226
+            + d7 * x448
+            + d7 * x451
+            + d7 * x488
+            + d7 * x494
+            + d7 * x518
+            + d7 * x525
+            - s2 * x340
+            - s2 * x427
+            + s2 * x461
+            + s2 * x483
+            + s3 * x380
+            + s3 * x485
+            - s4 * x340
+            - s4 * x429
+            + s4 * x463
+            + s4 * x489
+            + s5 * x384
+            + s5 * x491
+            + s6 * x476
+            + s6 * x503
+            - s6 * x529
+            - s6 * x532
+            + s6 * x537
+            + x1 * x394
+            + x112 * x543
+            + x115 * x509
+            + x121 * x511
+            + x130 * x415
+            - x130 * x418
+            + x130 * x421
+            + x183 * x466
+            + x186 * x470
+            - x207 * x434
+            + x208 * x452
+            + x210 * x403 * x80
+            + x212 * x452
+            + x237 * x434
+            + x244 * x495
+            + x245 * x358
+            + x245 * x408
+            + x245 * x459
+            + x248 * x496
+            - x249 * x422
+            + x249 * x459
+            + x299 * x375
+            + x3 * x394
+            + x30 * x474 * x84
+            + x308 * x434
+            - x314 * x375
+            + x342 * x5
+            - x342 * x8
+            + x343 * x344
+            - x343 * x376
+            - x343 * x377
+            + x353 * x354
+            + x355 * x357
+            + x359 * x8
+            + x361 * x362
+            + x364 * x366
+            - x370 * x81
+            + x371 * x372
+            + x371 * x407
+            + x372 * x373
+            + x396 * x397
+            + x396 * x412
+            + x399 * x400
+            + x400 * x414
+            - x404 * x405
+            - x405 * x419
+            - x409 * x411
+            + x417 * x436
+            + x420 * x441
+            - x423 * x425
+            + x43 * x477 * x91
+            + x430 * x431
+            + x431 * x432
+            + x433 * x446
+            + x433 * x450
+            + x433 * x520
+            + x434 * x500
+            + x435 * x436
+            + x437 * x439
+            + x442 * x52
+            + x442 * x55
+            + x442 * x62
+            - x452 * x453
+            + x478 * x480
+            + x481 * x482
+            + x486 * x487
+            + x492 * x493
+            + x512 * x513
+            + x515 * x517
+            + x522 * x524
+            + x539 * x86
+            + x541 * x86
+            + x546 * x550
+            + x551 * x554;
+        let q2_m0_0 = c2 * x306 - x33 * x555;
+        let q2_m0_1 = -x556;
+        let q2_m0_2 = c2 * (x32 + x557) - s2 * x558;
+        let q2_m0_3 = -s2 * x42 + x103;
+        let q2_m0_4 = k(0.0);
+        let q2_m0_5 = k(0.0);
+        let q2_m0_6 = c2 * (x69 + x80) - s2 * (-x118 + x228 - x559 + x561);
+        let q2_m0_7 = x564;
+        let q2_m0_h = c2
+            * (x108 * x559 + x119 - x126 * x131 - x149 * x566
+                + x162
+                + x175 * x21
+                + x185 * x560
+                + x191
+                + x211 * x563
+                + x228 * x247
+                + x230
+                + x253 * x563
+                + x280
+                - x565
+                + x568)
+            - s2 * (c3 * x180
+                + c3 * x254
+                + c3 * x573
+                + s2 * x279
+                + s3 * x117
+                + s3 * x577 * x578
+                + x108 * x580
+                + x109
+                + x114
+                + x126 * x571
+                + x131 * x406
+                + x136
+                + x172 * x581
+                + x185 * x40
+                + x206 * x32
+                + x247 * x579
+                + x33 * x567
+                - x33 * x569
+                + x33 * x582
+                + x53 * x576
+                + x562 * x572
+                + x576);
+        let q2_m1_0 = c7 * x295 - s2 * (-c3 * x583 + l_a * m_a * r_w * s3 * s7);
+        let q2_m1_1 = k(0.0);
+        let q2_m1_2 = c2 * (c3 * x306 + c7 * s3 * x20 + x297 + x585) - x1 * x584;
+        let q2_m1_3 =
+            -s2 * (-c3 * x302 - c3 * x304 + s3 * x306 - s6 * x32 + x307 * x33 + x574) + x486;
+        let q2_m1_4 = k(0.0);
+        let q2_m1_5 = k(0.0);
+        let q2_m1_6 = x564;
+        let q2_m1_7 = c2 * (-x179 + x326 + x586 + x80)
+            - s2 * (-c7 * x559 + s3 * x327 + x165 * x561 + x229 + x252 * x560 + x325 * x579
+                - x325 * x80
+                - x587);
+        let q2_m1_h = c2
+            * (x115 * x549 + x118 * x353 - x126 * x589
+                + x131 * x245
+                + x210 * x574 * x90
+                + x228 * x495
+                + x229 * x512
+                + x245 * x592
+                - x327 * x411
+                + x335 * x561
+                + x356 * x437
+                + x407 * x591
+                - x427
+                + x434 * x578
+                + x436 * x437
+                + x452 * x563
+                + x461
+                + x483
+                - x528 * x588
+                + x590
+                + x593)
+            - s2 * (c3 * x307 * x434
+                + c3 * x342
+                + c3 * x597
+                + c3 * x608
+                + d2 * x362
+                + d6 * x40 * x467
+                + s2 * x550
+                - s3 * x135 * x405
+                + s3 * x174 * x209 * x563
+                + s3 * x509
+                + x112 * x581
+                + x138 * x595
+                + x172 * x598
+                + x297 * x474
+                - x32 * x434
+                + x336
+                + x343 * x594
+                + x346
+                + x351
+                + x353 * x579
+                - x390
+                + x40 * x466
+                + x402
+                + x436 * x514
+                + x474 * x585
+                + x495 * x579
+                + x512 * x579
+                + x512 * x580
+                + x514 * x578 * x606
+                + k(4.0) * x515 * x563
+                + x53 * x604
+                + x562 * x601
+                + x570 * x600
+                + x570 * x603
+                + x573 * x90
+                + x603 * x605
+                + x604);
+        let d2_h0 =
+            d2 * x611 + d2 * x613 + d6 * x139 + d6 * x354 + d6 * x513 + d7 * x616 + x130 * x219
+                - x150 * x84
+                + x198
+                + x201
+                - x514 * x82
+                + x602 * x69
+                + x602 * x80
+                + x610
+                + x612
+                + x614
+                + x615 * x90
+                + x617 * x618;
+        let d2_h1 = c2 * x624 - c2 * x626
+            + c3 * x439
+            + d2 * x115 * x416
+            + d2 * x623
+            + d6 * x616
+            + d7 * x627
+            - s2 * s3 * x426
+            + s2 * x357
+            + x149 * x620
+            + x168 * x486
+            + x244 * x352
+            + x244 * x433
+            - x246 * x409
+            + x33 * x358
+            + x33 * x408
+            + x345 * x602
+            + x345 * x621
+            + x349
+            + x352 * x354
+            - x355 * x625
+            + x371 * x406
+            + x387
+            - x409 * x410
+            + x410 * x618
+            + x433 * x513
+            + x455
+            + x458 * x617
+            + x498
+            + x619;
+        let q3_m0_0 = -x115 * x628;
+        let q3_m0_1 = -x629;
+        let q3_m0_2 = -s3 * (x18 + x299 + x36);
+        let q3_m0_3 = x41 * x5;
+        let q3_m0_4 = k(0.0);
+        let q3_m0_5 = k(0.0);
+        let q3_m0_6 = -s3 * (x378 - x620 - x630 + x631);
+        let q3_m0_7 = x634;
+        let q3_m0_h = c3
+            * (c6 * x135 * x621
+                + d2 * x197
+                + d2 * x638
+                + x116 * x620
+                + x155
+                + x190 * x355
+                + x223 * x335
+                + x233
+                + x245 * x639
+                + x487 * x61
+                - x636
+                - x637)
+            - s3 * (c2 * x180
+                + d3 * x130 * x609
+                + s3 * x643
+                + x108 * x611
+                + x108 * x613
+                + x116 * x640
+                + x160 * x378
+                - x160 * x620
+                + x172 * x644
+                + x183 * x211
+                + x183 * x253
+                + x206 * x632
+                + k(2.0) * x216 * x33
+                + x278 * x546
+                + x308 * x601
+                + x347 * x567
+                + x347 * x582
+                + x633 * x641
+                + x641 * x97);
+        let q3_m1_0 = x646;
+        let q3_m1_1 = k(0.0);
+        let q3_m1_2 = c3 * (s2 * x302 + x298 + x300 + x647) - s3 * x88;
+        let q3_m1_3 = -s3 * (c2 * s2 * s6 * x51 - c2 * x304 - x648 - x649) + x306 * x5;
+        let q3_m1_4 = k(0.0);
+        let q3_m1_5 = k(0.0);
+        let q3_m1_6 = x634;
+        let q3_m1_7 = -s3
+            * (-c7 * x630 + x154 + x165 * x378 - x165 * x620 + x231 * x322 + x232 + x244 * x332
+                - x347 * x651)
+            + x650;
+        let q3_m1_h = c3
+            * (c2 * x509
+                + d2 * x388
+                + x108 * x223
+                + x130 * x131 * x347
+                + x130 * x652
+                + x154 * x655
+                + x183 * x480
+                + x210 * x517
+                + x210 * x631
+                - x335 * x409
+                - x355 * x426
+                + x380
+                - x405 * x653
+                + x410 * x656
+                + x431 * x96
+                + x436 * x654
+                + x474 * x648
+                + x474 * x649
+                + x485
+                + x546 * x549)
+            - s3 * (c2 * x608 + c2 * x657 + d2 * x439 + d2 * x658 - d2 * x659
+                + d2 * x662
+                + d7 * x201
+                + d7 * x610
+                + d7 * x614
+                + s3 * x169 * x54
+                + s3 * x484
+                + s6 * x636
+                + s6 * x637
+                + s6 * x661
+                + x112 * x644
+                + x174 * x54 * x84
+                + x208 * x572
+                + k(4.0) * x308 * x512
+                + x343 * x653
+                + x353 * x611
+                + x355 * x356
+                + x374 * x410 * x52
+                + x410 * x570 * x61
+                + x410 * x660
+                - x434 * x632
+                + x487 * x663
+                + x515 * x516
+                + x546 * x664
+                + x577 * x97
+                + x596 * x612
+                + x640 * x655
+                + x663 * x665);
+        let d3_h0 = d6 * x445 + x115 * x666 - x126 * x70 - x127
+            + x132
+            + x133 * x667
+            + x172 * x668
+            + x208 * x673
+            + x220
+            + x232 * x674
+            + x5 * x592
+            + x62 * x678
+            + x669
+            + x672
+            + x676 * x677
+            + x7 * (k(2.0) * x134 + x670);
+        let d3_h1 = c6 * x656 + c6 * x682 + d7 * x650 + s3 * x379 + s6 * x681 - x112 * x328
+            + x112 * x668
+            + x115 * x436
+            + x195 * x245
+            + x246 * x517
+            + x344 * x86
+            - x345 * x685
+            + x371 * x437
+            + x401 * x684
+            + x403 * x566
+            + x433 * x445
+            + x443 * x62
+            + x468
+            + x478 * x479
+            + x486 * x671
+            + x620 * x679
+            + x676 * x689
+            + x680
+            + x683
+            + x686
+            + x687;
+        let q4_m0_0 = c4 * x306 - x105 * x690;
+        let q4_m0_1 = -x691;
+        let q4_m0_2 = k(0.0);
+        let q4_m0_3 = k(0.0);
+        let q4_m0_4 = c4 * (c5 * l_a * m_a * r_w * s6 - x44) - s4 * x558;
+        let q4_m0_5 = -s4 * x47 + x104;
+        let q4_m0_6 =
+            c4 * (k(2.0) * l_a * m_a * r_w * s6 - x80) - s4 * (-x124 + x238 - x692 + x694);
+        let q4_m0_7 = x697;
+        let q4_m0_h = c4
+            * (x110 * x692
+                + x125
+                + x128 * x592
+                + x129 * x80
+                + x140 * x459
+                + x164
+                + x177 * x21
+                + x187 * x693
+                + x194
+                + x238 * x251
+                + x240
+                + x253 * x696
+                + x284
+                + x565
+                + x568)
+            - s4 * (-c5 * x180 + c5 * x214 * x45 + c5 * x256 - c5 * x698
+                + s4 * x283
+                + s5 * x123
+                + x0 * x105 * x270
+                + x105 * x567
+                - x105 * x569
+                + x110 * x706
+                - x111
+                + x120
+                + x145
+                + x172 * x707
+                + x187 * x45
+                + x236 * x44
+                + x251 * x705
+                + x374 * x700
+                + x51 * x703 * x704
+                + x58 * x702
+                + x699 * x700
+                + x702);
+        let q4_m1_0 = c7 * x309 - s4 * (-c5 * x583 + l_a * m_a * r_w * s5 * s7);
+        let q4_m1_1 = k(0.0);
+        let q4_m1_2 = k(0.0);
+        let q4_m1_3 = k(0.0);
+        let q4_m1_4 = c4 * (c5 * x306 + s5 * x304 + x311 - x708) - x3 * x584;
+        let q4_m1_5 =
+            -s4 * (-c5 * x302 - c5 * x304 + c5 * x318 + s5 * x306 + s6 * x44 + x701) + x492;
+        let q4_m1_6 = x697;
+        let q4_m1_7 = c4 * (x179 + x330 + x586 - x80)
+            - s4 * (-c7 * x692 + s5 * x327 + x239 + x329 * x705 + x329 * x80 + x58 * x710 - x709
+                + x710);
+        let q4_m1_h = c4
+            * (d4 * x124 * x364 + x121 * x553 - x128 * x589
+                + x172 * x521 * x701
+                + x238 * x496
+                + x239 * x711
+                - x249 * x592
+                - x327 * x425
+                + x337 * x694
+                + x368 * x420
+                - x370 * x80
+                + x420 * x436
+                - x429
+                + x452 * x696
+                + x463
+                + x489
+                - x531 * x588
+                - x590
+                + x591 * x712
+                + x593
+                + x664 * x8)
+            - s4 * (-c5 * x342
+                + c5 * x359
+                + c5 * x597
+                + c5 * x720
+                + d4 * x362
+                + d6 * x45 * x471
+                + s4 * x554
+                - s5 * x144 * x405
+                + s5 * x511
+                + s5 * x713
+                + x112 * x707
+                + x147 * x595
+                + x174 * x458 * x704
+                + x311 * x477
+                - x338
+                + x360
+                + x363
+                + x364 * x715
+                + x367 * x664
+                + x391
+                + x433 * x715
+                + x434 * x44
+                + x436 * x521
+                + x45 * x470
+                + x45 * x479 * x521
+                + x496 * x705
+                + x501 * x708
+                + x51 * x521 * x606 * x8
+                + k(4.0) * x522 * x696
+                + x58 * x719
+                + x605 * x718
+                + x695 * x716
+                - x698 * x93
+                + x699 * x714
+                + x699 * x718
+                + x706 * x711
+                + x719);
+        let d4_h0 = d4 * x726
+            + d6 * x148
+            + d6 * x365
+            + d6 * x519
+            + d7 * x729
+            + s5 * x422
+            + x130 * x221
+            + x200
+            + x202
+            + x250 * x730
+            + x521 * x81
+            + x69 * x717
+            - x717 * x80
+            - x722
+            + x724
+            + x725
+            + x727
+            + x728 * x93;
+        let d4_h1 = c4 * x362 + c4 * x624 + c4 * x626 + c5 * x441 + c5 * x738 + d4 * x735
+            - d4 * x736
+            - d5 * x105 * x81
+            + d6 * x729
+            - d7 * x721
+            + d7 * x739
+            - s4 * s5 * x428
+            - x105 * x422
+            + x105 * x459
+            + x171 * x492
+            + x248 * x364
+            + x248 * x433
+            - x250 * x423
+            + x345 * x717
+            + x345 * x733
+            + x364 * x365
+            + x369
+            + x389
+            - x423 * x424
+            + x424 * x740
+            + x433 * x519
+            + x457
+            + x504
+            - x625 * x737
+            + x731 * x732;
+        let q5_m0_0 = -x121 * x628;
+        let q5_m0_1 = -x741;
+        let q5_m0_2 = k(0.0);
+        let q5_m0_3 = k(0.0);
+        let q5_m0_4 = -s5 * (x19 - x314 + x36);
+        let q5_m0_5 = x46 * x8;
+        let q5_m0_6 = -s5 * (x382 - x732 - x742 + x743);
+        let q5_m0_7 = x746;
+        let q5_m0_h = c5
+            * (c6 * x144 * x733
+                + d4 * x199
+                + d4 * x638
+                + x122 * x732
+                + x157
+                + x193 * x737
+                + x225 * x337
+                + x243
+                + x249 * x750
+                + x493 * x63
+                + x748
+                + x749)
+            - s5 * (-c4 * x180
+                + c4 * x270 * x588
+                + s5 * x757
+                + k(2.0) * x105 * x218
+                + x110 * x723
+                + x110 * x726
+                + x122 * x754
+                + x158 * x209 * x99
+                - x160 * x732
+                + x172 * x758
+                + x186 * x214
+                + x186 * x253
+                + x236 * x744
+                + x282 * x551
+                + x500 * x716
+                + x567 * x751
+                + x745 * x755
+                - x753
+                + x755 * x99);
+        let q5_m1_0 = x760;
+        let q5_m1_1 = k(0.0);
+        let q5_m1_2 = k(0.0);
+        let q5_m1_3 = k(0.0);
+        let q5_m1_4 = c5 * (s4 * x302 + x300 + x313 - x761) - s5 * x89;
+        let q5_m1_5 =
+            -s5 * (c4 * d_ay * l_a * m_a * s6 + c4 * s4 * s6 * x51 - c4 * x304 - x762) + x306 * x8;
+        let q5_m1_6 = x746;
+        let q5_m1_7 = -s5
+            * (-c7 * x742 + x156 + x165 * x382 - x165 * x732
+                + x241 * x324
+                + x242
+                + x248 * x332
+                + x332 * x721)
+            + x763;
+        let q5_m1_h = c5
+            * (c4 * x511 + c4 * x713 + d4 * x388 + s6 * x501 * x744 - s6 * x753
+                + x110 * x225
+                + x156 * x766
+                + x186 * x482
+                + x213 * x524
+                + x213 * x743
+                - x337 * x423
+                + x381 * x431
+                + x384
+                - x405 * x764
+                + x424 * x767
+                - x428 * x737
+                + x436 * x765
+                + x477 * x762
+                + x491
+                + x551 * x553)
+            - s5 * (c4 * x359 + c4 * x657 + c4 * x720 + d4 * x441 + d4 * x662 + d4 * x738
+                - d4 * x770
+                + d7 * x202
+                - d7 * x722
+                + d7 * x727
+                + s5 * x490
+                - s6 * x748
+                - s6 * x749
+                + s6 * x771
+                + x112 * x758
+                + x337 * x772
+                + x364 * x724
+                + x368 * x737
+                + x374 * x424 * x57
+                + x424 * x63 * x699
+                + x424 * x660
+                + x431 * x768
+                + x434 * x744
+                + x493 * x773
+                + k(4.0) * x500 * x711
+                + x522 * x523
+                + x551 * x664
+                + x596 * x725
+                + x703 * x99
+                + x754 * x766
+                + x768 * x769
+                + x773 * x774);
+        let d5_h0 = d6 * x449 + x10 * (k(2.0) * x143 + x670) + x121 * x666 - x128 * x71 - x141
+            + x142 * x775
+            + x151
+            + k(2.0) * x173
+            + x212 * x673
+            + x222
+            + x242 * x778
+            + x499 * x779
+            - x592 * x8
+            + x64 * x678
+            + x669
+            + x777;
+        let d5_h1 = c6 * x366 + c6 * x767 + d5 * x732 * x91 + d7 * x763 + s5 * x383 - x112 * x331
+            + x121 * x436
+            + x130 * x735
+            - x130 * x736
+            + x195 * x249
+            + x250 * x524
+            - x345 * x782
+            + x415
+            - x418
+            + x421
+            + x433 * x449
+            + x444
+            + x464
+            + x472
+            + x479 * x481
+            + x492 * x776
+            + x497
+            + x686
+            + x779 * x784
+            - x780
+            + x781 * x86;
+        let q6_m0_0 = -x584 * (x1 + x3) + x87 * (-x11 - x13 + x6 + x9);
+        let q6_m0_1 = c6 * (-x312 - x34) - s6 * (x20 * x5 + x20 * x8 - x24);
+        let q6_m0_2 = x556;
+        let q6_m0_3 = x629;
+        let q6_m0_4 = x691;
+        let q6_m0_5 = x741;
+        let q6_m0_6 = c6 * (x137 + x146) - s6 * (k(2.0) * r_w * x14 - x398 - x413);
+        let q6_m0_7 = x789;
+        let q6_m0_h = c6
+            * (c3 * x126 * x639 + c5 * x128 * x750 + d7 * x533 + d7 * x534 + d7 * x790 + d7 * x791
+                - x107 * x14
+                + x107 * x6
+                + x107 * x9
+                + x108 * x667
+                + x110 * x775
+                + x126 * x615
+                + x128 * x728
+                - x159 * x66
+                - x159 * x67
+                + x159 * x81
+                - x159 * x82
+                + x170
+                + x181
+                + x182
+                + x216
+                + x218
+                + x255
+                + x258
+                + x259
+                + x266 * x6
+                + x270 * x9
+                + x275
+                - x286
+                - x288
+                - x289
+                - x290
+                + x59 * x769
+                + x64 * x769)
+            - s6 * (-d7 * x127
+                + d7 * x151
+                + d7 * x220
+                + d7 * x222
+                + d7 * x672
+                + d7 * x777
+                + s6 * x274
+                + x1 * x107
+                + x107 * x3
+                + x137 * x794
+                + x146 * x797
+                + x159 * x772
+                + x169 * x208
+                + x175 * x34
+                + x177 * x312
+                + x207 * x799
+                + x208 * x799
+                + x210 * x792
+                + x212 * x769
+                - x213 * x795
+                - x237 * x799
+                + x55 * x575
+                + x575 * x59
+                + x575 * x61
+                + x575 * x62
+                + x575 * x63
+                + x575 * x64
+                - x575 * x66
+                - x575 * x67
+                + x575 * x81
+                - x575 * x82
+                + x793
+                + x796
+                - x798 * x799
+                - x799 * x800);
+        let q6_m1_0 = c6 * (x298 + x313) - s6 * (c7 * r_w * x14 - x305 - x316);
+        let q6_m1_1 = k(0.0);
+        let q6_m1_2 = c6 * (c2 * x292 + s3 * x299 + s3 * x36) - s6 * (c3 * x555 + s3 * x798);
+        let q6_m1_3 = c6 * (c2 * c3 * s2 * x51 - x207) - s6 * (izz_a + x293 + x61 - x29 * x5);
+        let q6_m1_4 = c6 * (c4 * x292 - s5 * x314 + s5 * x36) - s6 * (c5 * x690 + s5 * x800);
+        let q6_m1_5 = c6 * (x237 + x500) - s6 * (izz_a + x294 + x63 - x29 * x8);
+        let q6_m1_6 = x789;
+        let q6_m1_7 = c6
+            * (c6 * x611 + c6 * x723 + x138 * x244 + x147 * x248 + x371 + x373 - x5 * x651
+                + x651 * x8)
+            - s6 * (x223 + x225 + x244 * x33 - x399 - x414 - x416 * x5 + x416 * x8 + x730 - x802
+                + x803
+                + x804
+                + x805
+                - x806
+                - x807
+                + x808
+                + x809
+                + x810
+                + x811
+                + x812
+                + x813);
+        let q6_m1_h = c6
+            * (c3 * d6 * x644 + c3 * x636 + c3 * x661 + c5 * d6 * x758 - c5 * x748
+                + c5 * x771
+                + c7 * x337 * x775
+                + d6 * x543
+                - s7 * x793
+                - s7 * x796
+                + x211 * x478
+                + x214 * x481
+                + x232 * x635
+                + x242 * x747
+                + x299 * x815
+                - x314 * x815
+                + x319 * x817
+                + x320 * x817
+                + x321 * x817
+                + x323 * x817
+                + x335 * x684
+                + x341 * x399
+                + x341 * x414
+                - x341 * x810
+                + x348 * x361
+                + x348 * x814
+                + x397 * x816
+                + x407 * x82
+                - x409 * x794
+                + x412 * x816
+                - x417 * x592
+                - x420 * x422
+                - x423 * x797
+                + x458 * x818
+                + x458 * x819
+                + x476
+                + x503
+                + x52 * x817
+                - x529
+                - x532
+                + x537
+                + x548 * x688
+                + x55 * x642
+                + x552 * x783
+                + x57 * x817
+                + x59 * x756
+                + x619 * x679
+                + x62 * x642
+                + x64 * x756
+                + x643
+                + x665 * x820
+                + x757
+                + x774 * x821)
+            - s6 * (c2 * x108 * x327
+                + c3 * x152 * x826
+                + c4 * x110 * x327
+                + c5 * x521 * x660
+                + d2 * x339 * x347
+                + d3 * x656
+                + d4 * x339 * x751
+                + d5 * x767
+                + d7 * x415
+                + d7 * x464
+                + d7 * x680
+                + d7 * x687
+                - d7 * x780
+                - s7 * x135 * x685
+                - s7 * x144 * x782
+                + s7 * x539
+                + s7 * x541
+                + x103 * x185
+                + x104 * x187
+                + x126 * x386
+                + x128 * x386
+                + x150 * x245
+                + x169 * x832
+                - x172 * x417 * x80
+                + x172 * x681
+                + x174 * x430
+                + x174 * x432
+                + x174 * x787
+                + x174 * x788
+                + x2 * x395 * x437
+                + x2 * x822
+                - x207 * x824
+                + x237 * x824
+                + x245 * x829
+                + x249 * x829
+                + x257 * x481
+                + x299 * x823
+                + x308 * x824
+                - x314 * x823
+                + x319 * x827
+                + x320 * x827
+                + x321 * x827
+                + x323 * x827
+                + k(4.0) * x337 * x492
+                + x341 * x371
+                + x341 * x373
+                + x354 * x635
+                + x365 * x747
+                + x371 * x818
+                + x373 * x819
+                + x374 * x521 * x821
+                + x395 * x4 * x420
+                + x396 * x6
+                + x396 * x9
+                + x4 * x822
+                + x443 * x542
+                + x474 * x785
+                + x477 * x786
+                + x486 * x572
+                + x500 * x824
+                + x53 * x830
+                - x545
+                + x58 * x831
+                - x632 * x665
+                + x654 * x825 * x84
+                + x744 * x774
+                + x765 * x825 * x91
+                + x820 * x826
+                + x830
+                + x831);
+        let d6_h0 = d2 * x139 + d4 * x148 + d6 * x613 + d6 * x726 - s6 * x835
+            + x112 * x398
+            + x112 * x413
+            + x183 * x671
+            + x186 * x776
+            + x232 * x514
+            + x242 * x521
+            + x361 * x69
+            + x366
+            + x417 * x65
+            + x435 * x65
+            + x446
+            + x450
+            + x520
+            + x682
+            + x69 * x814
+            + x764 * x91
+            + x836
+            + x837
+            + x838;
+        let d6_h1 = s6 * x536 - x115 * x850 + x121 * x850 + x133 * x378 - x133 * x620 + x142 * x382
+            - x142 * x732
+            + x149 * x385
+            + x172 * x839
+            + x208 * x828
+            + x212 * x828
+            + x215 * x231 * x674
+            + x217 * x241 * x778
+            - x245 * x409
+            - x249 * x423
+            + x308 * x606
+            + x319 * x479
+            + x320 * x479
+            + x321 * x479
+            + x323 * x479
+            + x345 * x361
+            + x345 * x814
+            + x385 * x731
+            - x404 * x853
+            - x419 * x853
+            - x438
+            - x440
+            - x453 * x828
+            + x479 * x52
+            + x479 * x57
+            + x5 * x624
+            + x5 * x854
+            + x500 * x606
+            + x52 * x840
+            + x57 * x841
+            + x624 * x8
+            + x658
+            - x659
+            + x689 * x842
+            + x738
+            - x770
+            + x784 * x842
+            + x8 * x854
+            - x835 * x86
+            - x843
+            + x844
+            + x846
+            + x847
+            - x848
+            - x849
+            + x851
+            + x852
+            + x856
+            + x857
+            + x858;
+        let q7_m0_0 = c7 * x16;
+        let q7_m0_1 = k(0.0);
+        let q7_m0_2 = k(0.0);
+        let q7_m0_3 = k(0.0);
+        let q7_m0_4 = k(0.0);
+        let q7_m0_5 = k(0.0);
+        let q7_m0_6 = k(0.0);
+        let q7_m0_7 = x859;
+        let q7_m0_h = -s7 * (g * x10 - g * x15 + g * x2 + g * x4 + g * x7);
+        let q7_m1_0 = c7 * (x115 * x20 + x121 * x20) - s7 * x26;
+        let q7_m1_1 = k(0.0);
+        let q7_m1_2 = c7 * x556 - s3 * x555;
+        let q7_m1_3 = x646;
+        let q7_m1_4 = c7 * x691 - s5 * x690;
+        let q7_m1_5 = x760;
+        let q7_m1_6 = x859;
+        let q7_m1_7 = c7 * (x622 + x734) - s7 * x77;
+        let q7_m1_h = c7
+            * (c2 * c3 * c6 * l_a * m_a * x538
+                + k(2.0) * c2 * c3 * d3 * d7 * l_a * m_a * r_w
+                + k(2.0) * c2 * c6 * d2 * d6 * l_a * m_a * r_w
+                + c4 * c5 * c6 * l_a * m_a * x540
+                + k(2.0) * c4 * c5 * d5 * d7 * l_a * m_a * r_w
+                + k(2.0) * c4 * c6 * d4 * d6 * l_a * m_a * r_w
+                - c6 * x544
+                - d7 * x376
+                - d7 * x377
+                - s2 * x135 * x149
+                - s4 * x144 * x731
+                - s6 * x1 * x527
+                - s6 * x3 * x530
+                - x112 * x404
+                - x112 * x419
+                - x137 * x411
+                - x146 * x425)
+            - s7 * (c2 * x335 * x69
+                + c4 * x337 * x69
+                + d4 * x144 * x367
+                + d7 * x837
+                + x0 * x115 * x507
+                + x0 * x121 * x510
+                - x100 * x452
+                + x130 * x419
+                + x137 * x372
+                + x137 * x407
+                + x146 * x372
+                + x146 * x712
+                + x355 * x594
+                + x398 * x400
+                + x400 * x413);
+        let d7_h0 = c6 * x220 + c6 * x222 - d3 * s6 * x66 - d5 * s6 * x67
+            + s6 * (-x285 - x287 + x535 + x790 + x791)
+            + x126 * x804
+            + x128 * x805
+            - x149 * x82
+            + x172 * x223
+            + x172 * x225
+            + x172 * x808
+            + x172 * x809
+            + x172 * x811
+            + x172 * x812
+            + x172 * x813
+            + x208 * x606
+            + x208 * x861
+            + x212 * x862
+            + x352 * x792
+            - x364 * x795
+            + x433 * x772
+            + x438
+            + x440
+            + x499 * x860
+            + x677 * x860
+            + x731 * x81
+            + x843
+            - x844
+            - x846
+            - x847
+            + x848
+            + x849
+            - x851
+            - x852
+            - x856
+            - x857
+            + x858;
+        let d7_h1 = c4 * x368 * x91 + c6 * x683 - c6 * x780
+            + d2 * x138 * x371
+            + d2 * x332 * x620
+            + d2 * x486 * x801
+            + d2 * x627
+            + d3 * x103 * x231
+            + d4 * x147 * x373
+            + d4 * x332 * x732
+            + d4 * x492 * x801
+            + d4 * x739
+            + d5 * x104 * x241
+            - d6 * x611
+            - d6 * x723
+            + d7 * x623
+            + d7 * x735
+            - s2 * x864
+            - s4 * x864
+            + s6 * x481 * x862
+            - s6 * x752 * x91
+            + s7 * x344
+            + s7 * x781
+            + x112 * x399
+            + x112 * x414
+            + x112 * x802
+            - x112 * x803
+            + x112 * x806
+            + x112 * x807
+            + x112 * x839
+            - x126 * x409
+            - x128 * x423
+            + x165 * x446
+            + x165 * x450
+            + x165 * x520
+            + x165 * x656
+            + x165 * x767
+            + x165 * x836
+            + x166 * x417
+            + x166 * x435
+            + x179 * x361
+            - x179 * x814
+            + x184 * x208
+            + x184 * x212
+            - x184 * x453
+            - x207 * x393
+            + x237 * x393
+            + x245 * x458
+            + x249 * x458
+            + x308 * x393
+            + x347 * x598
+            + x350 * x361
+            + x350 * x814
+            + x355 * x587
+            + x371 * x865
+            + x373 * x865
+            + x378 * x514
+            + x382 * x521
+            + x393 * x500
+            + x393 * x798
+            + x393 * x800
+            + x448
+            + x451
+            + x488
+            + x494
+            + x5 * x863
+            + x5 * x866
+            + x514 * x517
+            + x518
+            + x521 * x524
+            + x525
+            + x652 * x84
+            + x709 * x737
+            - x8 * x863
+            + x8 * x866
+            + x832 * x861
+            + x838
+            - x86 * (x395 * x833 + x828 * x834);
+        columns(
+            qs,
+            qsdd,
+            [
+                [m0_0, m0_1, m0_2, m0_3, m0_4, m0_5, m0_6, m0_7, m0_h],
+                [m1_0, m1_1, m1_2, m1_3, m1_4, m1_5, m1_6, m1_7, m1_h],
+            ],
+            [0, 1, 2, 3, 4, 5],
+            [
+                [
+                    [
+                        q2_m0_0, q2_m0_1, q2_m0_2, q2_m0_3, q2_m0_4, q2_m0_5, q2_m0_6, q2_m0_7,
+                        q2_m0_h,
+                    ],
+                    [
+                        q2_m1_0, q2_m1_1, q2_m1_2, q2_m1_3, q2_m1_4, q2_m1_5, q2_m1_6, q2_m1_7,
+                        q2_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q3_m0_0, q3_m0_1, q3_m0_2, q3_m0_3, q3_m0_4, q3_m0_5, q3_m0_6, q3_m0_7,
+                        q3_m0_h,
+                    ],
+                    [
+                        q3_m1_0, q3_m1_1, q3_m1_2, q3_m1_3, q3_m1_4, q3_m1_5, q3_m1_6, q3_m1_7,
+                        q3_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q4_m0_0, q4_m0_1, q4_m0_2, q4_m0_3, q4_m0_4, q4_m0_5, q4_m0_6, q4_m0_7,
+                        q4_m0_h,
+                    ],
+                    [
+                        q4_m1_0, q4_m1_1, q4_m1_2, q4_m1_3, q4_m1_4, q4_m1_5, q4_m1_6, q4_m1_7,
+                        q4_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q5_m0_0, q5_m0_1, q5_m0_2, q5_m0_3, q5_m0_4, q5_m0_5, q5_m0_6, q5_m0_7,
+                        q5_m0_h,
+                    ],
+                    [
+                        q5_m1_0, q5_m1_1, q5_m1_2, q5_m1_3, q5_m1_4, q5_m1_5, q5_m1_6, q5_m1_7,
+                        q5_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q6_m0_0, q6_m0_1, q6_m0_2, q6_m0_3, q6_m0_4, q6_m0_5, q6_m0_6, q6_m0_7,
+                        q6_m0_h,
+                    ],
+                    [
+                        q6_m1_0, q6_m1_1, q6_m1_2, q6_m1_3, q6_m1_4, q6_m1_5, q6_m1_6, q6_m1_7,
+                        q6_m1_h,
+                    ],
+                ],
+                [
+                    [
+                        q7_m0_0, q7_m0_1, q7_m0_2, q7_m0_3, q7_m0_4, q7_m0_5, q7_m0_6, q7_m0_7,
+                        q7_m0_h,
+                    ],
+                    [
+                        q7_m1_0, q7_m1_1, q7_m1_2, q7_m1_3, q7_m1_4, q7_m1_5, q7_m1_6, q7_m1_7,
+                        q7_m1_h,
+                    ],
+                ],
+            ],
+            [
+                [d2_h0, d2_h1],
+                [d3_h0, d3_h1],
+                [d4_h0, d4_h1],
+                [d5_h0, d5_h1],
+                [d6_h0, d6_h1],
+                [d7_h0, d7_h1],
+            ],
+        )
+    }
+}
+
+/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (`[k]` the coefficient of
+/// `q̈[k]`, `[8]` the rest h), and the columns `cols` of its Jacobian from their partials
+/// (`dm[c][r]` with respect to `q_s[cols[c]]`, `dh[c][r]` of h with respect to
+/// `q̇_s[cols[c]]`). Differentiating the unactuated rows `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6
+/// with `q̈_x = Γ`): `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus`
+/// (Γ is linear in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
+#[inline(always)]
+fn columns<const K: usize>(
+    qs: &SVector<f64, 6>,
+    qsdd: &SVector<f64, 6>,
+    m: [[f64; 9]; 2],
+    cols: [usize; K],
+    dm: [[[f64; 9]; 2]; K],
+    dh: [[f64; 2]; K],
+) -> Result<GammaJacobian<2, 6>, ModelError> {
+    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
+    let mut b = [-m[0][8], -m[1][8]];
+    for (br, mr) in b.iter_mut().zip(&m) {
+        for i in 0..6 {
+            *br -= mr[i + 2] * qsdd[i];
+        }
+    }
+    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
+    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
+    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
+    let solve = |b: [f64; 2]| {
+        [
+            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+        ]
+    };
+    let mut jac = GammaJacobian {
+        value: Vector2::new(g0, g1),
+        d_qs: SMatrix::zeros(),
+        d_qsd: SMatrix::zeros(),
+        d_qsdd: SMatrix::zeros(),
+    };
+    for ((&j, d), h) in cols.iter().zip(&dm).zip(&dh) {
+        let r = d.map(|dr| {
+            let mut acc = dr[0] * g0 + dr[1] * g1 + dr[8];
+            for i in 0..6 {
+                acc += dr[i + 2] * qsdd[i];
+            }
+            -acc
+        });
+        let cq = solve(r);
+        let cqd = solve([-h[0], -h[1]]);
+        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
+        for r in 0..2 {
+            jac.d_qs[(r, j)] = cq[r];
+            jac.d_qsd[(r, j)] = cqd[r];
+            jac.d_qsdd[(r, j)] = cqdd[r];
+        }
+    }
+    Ok(jac)
 }

@@ -28,7 +28,8 @@ mod fast;
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_core::{
-    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, ShapeSet, lit, rot_x, rot_y,
+    Body, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, ShapeSet, lit, moved_shapes,
+    rot_x, rot_y,
 };
 
 shapeplan_core::parameters! {
@@ -178,6 +179,22 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
     ) -> Result<SVector<S, 2>, ModelError> {
         fast::gamma(&self.params, qs, qsd, qsdd)
     }
+
+    /// Γ's closed-form Jacobian, generated with Γ (`src/fast.rs`), once per call, then applied
+    /// to each direction: the planner's Jacobian pass without one dual pass per direction
+    /// (docs/benchmarks.md, "The Γ-Jacobian pass"). Only the body's two columns when no
+    /// direction moves an arm (the planner's default, body-only contributions). Checked
+    /// against AD by the conformance kit.
+    fn gamma_directional(
+        &self,
+        x: &[SVector<f64, 6>; 3],
+        directions: &[[SVector<f64, 6>; 3]],
+        out: &mut [SVector<f64, 2>],
+    ) -> Result<SVector<f64, 2>, ModelError> {
+        let body_only = !moved_shapes(directions)[..4].contains(&true);
+        let jac = fast::gamma_jacobian(&self.params, &x[0], &x[1], &x[2], body_only)?;
+        Ok(jac.along_each(directions, out))
+    }
 }
 
 /// `(χ1, χ2, χ3)` of Eq. 26.
@@ -196,7 +213,7 @@ pub fn chis(p: &Params) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Matrix2;
+    use nalgebra::{Matrix2, SMatrix};
     use shapeplan_conformance::rel;
     use shapeplan_core::{Contributions, ParameterSet};
 
@@ -334,5 +351,73 @@ mod tests {
             );
             assert!(ok, "{text}: {e}");
         }
+    }
+
+    /// `fast::gamma_jacobian` against `Dual64` AD of the derived Γ at random states (including
+    /// large angles and rates), column by column, relative to each column's size; and its
+    /// body-only variant equal to AD in the body's columns and zero in the arms'.
+    #[test]
+    fn closed_form_jacobian_is_ad_of_the_derived_gamma() {
+        use num_dual::Dual64;
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+        use shapeplan_core::derived_gamma;
+        let sys = BallbotArms::default();
+        let mut runner = TestRunner::new_with_rng(
+            Config {
+                cases: 64,
+                failure_persistence: None,
+                ..Config::default()
+            },
+            TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+        );
+        let v = |r: f64| proptest::array::uniform6(-r..r).prop_map(SVector::<f64, 6>::from);
+        let strat = (v(1.2), v(3.0), v(10.0));
+        let worst = std::cell::Cell::new(0.0f64);
+        runner
+            .run(&strat, |(q, qd, qdd)| {
+                let all = fast::gamma_jacobian(&sys.params, &q, &qd, &qdd, false).unwrap();
+                let body = fast::gamma_jacobian(&sys.params, &q, &qd, &qdd, true).unwrap();
+                let g = derived_gamma(&sys, &q, &qd, &qdd).unwrap();
+                let err = (all.value - g).abs().max() / g.abs().max().max(1e-300);
+                prop_assert!(err < 1e-10, "Γ {} vs {g}", all.value);
+                let err = (body.value - g).abs().max() / g.abs().max().max(1e-300);
+                prop_assert!(err < 1e-10, "Γ (body only) {} vs {g}", body.value);
+                for (o, m) in [all.d_qs, all.d_qsd, all.d_qsdd].iter().enumerate() {
+                    let ad =
+                        SMatrix::<f64, 2, 6>::from_columns(&std::array::from_fn::<_, 6, _>(|j| {
+                            let seed = |w: usize, x: &SVector<f64, 6>| {
+                                SVector::<Dual64, 6>::from_fn(|r, _| {
+                                    Dual64::new(x[r], f64::from(w == o && r == j))
+                                })
+                            };
+                            derived_gamma(&sys, &seed(0, &q), &seed(1, &qd), &seed(2, &qdd))
+                                .unwrap()
+                                .map(|x| x.eps)
+                        }));
+                    // Relative to the column, or to the block where a column is (about) zero.
+                    let block = ad.abs().max();
+                    for j in 0..6 {
+                        let (col, want_col) = (m.column(j), ad.column(j));
+                        let scale = want_col.abs().max().max(1e-6 * block).max(1e-300);
+                        let err = (col - want_col).abs().max() / scale;
+                        worst.set(worst.get().max(err));
+                        prop_assert!(err < 1e-9, "order {o} column {j}: {col} vs AD {want_col}");
+                        let part = [body.d_qs, body.d_qsd, body.d_qsdd][o]
+                            .column(j)
+                            .into_owned();
+                        if j >= 4 {
+                            let err = (part - want_col).abs().max() / scale;
+                            worst.set(worst.get().max(err));
+                            prop_assert!(err < 1e-9, "body only, {o}/{j}: {part} vs {want_col}");
+                        } else {
+                            prop_assert_eq!(part, SVector::<f64, 2>::zeros());
+                        }
+                    }
+                }
+                Ok(())
+            })
+            .unwrap();
+        eprintln!("worst relative column error {:.1e}", worst.get());
     }
 }

@@ -61,6 +61,31 @@ for i in (6, 7):
     out.append([red(x) for x in coeffs] + [red(h)])
 exprs = [x for row in out for x in row]
 labels = [f"m{r}_{k}" for r in (0, 1) for k in list(range(8)) + ['h']]
+# Γ's Jacobian (gamma_jacobian below): the partial derivatives of the rows' coefficients with
+# respect to shape q[i] (d/dq = cos·d/dsin − sin·d/dcos on the reduced form) and of the rest h
+# with respect to rate i, not expanded (expanding doubles the operations), printed together
+# with the coefficients in one common-subexpression pass, so that the partials reuse the
+# coefficients' subexpressions (about 2.1× Γ's operations for the body's two columns, against
+# 2.5× with the partials on their own). Two variants: the body's shapes alone (what the planner
+# moves with its default body-only contributions) and all six.
+kh = list(range(8)) + ['h']
+def partials(i):
+    dq = [x.diff(S[i])*C[i] - x.diff(C[i])*S[i] for x in exprs]
+    dd = [row[-1].diff(d1[i]) for row in out]
+    names = [f"q{i}_{l}" for l in labels] + [f"d{i}_h{r}" for r in (0, 1)]
+    return dq + dd, names
+def jacobian(cols):
+    ex, nm = list(exprs), list(labels)
+    for i in cols:
+        e, n = partials(i)
+        ex += e; nm += n
+    m = "[" + ", ".join("[" + ", ".join(f"m{r}_{k}" for k in kh) + "]" for r in (0, 1)) + "]"
+    dm = "[" + ", ".join(
+        "[" + ", ".join("[" + ", ".join(f"q{i}_m{r}_{k}" for k in kh) + "]" for r in (0, 1)) + "]"
+        for i in cols) + "]"
+    dh = "[" + ", ".join(f"[d{i}_h0, d{i}_h1]" for i in cols) + "]"
+    idx = "[" + ", ".join(str(i - 2) for i in cols) + "]"
+    return f"{rustgen.statements(ex, nm)}\ncolumns(qs, qsdd, {m}, {idx}, {dm}, {dh})"
 
 TEMPLATE = """//! Closed-form Γ for the ballbot with arms: a fast path for the planner's hot loop.
 //!
@@ -69,13 +94,14 @@ TEMPLATE = """//! Closed-form Γ for the ballbot with arms: a fast path for the 
 //! modulo sin² + cos² = 1), and the whole file is written by `tools/derive_gamma.py`
 //! (`python3 tools/derive_gamma.py`). It is not edited by hand. The conformance kit
 //! (`gamma_equals_the_derived_one`) checks this Γ against the one the core derives by AD, in
-//! value and in its derivatives.
+//! value and in its derivatives, and (`gamma_jacobian_equals_ad`) `gamma_jacobian`, Γ's
+//! closed-form Jacobian for the planner's Jacobian pass, against AD of the derived Γ.
 
 // Generated code: lints about its shape do not apply.
 #![allow(clippy::all, unused_variables)]
 
-use nalgebra::{SVector, Vector2};
-use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+use nalgebra::{SMatrix, SVector, Vector2};
+use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [α_lx, α_ly, α_rx, α_ry, φx, φy]`.
 pub(crate) fn gamma<S: Scalar>(
@@ -113,6 +139,96 @@ pub(crate) fn gamma<S: Scalar>(
         engine::solve2([[m0_0, m0_1], [m1_0, m1_1]], [b0, b1]).ok_or_else(|| singular(qs))?;
     Ok(Vector2::new(x0, x1))
 }
+
+/// Γ and its Jacobian (Eq. 9 differentiated) on `f64`, in closed form: with `body_only`, the
+/// columns of the body's shapes (`φx`, `φy`, what the planner moves with body-only
+/// contributions) alone, the others zero; otherwise all six columns. The rows' coefficients
+/// and their partial derivatives are generated together (shared subexpressions).
+pub(crate) fn gamma_jacobian(
+    p: &crate::Params,
+    qs: &SVector<f64, 6>,
+    qsd: &SVector<f64, 6>,
+    qsdd: &SVector<f64, 6>,
+    body_only: bool,
+) -> Result<GammaJacobian<2, 6>, ModelError> {
+    let k = |x: f64| lit::<f64>(x);
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
+    let (m_a, l_a, d_ay, d_az) = (k(p.m_a), k(p.l_a), k(p.d_ay), k(p.d_az));
+    let (ixx_a, iyy_a, izz_a) = (k(p.Ixx_a), k(p.Iyy_a), k(p.Izz_a));
+    let (s2, c2) = qs[0].sin_cos();
+    let (s3, c3) = qs[1].sin_cos();
+    let (s4, c4) = qs[2].sin_cos();
+    let (s5, c5) = qs[3].sin_cos();
+    let (s6, c6) = qs[4].sin_cos();
+    let (s7, c7) = qs[5].sin_cos();
+    let (d2, d3, d4, d5, d6, d7) = (qsd[0], qsd[1], qsd[2], qsd[3], qsd[4], qsd[5]);
+    // Generated: the coefficients m{r}_{k} as in `gamma`; q{i}_m{r}_{k} = ∂m{r}_{k}/∂q[i],
+    // d{i}_h{r} = ∂m{r}_h/∂q̇[i].
+    if body_only {
+@JAC_BODY@
+    } else {
+@JAC_ALL@
+    }
+}
+
+/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (`[k]` the coefficient of
+/// `q̈[k]`, `[8]` the rest h), and the columns `cols` of its Jacobian from their partials
+/// (`dm[c][r]` with respect to `q_s[cols[c]]`, `dh[c][r]` of h with respect to
+/// `q̇_s[cols[c]]`). Differentiating the unactuated rows `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6
+/// with `q̈_x = Γ`): `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus`
+/// (Γ is linear in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
+#[inline(always)]
+fn columns<const K: usize>(
+    qs: &SVector<f64, 6>,
+    qsdd: &SVector<f64, 6>,
+    m: [[f64; 9]; 2],
+    cols: [usize; K],
+    dm: [[[f64; 9]; 2]; K],
+    dh: [[f64; 2]; K],
+) -> Result<GammaJacobian<2, 6>, ModelError> {
+    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
+    let mut b = [-m[0][8], -m[1][8]];
+    for (br, mr) in b.iter_mut().zip(&m) {
+        for i in 0..6 {
+            *br -= mr[i + 2] * qsdd[i];
+        }
+    }
+    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
+    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
+    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
+    let solve = |b: [f64; 2]| {
+        [
+            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+        ]
+    };
+    let mut jac = GammaJacobian {
+        value: Vector2::new(g0, g1),
+        d_qs: SMatrix::zeros(),
+        d_qsd: SMatrix::zeros(),
+        d_qsdd: SMatrix::zeros(),
+    };
+    for ((&j, d), h) in cols.iter().zip(&dm).zip(&dh) {
+        let r = d.map(|dr| {
+            let mut acc = dr[0] * g0 + dr[1] * g1 + dr[8];
+            for i in 0..6 {
+                acc += dr[i + 2] * qsdd[i];
+            }
+            -acc
+        });
+        let cq = solve(r);
+        let cqd = solve([-h[0], -h[1]]);
+        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
+        for r in 0..2 {
+            jac.d_qs[(r, j)] = cq[r];
+            jac.d_qsd[(r, j)] = cqd[r];
+            jac.d_qsdd[(r, j)] = cqdd[r];
+        }
+    }
+    Ok(jac)
+}
 """
 
-rustgen.write_file(__file__, TEMPLATE, rustgen.statements(exprs, labels))
+template = TEMPLATE.replace("@JAC_BODY@", jacobian((6, 7))).replace("@JAC_ALL@", jacobian(range(2, 8)))
+rustgen.write_file(__file__, template, rustgen.statements(exprs, labels))
