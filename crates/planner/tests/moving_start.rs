@@ -32,6 +32,12 @@ fn state_of(p: &Plan, i: usize, dq: &[f64], dqd: &[f64]) -> (Vec<f64>, Vec<f64>)
     (q, qd)
 }
 
+/// How far the plan ends from Table II's goal (2 m along x).
+fn goal_error(p: &Plan) -> f64 {
+    let last = p.t.len() - 1;
+    (p.world[(last, 0)] - 2.0).hypot(p.world[(last, 1)])
+}
+
 fn check_continuity(p: &Plan, q: &[f64], qd: &[f64]) {
     let nx = p.qx.ncols();
     for (c, want) in q.iter().enumerate().skip(nx) {
@@ -86,11 +92,9 @@ fn a_moving_start_is_continuous_and_reaches_the_goal() {
     assert!(p.feasible, "{:?}", p.warnings);
     assert_eq!(p.t.len(), 351);
     check_continuity(&p, &q, &qd);
-    // The goal: the end of the desired motion, 2 m along x.
-    let last = p.t.len() - 1;
-    let goal_err = (p.world[(last, 0)] - 2.0).hypot(p.world[(last, 1)]);
-    // As close as the rest-to-rest plan ends (a constant K leaves ~5 cm on Table II's line).
-    let base_err = (base.world[(500, 0)] - 2.0).hypot(base.world[(500, 1)]);
+    // The goal: the end of the desired motion, 2 m along x. As close as the rest-to-rest plan
+    // ends (a constant K leaves ~5 cm on Table II's line).
+    let (goal_err, base_err) = (goal_error(&p), goal_error(&base));
     assert!(
         goal_err < base_err + 0.01,
         "ends {goal_err} m from the goal, the rest-to-rest plan {base_err} m"
@@ -175,9 +179,7 @@ fn a_responsive_moving_start_is_continuous_and_reaches_the_goal() {
     assert!(matches!(p.status, Status::Converged(_)), "{:?}", p.status);
     assert!(p.feasible, "{:?}", p.warnings);
     check_continuity(&p, &q, &qd);
-    let last = p.t.len() - 1;
-    let goal_err = (p.world[(last, 0)] - 2.0).hypot(p.world[(last, 1)]);
-    let base_err = (base.world[(500, 0)] - 2.0).hypot(base.world[(500, 1)]);
+    let (goal_err, base_err) = (goal_error(&p), goal_error(&base));
     // A single responsive plan from this large error ends up to 2 cm further than the
     // rest-to-rest plan (measured 1.5 cm); the loop's next replans remove it.
     assert!(

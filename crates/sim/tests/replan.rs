@@ -6,18 +6,29 @@ use shapeplan_planner::{Request, plan};
 use shapeplan_sim::*;
 use shapeplan_trajectory::Trajectory;
 
-fn run(replan: Option<Replan>, options: &PlantOptions) -> SimResult<2, 2, 4> {
+/// The ballbot along a line from the origin to `goal` in 4 s, planned from rest, simulated with
+/// `replan` and a `tail` s tail.
+fn line_run(
+    goal: Vector2<f64>,
+    tail: f64,
+    replan: Option<Replan>,
+    options: &PlantOptions,
+) -> SimResult<2, 2, 4> {
     let sys = Ballbot::default();
-    let line = Trajectory::line(Vector2::zeros(), Vector2::new(1.0, 0.0), 4.0).unwrap();
+    let line = Trajectory::line(Vector2::zeros(), goal, 4.0).unwrap();
     let req = Request::default();
     let p = plan(&sys, &line, &req).unwrap();
     let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
     let settings = Settings {
         replan,
-        tail: 1.0,
+        tail,
         ..Default::default()
     };
     simulate_replanning(&sys, &sys, &reference, &line, &req, options, &settings).unwrap()
+}
+
+fn run(replan: Option<Replan>, options: &PlantOptions) -> SimResult<2, 2, 4> {
+    line_run(Vector2::new(1.0, 0.0), 1.0, replan, options)
 }
 
 #[test]
@@ -113,18 +124,8 @@ fn body_line(replan: Option<Replan>) -> (SimResult<2, 2, 4>, f64) {
 
 /// [`body_line`] with plant `options`.
 fn body_line_with(replan: Option<Replan>, options: &PlantOptions) -> (SimResult<2, 2, 4>, f64) {
-    let sys = Ballbot::default();
     let goal = Vector2::new(1.0, 1.0);
-    let line = Trajectory::line(Vector2::zeros(), goal, 4.0).unwrap();
-    let req = Request::default();
-    let p = plan(&sys, &line, &req).unwrap();
-    let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
-    let settings = Settings {
-        replan,
-        tail: 2.0,
-        ..Default::default()
-    };
-    let r = simulate_replanning(&sys, &sys, &reference, &line, &req, options, &settings).unwrap();
+    let r = line_run(goal, 2.0, replan, options);
     let off = (r.samples.last().unwrap().world - goal).norm();
     (r, off)
 }
