@@ -191,22 +191,14 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
         }
     }
     if a.replan_kind.is_some() || a.replan_shape_blend.is_some() {
-        let Some(r) = o.settings.replan.as_mut() else {
+        let Some(r) = o.settings.replan.take() else {
             bail!("--replan-kind/--replan-shape-blend: give --replan HZ too");
         };
-        let current = match r.kind {
-            shapeplan_sim::BlendKind::Responsive { shape_blend } => Some(shape_blend),
-            shapeplan_sim::BlendKind::Smooth => None,
-        };
-        r.kind = match (a.replan_kind, a.replan_shape_blend) {
-            (Some(ReplanKindArg::Smooth), Some(_)) => {
-                bail!("--replan-shape-blend: applies to --replan-kind responsive only")
-            }
-            (Some(ReplanKindArg::Smooth), None) => shapeplan_sim::BlendKind::Smooth,
-            (_, ts) => shapeplan_sim::BlendKind::Responsive {
-                shape_blend: ts.or(current).unwrap_or(shapeplan_sim::SHAPE_BLEND),
-            },
-        };
+        let smooth = a.replan_kind.map(|k| k == ReplanKindArg::Smooth);
+        o.settings.replan = Some(
+            r.with_blend_kind(smooth, a.replan_shape_blend)
+                .map_err(|e| anyhow::anyhow!("--replan-shape-blend: {e}"))?,
+        );
     }
     o.validate()?;
     Ok(o)

@@ -1,6 +1,6 @@
 //! `simulate --replan` and the scenario key `replan` (docs/replanning.md).
 
-use crate::cli::{json, run};
+use crate::cli::{json, run, scratch};
 
 #[test]
 fn simulate_replans_from_the_flag_and_from_the_file() {
@@ -46,9 +46,10 @@ fn simulate_replans_from_the_flag_and_from_the_file() {
 
 #[test]
 fn the_scenario_file_sets_the_blend_kind() {
-    let dir = std::env::temp_dir().join(format!("shapeplan-replan-kind-{}", std::process::id()));
+    let dir = scratch("replan", "kind");
     std::fs::create_dir_all(&dir).unwrap();
-    let base = std::fs::read_to_string("examples/scenarios/body-line-replanned.toml").unwrap();
+    let example = "examples/scenarios/body-line-replanned.toml";
+    let base = std::fs::read_to_string(example).unwrap();
     let write = |name: &str, table: &str| {
         let path = dir.join(name);
         let text = base.replace(
@@ -61,26 +62,14 @@ fn the_scenario_file_sets_the_blend_kind() {
     };
     let rmse =
         |path: &str| json(&["simulate", "--scenario", path, "--json"])["rmse_world_m"].clone();
+    // The example with a flag: the same run as the file with the key.
+    let flagged = |flag: &str, value: &str| {
+        json(&["simulate", "--scenario", example, flag, value, "--json"])["rmse_world_m"].clone()
+    };
     let smooth = write("smooth.toml", r#"kind = "smooth""#);
-    let flag = json(&[
-        "simulate",
-        "--scenario",
-        "examples/scenarios/body-line-replanned.toml",
-        "--replan-kind",
-        "smooth",
-        "--json",
-    ]);
-    assert_eq!(rmse(&smooth), flag["rmse_world_m"]);
+    assert_eq!(rmse(&smooth), flagged("--replan-kind", "smooth"));
     let short = write("short.toml", "shape_blend = 0.3");
-    let flag = json(&[
-        "simulate",
-        "--scenario",
-        "examples/scenarios/body-line-replanned.toml",
-        "--replan-shape-blend",
-        "0.3",
-        "--json",
-    ]);
-    assert_eq!(rmse(&short), flag["rmse_world_m"]);
+    assert_eq!(rmse(&short), flagged("--replan-shape-blend", "0.3"));
     // A shape blend on the smooth kind is a one-line error naming the key.
     let bad = write("bad.toml", r#"kind = "smooth", shape_blend = 0.3"#);
     let out = run(&["simulate", "--scenario", &bad]);

@@ -243,38 +243,9 @@ impl Scenario {
         if let Some(hz) = f.integration_hz {
             o.settings.integration_hz = hz;
         }
-        if let Some(r) = f.replan {
-            o.settings.replan = Some(shapeplan_sim::Replan {
-                hz: r.hz,
-                horizon: r.horizon,
-                blend: r.blend.unwrap_or(shapeplan_sim::BLEND),
-                kind: match (r.kind, r.shape_blend) {
-                    (Some(crate::schema::ReplanKind::Smooth), None) => {
-                        shapeplan_sim::BlendKind::Smooth
-                    }
-                    (Some(crate::schema::ReplanKind::Smooth), Some(_)) => {
-                        return Err(self.error_at_key_as(
-                            "simulation",
-                            "replan",
-                            "simulation.replan.shape_blend",
-                            "applies to kind = \"responsive\" only",
-                        ));
-                    }
-                    (_, ts) => shapeplan_sim::BlendKind::Responsive {
-                        shape_blend: ts.unwrap_or(shapeplan_sim::SHAPE_BLEND),
-                    },
-                },
-                predict: r.predict.unwrap_or(true),
-                timing: match r.timing {
-                    Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
-                    _ => shapeplan_sim::Timing::Measured,
-                },
-                ..shapeplan_sim::Replan::at(r.hz)
-            });
-        }
-        o.validate().map_err(|e| match &e {
+        // The simulator's errors name the setting; the file's key is its first part.
+        let in_file = |e: SimError| match &e {
             SimError::Setting { field, reason } => {
-                // The simulator's field names the setting; the file's key is its first part.
                 let key = match field.split(['.', '[']).next().unwrap_or(field) {
                     "initial_offset" => "offset",
                     "com_height" => "mismatch",
@@ -291,7 +262,28 @@ impl Scenario {
                 file: self.file.clone(),
                 reason: format!("[simulation] {e}"),
             },
-        })?;
+        };
+        if let Some(r) = f.replan {
+            let base = shapeplan_sim::Replan::at(r.hz);
+            let replan = shapeplan_sim::Replan {
+                horizon: r.horizon,
+                blend: r.blend.unwrap_or(base.blend),
+                predict: r.predict.unwrap_or(base.predict),
+                timing: match r.timing {
+                    Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
+                    Some(crate::schema::ReplanTiming::Measured) => shapeplan_sim::Timing::Measured,
+                    None => base.timing,
+                },
+                ..base
+            };
+            let smooth = r.kind.map(|k| k == crate::schema::ReplanKind::Smooth);
+            o.settings.replan = Some(
+                replan
+                    .with_blend_kind(smooth, r.shape_blend)
+                    .map_err(in_file)?,
+            );
+        }
+        o.validate().map_err(in_file)?;
         Ok(o)
     }
 

@@ -93,6 +93,36 @@ impl Replan {
         }
     }
 
+    /// Sets the blend's kind from the parts a scenario file or the command line gives:
+    /// `smooth` (`Some(true)` the smooth blend, `Some(false)` the responsive one, `None` keep the
+    /// kind unless a shape blend is given) and `shape_blend` (the responsive blend's `T_s`; where
+    /// `None`, the current one, else [`SHAPE_BLEND`]). A shape blend on the smooth blend is an
+    /// error naming `replan.shape_blend` (the value itself is checked by [`Self::validate`]).
+    pub fn with_blend_kind(
+        mut self,
+        smooth: Option<bool>,
+        shape_blend: Option<f64>,
+    ) -> Result<Self, SimError> {
+        let current = match self.kind {
+            BlendKind::Responsive { shape_blend } => Some(shape_blend),
+            BlendKind::Smooth => None,
+        };
+        self.kind = match (smooth, shape_blend) {
+            (Some(true), Some(_)) => {
+                return Err(SimError::Setting {
+                    field: "replan.shape_blend",
+                    reason: "applies to the responsive blend only".into(),
+                });
+            }
+            (Some(true), None) => BlendKind::Smooth,
+            (None, None) => self.kind,
+            (_, ts) => BlendKind::Responsive {
+                shape_blend: ts.or(current).unwrap_or(SHAPE_BLEND),
+            },
+        };
+        Ok(self)
+    }
+
     /// Checks the settings against the control rate; returns control ticks per replan.
     pub fn validate(&self, control_hz: f64) -> Result<usize, SimError> {
         positive("replan.hz", self.hz)?;
@@ -195,16 +225,17 @@ where
                 });
                 let clock = Instant::now();
                 let (mut q0, mut qd0) = (*qm, *qdm);
+                // The current plan at the new plan's start.
+                let then = current.at(tp);
                 if predict {
-                    let (now, then) = (current.at(t), current.at(tp));
+                    let now = current.at(t);
                     q0 += then.q - now.q;
                     qd0 += then.qd - now.qd;
                 }
                 if replan.shapes_from == ShapeStart::Commanded {
-                    let now = current.at(tp);
                     for i in NX..N {
-                        q0[i] = now.q[i];
-                        qd0[i] = now.qd[i];
+                        q0[i] = then.q[i];
+                        qd0[i] = then.qd[i];
                     }
                 }
                 let made = Start::new(tp, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())

@@ -114,6 +114,29 @@ fn replan_settings_are_checked() {
         }),
         "replan.shape_blend"
     );
+    // Parts as a file or the flags give them: a shape blend on the smooth blend is refused.
+    let e = Replan::at(50.0).with_blend_kind(Some(true), Some(0.3));
+    assert!(
+        matches!(
+            e,
+            Err(SimError::Setting {
+                field: "replan.shape_blend",
+                ..
+            })
+        ),
+        "{e:?}"
+    );
+    let smooth = Replan::at(50.0).with_blend_kind(Some(true), None).unwrap();
+    assert_eq!(smooth.kind, BlendKind::Smooth);
+    // No kind given: the kind is kept; a shape blend alone makes it responsive.
+    assert_eq!(
+        smooth.clone().with_blend_kind(None, None).unwrap().kind,
+        BlendKind::Smooth
+    );
+    assert_eq!(
+        smooth.with_blend_kind(None, Some(0.3)).unwrap().kind,
+        BlendKind::Responsive { shape_blend: 0.3 }
+    );
 }
 
 /// body-line (Sec. V-A: the ballbot 1.414 m along the diagonal in 4 s, 2 s tail) on the ideal
