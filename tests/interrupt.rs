@@ -5,7 +5,10 @@
 //! file or a mixture.
 //!
 //! The writer's test hook (`SHAPEPLAN_TEST_WRITE_PAUSE_MS`) pauses after each file it stages
-//! and each it installs, so the signal lands inside the write, not before or after it.
+//! and each it installs, so the signal lands inside the write, not before or after it. Each
+//! case holds the writer in the phase it interrupts for [`HOLD_MS`] and does not pause in the
+//! other: with a short pause in both (40 ms, before), a loaded 2-core CI machine once did not
+//! schedule the watching thread until a two-file write had finished.
 
 use shapeplan_report::atomic::{COMMIT, PAUSE_ENV, STAGING, recover};
 use std::os::unix::process::CommandExt as _;
@@ -79,6 +82,11 @@ const KINDS: &[Kind] = &[
 
 const OLD: &str = "OLD complete set\n";
 
+/// How long the writer pauses after each file in the phase a case interrupts: far longer than
+/// a starved watcher needs to see the phase, and never waited out, since the signal (default
+/// disposition, see `interrupt`) ends the run at once.
+const HOLD_MS: u64 = 30_000;
+
 /// Whether a file's text is complete for its kind (a truncated file is not).
 fn complete(name: &str, text: &str) -> bool {
     if name.ends_with(".json") {
@@ -87,6 +95,15 @@ fn complete(name: &str, text: &str) -> bool {
         text.trim_end().ends_with("</svg>")
     } else {
         !text.is_empty()
+    }
+}
+
+/// The pause hook's value that holds the writer in `phase` (staging or commit) only.
+fn hold(phase: &str) -> String {
+    if phase == STAGING {
+        format!("{HOLD_MS},0")
+    } else {
+        format!("0,{HOLD_MS}")
     }
 }
 
@@ -128,7 +145,7 @@ fn interrupt(kind: &Kind, signal: i32, phase: &str, root: &Path) -> Result<(), S
     let mut command = Command::new(env!("CARGO_BIN_EXE_shapeplan"));
     command
         .args(&args)
-        .env(PAUSE_ENV, "40")
+        .env(PAUSE_ENV, hold(phase))
         .stdout(Stdio::null())
         .stderr(Stdio::null());
     // A job started in the background by a non-interactive shell (`cmd &`, `nohup`, some CI

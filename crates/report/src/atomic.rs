@@ -207,7 +207,7 @@ fn stage(dir: &Path, staging: &Path, files: &[File]) -> Result<(), ReportError> 
         let mut out = fs::File::create(&path).map_err(io(&path))?;
         out.write_all(f.contents.as_bytes()).map_err(io(&path))?;
         out.sync_all().map_err(io(&path))?;
-        pause();
+        pause(Phase::Stage);
     }
     Ok(())
 }
@@ -227,7 +227,7 @@ fn install(dir: &Path, commit: &Path) -> Result<(), ReportError> {
             } else {
                 let to = dir.join(&rel);
                 fs::rename(e.path(), &to).map_err(io(&to))?;
-                pause();
+                pause(Phase::Install);
             }
         }
     }
@@ -236,19 +236,43 @@ fn install(dir: &Path, commit: &Path) -> Result<(), ReportError> {
     Ok(())
 }
 
-/// The environment variable that makes the writer pause this many milliseconds after each
-/// staged file and each installed rename: a test hook, so that tests can interrupt a run
-/// *during* its write (tests/interrupt.rs) instead of hoping to hit a millisecond window.
+/// The environment variable that makes the writer pause after each staged file and each
+/// installed rename: a test hook, so that tests can interrupt a run *during* its write
+/// (tests/interrupt.rs) instead of hoping to hit a millisecond window.
+///
+/// `MS` pauses `MS` milliseconds in both phases; `STAGE_MS,INSTALL_MS` sets them apart, so a
+/// test can hold the writer in the one phase it interrupts for as long as a loaded machine
+/// may take to notice it (a short pause in both made the test a race against the scheduler).
+/// Anything else is no pause.
 pub const PAUSE_ENV: &str = "SHAPEPLAN_TEST_WRITE_PAUSE_MS";
 
-fn pause() {
-    static PAUSE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
-    let ms = *PAUSE.get_or_init(|| {
+/// The two places the writer can pause.
+#[derive(Clone, Copy)]
+enum Phase {
+    Stage,
+    Install,
+}
+
+/// Parses [`PAUSE_ENV`]'s value into (stage, install) milliseconds.
+fn pauses(value: &str) -> Option<(u64, u64)> {
+    match value.split_once(',') {
+        None => value.trim().parse().ok().map(|ms| (ms, ms)),
+        Some((a, b)) => Some((a.trim().parse().ok()?, b.trim().parse().ok()?)),
+    }
+}
+
+fn pause(phase: Phase) {
+    static PAUSE: std::sync::OnceLock<(u64, u64)> = std::sync::OnceLock::new();
+    let (stage, install) = *PAUSE.get_or_init(|| {
         std::env::var(PAUSE_ENV)
             .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0)
+            .and_then(|v| pauses(&v))
+            .unwrap_or((0, 0))
     });
+    let ms = match phase {
+        Phase::Stage => stage,
+        Phase::Install => install,
+    };
     if ms > 0 {
         std::thread::sleep(std::time::Duration::from_millis(ms));
     }
@@ -265,6 +289,16 @@ fn sync_dir(dir: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_pause_hook_reads_one_value_for_both_phases_or_one_per_phase() {
+        assert_eq!(pauses("40"), Some((40, 40)));
+        assert_eq!(pauses("0, 30000"), Some((0, 30000)));
+        assert_eq!(pauses("30000,0"), Some((30000, 0)));
+        assert_eq!(pauses("x"), None);
+        assert_eq!(pauses("1,"), None);
+        assert_eq!(pauses("1,2,3"), None);
+    }
 
     fn tmp(name: &str) -> PathBuf {
         let d =
