@@ -53,6 +53,14 @@ pub struct SimulateArgs {
     /// Shape blend time of the responsive blend, s (with `--replan`). Default 0.5.
     #[arg(long, allow_hyphen_values = true)]
     replan_shape_blend: Option<f64>,
+    /// Start each replan from the newest plan's gain as well as from K⁰ (with `--replan`;
+    /// pays with `--replan-max-iters`, docs/replanning.md "Warm start and an iteration cap").
+    #[arg(long)]
+    replan_warm_start: bool,
+    /// Iteration limit of each replan's optimisation, ≥ 1 (with `--replan`). Default: the
+    /// planner's (100), which the plan before the run keeps.
+    #[arg(long, allow_hyphen_values = true)]
+    replan_max_iters: Option<u64>,
     /// Control rate, Hz. Default 500.
     #[arg(long)]
     control_hz: Option<f64>,
@@ -188,6 +196,18 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
         match o.settings.replan.as_mut() {
             Some(r) => r.blend = b,
             None => bail!("--replan-blend: give --replan HZ too"),
+        }
+    }
+    if a.replan_warm_start {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.warm_start = true,
+            None => bail!("--replan-warm-start: give --replan HZ too"),
+        }
+    }
+    if let Some(n) = a.replan_max_iters {
+        match o.settings.replan.as_mut() {
+            Some(r) => r.max_iters = Some(n),
+            None => bail!("--replan-max-iters: give --replan HZ too"),
         }
     }
     if a.replan_kind.is_some() || a.replan_shape_blend.is_some() {

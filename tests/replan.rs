@@ -42,6 +42,13 @@ fn simulate_replans_from_the_flag_and_from_the_file() {
     );
     assert_ne!(with(&["--replan-shape-blend", "0.3"]), responsive);
     assert_ne!(with(&["--replan-kind", "smooth"]), responsive);
+    // A capped replan is another plan; the warm start changes it only under the cap.
+    let capped = with(&["--replan-max-iters", "1"]);
+    assert_ne!(capped, responsive);
+    assert_ne!(
+        with(&["--replan-max-iters", "1", "--replan-warm-start"]),
+        capped
+    );
 }
 
 #[test]
@@ -70,6 +77,24 @@ fn the_scenario_file_sets_the_blend_kind() {
     assert_eq!(rmse(&smooth), flagged("--replan-kind", "smooth"));
     let short = write("short.toml", "shape_blend = 0.3");
     assert_eq!(rmse(&short), flagged("--replan-shape-blend", "0.3"));
+    let capped = write("capped.toml", "max_iters = 1, warm_start = true");
+    assert_eq!(
+        rmse(&capped),
+        json(&[
+            "simulate",
+            "--scenario",
+            example,
+            "--replan-max-iters",
+            "1",
+            "--replan-warm-start",
+            "--json"
+        ])["rmse_world_m"]
+    );
+    let zero = write("zero.toml", "max_iters = 0");
+    let out = run(&["simulate", "--scenario", &zero]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("simulation.replan.max_iters"), "{err}");
     // A shape blend on the smooth kind is a one-line error naming the key.
     let bad = write("bad.toml", r#"kind = "smooth", shape_blend = 0.3"#);
     let out = run(&["simulate", "--scenario", &bad]);
@@ -109,6 +134,12 @@ fn bad_replan_input_is_a_one_line_error() {
             "--replan-shape-blend",
         ),
         (vec!["--replan-kind", "smooth"], "--replan-kind"),
+        (vec!["--replan-warm-start"], "--replan-warm-start"),
+        (vec!["--replan-max-iters", "2"], "--replan-max-iters"),
+        (
+            vec!["--replan", "50", "--replan-max-iters", "0"],
+            "replan.max_iters",
+        ),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
         all.extend(args.iter().copied());
@@ -117,4 +148,16 @@ fn bad_replan_input_is_a_one_line_error() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{all:?}: {err}");
     }
+    // A count that is no whole number is a usage error (exit code 2), naming the flag.
+    let out = run(&[
+        "simulate",
+        "--scenario",
+        "body-line",
+        "--replan",
+        "50",
+        "--replan-max-iters",
+        "-1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--replan-max-iters"));
 }

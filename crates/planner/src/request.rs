@@ -3,6 +3,7 @@
 //! that exists is valid.
 
 use crate::{LinearLimits, Objective, PlanError, Start};
+use nalgebra::DMatrix;
 use shapeplan_core::Contributions;
 use shapeplan_trajectory::Trajectory;
 
@@ -77,6 +78,7 @@ pub struct Request {
     allow_nonlinear: bool,
     net_sign: NetSign,
     start: Option<Start>,
+    warm_start: Option<DMatrix<f64>>,
 }
 
 impl Default for Request {
@@ -96,6 +98,7 @@ impl Default for Request {
             allow_nonlinear: false,
             net_sign: NetSign::Eq35,
             start: None,
+            warm_start: None,
         }
     }
 }
@@ -198,6 +201,31 @@ impl Request {
     /// ([`Start`], docs/replanning.md).
     pub fn start(&self) -> Option<&Start> {
         self.start.as_ref()
+    }
+
+    /// A gain to start the optimisation from instead of `K⁰_qx` (n_s × n_x, like
+    /// [`Plan::k`](crate::Plan::k)), used when its J is lower than K⁰'s. Default `None`. A
+    /// replanning loop passes the previous plan's gain: the problem changes little between
+    /// replans, so the optimisation starts near its optimum (docs/replanning.md, "Warm start").
+    /// Only the free rows are used (a constrained shape's row is fixed by its constraint);
+    /// [`Method::InitialGuess`] ignores it.
+    pub fn warm_start(&self) -> Option<&DMatrix<f64>> {
+        self.warm_start.as_ref()
+    }
+
+    /// Sets the gain to start from ([`Request::warm_start`]; every entry finite, its size is
+    /// checked against the system when planning).
+    pub fn with_warm_start(mut self, k: Option<DMatrix<f64>>) -> Result<Self, PlanError> {
+        if let Some(k) = &k
+            && let Some(bad) = k.iter().find(|v| !v.is_finite())
+        {
+            return Err(PlanError::setting(
+                "warm_start",
+                format!("{bad} is not finite: every entry of the gain must be"),
+            ));
+        }
+        self.warm_start = k;
+        Ok(self)
     }
 
     /// Sets where the plan starts ([`Request::start`]; the start checked itself when built).

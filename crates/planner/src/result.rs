@@ -37,7 +37,8 @@ pub struct Plan {
     pub status: Status,
     /// Iterations taken.
     pub iterations: u64,
-    /// J per iteration, starting with J(K⁰).
+    /// J per iteration, starting with J at the start gain (K⁰, or [`Request::warm_start`] when
+    /// its J is lower; with [`Method::InitialGuess`] always K⁰).
     pub j_history: Vec<f64>,
     /// Final J (objective units: m² for position, (m/s²)² for acceleration).
     pub j: f64,
@@ -100,7 +101,7 @@ pub(crate) struct Outcome {
     pub status: Status,
     /// Iterations taken.
     pub iterations: u64,
-    /// J per accepted iterate, starting with J(K⁰), without repeats.
+    /// J per accepted iterate, starting with J at the start gain, without repeats.
     pub j_history: Vec<f64>,
     /// J at the optimised gain.
     pub j: f64,

@@ -7,7 +7,7 @@ use crate::{
 };
 use argmin::core::{Executor, State, TerminationReason};
 use argmin::solver::neldermead::NelderMead;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector, SMatrix};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::Trajectory;
 use std::time::Instant;
@@ -30,23 +30,40 @@ where
     if !j0.is_finite() {
         return Err(PlanError::Singular);
     }
-    // K⁰ and its J: what no optimisation, or a failed one, reports.
-    let at_k0 = |status: Status| {
+    // Where the optimisation starts: K⁰, or the warm start when its J is lower (one more pass
+    // over the samples; a warm start that is worse, or undefined, costs only that pass).
+    // Without optimisation (`Method::InitialGuess`) the plan is K⁰'s, whatever the request.
+    let (p0, r0, j0, tried) = match req.warm_start() {
+        Some(_) if req.method() == Method::InitialGuess => (p0, r0, j0, 0),
+        None => (p0, r0, j0, 0),
+        Some(k) => {
+            let pw = prep.params_from(&gain::<NS, NX>(k)?);
+            let rw = problem.residuals(&pw);
+            let jw = rw.norm_squared();
+            if jw.is_finite() && jw < j0 {
+                (pw, rw, jw, 1)
+            } else {
+                (p0, r0, j0, 1)
+            }
+        }
+    };
+    // The start's J: what no optimisation, or a failed one, reports.
+    let at_start = |status: Status| {
         let outcome = Outcome {
             status,
             iterations: 0,
             j_history: vec![j0],
             j: j0,
-            // r0, the residuals at K⁰.
+            // r0, the residuals at the start (and at K⁰ when a warm start was tried).
             evaluations: Evaluations {
-                residuals: 1,
+                residuals: 1 + tried,
                 jacobians: 0,
             },
         };
         (p0.clone(), outcome)
     };
     let (p_best, mut outcome) = match req.method() {
-        Method::InitialGuess => at_k0(Status::Converged(
+        Method::InitialGuess => at_start(Status::Converged(
             "initial guess K0 (no optimisation)".into(),
         )),
         Method::LevenbergMarquardt => {
@@ -67,8 +84,8 @@ where
                 })
                 .run();
             match res {
-                Ok(r) => finished(r.state(), &p0, j0, |_| r.solver().history().to_vec()),
-                Err(e) => at_k0(Status::Failed(e.to_string())),
+                Ok(r) => finished(r.state(), &p0, j0, tried, |_| r.solver().history().to_vec()),
+                Err(e) => at_start(Status::Failed(e.to_string())),
             }
         }
         Method::NelderMead => {
@@ -93,8 +110,8 @@ where
                 })
                 .run();
             match res {
-                Ok(r) => finished(r.state(), &p0, j0, |j| vec![j0, j]),
-                Err(e) => at_k0(Status::Failed(e.to_string())),
+                Ok(r) => finished(r.state(), &p0, j0, tried, |j| vec![j0, j]),
+                Err(e) => at_start(Status::Failed(e.to_string())),
             }
         }
     };
@@ -106,11 +123,12 @@ where
 /// The best parameters of a finished run and its [`Outcome`]; `history` makes J's history from
 /// the best J. Without a best iterate the run reports `(p0, j0)`. The best cost is the
 /// residuals' squared norm at the best parameters as the solver computed it: no need to
-/// evaluate them again.
+/// evaluate them again. `tried` counts the warm start's residual pass (0 or 1).
 fn finished<S>(
     st: &S,
     p0: &DVector<f64>,
     j0: f64,
+    tried: u64,
     history: impl FnOnce(f64) -> Vec<f64>,
 ) -> (DVector<f64>, Outcome)
 where
@@ -120,7 +138,8 @@ where
         Some(p) => (p.clone(), st.get_best_cost()),
         None => (p0.clone(), j0),
     };
-    // argmin counts the calls its executor makes; r0 (the residuals at K⁰) is one more.
+    // argmin counts the calls its executor makes; r0 (the residuals at K⁰) is one more, and a
+    // tried warm start's another.
     let count = |name: &str| st.get_func_counts().get(name).copied().unwrap_or(0);
     let outcome = Outcome {
         status: status_of(st.get_termination_reason()),
@@ -128,11 +147,29 @@ where
         j_history: history(j),
         j,
         evaluations: Evaluations {
-            residuals: 1 + count("operator_count") + count("cost_count"),
+            residuals: 1 + tried + count("operator_count") + count("cost_count"),
             jacobians: count("jacobian_count"),
         },
     };
     (p, outcome)
+}
+
+/// A warm-start gain as the system's `n_s × n_x` matrix, or a [`PlanError::Setting`] naming
+/// `warm_start` when its size is not the system's.
+fn gain<const NS: usize, const NX: usize>(
+    k: &DMatrix<f64>,
+) -> Result<SMatrix<f64, NS, NX>, PlanError> {
+    if k.shape() != (NS, NX) {
+        return Err(PlanError::setting(
+            "warm_start",
+            format!(
+                "the gain is {}×{}, the system's is {NS}×{NX} (n_s × n_x)",
+                k.nrows(),
+                k.ncols()
+            ),
+        ));
+    }
+    Ok(SMatrix::from_fn(|r, c| k[(r, c)]))
 }
 
 /// argmin's termination reason as a [`Status`].

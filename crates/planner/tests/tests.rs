@@ -2,3 +2,4 @@
 
 mod moving_start;
 mod planner;
+mod warm_start;

@@ -269,6 +269,8 @@ impl Scenario {
                 horizon: r.horizon,
                 blend: r.blend.unwrap_or(base.blend),
                 predict: r.predict.unwrap_or(base.predict),
+                warm_start: r.warm_start.unwrap_or(base.warm_start),
+                max_iters: r.max_iters.or(base.max_iters),
                 timing: match r.timing {
                     Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
                     Some(crate::schema::ReplanTiming::Measured) => shapeplan_sim::Timing::Measured,

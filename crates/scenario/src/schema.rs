@@ -129,6 +129,10 @@ pub struct ReplanTable {
     /// With `timing = "budget"`: plan for the instant the plan takes over, from the predicted
     /// state. Default true.
     pub predict: Option<bool>,
+    /// Start each replan from the newest plan's gain as well as from K⁰. Default false.
+    pub warm_start: Option<bool>,
+    /// The optimiser's iteration limit for replans (≥ 1). Default: the planner's.
+    pub max_iters: Option<u64>,
     /// `measured` (real time on this machine, default) or `budget` (each plan charged the
     /// whole period: reproducible).
     pub timing: Option<ReplanTiming>,

@@ -52,6 +52,16 @@ pub struct Replan {
     /// a jump, docs/replanning.md). Default `true`; no effect with [`Timing::Measured`], whose
     /// plans take over as soon as they are computed.
     pub predict: bool,
+    /// Start each replan's optimisation from the newest feasible plan's gain
+    /// ([`Request::with_warm_start`](shapeplan_planner::Request::with_warm_start)) as well as
+    /// from `K⁰_qx` (the planner keeps whichever has the lower J). Default `false`: with the
+    /// optimisation run to its tolerances it saves about 4 % of the Jacobians and costs a pass;
+    /// it pays with [`Self::max_iters`] capped (docs/replanning.md, "Warm start and an
+    /// iteration cap").
+    pub warm_start: bool,
+    /// The optimiser's iteration limit for replans (≥ 1), in place of the request's (which the
+    /// plan before the run keeps). Default `None`: the request's.
+    pub max_iters: Option<u64>,
 }
 
 /// Where a replan's shapes (and shape rates) start; its position and velocity always start at
@@ -90,6 +100,8 @@ impl Replan {
             timing: Timing::Measured,
             shapes_from: ShapeStart::Measured,
             predict: true,
+            warm_start: false,
+            max_iters: None,
         }
     }
 
@@ -132,6 +144,12 @@ impl Replan {
         }
         if let Some(h) = self.horizon {
             positive("replan.horizon", h)?;
+        }
+        if self.max_iters == Some(0) {
+            return Err(SimError::Setting {
+                field: "replan.max_iters",
+                reason: "must be >= 1".into(),
+            });
         }
         whole_multiple("replan.hz", control_hz, self.hz, || {
             format!(
@@ -198,7 +216,16 @@ where
     // allows; refusing it would leave the robot on a stale plan exactly when it needs a new
     // one, so replans only refuse floor contact (the plan's `feasible`).
     let request = request.clone().with_allow_nonlinear(true);
+    let request = match replan.max_iters {
+        Some(n) => request.with_max_iters(n).map_err(|e| SimError::Setting {
+            field: "replan.max_iters",
+            reason: e.to_string(),
+        })?,
+        None => request,
+    };
     let mut error = None;
+    // The newest feasible plan's gain, the next replan's warm start.
+    let mut last_k = None;
     let mut result = run_loop(
         plant,
         model,
@@ -242,10 +269,15 @@ where
                     .and_then(|s| s.with_blend(replan.blend))
                     .and_then(|s| s.with_kind(replan.kind))
                     .and_then(|s| {
+                        let warm = if replan.warm_start {
+                            last_k.clone()
+                        } else {
+                            None
+                        };
                         shapeplan_planner::plan(
                             model,
                             desired,
-                            &request.clone().with_start(Some(s)),
+                            &request.clone().with_start(Some(s)).with_warm_start(warm)?,
                         )
                     });
                 let took = clock.elapsed().as_secs_f64();
@@ -255,6 +287,7 @@ where
                 stats.deadline_misses += usize::from(missed);
                 match made {
                     Ok(p) if p.feasible => {
+                        last_k = Some(p.k.clone());
                         let v0 = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
                         match PlanReference::from_plan_moving(&p, &v0) {
                             Ok(r) => {

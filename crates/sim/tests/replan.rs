@@ -14,6 +14,17 @@ fn line_run(
     replan: Option<Replan>,
     options: &PlantOptions,
 ) -> SimResult<2, 2, 4> {
+    line_run_on(&Ballbot::default(), goal, tail, replan, options)
+}
+
+/// [`line_run`] on `plant` (the model is the default ballbot).
+fn line_run_on(
+    plant: &Ballbot,
+    goal: Vector2<f64>,
+    tail: f64,
+    replan: Option<Replan>,
+    options: &PlantOptions,
+) -> SimResult<2, 2, 4> {
     let sys = Ballbot::default();
     let line = Trajectory::line(Vector2::zeros(), goal, 4.0).unwrap();
     let req = Request::default();
@@ -24,7 +35,7 @@ fn line_run(
         tail,
         ..Default::default()
     };
-    simulate_replanning(&sys, &sys, &reference, &line, &req, options, &settings).unwrap()
+    simulate_replanning(plant, &sys, &reference, &line, &req, options, &settings).unwrap()
 }
 
 fn run(replan: Option<Replan>, options: &PlantOptions) -> SimResult<2, 2, 4> {
@@ -113,6 +124,13 @@ fn replan_settings_are_checked() {
             ..Replan::at(50.0)
         }),
         "replan.shape_blend"
+    );
+    assert_eq!(
+        bad(Replan {
+            max_iters: Some(0),
+            ..Replan::at(50.0)
+        }),
+        "replan.max_iters"
     );
     // Parts as a file or the flags give them: a shape blend on the smooth blend is refused.
     let e = Replan::at(50.0).with_blend_kind(Some(true), Some(0.3));
@@ -212,4 +230,70 @@ fn budget_replans_plan_for_the_instant_they_take_over() {
     );
     let peak = |r: &SimResult<2, 2, 4>| r.metrics.peak_torque.iter().copied().fold(0.0, f64::max);
     assert!(peak(&r) < peak(&stale), "{} vs {}", peak(&r), peak(&stale));
+}
+
+#[test]
+fn one_warm_started_iteration_per_replan_tracks_like_converged_replans() {
+    // docs/replanning.md, "Warm start and an iteration cap": the optimisation run to its
+    // tolerances, one LM iteration from the previous plan's gain, and one from K⁰, on trial 12
+    // of the 40-trial study (the one where single cold iterations failed most replans): body
+    // mass -19.6 %, CoM +14.9 %, inertia +2.9 %, a 43 N push at 0.03 s, noise, friction.
+    let plant = Mismatch {
+        mass: -0.19577915501787002,
+        com_height: 0.14948830122772802,
+        inertia: 0.028924843551695334,
+    }
+    .plant(&Ballbot::default())
+    .unwrap();
+    let (s, c) = 329.4795796150577f64.to_radians().sin_cos();
+    let options = PlantOptions {
+        push: Some(Push {
+            force: [43.10197477141975 * c, 43.10197477141975 * s],
+            start: 0.027550101619453482,
+            duration: 0.5,
+        }),
+        friction: Some(Friction::CMU),
+        noise: Some(Noise {
+            seed: 11666444760485407087,
+            angle_std: 0.05f64.to_radians(),
+            rate_std: 0.5f64.to_radians(),
+        }),
+        initial_offset: [-0.004884918052326111, -0.013778498370232506],
+    };
+    let run = |max_iters, warm_start| {
+        let replan = Replan {
+            timing: Timing::Budget,
+            max_iters,
+            warm_start,
+            ..Replan::at(50.0)
+        };
+        line_run_on(&plant, Vector2::new(1.0, 1.0), 2.0, Some(replan), &options)
+    };
+    let (full, warm, cold) = (run(None, false), run(Some(1), true), run(Some(1), false));
+    let failures = |r: &SimResult<2, 2, 4>| r.metrics.replan.as_ref().unwrap().failures;
+    let torque = |r: &SimResult<2, 2, 4>| r.metrics.peak_torque.iter().copied().fold(0.0, f64::max);
+    // Converged and warm: every replan succeeds, with the lean and torque of a converged loop
+    // (measured: 7.9° both, 101 and 116 N·m).
+    for (name, r) in [("full", &full), ("warm", &warm)] {
+        assert_eq!(failures(r), 0, "{name}");
+        assert!(
+            r.metrics.max_lean_deg < 9.0,
+            "{name}: {}",
+            r.metrics.max_lean_deg
+        );
+    }
+    assert!(
+        torque(&warm) < 1.3 * torque(&full),
+        "{} vs {}",
+        torque(&warm),
+        torque(&full)
+    );
+    // From K⁰, one iteration is not enough after the push: replans fail and the robot swings
+    // (measured: 86 failed replans, 25.9°, 443 N·m).
+    assert!(failures(&cold) > 40, "{}", failures(&cold));
+    assert!(
+        cold.metrics.max_lean_deg > 20.0,
+        "{}",
+        cold.metrics.max_lean_deg
+    );
 }
