@@ -38,7 +38,7 @@ pub struct Plan {
     /// Iterations taken.
     pub iterations: u64,
     /// J per iteration, starting with J at the start gain (K⁰, or [`Request::warm_start`] when
-    /// its J is lower; with [`Method::InitialGuess`] always K⁰).
+    /// its J is lower; with [`Method::InitialGuess`](crate::Method::InitialGuess) always K⁰).
     pub j_history: Vec<f64>,
     /// Final J (objective units: m² for position, (m/s²)² for acceleration).
     pub j: f64,
