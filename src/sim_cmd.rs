@@ -118,6 +118,15 @@ fn parse_mismatch(text: &str) -> Result<Mismatch> {
 }
 
 /// `base` with the flags given laid over it.
+/// The replanning settings a `--replan-*` `flag` changes; an error naming the flag when the run
+/// does not replan (no `--replan HZ` and no `replan` in the scenario file).
+fn replan_for<'a>(flag: &str, o: &'a mut Setup) -> Result<&'a mut shapeplan_sim::Replan> {
+    match o.settings.replan.as_mut() {
+        Some(r) => Ok(r),
+        None => bail!("{flag}: give --replan HZ too"),
+    }
+}
+
 fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
     let mut o = base;
     if let Some(m) = &a.mismatch {
@@ -187,28 +196,16 @@ fn options(a: &SimulateArgs, base: Setup) -> Result<Setup> {
         });
     }
     if let Some(h) = a.replan_horizon {
-        match o.settings.replan.as_mut() {
-            Some(r) => r.horizon = Some(h),
-            None => bail!("--replan-horizon: give --replan HZ too"),
-        }
+        replan_for("--replan-horizon", &mut o)?.horizon = Some(h);
     }
     if let Some(b) = a.replan_blend {
-        match o.settings.replan.as_mut() {
-            Some(r) => r.blend = b,
-            None => bail!("--replan-blend: give --replan HZ too"),
-        }
+        replan_for("--replan-blend", &mut o)?.blend = b;
     }
     if a.replan_warm_start {
-        match o.settings.replan.as_mut() {
-            Some(r) => r.warm_start = true,
-            None => bail!("--replan-warm-start: give --replan HZ too"),
-        }
+        replan_for("--replan-warm-start", &mut o)?.warm_start = true;
     }
     if let Some(n) = a.replan_max_iters {
-        match o.settings.replan.as_mut() {
-            Some(r) => r.max_iters = Some(n),
-            None => bail!("--replan-max-iters: give --replan HZ too"),
-        }
+        replan_for("--replan-max-iters", &mut o)?.max_iters = Some(n);
     }
     if a.replan_kind.is_some() || a.replan_shape_blend.is_some() {
         let Some(r) = o.settings.replan.take() else {

@@ -224,7 +224,7 @@ where
         None => request,
     };
     let mut error = None;
-    // The newest feasible plan's gain, the next replan's warm start.
+    // With `warm_start`: the newest feasible plan's gain, the next replan's start.
     let mut last_k = None;
     let mut result = run_loop(
         plant,
@@ -269,15 +269,13 @@ where
                     .and_then(|s| s.with_blend(replan.blend))
                     .and_then(|s| s.with_kind(replan.kind))
                     .and_then(|s| {
-                        let warm = if replan.warm_start {
-                            last_k.clone()
-                        } else {
-                            None
-                        };
                         shapeplan_planner::plan(
                             model,
                             desired,
-                            &request.clone().with_start(Some(s)).with_warm_start(warm)?,
+                            &request
+                                .clone()
+                                .with_start(Some(s))
+                                .with_warm_start(last_k.clone())?,
                         )
                     });
                 let took = clock.elapsed().as_secs_f64();
@@ -287,7 +285,9 @@ where
                 stats.deadline_misses += usize::from(missed);
                 match made {
                     Ok(p) if p.feasible => {
-                        last_k = Some(p.k.clone());
+                        if replan.warm_start {
+                            last_k = Some(p.k.clone());
+                        }
                         let v0 = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
                         match PlanReference::from_plan_moving(&p, &v0) {
                             Ok(r) => {
