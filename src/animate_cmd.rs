@@ -1,33 +1,13 @@
 //! `shapeplan animate` and the `--animate` option of `plan`, `collocate` and `simulate`: the
 //! animated view of a motion (`shapeplan-view`, docs/animation.md) as one HTML file.
 
-use anyhow::{Context, Result};
-use shapeplan_problem::SystemChoice;
-use shapeplan_problem::registry;
+use crate::cli;
+use anyhow::{Context, Result, bail};
+use clap::ArgMatches;
 use shapeplan_report::{File, write_files};
+use shapeplan_scenario::Cmd;
 use shapeplan_view::{Motion, ViewError, animation, read};
 use std::path::PathBuf;
-
-/// Arguments of `shapeplan animate`.
-#[derive(clap::Args)]
-pub struct AnimateArgs {
-    /// What to animate: an output folder of `plan --out` or `simulate --out`, or a plan.json,
-    /// plan.csv or signals.csv file.
-    path: PathBuf,
-    /// The system, when the files do not name it (a plan.csv or signals.csv alone); if they
-    /// do, it must be theirs.
-    #[arg(long)]
-    system: Option<String>,
-    /// Parameter preset (default: the file's, else the system's own).
-    #[arg(long)]
-    preset: Option<String>,
-    /// Override a parameter, e.g. `--set l_b=0.7`. Repeatable.
-    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    sets: Vec<String>,
-    /// The HTML file to write. Default: animation.html in the input's folder.
-    #[arg(long)]
-    out: Option<PathBuf>,
-}
 
 /// The page of a motion, or the error (nothing is written then).
 pub fn page(motion: Result<Motion, ViewError>) -> Result<File> {
@@ -35,27 +15,35 @@ pub fn page(motion: Result<Motion, ViewError>) -> Result<File> {
 }
 
 /// Runs `shapeplan animate`.
-pub fn run(a: &AnimateArgs) -> Result<()> {
-    let asked = match &a.system {
-        Some(name) => {
-            let mut c = SystemChoice::new(registry::find(name)?);
-            c.preset = a.preset.clone();
-            for s in &a.sets {
-                c.overrides.push(crate::args::parse_set(s)?);
-            }
-            c.info()?;
-            Some(c)
-        }
-        None => None,
+pub fn run(m: &ArgMatches) -> Result<()> {
+    let path = PathBuf::from(m.get_one::<String>("path").expect("required"));
+    let s = cli::scenario(Cmd::Animate, m)?;
+    let doc = s.document();
+    // The files name their own system and preset; a preset or override without `--system`
+    // would have nothing to apply to.
+    if !doc.gives("system")
+        && let Some((_, origin)) = doc
+            .given()
+            .find(|(k, _)| k == "preset" || k.starts_with("set."))
+    {
+        bail!("{origin}: applies to the system --system names; give --system too");
+    }
+    let asked = if doc.gives("system") {
+        Some(s.problem()?.system)
+    } else {
+        None
     };
-    let target = a.out.clone().unwrap_or_else(|| {
-        let dir = if a.path.is_dir() {
-            a.path.clone()
-        } else {
-            a.path.parent().map(PathBuf::from).unwrap_or_default()
-        };
-        dir.join(shapeplan_view::FILE_NAME)
-    });
+    let target = m
+        .get_one::<String>("out")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            let dir = if path.is_dir() {
+                path.clone()
+            } else {
+                path.parent().map(PathBuf::from).unwrap_or_default()
+            };
+            dir.join(shapeplan_view::FILE_NAME)
+        });
     // A bare file name (`--out carry.html`) goes into the working directory.
     let dir = target
         .parent()
@@ -68,7 +56,7 @@ pub fn run(a: &AnimateArgs) -> Result<()> {
         .into_owned();
     // The output is checked before the input is read (a FIFO or a device is refused).
     shapeplan_report::atomic::check_output(&dir, &[&name])?;
-    let file = page(read::motion(&a.path, asked.as_ref()))?;
+    let file = page(read::motion(&path, asked.as_ref()))?;
     let written = write_files(&dir, &[File::new(name, file.contents)])?;
     outln!("wrote {}", written[0].display())?;
     Ok(())

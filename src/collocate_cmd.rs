@@ -1,107 +1,27 @@
-//! `shapeplan collocate`: the direct-collocation baseline on one problem, from the same options
-//! (and scenario files) as `shapeplan plan`.
+//! `shapeplan collocate`: the direct-collocation baseline on one problem, from the same
+//! document (scenario and flags) as `shapeplan plan`, with its `[collocation]` settings.
 
-use crate::args::ProblemArgs;
+use crate::cli;
 use anyhow::{Result, bail};
-use shapeplan_collocation::{Status, Transcription};
-use shapeplan_problem::Init;
+use clap::ArgMatches;
+use shapeplan_collocation::Status;
 use shapeplan_report::{collocation as report, write_files};
-use std::io::IsTerminal;
+use shapeplan_scenario::Cmd;
 use std::path::PathBuf;
 
-/// Arguments of `shapeplan collocate`: the problem as for `plan` (system, parameters,
-/// trajectory, scenario file, `--out`, `--json`), and the baseline's settings; flags override
-/// the file's `[collocation]` table.
-#[derive(clap::Args)]
-pub struct CollocateArgs {
-    #[command(flatten)]
-    problem: ProblemArgs,
-    /// Write collocation.csv (one row per point) and collocation.json (everything) into this
-    /// folder (default: the scenario's `[output] dir`).
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Print the JSON to stdout instead of a summary (and no progress on stderr).
-    #[arg(long)]
-    json: bool,
-    /// Also write SVG figures (collocation_position.svg, collocation_lean.svg,
-    /// collocation_inputs.svg, collocation_history.svg) into the output folder (`--out`, else
-    /// the scenario's `[output] dir`, else `out/`).
-    #[arg(long)]
-    plot: bool,
-    /// Also write animation.html, the solved motion (docs/animation.md), into the output
-    /// folder (as for `--plot`).
-    #[arg(long)]
-    animate: bool,
-    /// Collocation points on [0, T]. Default 101.
-    #[arg(long)]
-    points: Option<usize>,
-    /// `trapezoidal` (default) or `hermite-simpson`.
-    #[arg(long)]
-    transcription: Option<String>,
-    /// Input weight ε of the objective. Default 1e-4.
-    #[arg(long, allow_hyphen_values = true)]
-    epsilon: Option<f64>,
-    /// Bound on the body lean, degrees. Default 30.
-    #[arg(long, allow_hyphen_values = true)]
-    lean_limit_deg: Option<f64>,
-    /// Bound on every input (N·m, or N for the cart). Default none.
-    #[arg(long, allow_hyphen_values = true)]
-    torque_limit: Option<f64>,
-    /// Require rest at the end of the path.
-    #[arg(long)]
-    rest_at_end: bool,
-    /// SQP iteration limit. Default 100.
-    #[arg(long)]
-    sqp_iters: Option<usize>,
-    /// Initial guess: `zeros` (default, as in the paper) or `plan` (the shape planner's plan).
-    #[arg(long)]
-    init: Option<String>,
-}
-
 /// Runs `shapeplan collocate`.
-pub fn run(a: &CollocateArgs) -> Result<()> {
-    let mut problem = a.problem.problem()?;
-    let mut s = std::mem::take(&mut problem.collocation);
-    if let Some(n) = a.points {
-        s = s.with_points(n)?;
-    }
-    match a.transcription.as_deref() {
-        Some("trapezoidal") => s = s.with_transcription(Transcription::Trapezoidal),
-        Some("hermite-simpson") => s = s.with_transcription(Transcription::HermiteSimpson),
-        Some(other) => {
-            bail!("--transcription: unknown `{other}`; allowed: trapezoidal, hermite-simpson")
-        }
-        None => {}
-    }
-    if let Some(e) = a.epsilon {
-        s = s.with_epsilon(e)?;
-    }
-    if let Some(l) = a.lean_limit_deg {
-        s = s.with_lean_limit_deg(l)?;
-    }
-    if let Some(t) = a.torque_limit {
-        s = s.with_torque_limit(Some(t))?;
-    }
-    if a.rest_at_end {
-        s = s.with_rest_at_end(true);
-    }
-    if let Some(n) = a.sqp_iters {
-        s = s.with_max_iters(n)?;
-    }
+pub fn run(m: &ArgMatches) -> Result<()> {
+    let s = cli::scenario(Cmd::Collocate, m)?;
+    let json = cli::json(m);
+    let mut problem = s.problem()?;
     // Progress (iteration, objective, violation) on a terminal, never with --json.
-    problem.collocation = s.with_verbose(!a.json && std::io::stderr().is_terminal());
-    match a.init.as_deref() {
-        Some("plan") => problem.init = Init::Plan,
-        Some("zeros") => problem.init = Init::Zeros,
-        Some(other) => bail!("--init: unknown `{other}`; allowed: zeros, plan"),
-        None => {}
-    }
-    let plot = a.plot || problem.output.plot;
-    let animate = a.animate || problem.output.animate;
-    let out_dir = a
-        .out
+    problem.collocation = std::mem::take(&mut problem.collocation)
+        .with_verbose(!json && crate::output::stderr_is_terminal());
+    let (plot, animate) = (problem.output.plot, problem.output.animate);
+    let out_dir = problem
+        .output
+        .dir
         .clone()
-        .or(problem.output.dir.clone())
         .or_else(|| (plot || animate).then(|| PathBuf::from("out")));
     // The folder is checked before the solve (docs/reliability.md, "Outputs").
     if let Some(dir) = &out_dir {
@@ -112,13 +32,13 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
     if let Some(dir) = &out_dir {
         let mut files = report::files(&c, plot)?;
         if animate {
-            let title = crate::plan_cmd::problem_title(&a.problem);
+            let title = crate::plan_cmd::title(&s);
             files.push(crate::animate_cmd::page(
                 shapeplan_view::Motion::from_collocated(&c, &title),
             )?);
         }
         let written = write_files(dir, &files)?;
-        if !a.json {
+        if !json {
             // The figures and the page, by name (the table and document are printed below).
             for (f, path) in files.iter().zip(&written) {
                 if f.name != report::CSV && f.name != report::JSON {
@@ -127,7 +47,7 @@ pub fn run(a: &CollocateArgs) -> Result<()> {
             }
         }
     }
-    if a.json {
+    if json {
         outln!("{}", serde_json::to_string_pretty(&report::json(&c))?)?;
     } else {
         outln!(

@@ -1,64 +1,69 @@
 //! `shapeplan plan` and `shapeplan validate`: the shape trajectory planner from the command
-//! line.
+//! line, and the checks of a scenario document.
 
 use crate::animate_cmd;
-use crate::args::ProblemArgs;
+use crate::cli;
 use anyhow::{Context, Result};
+use clap::ArgMatches;
 use shapeplan_planner::Method;
 use shapeplan_report::{plan as report, write_files};
+use shapeplan_scenario::{Cmd, Document, Scenario, check_uses};
 use shapeplan_view::Motion;
 use std::path::PathBuf;
 
-/// A page title for a problem: its scenario file's name, else `plan`.
-pub fn problem_title(p: &ProblemArgs) -> String {
-    p.scenario
-        .as_ref()
-        .and_then(|s| s.file_stem())
+/// A page title for a run: its scenario's name (a file's stem), else `plan`.
+pub fn title(s: &Scenario) -> String {
+    let file = s.file();
+    if file.is_empty() {
+        return "plan".into();
+    }
+    std::path::Path::new(file)
+        .file_stem()
         .map_or("plan".into(), |s| s.to_string_lossy().into_owned())
 }
 
-/// Arguments of `shapeplan plan`. With none, it plans Table II's problem on the ballbot.
-/// Every option can also come from a TOML scenario file (`--scenario`, docs/scenarios.md);
-/// options on the command line override the file.
-#[derive(clap::Args, Default)]
-pub struct PlanArgs {
-    /// The problem (shared with `shapeplan sweep`).
-    #[command(flatten)]
-    pub problem: ProblemArgs,
-    /// Write plan.csv (one row per sample) and plan.json (everything) into this folder.
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Also write SVG figures (position.svg, path.svg for 2D motion, shapes.svg,
-    /// j_history.svg) into the output folder (`--out`, else the scenario's `[output] dir`,
-    /// else `out/`).
-    #[arg(long)]
-    plot: bool,
-    /// Also write animation.html, the robot moving (docs/animation.md), into the output
-    /// folder (as for `--plot`).
-    #[arg(long)]
-    animate: bool,
-    /// Print the JSON to stdout instead of a summary.
-    #[arg(long)]
-    json: bool,
-}
-
-/// Runs `shapeplan validate FILE`: everything `plan`, `collocate` and `simulate` would check
-/// of the file, short of running them: the file's syntax and fields, the system, preset and
-/// parameters, the trajectory, contributions, constraints, every setting, and the planner's
-/// preparation (linear region, constrained sets) by planning with K⁰ only.
-pub fn validate(path: &std::path::Path) -> Result<()> {
-    let mut problem = ProblemArgs::from_file(path).problem()?;
+/// Runs `shapeplan validate NAME|FILE`: everything the commands the document is for would
+/// check of it, short of running them. Every document is checked as `plan` checks it (the
+/// system, preset and parameters, the trajectory, contributions, constraints, every setting,
+/// and the planner's preparation, linear region and constrained sets, by planning with K⁰
+/// only); a document with a command's own table (`[collocation]`, `[simulation]`,
+/// `[montecarlo]`, `[sweep]`, `[table2]`) is also checked as that command checks it, what it
+/// does not use of the document included.
+pub fn validate(text: &str) -> Result<()> {
+    let s = Document::scenario_named(text)?.scenario()?;
+    check_uses(&s, Cmd::Plan)?;
+    let has = |table: &str| s.document().has(table);
+    for (table, cmd) in [
+        ("collocation", Cmd::Collocate),
+        ("simulation", Cmd::Simulate),
+        ("montecarlo", Cmd::Montecarlo),
+        ("sweep", Cmd::Sweep),
+        ("table2", Cmd::Table2),
+    ] {
+        if has(table) {
+            check_uses(&s, cmd)?;
+        }
+    }
+    let mut problem = s.problem()?;
     // Every cap the runs check (collocation points, simulation steps, replans), short of
     // running them.
     shapeplan_problem::limits::check_problem(&problem)?;
+    if has("montecarlo") {
+        s.study()?;
+    }
+    if has("sweep") {
+        s.sweep()?;
+    }
+    if has("table2") {
+        s.table2()?;
+    }
     problem.planner = std::mem::take(&mut problem.planner).with_method(Method::InitialGuess);
     let planned = problem
         .plan()
-        .with_context(|| format!("{}: the planner refuses the scenario", path.display()))?;
+        .with_context(|| format!("{text}: the planner refuses the scenario"))?;
     let plan = &planned.plan;
     outln!(
-        "{}: ok (system {}, {:.3} s trajectory, {} constrained shape(s), K0 plan RMSE {:.4} m{})",
-        path.display(),
+        "{text}: ok (system {}, {:.3} s trajectory, {} constrained shape(s), K0 plan RMSE {:.4} m{})",
         planned.system.name,
         planned.desired.duration(),
         planned.request.constraints().len(),
@@ -76,15 +81,15 @@ pub fn validate(path: &std::path::Path) -> Result<()> {
 }
 
 /// Runs `shapeplan plan`.
-pub fn run(args: &PlanArgs) -> Result<()> {
-    let problem = args.problem.problem()?;
-    let plot = args.plot || problem.output.plot;
-    let animate = args.animate || problem.output.animate;
-    // Figures need a folder: the command line's, the file's, else `out/`.
-    let out = args
-        .out
+pub fn run(m: &ArgMatches) -> Result<()> {
+    let s = cli::scenario(Cmd::Plan, m)?;
+    let problem = s.problem()?;
+    let (plot, animate) = (problem.output.plot, problem.output.animate);
+    // Figures need a folder: the document's (`--out` or `[output] dir`), else `out/`.
+    let out = problem
+        .output
+        .dir
         .clone()
-        .or_else(|| problem.output.dir.clone())
         .or_else(|| (plot || animate).then(|| PathBuf::from("out")));
     // The folder is checked before the plan is made (docs/reliability.md, "Outputs").
     if let Some(dir) = &out {
@@ -97,7 +102,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
     if let Some(dir) = &out {
         let mut files = report::files(&planned, plot)?;
         if animate {
-            let title = problem_title(&args.problem);
+            let title = title(&s);
             files.push(animate_cmd::page(Motion::from_planned(&planned, &title))?);
         }
         // Files by their names, not their places in the list.
@@ -109,7 +114,7 @@ pub fn run(args: &PlanArgs) -> Result<()> {
             }
         }
     }
-    if args.json {
+    if cli::json(m) {
         outln!("{}", serde_json::to_string_pretty(&report::json(&planned))?)?;
         return Ok(());
     }

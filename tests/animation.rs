@@ -595,6 +595,8 @@ fn a_ten_second_simulation_at_its_logged_rate_is_under_two_megabytes() {
         "--mismatch",
         "mass=0.1,com=0.1",
         "--noise",
+        "0.05,0.5",
+        "--seed",
         "1",
         "--out",
         dir.to_str().unwrap(),

@@ -193,11 +193,11 @@ fn bad_input_is_a_clear_error() {
         ),
         (
             &["inspect", "--system", "ballbot", "--set", "m_b=inf"],
-            "m_b: value inf is not finite",
+            "--set m_b: must be a finite number",
         ),
         (
             &["inspect", "--system", "ballbot", "--set", "m_b"],
-            "not of the form name=value",
+            "--set: `m_b` is not of the form NAME=VALUE",
         ),
         (
             &["inspect", "--system", "ballbot", "--set", "m_b=heavy"],
@@ -267,7 +267,7 @@ fn bad_input_is_a_clear_error() {
                 "--contributions",
                 "body",
             ],
-            "not of the form set=ratio",
+            "--contributions: `body` is not of the form NAME=VALUE",
         ),
     ];
     for (args, want) in cases {
@@ -360,13 +360,19 @@ fn plan_bad_input_is_a_clear_error() {
         (&["plan", "--dt", "0.03"], "does not divide the duration"),
         (&["plan", "--duration", "0"], "duration: 0 s, must be > 0"),
         (&["plan", "--duration", "-2"], "must be > 0"),
-        (&["plan", "--to", "nan"], "--to[0]: value NaN is not finite"),
+        (&["plan", "--to", "nan"], "--to: NaN is not a finite number"),
         (
             &["plan", "--system", "cart-pole", "--to", "1,1"],
             "moves along y",
         ),
-        (&["plan", "--trajectory", "spiral"], "unknown `spiral`"),
-        (&["plan", "--objective", "speed"], "unknown `speed`"),
+        (
+            &["plan", "--trajectory", "spiral"],
+            "--trajectory: unknown variant `spiral`",
+        ),
+        (
+            &["plan", "--objective", "speed"],
+            "--objective: unknown variant `speed`",
+        ),
         (
             &[
                 "plan",
@@ -544,6 +550,7 @@ fn simulate_body_line_json_and_outputs() {
         "--push",
         "0,20,1,0.5",
         "--friction",
+        "own",
         "--offset",
         "0.05",
         "--out",
@@ -580,7 +587,7 @@ fn simulate_refuses_bad_input_with_exit_code_1() {
     for (args, needle) in [
         (
             vec!["simulate", "--scenario", "moonwalk"],
-            "unknown scenario",
+            "no built-in scenario of that name",
         ),
         (
             vec!["simulate", "--scenario", "body-line", "--push", "1,2,3"],
@@ -604,7 +611,7 @@ fn simulate_refuses_bad_input_with_exit_code_1() {
                 "--integration-hz",
                 "1234",
             ],
-            "integration_hz",
+            "--integration-hz: must be a whole multiple of control_hz (500), got 1234",
         ),
     ] {
         let out = run(&args);

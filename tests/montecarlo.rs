@@ -119,7 +119,7 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
     with_fourth(&other, "manifest.seed: ");
     // A shard of a study with other settings.
     let other = dir.join("other-settings");
-    study(&["--shard", "4/4", "--mismatch", "10"], &other);
+    study(&["--shard", "4/4", "--mismatch-max", "0.1"], &other);
     with_fourth(&other, "manifest.settings_hash: ");
     // A shard of another version.
     let other = dir.join("other-version");

@@ -107,20 +107,23 @@ fn the_scenario_file_sets_the_blend_kind() {
 #[test]
 fn bad_replan_input_is_a_one_line_error() {
     for (args, needle) in [
-        (vec!["--replan", "300"], "replan.hz"),
-        (vec!["--replan", "-5"], "replan.hz"),
+        (
+            vec!["--replan", "300"],
+            "--replan: the control rate (500 Hz) must be a whole multiple of it, got 300",
+        ),
+        (vec!["--replan", "-5"], "--replan:"),
         (vec!["--replan-horizon", "2"], "--replan-horizon"),
         (
             vec!["--replan", "50", "--replan-blend", "nan"],
-            "replan.blend",
+            "--replan-blend:",
         ),
         (
             vec!["--replan", "50", "--replan-shape-blend", "0"],
-            "replan.shape_blend",
+            "--replan-shape-blend:",
         ),
         (
             vec!["--replan", "50", "--replan-shape-blend", "inf"],
-            "replan.shape_blend",
+            "--replan-shape-blend:",
         ),
         (
             vec![
@@ -138,7 +141,7 @@ fn bad_replan_input_is_a_one_line_error() {
         (vec!["--replan-max-iters", "2"], "--replan-max-iters"),
         (
             vec!["--replan", "50", "--replan-max-iters", "0"],
-            "replan.max_iters",
+            "--replan-max-iters:",
         ),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
@@ -148,7 +151,7 @@ fn bad_replan_input_is_a_one_line_error() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{all:?}: {err}");
     }
-    // A count that is no whole number is a usage error (exit code 2), naming the flag.
+    // A count that is no whole number is an error naming the flag.
     let out = run(&[
         "simulate",
         "--scenario",
@@ -158,6 +161,9 @@ fn bad_replan_input_is_a_one_line_error() {
         "--replan-max-iters",
         "-1",
     ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--replan-max-iters"));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("--replan-max-iters: `-1` is not a whole number >= 0")
+    );
 }

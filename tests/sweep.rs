@@ -198,7 +198,10 @@ fn bad_sweep_specs_are_errors_not_panics() {
     let cases: &[(&[&str], &str)] = &[
         (&["--vary", "speed=1,2"], "unknown setting `speed`"),
         (&["--vary", "duration=nan,2"], "--vary duration=nan,2"),
-        (&["--vary", "duration=1:inf:3"], "not finite"),
+        (
+            &["--vary", "duration=1:inf:3"],
+            "`inf` is not a finite number",
+        ),
         (&["--vary", "duration="], "empty grid"),
         (&["--vary", "duration=2:5:0"], "empty grid"),
         (&["--vary", "duration=2:5"], "a range is A:B:N"),
@@ -224,11 +227,11 @@ fn bad_sweep_specs_are_errors_not_panics() {
         (&["--vary", "m_b=40"], ""),
         (
             &["--trajectory", "bezier43", "--vary", "duration=5,10"],
-            "`duration` cannot be varied with --trajectory bezier43",
+            "`duration` cannot be varied on a `bezier43` trajectory",
         ),
         (
             &["--trajectory", "hold", "--vary", "distance=1,2"],
-            "`distance` cannot be varied with --trajectory hold",
+            "`distance` cannot be varied on a `hold` trajectory",
         ),
         (
             &["--system", "cart-pole", "--vary", "m_b=1"],

@@ -156,3 +156,17 @@ fn the_slurm_section_is_what_ci_runs() {
         assert!(ci.contains(needed), ".ci/run does not run `{needed}`");
     }
 }
+
+/// The CLI parses argv, calls the libraries and prints (docs/ARCHITECTURE.md): what would make
+/// a file of it long (a grammar, a converter, a writer) belongs in a library, so no file under
+/// src/ is over 300 lines.
+#[test]
+fn no_cli_file_is_over_300_lines() {
+    let long: Vec<String> = rust_files(&root().join("src"))
+        .into_iter()
+        .map(|f| (std::fs::read_to_string(&f).unwrap().lines().count(), f))
+        .filter(|(n, _)| *n > 300)
+        .map(|(n, f)| format!("{}: {n} lines", f.display()))
+        .collect();
+    assert!(long.is_empty(), "{}", long.join("\n"));
+}

@@ -2,7 +2,7 @@
 //!
 //! A Monte Carlo robustness study of the control architectures of Nagarajan & Hollis (IJRR
 //! 2013) on any registered system (docs/montecarlo.md): `N` trials of a scenario, each with a
-//! seeded random plant mismatch (body mass, CoM height, inertia within ±P %), a push (random
+//! seeded random plant mismatch (body mass, CoM height, inertia within ±R, relative), a push (random
 //! time, direction and magnitude up to F N for D s), sensor noise, friction and an initial
 //! offset, run under four architectures on the same trials: open loop (the plan only), the
 //! paper's Fig. 4 (plan + outer-loop PD), and replanning from the measured state with and
@@ -11,7 +11,8 @@
 //! - [`Study`], [`Ranges`], [`Architecture`]: what is run;
 //! - [`Draw`]: a trial's disturbances, from `(seed, trial index)` only ([`trial_seed`]), so
 //!   results are identical whatever the thread count or sharding;
-//! - [`Options`]: the settings as the CLI and the Python package take them, into a [`Study`];
+//! - [`DEFAULT_TRIALS`], [`DEFAULT_SEED`]: the defaults of a front end (the settings are the
+//!   scenario document's `[montecarlo]` keys, read by `shapeplan_scenario::Scenario::study`);
 //! - [`Study::run`]: trials in parallel (rayon), each a simulation of the problem's plan on
 //!   the trial's plant ([`shapeplan_problem::Prepared`]; [`Study::run_until`]: the same,
 //!   stoppable between trials);
@@ -53,7 +54,7 @@ pub use draw::{Draw, trial_seed};
 pub use error::StudyError;
 pub use files::{Manifest, files};
 pub use merge::merge;
-pub use options::{DEFAULT_SEED, DEFAULT_TRIALS, Options};
+pub use options::{DEFAULT_SEED, DEFAULT_TRIALS};
 pub use outcome::{Outcome, Row, Timing};
 pub use run::Trials;
 pub use shard::Shard;

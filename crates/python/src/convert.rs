@@ -35,9 +35,11 @@ pub fn to_toml(value: &Bound<'_, PyAny>, path: &str, depth: usize) -> Result<tom
         return Ok(toml::Value::Boolean(b.is_true()));
     }
     if value.is_instance_of::<PyInt>() {
-        return match value.extract::<i64>() {
-            Ok(i) => Ok(toml::Value::Integer(i)),
-            Err(_) => Err(Failure::at(field(), "integer out of range (64-bit)")),
+        return match (value.extract::<i64>(), value.extract::<u64>()) {
+            (Ok(i), _) => Ok(toml::Value::Integer(i)),
+            // Beyond TOML's integers but a u64 (a seed): the digits, as a file writes it.
+            (_, Ok(u)) => Ok(toml::Value::String(u.to_string())),
+            _ => Err(Failure::at(field(), "integer out of range (64-bit)")),
         };
     }
     if value.is_instance_of::<PyFloat>() {

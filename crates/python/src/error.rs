@@ -141,8 +141,10 @@ impl From<&ProblemError> for Failure {
 
 impl Failure {
     /// A scenario error. `located`: keep `file:line:column:` (a file or TOML text the user
-    /// wrote); a dict has no lines, so its message starts at the field.
+    /// wrote); a dict (`<dict>`) has no lines, so its message starts at the field.
     pub fn from_scenario(e: &ScenarioError, located: bool) -> Self {
+        let located = located
+            && !matches!(e, ScenarioError::At { file, .. } | ScenarioError::File { file, .. } if file == "<dict>");
         match e {
             ScenarioError::At { field, reason, .. } => Self {
                 message: if located {
@@ -150,6 +152,11 @@ impl Failure {
                 } else {
                     format!("{field}: {reason}")
                 },
+                field: Some(field.clone()),
+            },
+            // A keyword given on top of the document: its message names it as written.
+            ScenarioError::Given { field, .. } => Self {
+                message: e.to_string(),
                 field: Some(field.clone()),
             },
             ScenarioError::File { reason, .. } => Self {

@@ -33,6 +33,7 @@ mod montecarlo;
 mod problem;
 mod results;
 mod solve;
+mod sweep;
 mod system;
 
 use pyo3::prelude::*;
@@ -47,6 +48,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::PyCollocation>()?;
     m.add_class::<results::PySimulation>()?;
     m.add_class::<montecarlo::PyMonteCarlo>()?;
+    m.add_class::<sweep::PySweep>()?;
     m.add_function(wrap_pyfunction!(system::systems, m)?)?;
     m.add_function(wrap_pyfunction!(solve::plan, m)?)?;
     m.add_function(wrap_pyfunction!(solve::collocate, m)?)?;
@@ -54,6 +56,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve::plan_many, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo::montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo::montecarlo_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(solve::time_rust_plan, m)?)?;
     Ok(())
 }

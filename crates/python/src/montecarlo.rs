@@ -1,24 +1,24 @@
 //! The Monte Carlo study from Python (crates/montecarlo, docs/montecarlo.md):
-//! `shapeplan.montecarlo(...)` with the settings of `shapeplan montecarlo` (the same
-//! [`Options`], so the same defaults, checks and messages), a shard of it, and
+//! `shapeplan.montecarlo(...)` with the settings of `shapeplan montecarlo` (its keywords are
+//! the document's `[montecarlo]` keys, laid onto the problem's document and read by the one
+//! converter, so the same defaults, checks and messages), a shard of it, and
 //! `shapeplan.montecarlo_merge(dirs)`. The study runs with the GIL released and stops at
 //! Ctrl-C ([`Study::run_until`]); its files are the CLI's ([`files`] through
 //! [`shapeplan_report::write_files`], one atomic set), so a Python run and the CLI's with the
 //! same settings write the same bytes.
 
-use crate::convert::{json_to_py, numbers};
+use crate::convert::{json_to_py, to_toml};
 use crate::error::Failure;
 use crate::problem::PyProblem;
 use crate::solve::off_gil;
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyInt, PyString, PyTuple};
+use pyo3::types::{PyDict, PyString};
 use shapeplan_montecarlo::files::summary_json;
 use shapeplan_montecarlo::outcome::{COLUMNS, Column};
-use shapeplan_montecarlo::{
-    Architecture, Manifest, Options, Row, Shard, Study, StudyError, Summary, Trials, files,
-};
-use shapeplan_scenario::Scenario;
+use shapeplan_montecarlo::{Architecture, Manifest, Row, StudyError, Summary, Trials, files};
+use shapeplan_scenario::grammar::inline;
+use shapeplan_scenario::{Cmd, Document, Origin, ScenarioError, StudySettings, check_uses};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
@@ -242,35 +242,6 @@ impl PyMonteCarlo {
     }
 }
 
-/// A whole number ≥ 0 from Python (`trials`, `seed`, a shard's parts), `field` named when it
-/// is not one.
-fn whole(field: &str, v: &Bound<'_, PyAny>) -> Result<u64, Failure> {
-    let bad = || {
-        Failure::at(
-            field,
-            format!("expected a whole number >= 0, got {}", repr(v)),
-        )
-    };
-    if v.is_instance_of::<PyBool>() {
-        return Err(bad());
-    }
-    if v.is_instance_of::<PyInt>() {
-        return v.extract::<u64>().map_err(|_| bad());
-    }
-    // numpy's integers (and anything else that is an integer by `__index__`), as Python's.
-    let numpy_bool = type_name(v).starts_with("bool");
-    match v.call_method0("__index__") {
-        Ok(i) if !numpy_bool => i.extract::<u64>().map_err(|_| bad()),
-        _ => Err(bad()),
-    }
-}
-
-fn type_name(v: &Bound<'_, PyAny>) -> String {
-    v.get_type()
-        .name()
-        .map_or_else(|_| "?".to_string(), |n| n.to_string())
-}
-
 fn repr(v: &Bound<'_, PyAny>) -> String {
     v.repr().map_or_else(
         |_| "?".to_string(),
@@ -278,90 +249,45 @@ fn repr(v: &Bound<'_, PyAny>) -> String {
     )
 }
 
-/// A number from Python, `field` named when it is not one.
-fn number(field: &str, v: Option<&Bound<'_, PyAny>>) -> Result<Option<f64>, Failure> {
-    match v.filter(|v| !v.is_none()) {
-        None => Ok(None),
-        Some(v) if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() => Err(
-            Failure::at(field, format!("expected a number, got {}", repr(v))),
-        ),
-        Some(v) => v
-            .extract::<f64>()
-            .map(Some)
-            .map_err(|_| Failure::at(field, format!("expected a number, got {}", repr(v)))),
-    }
-}
-
-/// `shard`: None (the whole study), `"K/N"` as `--shard` takes it, or `(k, n)`.
-fn shard_of(v: Option<&Bound<'_, PyAny>>) -> Result<Shard, Failure> {
+/// The document a Python front-end function's `problem` names: a `Problem` (its own
+/// document), a dict of the schema, the path of a scenario file or a built-in scenario's name
+/// (as `--scenario NAME|FILE`), or None (the defaults: Table II's line on the ballbot).
+pub(crate) fn document_of(v: Option<&Bound<'_, PyAny>>) -> PyResult<Document> {
     let Some(v) = v.filter(|v| !v.is_none()) else {
-        return Ok(Shard::WHOLE);
+        return Ok(Document::new());
     };
-    let checked = |r: Result<Shard, StudyError>| r.map_err(|e| Failure::from(&e));
-    if let Ok(text) = v.cast::<PyString>() {
-        return checked(Shard::parse(&text.to_string()));
-    }
-    if let Ok(t) = v.cast::<PyTuple>()
-        && let Ok((k, n)) = t.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>()
-    {
-        return checked(Shard::new(
-            whole("shard", &k)? as usize,
-            whole("shard", &n)? as usize,
-        ));
-    }
-    Err(Failure::at(
-        "shard",
-        format!("expected \"K/N\" or (k, n), got {}", repr(v)),
-    ))
-}
-
-/// The study's problem: a `Problem`, a dict of the scenario schema, None (Table II's), or the
-/// path of a scenario file (`--scenario FILE`).
-fn problem_of(v: Option<&Bound<'_, PyAny>>) -> PyResult<shapeplan_problem::Problem> {
-    if let Some(v) =
-        v.filter(|v| v.is_instance_of::<PyString>() || v.hasattr("__fspath__").unwrap_or(false))
-    {
+    if v.is_instance_of::<PyString>() || v.hasattr("__fspath__").unwrap_or(false) {
         let path: PathBuf = v.extract()?;
-        return Scenario::read(&path)
-            .and_then(|s| s.problem())
+        return Document::scenario_named(&path.to_string_lossy())
             .map_err(|e| Failure::from_scenario(&e, true).into());
     }
-    Ok(PyProblem::coerce(v, None)?.problem)
+    Ok(PyProblem::coerce(Some(v), None)?.doc)
 }
 
-/// `noise`: `(angle_deg, rate_deg_s)`, as `--noise ANGLE_DEG,RATE_DEG_S`.
-fn noise_of(v: Option<&Bound<'_, PyAny>>) -> Result<Option<[f64; 2]>, Failure> {
-    let Some(v) = v.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    match numbers("noise", v)?[..] {
-        [angle, rate] => Ok(Some([angle, rate])),
-        ref other => Err(Failure::at(
-            "noise",
-            format!(
-                "expected (angle_deg, rate_deg_s), got {} values",
-                other.len()
-            ),
-        )),
+/// Lays each keyword given (not None) onto `doc` at `table.keyword` (`out` at `output.dir`),
+/// written as TOML values of the schema: the keywords are the document's keys.
+pub(crate) fn lay_keywords(
+    doc: &mut Document,
+    table: &str,
+    keywords: &[(&str, Option<&Bound<'_, PyAny>>)],
+) -> Result<(), Failure> {
+    for (name, v) in keywords {
+        let Some(v) = v.filter(|v| !v.is_none()) else {
+            continue;
+        };
+        let key = match *name {
+            "out" => "output.dir".to_string(),
+            n => format!("{table}.{n}"),
+        };
+        // A path-like `out` is its text.
+        let value = match v.extract::<PathBuf>() {
+            Ok(p) if *name == "out" => toml::Value::String(p.to_string_lossy().into_owned()),
+            _ => to_toml(v, name, 0)?,
+        };
+        doc.set(&key, inline(&value), Origin::Keyword(name.to_string()))
+            .map_err(|e| Failure::from_scenario(&e, true))?;
     }
-}
-
-/// `friction`: True/False, or `"on"`/`"off"` as `--friction` takes it.
-fn friction_of(v: Option<&Bound<'_, PyAny>>) -> Result<Option<bool>, Failure> {
-    let Some(v) = v.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    if let Ok(b) = v.cast::<PyBool>() {
-        return Ok(Some(b.is_true()));
-    }
-    match v.extract::<String>().ok().as_deref() {
-        Some("on") => Ok(Some(true)),
-        Some("off") => Ok(Some(false)),
-        _ => Err(Failure::at(
-            "friction",
-            format!("expected True, False, \"on\" or \"off\", got {}", repr(v)),
-        )),
-    }
+    Ok(())
 }
 
 /// Runs a Monte Carlo robustness study (docs/montecarlo.md), as `shapeplan montecarlo` does,
@@ -369,29 +295,31 @@ fn friction_of(v: Option<&Bound<'_, PyAny>>) -> Result<Option<bool>, Failure> {
 /// summary, `to_dict()`).
 ///
 /// `problem` is the scenario: a `shapeplan.Problem`, a dict of the scenario schema, the path
-/// of a scenario file, or None (Table II's 2 m line on the ballbot). It is planned once on the
-/// nominal model; then each of `trials` trials draws, from `(seed, trial index)` only, a
-/// plant mismatch, a push, sensor noise and an initial offset, and runs under the four
-/// architectures `open-loop`, `fig4` (the paper's Fig. 4), `replan` and `replan-open-loop`.
+/// of a scenario file or a built-in scenario's name (`"body-line"`), or None (Table II's 2 m
+/// line on the ballbot). It is planned once on the nominal model; then each of `trials`
+/// trials draws, from `(seed, trial index)` only, a plant mismatch, a push, sensor noise and
+/// an initial offset, and runs under the four architectures `open-loop`, `fig4` (the paper's
+/// Fig. 4), `replan` and `replan-open-loop` (replanning as the problem's
+/// `simulation.replan` says, 50 Hz by default).
 ///
-/// The settings are the CLI's flags, with the same defaults and checks (None keeps the
-/// default): `trials` (100), `seed` (1), `mismatch` (percent, body mass, CoM height and
-/// inertia each within ±P %; 20), `push_max` (N, magnitude uniform in [0, F]; 50),
-/// `push_duration` (s; 0.5), `noise` ((angle_deg, rate_deg_s) standard deviations;
-/// (0.05, 0.5)), `friction` (True/False or "on"/"off"; on), `offset` (m per coordinate;
-/// 0.02), `replan_hz` (Hz; 50).
-///
-/// `shard="K/N"` or `(k, n)` runs only part K of N (merge the parts' folders with
-/// `montecarlo_merge`). `out`: a folder to write the CLI's files into (manifest.json,
-/// trials.csv, timing.csv, and for a whole study summary.json, summary.md and the figures),
-/// atomically: the CLI run with the same settings writes the same bytes (but timing.csv,
-/// which holds measured times). The GIL is released while the trials run (in parallel on
-/// the Rust side) and Ctrl-C stops the study. Bad settings raise `shapeplan.Error` naming
-/// the field (`shard`, `trials`, `ranges.push_max`, …) before any trial runs.
+/// The keywords are the keys of the document's `[montecarlo]` table, with its values and
+/// defaults (None keeps the default; docs/scenarios.md): `trials` (100), `seed` (1; an int up
+/// to 2**64 - 1), `shard` (`"K/N"`: part K of N), `mismatch_max` (relative bound, 0.2 =
+/// ±20 %; 0.2), `push_max` (N; 50), `push_duration` (s; 0.5), `noise` (`{"angle_deg": A,
+/// "rate_deg_s": R}` standard deviations or `"off"`; 0.05°, 0.5°/s), `friction` (`"own"` or
+/// `"off"`; own), `offset_max` (m per coordinate; 0.02). `out` is the output folder
+/// (`output.dir`; the document's if it has one): the CLI's files (manifest.json, trials.csv,
+/// timing.csv, and for a whole study summary.json, summary.md and the figures), written
+/// atomically; the CLI run with the same document writes the same bytes (but timing.csv,
+/// which holds measured times). Merge shards' folders with `montecarlo_merge`. The GIL is
+/// released while the trials run (in parallel on the Rust side) and Ctrl-C stops the study.
+/// Bad settings raise `shapeplan.Error` naming the keyword (`push_max: …`, `field` the
+/// document's key) before any trial runs; a key of the problem's `simulation` table the study
+/// does not use (its push, mismatch, noise, …: each trial draws its own) is refused.
 #[pyfunction]
 #[pyo3(signature = (
-    problem=None, *, trials=None, seed=None, mismatch=None, push_max=None, push_duration=None,
-    noise=None, friction=None, offset=None, replan_hz=None, shard=None, out=None
+    problem=None, *, trials=None, seed=None, shard=None, mismatch_max=None, push_max=None,
+    push_duration=None, noise=None, friction=None, offset_max=None, out=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn montecarlo(
@@ -399,41 +327,37 @@ pub fn montecarlo(
     problem: Option<&Bound<'_, PyAny>>,
     trials: Option<&Bound<'_, PyAny>>,
     seed: Option<&Bound<'_, PyAny>>,
-    mismatch: Option<&Bound<'_, PyAny>>,
+    shard: Option<&Bound<'_, PyAny>>,
+    mismatch_max: Option<&Bound<'_, PyAny>>,
     push_max: Option<&Bound<'_, PyAny>>,
     push_duration: Option<&Bound<'_, PyAny>>,
     noise: Option<&Bound<'_, PyAny>>,
     friction: Option<&Bound<'_, PyAny>>,
-    offset: Option<&Bound<'_, PyAny>>,
-    replan_hz: Option<&Bound<'_, PyAny>>,
-    shard: Option<&Bound<'_, PyAny>>,
-    out: Option<PathBuf>,
+    offset_max: Option<&Bound<'_, PyAny>>,
+    out: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyMonteCarlo> {
-    // Every check before any trial runs or any file is written, in the CLI's order.
-    let shard = shard_of(shard)?;
-    let problem = problem_of(problem)?;
-    let noise = noise_of(noise)?;
-    let friction = friction_of(friction)?;
-    let trials = match trials.filter(|v| !v.is_none()) {
-        Some(v) => whole("trials", v)? as usize,
-        None => shapeplan_montecarlo::DEFAULT_TRIALS,
-    };
-    let seed = match seed.filter(|v| !v.is_none()) {
-        Some(v) => whole("seed", v)?,
-        None => shapeplan_montecarlo::DEFAULT_SEED,
-    };
-    let options = Options {
-        mismatch_percent: number("mismatch", mismatch)?,
-        push_max: number("push_max", push_max)?,
-        push_duration: number("push_duration", push_duration)?,
-        noise,
-        friction,
-        offset: number("offset", offset)?,
-        replan_hz: number("replan_hz", replan_hz)?,
-    };
-    let study: Study = options
-        .study(problem, trials, seed, &str::to_string)
-        .map_err(study_failure)?;
+    // Every check before any trial runs or any file is written, as the CLI's.
+    let mut doc = document_of(problem)?;
+    lay_keywords(
+        &mut doc,
+        "montecarlo",
+        &[
+            ("trials", trials),
+            ("seed", seed),
+            ("shard", shard),
+            ("mismatch_max", mismatch_max),
+            ("push_max", push_max),
+            ("push_duration", push_duration),
+            ("noise", noise),
+            ("friction", friction),
+            ("offset_max", offset_max),
+            ("out", out),
+        ],
+    )?;
+    let scenario = |e: ScenarioError| PyErr::from(Failure::from_scenario(&e, true));
+    let s = doc.scenario().map_err(scenario)?;
+    check_uses(&s, Cmd::Montecarlo).map_err(scenario)?;
+    let StudySettings { study, shard, out } = s.study().map_err(scenario)?;
     // `out` is checked before any trial runs (docs/python.md: every check runs first).
     if let Some(out) = &out {
         shapeplan_report::atomic::check_output(out, &shapeplan_montecarlo::files::NAMES)

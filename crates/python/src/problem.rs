@@ -8,8 +8,7 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shapeplan_problem::Problem;
-use shapeplan_scenario::Scenario;
-use std::path::Path;
+use shapeplan_scenario::Document;
 
 /// A problem: system (preset, `set` overrides), desired trajectory, contributions,
 /// constrained shapes, planner, collocation and simulation settings: the scenario file's
@@ -24,13 +23,25 @@ use std::path::Path;
 pub struct PyProblem {
     /// The typed problem.
     pub problem: Problem,
+    /// Its document: the functions that take more of it than the problem (`montecarlo`,
+    /// `sweep`) lay their keywords onto it.
+    pub doc: Document,
+}
+
+/// `doc` read into a problem; `located`: errors keep `file:line:column`.
+fn from_document(doc: Document, located: bool) -> Result<PyProblem, Failure> {
+    let problem = doc
+        .clone()
+        .scenario()
+        .and_then(|s| s.problem())
+        .map_err(|e| Failure::from_scenario(&e, located))?;
+    Ok(PyProblem { problem, doc })
 }
 
 /// `text` (named `file`) read as a scenario; `located`: errors keep `file:line:column`.
-fn from_text(file: &str, text: &str, located: bool) -> Result<Problem, Failure> {
-    Scenario::parse(file, text)
-        .and_then(|s| s.problem())
-        .map_err(|e| Failure::from_scenario(&e, located))
+fn from_text(file: &str, text: &str, located: bool) -> Result<PyProblem, Failure> {
+    let doc = Document::parse(file, text).map_err(|e| Failure::from_scenario(&e, located))?;
+    from_document(doc, located)
 }
 
 impl PyProblem {
@@ -61,9 +72,7 @@ impl PyProblem {
         };
         let text = toml::to_string(&table)
             .map_err(|e| Failure::at("(dict)", format!("cannot be written as TOML: {e}")))?;
-        Ok(Self {
-            problem: from_text("<dict>", &text, false)?,
-        })
+        from_text("<dict>", &text, false)
     }
 
     /// A problem from what a front-end function was given: a `Problem`, a dict, or None
@@ -89,11 +98,7 @@ impl PyProblem {
         let py = match (value, kwargs) {
             (Some(v), _) => v.py(),
             (None, Some(k)) => k.py(),
-            (None, None) => {
-                return Ok(Self {
-                    problem: Problem::default(),
-                });
-            }
+            (None, None) => return Ok(from_document(Document::new(), true)?),
         };
         let merged = PyDict::new(py);
         if let Some(v) = value {
@@ -135,19 +140,17 @@ impl PyProblem {
     #[staticmethod]
     #[pyo3(signature = (text, name="<toml>"))]
     fn from_toml(text: &str, name: &str) -> PyResult<Self> {
-        Ok(Self {
-            problem: from_text(name, text, true)?,
-        })
+        Ok(from_text(name, text, true)?)
     }
 
-    /// A problem from a scenario file (examples/scenarios/*.toml); errors name the file,
-    /// line, column and field.
+    /// A problem from a scenario file (examples/scenarios/*.toml) or a built-in scenario's
+    /// name (`"body-line"`), as `--scenario NAME|FILE`; errors name the file, line, column
+    /// and field.
     #[staticmethod]
     fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
-        let problem = Scenario::read(Path::new(&path))
-            .and_then(|s| s.problem())
+        let doc = Document::scenario_named(&path.to_string_lossy())
             .map_err(|e| Failure::from_scenario(&e, true))?;
-        Ok(Self { problem })
+        Ok(from_document(doc, true)?)
     }
 
     /// The system's registry name.

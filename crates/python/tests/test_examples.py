@@ -42,7 +42,7 @@ def test_stubs_cover_the_extension():
     declared = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
     public = {n for n in dir(_core) if not n.startswith("_")}
     assert public <= declared, public - declared
-    for cls in ("System", "Problem", "Plan", "Collocation", "Simulation", "MonteCarlo"):
+    for cls in ("System", "Problem", "Plan", "Collocation", "Simulation", "MonteCarlo", "Sweep"):
         node = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == cls)
         members = {m.name for m in node.body if isinstance(m, ast.FunctionDef)}
         members |= {m.target.id for m in node.body if isinstance(m, ast.AnnAssign)}

@@ -18,15 +18,19 @@ import pytest
 import shapeplan
 from conftest import REPO, _cli, assert_close, assert_python_runs_during
 
-# A short study (a 0.5 m line in 2 s on the cart-pole): 5 trials take a fraction of a second.
-SCENARIO = {"system": "cart-pole", "trajectory": {"kind": "line", "to": [0.5], "duration": 2.0}}
-TOML = 'system = "cart-pole"\n[trajectory]\nkind = "line"\nto = [0.5]\nduration = 2.0\n'
-# Every setting away from its default, as keywords and as the CLI's flags.
-SETTINGS = dict(trials=5, seed=3, mismatch=10.0, push_max=20.0, push_duration=0.3,
-                noise=(0.1, 1.0), friction=False, offset=0.01, replan_hz=25.0)
-FLAGS = ["--trials", "5", "--seed", "3", "--mismatch", "10", "--push-max", "20",
-         "--push-duration", "0.3", "--noise", "0.1,1", "--friction", "off", "--offset", "0.01",
-         "--replan-hz", "25"]
+# A short study (a 0.5 m line in 2 s on the cart-pole, replanning at 25 Hz): 5 trials take a
+# fraction of a second.
+SCENARIO = {"system": "cart-pole", "trajectory": {"kind": "line", "to": [0.5], "duration": 2.0},
+            "simulation": {"replan": {"hz": 25.0}}}
+TOML = ('system = "cart-pole"\n[trajectory]\nkind = "line"\nto = [0.5]\nduration = 2.0\n'
+        '[simulation]\nreplan = { hz = 25.0 }\n')
+# Every setting away from its default, as keywords (the document's [montecarlo] keys) and as
+# the CLI's flags.
+SETTINGS = dict(trials=5, seed=3, mismatch_max=0.1, push_max=20.0, push_duration=0.3,
+                noise={"angle_deg": 0.1, "rate_deg_s": 1.0}, friction="off", offset_max=0.01)
+FLAGS = ["--trials", "5", "--seed", "3", "--mismatch-max", "0.1", "--push-max", "20",
+         "--push-duration", "0.3", "--noise", "0.1,1", "--friction", "off", "--offset-max",
+         "0.01"]
 # The files that are the same bytes whoever wrote them (timing.csv holds measured times).
 SAME = ["manifest.json", "trials.csv", "summary.json", "summary.md", "final_error_cdf.svg",
         "survival.svg"]
@@ -75,14 +79,14 @@ def test_the_default_settings_are_the_cli_defaults(tmp_path):
             "--out", str(tmp_path / "cli"))
     shapeplan.montecarlo(SCENARIO, trials=2, out=tmp_path / "py")
     same_files(tmp_path / "cli", tmp_path / "py")
-    # Trials and seed: the library's defaults, as the CLI's help gives them and the docstring.
-    usage = run_cli("montecarlo", "--help")
-    doc = shapeplan.montecarlo.__doc__
-    for name, flag in [("trials", "--trials"), ("seed", "--seed"), ("mismatch", "--mismatch"),
-                       ("push_max", "--push-max"), ("push_duration", "--push-duration"),
-                       ("offset", "--offset"), ("replan_hz", "--replan-hz")]:
-        default = re.search(rf"{flag} <\w+>.*?Default ([0-9.]+)", usage).group(1)
-        assert re.search(rf"`{name}` \([^)]*?{re.escape(default)}\)", doc.replace("\n", " ")), name
+    # The defaults, as the CLI's help gives them and the docstring.
+    usage = run_cli("montecarlo", "--help").replace("\n", " ")
+    doc = shapeplan.montecarlo.__doc__.replace("\n", " ")
+    for name, flag in [("trials", "--trials"), ("seed", "--seed"),
+                       ("mismatch_max", "--mismatch-max"), ("push_max", "--push-max"),
+                       ("push_duration", "--push-duration"), ("offset_max", "--offset-max")]:
+        default = re.search(rf"{flag} <\w+>.*?Default: ([0-9]+(?:\.[0-9]+)?)", usage).group(1)
+        assert re.search(rf"`{name}` \([^)]*?{re.escape(default)}\)", doc), name
 
 
 def test_columns_are_the_rows_of_trials_csv(tmp_path):
@@ -143,7 +147,7 @@ def test_shards_from_python_and_the_cli_merge_into_one_run(cli_study, tmp_path):
     root, doc = cli_study
     whole = shapeplan.montecarlo(SCENARIO, **SETTINGS)
     dirs = [tmp_path / f"s{k}" for k in (1, 2, 3)]
-    part = shapeplan.montecarlo(SCENARIO, **SETTINGS, shard=(1, 3), out=dirs[0])
+    part = shapeplan.montecarlo(SCENARIO, **SETTINGS, shard="1/3", out=dirs[0])
     assert not part.whole and part.shard == "1/3" and part.range == (0, 1)
     # A shard's `to_dict()` is its manifest, as the CLI's `--json` prints it.
     assert part.to_dict() == json.loads((dirs[0] / "manifest.json").read_text())
@@ -168,25 +172,29 @@ def mc(**kw):
 
 
 # The CLI's hostile-case rows for the study (tests/bad_input.rs): (what, call, message, field).
-# A flag's name in a message is the keyword's in Python (`--mismatch` there, `mismatch` here);
-# `{OUT}` is the folder given.
+# A flag's name in a message is the keyword's in Python (`--push-max` there, `push_max` here);
+# the field is the document's key; `{OUT}` is the folder given.
 HOSTILE = [
-    ("montecarlo shard 0/4", mc(shard="0/4"), "shard: K must be in 1..=4, got 0", "shard"),
-    ("montecarlo shard 5/4", mc(shard=(5, 4)), "shard: K must be in 1..=4, got 5", "shard"),
+    ("montecarlo shard 0/4", mc(shard="0/4"), "shard: K must be in 1..=4, got 0",
+     "montecarlo.shard"),
+    ("montecarlo shard 5/4", mc(shard="5/4"), "shard: K must be in 1..=4, got 5",
+     "montecarlo.shard"),
     ("montecarlo shard of non-numbers", mc(shard="a/b"),
-     "shard: expected K/N with whole numbers 1 ≤ K ≤ N, got `a/b`", "shard"),
-    ("montecarlo shard N = 0", mc(shard="1/0"), "shard: N must be at least 1, got 0", "shard"),
-    ("montecarlo with no trials", mc(trials=0), "trials: must be at least 1, got 0", "trials"),
+     "shard: expected K/N with whole numbers 1 ≤ K ≤ N, got `a/b`", "montecarlo.shard"),
+    ("montecarlo shard N = 0", mc(shard="1/0"), "shard: N must be at least 1, got 0",
+     "montecarlo.shard"),
+    ("montecarlo with no trials", mc(trials=0), "trials: must be at least 1, got 0",
+     "montecarlo.trials"),
     ("montecarlo trials beyond the cap", mc(trials=1000000),
-     "monte-carlo.trials: 1000000 exceeds the cap of 100000; raise it with "
-     "`--limit monte-carlo-trials=N`", "monte-carlo.trials"),
+     "trials: 1000000 exceeds the cap of 100000; raise it with "
+     "`--limit monte-carlo-trials=N`", "montecarlo.trials"),
     ("montecarlo negative push magnitude", mc(push_max=-5),
-     "ranges.push_max: must be non-negative and finite, got -5", "ranges.push_max"),
-    ("montecarlo non-finite mismatch", mc(mismatch=float("nan")),
-     "mismatch: must be finite, got NaN", "mismatch"),
-    ("montecarlo negative noise", mc(noise=[0.05, -1]),
-     "ranges.noise_rate_deg_s: must be non-negative and finite, got -1",
-     "ranges.noise_rate_deg_s"),
+     "push_max: must be non-negative and finite, got -5", "montecarlo.push_max"),
+    ("montecarlo non-finite mismatch", mc(mismatch_max=float("nan")),
+     "mismatch_max: must be in [0, 0.9), got NaN", "montecarlo.mismatch_max"),
+    ("montecarlo negative noise", mc(noise={"angle_deg": 0.05, "rate_deg_s": -1}),
+     "noise: rate_deg_s: must be non-negative and finite, got -1",
+     "montecarlo.noise.rate_deg_s"),
     ("montecarlo merge of a folder that is no shard", "merge",
      "{OUT}/manifest.json: cannot read", "{OUT}/manifest.json"),
 ]
@@ -226,19 +234,28 @@ def test_bad_study_settings_raise_error_naming_the_field(tmp_path, what, setting
 
 
 def test_python_values_of_the_wrong_kind_are_errors_naming_the_keyword(tmp_path):
-    for kw, field in [({"trials": -1}, "trials"), ({"trials": 2.5}, "trials"),
-                      ({"trials": True}, "trials"), ({"seed": "x"}, "seed"),
-                      ({"shard": (1,)}, "shard"), ({"shard": 5}, "shard"),
-                      ({"shard": (-1, 4)}, "shard"), ({"noise": (1.0, 2.0, 3.0)}, "noise"),
-                      ({"noise": "loud"}, "noise"), ({"friction": "maybe"}, "friction"),
-                      ({"mismatch": "x"}, "mismatch"), ({"replan_hz": float("inf")}, "replan_hz"),
-                      ({"offset": -0.1}, "ranges.offset"),
-                      ({"mismatch": 95.0}, "ranges.mismatch"),
-                      ({"push_duration": 0.0}, "ranges.push_duration")]:
+    # (keywords, the keyword the message starts with, the document's key it is about)
+    for kw, name, field in [
+            ({"trials": -1}, "trials", "montecarlo.trials"),
+            ({"trials": 2.5}, "trials", "montecarlo.trials"),
+            ({"trials": True}, "trials", "montecarlo.trials"),
+            ({"seed": "x"}, "seed", "montecarlo.seed"),
+            ({"seed": -1}, "seed", "montecarlo.seed"),
+            ({"shard": (1, 4)}, "shard", "montecarlo.shard"), ({"shard": 5}, "shard", "montecarlo.shard"),
+            ({"noise": (1.0, 2.0)}, "noise", "montecarlo.noise"),
+            ({"noise": "loud"}, "noise", "montecarlo.noise"),
+            ({"friction": "maybe"}, "friction", "montecarlo.friction"),
+            ({"friction": False}, "friction", "montecarlo.friction"),
+            ({"mismatch_max": "x"}, "mismatch_max", "montecarlo.mismatch_max"),
+            ({"offset_max": -0.1}, "offset_max", "montecarlo.offset_max"),
+            ({"mismatch_max": 0.95}, "mismatch_max", "montecarlo.mismatch_max"),
+            ({"push_duration": 0.0}, "push_duration", "montecarlo.push_duration")]:
         with pytest.raises(shapeplan.Error) as e:
             shapeplan.montecarlo(SCENARIO, **{"trials": 2, **kw}, out=tmp_path / "out")
         assert e.value.field == field, (kw, str(e.value), e.value.field)
-        assert str(e.value).startswith(field + ": "), str(e.value)
+        assert str(e.value).startswith(name + ": "), str(e.value)
+    # The seed is a u64 end to end.
+    assert shapeplan.montecarlo(SCENARIO, trials=1, seed=2**64 - 1).seed == 2**64 - 1
     assert not (tmp_path / "out").exists()
     # The problem's own errors are the scenario file's.
     with pytest.raises(shapeplan.Error) as e:
@@ -283,7 +300,7 @@ def test_ctrl_c_stops_a_long_study():
 
 def test_help_describes_the_settings():
     doc = shapeplan.montecarlo.__doc__
-    for word in ("trials", "seed", "mismatch", "push_max", "push_duration", "noise", "friction",
-                 "offset", "replan_hz", "shard", "out", "open-loop", "fig4", "Ctrl-C"):
+    for word in ("trials", "seed", "mismatch_max", "push_max", "push_duration", "noise",
+                 "friction", "offset_max", "shard", "out", "open-loop", "fig4", "Ctrl-C"):
         assert word in doc, word
     assert "shard" in shapeplan.montecarlo_merge.__doc__

@@ -8,6 +8,11 @@ use shapeplan_planner::{PlanError, Request};
 use shapeplan_problem::{Output, Problem, SystemChoice, TrajectorySpec, registry};
 use shapeplan_sim::{Friction, Mismatch, Noise, Push, SimError};
 
+use crate::schema::{FrictionSetting, NoiseSetting};
+
+/// The seed of a run's sensor noise when none is given.
+pub const DEFAULT_SEED: u64 = 1;
+
 impl Scenario {
     /// The problem the file describes, checked as the run would check it: the system (name,
     /// preset, parameters), the trajectory, the constrained shapes (names and profiles), the
@@ -24,14 +29,14 @@ impl Scenario {
         let total = trajectory
             .build()
             .map_err(|e| {
-                // At the offending key (`to = [1, 2, 3]`) when the file has it in
-                // [trajectory], else at the table.
+                // At the offending key (`to = [1, 2, 3]`) when the document has it, else at
+                // the trajectory.
                 let key = e
                     .field
                     .strip_prefix("trajectory.")
                     .map(|k| k.split(['[', '.']).next().unwrap_or(k));
-                let span = match key.and_then(|k| self.key_offset("trajectory", k)) {
-                    Some(o) => o..o,
+                let span = match key.and_then(|k| self.doc.key_span(&format!("trajectory.{k}"))) {
+                    Some((k, _)) => k,
                     None => self.spec.trajectory.as_ref().map_or(0..0, |t| t.span()),
                 };
                 self.error_at(span, &e.field, e.reason)
@@ -63,7 +68,7 @@ impl Scenario {
             return Err(self.error_at(c.span(), "contributions", e.to_string()));
         }
         let (collocation, init) = self.collocation()?;
-        let simulation = self.simulation()?;
+        let simulation = self.simulation(&info)?;
         // An empty folder would write into the working directory, unasked.
         if self
             .spec
@@ -96,7 +101,7 @@ impl Scenario {
 
     /// The system, preset and overrides of the file (the registry's default system when it
     /// names none).
-    fn system_choice(&self) -> Result<SystemChoice, ScenarioError> {
+    pub(crate) fn system_choice(&self) -> Result<SystemChoice, ScenarioError> {
         let entry = match &self.spec.system {
             Some(name) => registry::find(name.get_ref()).map_err(|e| self.system_error(e))?,
             None => registry::DEFAULT,
@@ -116,7 +121,7 @@ impl Scenario {
     /// The planner request: `[planner]` over `Request::default()`, and the contributions,
     /// each setting through the request's validating setter (in the order the planner checks
     /// them), an error pointing at its key.
-    fn planner(&self) -> Result<Request, ScenarioError> {
+    pub(crate) fn planner(&self) -> Result<Request, ScenarioError> {
         let p = &self.spec.planner;
         let mut req = Request::default();
         if let Some(a) = p.allow_nonlinear {
@@ -138,7 +143,7 @@ impl Scenario {
                 self.error_at_key("planner", field, reason.clone())
             }
             _ => ScenarioError::File {
-                file: self.file.clone(),
+                file: self.doc.file().to_string(),
                 reason: format!("[planner] {e}"),
             },
         };
@@ -159,14 +164,14 @@ impl Scenario {
 
     /// The collocation settings: `[collocation]` over `Settings::default()` through their
     /// validating setters (an error pointing at its key), and the initial guess.
-    fn collocation(&self) -> Result<(Settings, shapeplan_problem::Init), ScenarioError> {
+    pub(crate) fn collocation(&self) -> Result<(Settings, shapeplan_problem::Init), ScenarioError> {
         let c = &self.spec.collocation;
         let at = |e: CollocationError| match &e {
             CollocationError::Setting { field, reason } => {
                 self.error_at_key("collocation", field, reason.clone())
             }
             _ => ScenarioError::File {
-                file: self.file.clone(),
+                file: self.doc.file().to_string(),
                 reason: format!("[collocation] {e}"),
             },
         };
@@ -195,46 +200,83 @@ impl Scenario {
         Ok((s, c.init.unwrap_or_default()))
     }
 
-    /// The simulation set-up: `[simulation]` over the simulator's defaults.
-    fn simulation(&self) -> Result<shapeplan_sim::Setup, ScenarioError> {
+    /// The simulation set-up: `[simulation]` over the simulator's defaults, for the system
+    /// `info` (a component it has no coordinate for, a y offset or push on a planar system, is
+    /// an error, not ignored).
+    fn simulation(
+        &self,
+        info: &shapeplan_problem::SystemInfo,
+    ) -> Result<shapeplan_sim::Setup, ScenarioError> {
         let f = &self.spec.simulation;
         let mut o = shapeplan_sim::Setup::default();
+        let planar = info.positions().len() == 1;
+        let no_y = |key: &str, what: &str, v: f64| {
+            if planar && v != 0.0 {
+                Err(self.error_at_key_as(
+                    "simulation",
+                    key,
+                    &format!("simulation.{key}"),
+                    format!(
+                        "{} has one position coordinate ({}): {what} along y is {v}, it must be 0 or left out",
+                        info.name,
+                        info.positions().join(", ")
+                    ),
+                ))
+            } else {
+                Ok(())
+            }
+        };
         if let Some(m) = f.mismatch {
             o.mismatch = Mismatch {
                 mass: m.mass,
                 com_height: m.com,
-                inertia: 0.0,
+                inertia: m.inertia,
             };
         }
-        if let Some(p) = f.push {
+        let xy = |key: &str, v: &[f64], unit: &str| -> Result<[f64; 2], ScenarioError> {
+            match v[..] {
+                [x] => Ok([x, 0.0]),
+                [x, y] => Ok([x, y]),
+                _ => Err(self.error_at_key(
+                    "simulation",
+                    key,
+                    format!("expected [x] or [x, y] ({unit}), got {} values", v.len()),
+                )),
+            }
+        };
+        if let Some(p) = &f.push {
+            let force = xy("push", &p.force, "N")?;
+            no_y("push", "the force", force[1])?;
             o.plant.push = Some(Push {
-                force: p.force,
+                force,
                 start: p.start,
                 duration: p.duration,
             });
         }
-        if f.friction == Some(true) {
-            o.plant.friction = Some(Friction::CMU);
-        }
-        if let Some(n) = f.noise {
-            o.plant.noise = Some(Noise {
-                seed: n.seed,
-                angle_std: n.angle_deg.to_radians(),
-                rate_std: n.rate_deg_s.to_radians(),
-            });
+        o.plant.friction = self.friction(f.friction, "simulation")?;
+        let seed = f.seed.map(|s| s.0);
+        match f.noise {
+            Some(NoiseSetting::On(n)) => {
+                self.check_noise("simulation", n)?;
+                o.plant.noise = Some(Noise {
+                    seed: seed.unwrap_or(DEFAULT_SEED),
+                    angle_std: n.angle_deg.to_radians(),
+                    rate_std: n.rate_deg_s.to_radians(),
+                });
+            }
+            // A seed for nothing random would be dropped without a word.
+            _ if seed.is_some() => {
+                return Err(self.error_at_key(
+                    "simulation",
+                    "seed",
+                    "seeds the sensor noise, which is off: give noise too",
+                ));
+            }
+            _ => {}
         }
         if let Some(off) = &f.offset {
-            o.plant.initial_offset = match off[..] {
-                [x] => [x, 0.0],
-                [x, y] => [x, y],
-                _ => {
-                    return Err(self.error_at_key(
-                        "simulation",
-                        "offset",
-                        format!("expected [x] or [x, y], got {} values", off.len()),
-                    ));
-                }
-            };
+            o.plant.initial_offset = xy("offset", off, "metres")?;
+            no_y("offset", "the offset", o.plant.initial_offset[1])?;
         }
         o.settings.control.outer_loop = f.open_loop != Some(true);
         if let Some(hz) = f.control_hz {
@@ -243,30 +285,12 @@ impl Scenario {
         if let Some(hz) = f.integration_hz {
             o.settings.integration_hz = hz;
         }
-        // The simulator's errors name the setting; the file's key is its first part.
-        let in_file = |e: SimError| match &e {
-            SimError::Setting { field, reason } => {
-                let key = match field.split(['.', '[']).next().unwrap_or(field) {
-                    "initial_offset" => "offset",
-                    "com_height" => "mismatch",
-                    k => k,
-                };
-                self.error_at_key_as(
-                    "simulation",
-                    key,
-                    &format!("simulation.{field}"),
-                    reason.clone(),
-                )
-            }
-            _ => ScenarioError::File {
-                file: self.file.clone(),
-                reason: format!("[simulation] {e}"),
-            },
-        };
+        // The simulator's errors name the setting; the document's key is its first part.
+        let in_file = |e: SimError| self.sim_error(e);
         if let Some(r) = f.replan {
             // Prediction acts on budget-timed replans only: asking for it otherwise would be
             // a setting that silently does nothing.
-            if r.predict == Some(true) && r.timing != Some(crate::schema::ReplanTiming::Budget) {
+            if r.predict.is_some() && r.timing != Some(crate::schema::ReplanTiming::Budget) {
                 return Err(self.error_at_key_as(
                     "simulation",
                     "replan",
@@ -297,6 +321,75 @@ impl Scenario {
         }
         o.validate().map_err(in_file)?;
         Ok(o)
+    }
+
+    /// A simulator error at the document's key it is about.
+    pub(crate) fn sim_error(&self, e: SimError) -> ScenarioError {
+        match &e {
+            SimError::Setting { field, reason } => {
+                // The simulator's names where the document's differ.
+                let field = match *field {
+                    "mismatch.com_height" => "mismatch.com",
+                    f if f.starts_with("initial_offset") => "offset",
+                    f => f.split('[').next().unwrap_or(f),
+                };
+                let key = format!("simulation.{field}");
+                self.error_at_path(&key, &key, reason.clone())
+            }
+            _ => ScenarioError::File {
+                file: self.doc.file().to_string(),
+                reason: format!("[simulation] {e}"),
+            },
+        }
+    }
+
+    /// The friction of `table`'s `friction` (off when not given).
+    pub(crate) fn friction(
+        &self,
+        f: Option<FrictionSetting>,
+        table: &str,
+    ) -> Result<Option<Friction>, ScenarioError> {
+        Ok(match f {
+            None | Some(FrictionSetting::Off) => None,
+            // The system's own friction. Until each system declares its own (issue 21, item
+            // 6), the CMU ballbot's values are every system's, as before.
+            Some(FrictionSetting::Own) => Some(Friction::CMU),
+            Some(FrictionSetting::Values(v)) => {
+                for (k, x) in [("coulomb", v.coulomb), ("viscous", v.viscous)] {
+                    if !(x.is_finite() && x >= 0.0) {
+                        return Err(self.error_at_key_as(
+                            table,
+                            "friction",
+                            &format!("{table}.friction.{k}"),
+                            format!("must be finite and >= 0, got {x}"),
+                        ));
+                    }
+                }
+                Some(Friction {
+                    coulomb: v.coulomb,
+                    viscous: v.viscous,
+                    ..Friction::CMU
+                })
+            }
+        })
+    }
+
+    /// The noise's standard deviations, in the user's degrees: finite and >= 0.
+    pub(crate) fn check_noise(
+        &self,
+        table: &str,
+        n: crate::schema::NoiseTable,
+    ) -> Result<(), ScenarioError> {
+        for (k, x) in [("angle_deg", n.angle_deg), ("rate_deg_s", n.rate_deg_s)] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(self.error_at_path(
+                    &format!("{table}.noise.{k}"),
+                    &format!("{table}.noise.{k}"),
+                    format!("must be non-negative and finite, got {x}"),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Non-finite numbers anywhere in the settings are errors (TOML allows `nan` and `inf`).

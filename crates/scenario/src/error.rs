@@ -19,6 +19,16 @@ pub enum ScenarioError {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// An error about a value given on the command line or as a Python keyword.
+    #[error("{given}: {reason}")]
+    Given {
+        /// The flag or keyword as written (`--noise`, `--set m_b`, `noise`).
+        given: String,
+        /// The document's key it is about (dotted).
+        field: String,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
     /// An error about the file as a whole (unreadable, or no place known).
     #[error("{file}: {reason}")]
     File {

@@ -1,5 +1,14 @@
-//! Scenario files: one TOML schema for `shapeplan plan`, `validate`, `collocate` and
-//! `simulate`, read into the typed [`Problem`].
+//! Scenario documents: one TOML schema, the one description of a run for every command
+//! (`plan`, `validate`, `collocate`, `simulate`, `sweep`, `montecarlo`, `table2`), read into
+//! the typed [`Problem`] and the study, sweep and table settings around it.
+//!
+//! A [`Document`] is a file's text (or none) with values given on top of it at its keys, by
+//! command-line flags or Python keywords: every flag is a row of the one table of settings
+//! ([`settings::SETTINGS`]: key, flag, Python keyword, short form, default, unit, commands),
+//! its text turned into the document's value by the row's [`Grammar`] and read by the same
+//! deserializer and converter as the file's, so a setting has one format, default, check and
+//! message whoever gives it. Errors name the file, line and column, or the flag or keyword as
+//! the user wrote it.
 //!
 //! A scenario names the system (and preset and parameter overrides), the desired trajectory
 //! (any kind the trajectory crate has, sequences included), contribution ratios, constrained
@@ -42,96 +51,141 @@
 
 #![warn(missing_docs)]
 
+mod commands;
 mod convert;
+mod document;
 mod error;
+pub mod grammar;
+pub mod named;
 pub mod schema;
+pub mod settings;
 mod spans;
+mod study;
 #[cfg(test)]
 mod tests;
 
+pub use commands::check_uses;
+pub use document::{Document, Origin};
 pub use error::ScenarioError;
+pub use grammar::Grammar;
 pub use schema::Spec;
+pub use settings::{Cmd, SETTINGS, Setting};
 pub use shapeplan_problem::Problem;
 pub use spans::line_column;
+pub use study::{StudySettings, Table2Settings};
 
-use spans::key_on_line;
+use serde::Deserialize as _;
 use std::path::Path;
 
-/// A parsed scenario file, keeping its text so later (semantic) errors can point into it.
+/// A parsed scenario document: its [`Spec`], and the document, so that later (semantic)
+/// errors can point into the file or at the flag.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    file: String,
-    text: String,
+    doc: Document,
     /// The parsed contents.
     pub spec: Spec,
 }
 
 impl Scenario {
-    /// Reads and parses a regular file of at most the input cap
-    /// ([`shapeplan_problem::limits::Limits::input_bytes`], 1 MiB by default), through
-    /// [`shapeplan_problem::input::read`]: at most cap + 1 bytes are read, so a huge file is an
-    /// error, not a memory exhaustion, and a FIFO or a device (`/dev/zero`) is refused without
-    /// blocking.
+    /// Reads and parses a file ([`Document::read`]: at most the input cap).
     pub fn read(path: &Path) -> Result<Self, ScenarioError> {
-        // A regular file only (a FIFO or a device is refused without blocking), at most the
-        // cap read (shapeplan_problem::input).
-        let text = shapeplan_problem::input::read(path, shapeplan_problem::input::Kind::Scenario)
-            .map_err(|e| ScenarioError::File {
-            file: e.path,
-            reason: e.reason,
-        })?;
-        Self::parse(&path.display().to_string(), &text)
+        Document::read(path)?.scenario()
     }
 
     /// Parses `text` (named `file` in errors). Syntax, unknown fields, wrong types and numbers
     /// that are not finite are errors here; what needs a system (names, parameters, ratios)
     /// is checked where the system is known.
     pub fn parse(file: &str, text: &str) -> Result<Self, ScenarioError> {
-        let spec: Spec = toml::from_str(text).map_err(|e| {
-            let mut span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            // Inside tagged tables (trajectory kinds, profiles) toml reports the table, not the
-            // key: find the unknown key's own line after the table's start.
-            if let Some(name) = message
-                .strip_prefix("unknown field `")
-                .and_then(|m| m.split('`').next())
-            {
-                let mut offset = 0;
-                for l in text.split_inclusive('\n') {
-                    let key = l.split_once('=').map(|(k, _)| k.trim());
-                    if offset >= span.start && key == Some(name) {
-                        span = offset..offset;
-                        break;
-                    }
-                    offset += l.len();
-                }
-            }
-            let (line, column) = line_column(text, span.start);
-            let field = key_on_line(text, span.start)
-                .or_else(|| {
-                    // `unknown field `x`` / `missing field `x``: the field is in the message.
-                    message.split('`').nth(1).map(str::to_string)
-                })
-                .unwrap_or_else(|| "(file)".into());
-            ScenarioError::At {
-                file: file.to_string(),
-                line,
-                column,
-                field,
-                reason: message,
-            }
-        })?;
-        let s = Scenario {
-            file: file.to_string(),
-            text: text.to_string(),
-            spec,
-        };
-        s.check_numbers()?;
-        Ok(s)
+        Document::parse(file, text)?.scenario()
     }
 
     /// The file name as given.
     pub fn file(&self) -> &str {
-        &self.file
+        self.doc.file()
+    }
+
+    /// The document read.
+    pub fn document(&self) -> &Document {
+        &self.doc
+    }
+}
+
+impl Document {
+    /// The document `--scenario text` names: a file (read, [`Document::read`]) or a built-in
+    /// scenario ([`named`]). The phased scenario (`arms-lateral`) and unknown names are
+    /// errors naming what is allowed.
+    pub fn scenario_named(text: &str) -> Result<Self, ScenarioError> {
+        if named::is_file(text) {
+            return Self::read(Path::new(text));
+        }
+        match named::named(text) {
+            Some(doc) => Self::parse(text, doc),
+            None if text == named::PHASED => Err(ScenarioError::File {
+                file: text.to_string(),
+                reason: "is planned in two phases, one per arm (Sec. V-B), which no scenario document describes: only `shapeplan simulate` and `shapeplan experiments` run it".into(),
+            }),
+            None => Err(ScenarioError::File {
+                file: text.to_string(),
+                reason: format!(
+                    "no such file, and no built-in scenario of that name; built-in: {}",
+                    named::names()
+                ),
+            }),
+        }
+    }
+}
+
+impl Document {
+    /// Lays `text`, the value of flag `--NAME` of `setting`, onto the document at the
+    /// setting's key, written by its grammar ([`Grammar::write`]); errors name the flag.
+    pub fn flag(&mut self, setting: &Setting, text: &str) -> Result<(), ScenarioError> {
+        let (Some(key), Some(flag)) = (setting.key, setting.flag) else {
+            return Ok(());
+        };
+        // `--set m_b=heavy` is about `--set m_b`.
+        let given = match (setting.grammar, text.split_once('=')) {
+            (Grammar::Assign, Some((name, _))) if !name.trim().is_empty() => {
+                format!("--{flag} {}", name.trim())
+            }
+            _ => format!("--{flag}"),
+        };
+        let written = setting
+            .grammar
+            .write(text)
+            .map_err(|reason| ScenarioError::Given {
+                given,
+                field: key.to_string(),
+                reason,
+            })?;
+        if setting.trajectory {
+            self.clear("trajectory");
+        }
+        match written.name {
+            Some(name) => self.set(
+                &format!("{key}.{name}"),
+                written.value,
+                Origin::Flag(format!("--{flag} {name}")),
+            ),
+            None if setting.repeat => {
+                let origin = match setting.grammar {
+                    Grammar::Constrain | Grammar::Text => format!("--{flag} {}", text.trim()),
+                    _ => format!("--{flag}"),
+                };
+                self.push(key, written.value, Origin::Flag(origin));
+                Ok(())
+            }
+            None => self.set(key, written.value, Origin::Flag(format!("--{flag}"))),
+        }
+    }
+
+    /// The document read: the given values laid over the file, deserialized and its numbers
+    /// checked.
+    pub fn scenario(self) -> Result<Scenario, ScenarioError> {
+        let table = self.merged()?;
+        let spec = Spec::deserialize(toml::de::Deserializer::from(table))
+            .map_err(|e| self.toml_error(&e))?;
+        let s = Scenario { doc: self, spec };
+        s.check_numbers()?;
+        Ok(s)
     }
 }

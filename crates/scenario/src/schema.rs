@@ -1,9 +1,11 @@
-//! The file's schema: the tables and keys a scenario file may hold (docs/scenarios.md). The
-//! trajectory, constraints and initial guess are the typed problem's own types; the settings
-//! tables hold only the keys the file gives (every key optional), applied over the
-//! libraries' defaults through their validating setters.
+//! The document's schema: the tables and keys a scenario document may hold
+//! (docs/scenarios.md). The trajectory, constraints and initial guess are the typed problem's
+//! own types; the settings tables hold only the keys the document gives (every key optional),
+//! applied over the libraries' defaults through their validating setters. Every key with a
+//! flag or a Python keyword is a row of [`crate::settings::SETTINGS`].
 
 use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, Visitor};
 use shapeplan_collocation::Transcription;
 use shapeplan_planner::{Method, Objective};
 use shapeplan_problem::{ConstraintSpec, Init, TrajectorySpec};
@@ -41,6 +43,15 @@ pub struct Spec {
     /// Outputs.
     #[serde(default)]
     pub output: OutputTable,
+    /// The Monte Carlo study (`shapeplan montecarlo`).
+    #[serde(default)]
+    pub montecarlo: MonteCarloTable,
+    /// The sweep (`shapeplan sweep`).
+    #[serde(default)]
+    pub sweep: SweepTable,
+    /// Table II (`shapeplan table2`).
+    #[serde(default)]
+    pub table2: Table2Table,
 }
 
 /// Shape-planner settings (`[planner]`); missing ones take `Request::default()`'s values.
@@ -95,10 +106,12 @@ pub struct SimulationTable {
     pub mismatch: Option<MismatchTable>,
     /// A push on the body.
     pub push: Option<PushTable>,
-    /// Ball friction (CMU values) on. Default false.
-    pub friction: Option<bool>,
-    /// Seeded sensor noise.
-    pub noise: Option<NoiseTable>,
+    /// Friction on the position coordinates. Default off.
+    pub friction: Option<FrictionSetting>,
+    /// Sensor noise. Default off.
+    pub noise: Option<NoiseSetting>,
+    /// Seed of the sensor noise. Default 1.
+    pub seed: Option<Seed>,
     /// Initial world-position offset `[x]` or `[x, y]`, m.
     pub offset: Option<Vec<f64>>,
     /// Replay the plan without the outer position loop. Default false.
@@ -168,26 +181,36 @@ pub struct MismatchTable {
     /// Relative centre-of-mass-height error. Default 0.
     #[serde(default)]
     pub com: f64,
+    /// Relative body-inertia error. Default 0.
+    #[serde(default)]
+    pub inertia: f64,
 }
 
 /// An external push on the body.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PushTable {
-    /// Force `[fx, fy]`, N.
-    pub force: [f64; 2],
+    /// Force `[fx]` or `[fx, fy]`, N.
+    pub force: Vec<f64>,
     /// Start, s.
     pub start: f64,
     /// Duration, s.
     pub duration: f64,
 }
 
-/// Seeded sensor noise.
+/// Sensor noise: `"off"` or its standard deviations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NoiseSetting {
+    /// No noise.
+    Off,
+    /// Gaussian noise with these standard deviations.
+    On(NoiseTable),
+}
+
+/// Standard deviations of the sensor noise.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseTable {
-    /// Random seed.
-    pub seed: u64,
     /// Standard deviation of the angle measurements, degrees. Default 0.05.
     #[serde(default = "default_angle_noise")]
     pub angle_deg: f64,
@@ -202,6 +225,165 @@ fn default_angle_noise() -> f64 {
 
 fn default_rate_noise() -> f64 {
     0.5
+}
+
+/// Friction on the position coordinates: `"own"`, `"off"`, or explicit values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionSetting {
+    /// The system's own friction.
+    Own,
+    /// None.
+    Off,
+    /// These values.
+    Values(FrictionTable),
+}
+
+/// Explicit friction values.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionTable {
+    /// Coulomb torque, N·m (N on a cart).
+    pub coulomb: f64,
+    /// Viscous coefficient, N·m·s/rad (N·s/m on a cart).
+    pub viscous: f64,
+}
+
+/// A setting that is a word or a table: the words it takes, and the table's reader.
+fn word_or_table<'de, D, T, W>(
+    d: D,
+    expecting: &'static str,
+    words: &'static [(&'static str, W)],
+    table: fn(T) -> W,
+) -> Result<W, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+    W: Copy + 'static,
+{
+    struct V<T, W: 'static> {
+        expecting: &'static str,
+        words: &'static [(&'static str, W)],
+        table: fn(T) -> W,
+    }
+    impl<'de, T: Deserialize<'de>, W: Copy + 'static> Visitor<'de> for V<T, W> {
+        type Value = W;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(self.expecting)
+        }
+        fn visit_str<E: de::Error>(self, s: &str) -> Result<W, E> {
+            self.words
+                .iter()
+                .find(|(w, _)| *w == s)
+                .map(|(_, v)| *v)
+                .ok_or_else(|| E::invalid_value(de::Unexpected::Str(s), &self))
+        }
+        fn visit_map<M: MapAccess<'de>>(self, m: M) -> Result<W, M::Error> {
+            T::deserialize(de::value::MapAccessDeserializer::new(m)).map(self.table)
+        }
+    }
+    d.deserialize_any(V {
+        expecting,
+        words,
+        table,
+    })
+}
+
+impl<'de> Deserialize<'de> for NoiseSetting {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        word_or_table(
+            d,
+            "\"off\" or { angle_deg, rate_deg_s } (degrees, degrees/s)",
+            &[("off", NoiseSetting::Off)],
+            NoiseSetting::On,
+        )
+    }
+}
+
+impl<'de> Deserialize<'de> for FrictionSetting {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        word_or_table(
+            d,
+            "\"own\", \"off\" or { coulomb, viscous }",
+            &[("own", FrictionSetting::Own), ("off", FrictionSetting::Off)],
+            FrictionSetting::Values,
+        )
+    }
+}
+
+/// A seed: a whole number from 0 to 2^64 − 1, written as a TOML integer or, above TOML's
+/// largest integer (2^63 − 1), as a string of digits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Seed(pub u64);
+
+impl<'de> Deserialize<'de> for Seed {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Seed;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a seed: a whole number from 0 to 18446744073709551615 (above 9223372036854775807 as a string)")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Seed, E> {
+                u64::try_from(v)
+                    .map(Seed)
+                    .map_err(|_| E::invalid_value(de::Unexpected::Signed(v), &self))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Seed, E> {
+                Ok(Seed(v))
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<Seed, E> {
+                s.parse()
+                    .map(Seed)
+                    .map_err(|_| E::invalid_value(de::Unexpected::Str(s), &self))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The Monte Carlo study (`[montecarlo]`): how many trials, the seed, and the ranges each
+/// trial's plant is drawn from; missing ones take the study's defaults.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloTable {
+    /// Number of trials. Default 100.
+    pub trials: Option<u64>,
+    /// The study's seed. Default 1.
+    pub seed: Option<Seed>,
+    /// Part K of N, `"K/N"`. Default the whole study.
+    pub shard: Option<String>,
+    /// Relative mismatch bound. Default 0.2.
+    pub mismatch_max: Option<f64>,
+    /// Largest push, N. Default 50.
+    pub push_max: Option<f64>,
+    /// Push duration, s. Default 0.5.
+    pub push_duration: Option<f64>,
+    /// Sensor noise. Default 0.05°, 0.5°/s.
+    pub noise: Option<NoiseSetting>,
+    /// Friction. Default the system's own.
+    pub friction: Option<FrictionSetting>,
+    /// Largest initial offset per coordinate, m. Default 0.02.
+    pub offset_max: Option<f64>,
+}
+
+/// The sweep (`[sweep]`): the settings varied and their grids.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepTable {
+    /// `SETTING=A:B:N` or `SETTING=v1,v2,..`, once or twice.
+    pub vary: Option<Vec<toml::Spanned<String>>>,
+}
+
+/// Table II (`[table2]`).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table2Table {
+    /// Timed runs per solver and system. Default 3.
+    pub runs: Option<u64>,
+    /// The Markdown file. Default docs/results/table2.md.
+    pub out: Option<PathBuf>,
+    /// Write the Markdown file. Default true.
+    pub write: Option<bool>,
 }
 
 /// Outputs (`[output]`).

@@ -25,38 +25,24 @@ pub(crate) fn key_on_line(text: &str, offset: usize) -> Option<String> {
 }
 
 impl Scenario {
-    /// An error at `span` of this file.
+    /// An error at `span` (of the merged document), about `field` (dotted).
     pub fn error_at(
         &self,
         span: Range<usize>,
         field: &str,
         reason: impl Into<String>,
     ) -> ScenarioError {
-        let (line, column) = line_column(&self.text, span.start);
-        let reason = reason.into();
-        // Errors from the libraries often start with the field's name already.
-        let reason = match reason.strip_prefix(&format!("{field}: ")) {
-            Some(rest) => rest.to_string(),
-            None => reason,
-        };
-        ScenarioError::At {
-            file: self.file.clone(),
-            line,
-            column,
-            field: field.to_string(),
-            reason,
-        }
+        self.doc.error_at(span, Some(field), reason)
     }
 
-    /// An error at the line where `key = …` is written inside the `[table]` section (found
-    /// in the text: plain settings tables carry no spans), or about the file if it is not
-    /// written there. The field is reported as `table.key`.
+    /// An error at the key `table.key` (the deepest part of it the document has), about
+    /// `table.key`; about the document as a whole if it has no such key.
     pub fn error_at_key(&self, table: &str, key: &str, reason: impl Into<String>) -> ScenarioError {
         self.error_at_key_as(table, key, &format!("{table}.{key}"), reason)
     }
 
     /// As [`Scenario::error_at_key`], reporting the field as `field` (e.g.
-    /// `simulation.push.duration` at the line of `push = {…}`).
+    /// `simulation.push.duration` at the key of `push`).
     pub fn error_at_key_as(
         &self,
         table: &str,
@@ -64,30 +50,24 @@ impl Scenario {
         field: &str,
         reason: impl Into<String>,
     ) -> ScenarioError {
-        if let Some(offset) = self.key_offset(table, key) {
-            return self.error_at(offset..offset, field, reason);
-        }
-        ScenarioError::File {
-            file: self.file.clone(),
-            reason: format!("{field}: {}", reason.into()),
-        }
+        self.error_at_path(&format!("{table}.{key}"), field, reason)
     }
 
-    /// Where `key = …` starts inside `[table]`, if the file has it there.
-    pub fn key_offset(&self, table: &str, key: &str) -> Option<usize> {
-        let header = format!("[{table}]");
-        let mut offset = 0;
-        let mut inside = false;
-        for l in self.text.split_inclusive('\n') {
-            let t = l.trim();
-            if t.starts_with('[') {
-                inside = t == header;
-            } else if inside && l.split_once('=').map(|(k, _)| k.trim()) == Some(key) {
-                return Some(offset);
-            }
-            offset += l.len();
+    /// An error at the deepest part of the key `path` (dotted, `constrain[1].shape` form) the
+    /// document has, about `field`.
+    pub fn error_at_path(
+        &self,
+        path: &str,
+        field: &str,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
+        match self.doc.key_span(path) {
+            Some((key, _)) => self.error_at(key, field, reason),
+            None => ScenarioError::File {
+                file: self.doc.file().to_string(),
+                reason: format!("{field}: {}", reason.into()),
+            },
         }
-        None
     }
 
     /// Wraps an error found while building the system (unknown name, bad parameter) so that it
@@ -116,7 +96,7 @@ impl Scenario {
         match place {
             Some((span, field)) => self.error_at(span, &field, msg),
             None => ScenarioError::File {
-                file: self.file.clone(),
+                file: self.doc.file().to_string(),
                 reason: msg,
             },
         }

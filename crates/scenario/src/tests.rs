@@ -214,7 +214,7 @@ fn collocation_and_simulation_tables_are_checked_at_their_keys() {
     .unwrap_err()
     .to_string();
     assert!(
-        e.starts_with("f.toml:2:1: simulation.push.duration:"),
+        e.starts_with("f.toml:2:44: simulation.push.duration:"),
         "{e}"
     );
     let e = Scenario::parse("f.toml", "[simulation]\noffset = [1.0, 2.0, 3.0]\n")

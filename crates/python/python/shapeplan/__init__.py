@@ -29,6 +29,11 @@ montecarlo``::
     mc.summary[1]["success_rate"]              # fig4; per metric median / p95 / max
     cols = mc.columns("fig4")                  # numpy arrays, one entry per trial
     cols["push_n"], cols["final_error_m"], cols["status"]
+
+A sweep (docs/sweeps.md), as ``shapeplan sweep``::
+
+    sw = shapeplan.sweep(p, vary=["duration=4:8:5"], out="out/sweep")
+    sw.columns()["rmse_world_m"]               # numpy, one entry per grid point
 """
 
 from __future__ import annotations
@@ -43,6 +48,7 @@ from ._core import (
     Plan,
     Problem,
     Simulation,
+    Sweep,
     System,
     collocate,
     montecarlo,
@@ -50,6 +56,7 @@ from ._core import (
     plan,
     plan_many,
     simulate,
+    sweep,
     systems,
 )
 
@@ -65,6 +72,7 @@ __all__ = [
     "Plan",
     "Problem",
     "Simulation",
+    "Sweep",
     "System",
     "bezier",
     "bezier43",
@@ -82,6 +90,7 @@ __all__ = [
     "sequence",
     "shape_hold",
     "simulate",
+    "sweep",
     "systems",
 ]
 

@@ -172,16 +172,34 @@ class MonteCarlo:
 
 def montecarlo(problem: Union[Problem, Spec, str, "PathLike[str]", None] = None, *,
                trials: Optional[int] = None, seed: Optional[int] = None,
-               mismatch: Optional[float] = None, push_max: Optional[float] = None,
-               push_duration: Optional[float] = None,
-               noise: Optional[Sequence[float]] = None,
-               friction: Union[bool, str, None] = None, offset: Optional[float] = None,
-               replan_hz: Optional[float] = None,
-               shard: Union[str, Tuple[int, int], None] = None,
+               shard: Optional[str] = None, mismatch_max: Optional[float] = None,
+               push_max: Optional[float] = None, push_duration: Optional[float] = None,
+               noise: Union[Mapping[str, float], str, None] = None,
+               friction: Optional[str] = None, offset_max: Optional[float] = None,
                out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
-    """A Monte Carlo study with the settings of ``shapeplan montecarlo`` (defaults: 100
-    trials, seed 1, ±20 % mismatch, 50 N pushes for 0.5 s, noise (0.05°, 0.5°/s), friction
-    on, 0.02 m offset, 50 Hz replanning)."""
+    """A Monte Carlo study; the keywords are the document's ``[montecarlo]`` keys (defaults:
+    100 trials, seed 1, mismatch bound 0.2, 50 N pushes for 0.5 s, noise {angle_deg: 0.05,
+    rate_deg_s: 0.5}, friction "own", 0.02 m offset bound); ``out`` is ``output.dir``."""
 def montecarlo_merge(dirs: Sequence[Union[str, "PathLike[str]"]],
                      out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
     """Shard folders of one study merged, as ``shapeplan montecarlo merge``."""
+
+class Sweep:
+    """A sweep's result: one row per grid point (grid order)."""
+
+    vary: List[str]
+    def columns(self) -> Dict[str, npt.NDArray[Any]]:
+        """sweep.csv's columns as numpy arrays (NaN where a point has no value)."""
+    def csv(self) -> str:
+        """sweep.csv, as text."""
+    def to_dict(self) -> Dict[str, Any]:
+        """What ``shapeplan sweep --json`` prints."""
+    def write(self, out: Union[str, "PathLike[str]"]) -> None:
+        """Writes sweep.csv (and sweep.svg) into folder ``out`` (one atomic set)."""
+    def __len__(self) -> int: ...
+
+def sweep(problem: Union[Problem, Spec, str, "PathLike[str]", None] = None, *,
+          vary: Union[str, Sequence[str], None] = None,
+          out: Union[str, "PathLike[str]", None] = None) -> Sweep:
+    """A sweep, as ``shapeplan sweep``; ``vary`` is the document's ``sweep.vary`` (one or two
+    ``"SETTING=A:B:N"`` or ``"SETTING=v1,v2,.."``), ``out`` is ``output.dir``."""
