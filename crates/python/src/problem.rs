@@ -95,6 +95,26 @@ impl PyProblem {
             }
             return Ok(p.get().clone());
         }
+        // A scenario file's path or a built-in scenario's name, as `--scenario NAME|FILE`, the
+        // keywords laid over it as flags are.
+        if let Some(v) = value
+            && (v.is_instance_of::<pyo3::types::PyString>() || v.hasattr("__fspath__")?)
+        {
+            let path: std::path::PathBuf = v.extract()?;
+            let mut doc = Document::scenario_named(&path.to_string_lossy())
+                .map_err(|e| Failure::from_scenario(&e, true))?;
+            for (k, x) in kwargs.into_iter().flat_map(|k| k.iter()) {
+                let key: String = k.extract()?;
+                let value = crate::convert::to_toml(&x, &key, 0)?;
+                doc.set(
+                    &key,
+                    shapeplan_scenario::grammar::inline(&value),
+                    shapeplan_scenario::Origin::Keyword(key.clone()),
+                )
+                .map_err(|e| Failure::from_scenario(&e, true))?;
+            }
+            return Ok(from_document(doc, true)?);
+        }
         let py = match (value, kwargs) {
             (Some(v), _) => v.py(),
             (None, Some(k)) => k.py(),
@@ -103,7 +123,10 @@ impl PyProblem {
         let merged = PyDict::new(py);
         if let Some(v) = value {
             let d = v.cast::<PyDict>().map_err(|_| {
-                Failure::at("(problem)", "expected a shapeplan.Problem, a dict or None")
+                Failure::at(
+                    "(problem)",
+                    "expected a shapeplan.Problem, a dict, a scenario file's path or name, or None",
+                )
             })?;
             merged.update(d.as_mapping())?;
         }

@@ -94,8 +94,9 @@ pub fn run_simulate(py: Python<'_>, problem: Problem) -> PyResult<PySimulation> 
 
 /// Plans a problem (Algorithm 1) and returns a `Plan`.
 ///
-/// `problem` is a `shapeplan.Problem`, a dict of the scenario schema (docs/scenarios.md) or
-/// None (Table II's: 2 m in 5 s on the ballbot); keyword arguments are laid over the dict,
+/// `problem` is a `shapeplan.Problem`, a dict of the scenario schema (docs/scenarios.md), a
+/// scenario file's path or a built-in scenario's name (`"body-line"`, as `--scenario`), or
+/// None (Table II's: 2 m in 5 s on the ballbot); keyword arguments are laid over it,
 /// e.g. `plan(system="cart-pole", trajectory=shapeplan.line([1.0], 4.0))`. The GIL is
 /// released while it runs and Ctrl-C interrupts it. Bad input raises `shapeplan.Error` (its
 /// `field` names the field); not converging is `Plan.status`, not an error.

@@ -13,6 +13,7 @@ use pyo3::types::{PyDict, PyList, PyString};
 use shapeplan_scenario::{Cmd, ScenarioError, check_uses};
 use shapeplan_sweep::{COLUMNS, Column, Row, Sweep, Value};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 
 /// A sweep's result: its grid and one row per grid point.
 #[pyclass(module = "shapeplan", name = "Sweep", frozen)]
@@ -165,8 +166,11 @@ pub fn sweep(
     check_uses(&s, Cmd::Sweep).map_err(scenario)?;
     let sweep = s.sweep().map_err(scenario)?;
     let dir = s.spec.output.dir.clone();
-    off_gil(py, move |_| {
-        let rows = sweep.run(&|_| {});
+    off_gil(py, move |cancel| {
+        // Only after a Ctrl-C, whose exception was raised instead.
+        let Some(rows) = sweep.run_until(&|_| {}, &|| cancel.load(Ordering::Relaxed)) else {
+            return Err(Failure::at("(sweep)", "stopped"));
+        };
         if let Some(dir) = &dir {
             write(&sweep, &rows, dir)?;
         }

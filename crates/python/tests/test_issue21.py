@@ -113,6 +113,8 @@ def test_what_the_document_says_is_honoured(tmp_path):
                        "output": {"dir": str(tmp_path / "mine")}}, trials=2, push_max=5.0)
     assert "replan_hz=10 " in mc.settings
     assert (tmp_path / "mine" / "manifest.json").is_file()
-    # A built-in scenario by name, as `--scenario body-line`.
+    # A built-in scenario by name, as `--scenario body-line`, with keywords laid over it.
     p = S.Problem.from_file("body-line")
     assert p.system == "ballbot" and p.duration == 4.0
+    plan = S.plan("body-line", planner={"dt": 0.02})
+    assert plan.system == "ballbot" and len(plan.t) == 201

@@ -47,6 +47,17 @@
 //! let msg = bad.to_string();
 //! assert!(msg.starts_with("bad.toml:1:1:"), "{msg}");
 //! assert!(msg.contains("sytem") && msg.contains("system"), "{msg}");
+//!
+//! // A flag is a key: laid onto the document, read as the file's value is.
+//! use shapeplan_scenario::{Document, settings};
+//! let mut doc = Document::parse("table2.toml", text).unwrap();
+//! doc.flag(settings::by_key("planner.dt").unwrap(), "0.02").unwrap();
+//! doc.flag(settings::by_key("simulation.noise").unwrap(), "0.05,-1").unwrap();
+//! let problem = doc.scenario().unwrap().problem();
+//! assert_eq!(
+//!     problem.unwrap_err().to_string(),
+//!     "--noise: rate_deg_s: must be non-negative and finite, got -1"
+//! );
 //! ```
 
 #![warn(missing_docs)]

@@ -279,3 +279,117 @@ fn output_animate_is_read_and_checked_at_its_key() {
         "{e}"
     );
 }
+
+/// A flag of `key` laid onto `doc` as the CLI lays it.
+fn flag(doc: &mut crate::Document, key: &str, text: &str) -> Result<(), crate::ScenarioError> {
+    let s = crate::settings::by_key(key).unwrap_or_else(|| panic!("{key}"));
+    doc.flag(s, text)
+}
+
+#[test]
+fn a_flag_replaces_the_files_value_and_its_errors_name_the_flag() {
+    let text = "[planner]\ndt = 0.02\n[simulation]\nnoise = { angle_deg = 0.1 }\n";
+    let mut doc = crate::Document::parse("f.toml", text).unwrap();
+    flag(&mut doc, "planner.dt", "0.05").unwrap();
+    let p = doc.clone().scenario().unwrap().problem().unwrap();
+    assert_eq!(p.planner.dt(), 0.05);
+    // The file's own value, wrong, is the file's error; a flag's is the flag's.
+    flag(&mut doc, "simulation.noise", "0.1,-2").unwrap();
+    let e = doc.scenario().unwrap().problem().unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "--noise: rate_deg_s: must be non-negative and finite, got -2"
+    );
+    let bad = crate::Document::parse("f.toml", "[simulation]\nnoise = { rate_deg_s = -2.0 }\n")
+        .unwrap()
+        .scenario()
+        .unwrap()
+        .problem()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        bad.starts_with("f.toml:2:") && bad.contains("simulation.noise.rate_deg_s"),
+        "{bad}"
+    );
+}
+
+#[test]
+fn a_key_given_twice_is_refused_and_lists_replace_the_files() {
+    let mut doc = crate::Document::new();
+    flag(&mut doc, "set", "m_b=60").unwrap();
+    flag(&mut doc, "set", "l_b=0.7").unwrap();
+    let e = flag(&mut doc, "set", "m_b=61").unwrap_err().to_string();
+    assert_eq!(e, "--set m_b: given more than once");
+    let text = "system = \"ballbot-arms\"\n[trajectory]\nkind = \"hold\"\nduration = 8.0\n\
+                [[constrain]]\nshape = \"alpha_lx\"\nprofile = { kind = \"hold\", deg = 5.0 }\n";
+    let mut doc = crate::Document::parse("f.toml", text).unwrap();
+    flag(&mut doc, "constrain", "alpha_ly=hold:3").unwrap();
+    flag(&mut doc, "constrain", "alpha_ry=hold:4").unwrap();
+    let p = doc.scenario().unwrap().problem().unwrap();
+    let shapes: Vec<&str> = p.constraints.iter().map(|c| c.shape.as_str()).collect();
+    assert_eq!(shapes, ["alpha_ly", "alpha_ry"]);
+}
+
+#[test]
+fn a_trajectory_flag_describes_the_whole_trajectory() {
+    let text = "[trajectory]\nkind = \"hold\"\nat = [1.0]\nduration = 3.0\n";
+    let mut doc = crate::Document::parse("f.toml", text).unwrap();
+    flag(&mut doc, "trajectory.duration", "6").unwrap();
+    let p = doc.scenario().unwrap().problem().unwrap();
+    // The file's hold is gone: a line with the defaults and the flag's duration.
+    assert_eq!(
+        p.trajectory,
+        shapeplan_problem::TrajectorySpec::Line {
+            from: None,
+            to: vec![2.0, 0.0],
+            duration: 6.0,
+            offset: None
+        }
+    );
+    // The same defaults in a file.
+    let p = Scenario::parse("f.toml", "[trajectory]\nduration = 6.0\n")
+        .unwrap()
+        .problem()
+        .unwrap();
+    assert_eq!(p.trajectory.duration_setting(), Some(6.0));
+}
+
+#[test]
+fn what_a_command_does_not_use_is_refused_at_its_key() {
+    use crate::{Cmd, check_uses};
+    let text = "system = \"cart-pole\"\n[simulation]\ncontrol_hz = 500.0\npush = { force = [1.0], start = 0.5, duration = 0.1 }\n";
+    let s = Scenario::parse("f.toml", text).unwrap();
+    check_uses(&s, Cmd::Simulate).unwrap();
+    // `plan` does not read [simulation]: another command's table.
+    check_uses(&s, Cmd::Plan).unwrap();
+    let e = check_uses(&s, Cmd::Montecarlo).unwrap_err().to_string();
+    assert!(
+        e.starts_with("f.toml:4:1: simulation.push: not used by `shapeplan montecarlo`"),
+        "{e}"
+    );
+    let e = check_uses(&s, Cmd::Table2).unwrap_err().to_string();
+    assert!(e.contains("not used by `shapeplan table2`"), "{e}");
+}
+
+#[test]
+fn the_study_and_table2_settings_are_read_with_their_defaults() {
+    let text = "[montecarlo]\ntrials = 7\nseed = \"18446744073709551615\"\nnoise = \"off\"\n\
+                friction = \"off\"\nshard = \"2/3\"\n[table2]\nruns = 2\nwrite = false\n\
+                [collocation]\npoints = 21\n";
+    let s = Scenario::parse("f.toml", text).unwrap();
+    let st = s.study().unwrap();
+    assert_eq!((st.study.trials, st.study.seed), (7, u64::MAX));
+    assert_eq!(st.shard.to_string(), "2/3");
+    let r = &st.study.ranges;
+    assert!(!r.friction && r.noise_angle_deg == 0.0 && r.noise_rate_deg_s == 0.0);
+    assert_eq!(st.study.replan_hz, 50.0, "the study's default rate");
+    let t = s.table2().unwrap();
+    assert_eq!((t.runs, t.collocation.points(), t.out), (2, 21, None));
+    let e = Scenario::parse("f.toml", "[montecarlo]\nseed = -1\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("f.toml:2:8: seed:") && e.contains("a seed"),
+        "{e}"
+    );
+}

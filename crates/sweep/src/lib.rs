@@ -31,6 +31,8 @@ pub mod error;
 mod figure;
 pub mod row;
 pub mod sweep;
+#[cfg(test)]
+mod tests;
 
 pub use axis::{Axis, Setting, Value};
 pub use error::SweepError;

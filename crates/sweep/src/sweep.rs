@@ -170,12 +170,26 @@ impl Sweep {
     /// once per planned point, from any thread. A point that cannot be planned is a row with
     /// status `error` and the reason, never an abort: a sweep is for finding such limits.
     pub fn run(&self, progress: &(dyn Fn(&Row) + Sync)) -> Vec<Row> {
+        self.run_until(progress, &|| false)
+            .expect("a sweep that is never stopped finishes")
+    }
+
+    /// [`Sweep::run`], stopped once `stop` returns true (asked before each point is planned,
+    /// from any thread): `None` then. The Python package's Ctrl-C stops a sweep this way.
+    pub fn run_until(
+        &self,
+        progress: &(dyn Fn(&Row) + Sync),
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<Vec<Row>> {
         self.grid
             .par_iter()
             .map(|g| {
+                if stop() {
+                    return None;
+                }
                 let row = Row::of(self, g);
                 progress(&row);
-                row
+                Some(row)
             })
             .collect()
     }

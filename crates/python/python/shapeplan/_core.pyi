@@ -76,7 +76,7 @@ class Problem:
     def collocate(self) -> "Collocation": ...
     def simulate(self) -> "Simulation": ...
 
-ProblemLike = Union[Problem, Spec, None]
+ProblemLike = Union[Problem, Spec, str, "PathLike[str]", None]
 
 class Plan:
     """A plan (Algorithm 1); arrays have one row per sample."""
