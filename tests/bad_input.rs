@@ -739,7 +739,7 @@ fn hostile_cases() -> Vec<Hostile> {
             "a 100 000-character system name is cut",
             &["plan", "--system", *LONG_NAME],
             None,
-            "error: unknown system `zzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzz… (100000 characters)`",
+            "error: --system: unknown system `zzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzz… (100000 characters)`",
             Unused,
         ),
         hostile(

@@ -154,10 +154,15 @@ impl Failure {
                 },
                 field: Some(field.clone()),
             },
-            // A keyword given on top of the document: its message names it as written.
-            ScenarioError::Given { field, .. } => Self {
+            // A keyword given on top of the document: the message and the field name it as
+            // written (`noise.rate_deg_s` of `noise=`).
+            ScenarioError::Given { given, part, .. } => Self {
                 message: e.to_string(),
-                field: Some(field.clone()),
+                field: Some(match part {
+                    Some(p) if p.starts_with('[') => format!("{given}{p}"),
+                    Some(p) => format!("{given}.{p}"),
+                    None => given.clone(),
+                }),
             },
             ScenarioError::File { reason, .. } => Self {
                 message: if located {

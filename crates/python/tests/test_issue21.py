@@ -54,7 +54,7 @@ TWINS = {
          "noise"),
     "issue 21: friction is a value, not a switch":
         (lambda: S.montecarlo(SHORT, trials=2, friction=True),
-         "friction: invalid type: boolean `true`, expected \"own\", \"off\"", "montecarlo.friction"),
+         "friction: invalid type: boolean `true`, expected \"own\", \"off\"", "friction"),
     "issue 21: a seed that is no u64":
         (lambda: S.montecarlo(SHORT, trials=2, seed=2**64), "seed: integer out of range", "seed"),
     "issue 21: a seed without noise":
@@ -80,7 +80,7 @@ TWINS = {
         "Python refuses a keyword given twice itself (a SyntaxError or TypeError)",
     "issue 21: the mismatch bound in the user's units":
         (lambda: S.montecarlo(SHORT, trials=2, mismatch_max=90),
-         "mismatch_max: must be in [0, 0.9), got 90", "montecarlo.mismatch_max"),
+         "mismatch_max: must be in [0, 0.9), got 90", "mismatch_max"),
     "issue 21: the noise in the user's degrees":
         (lambda: S.simulate(sim(noise={"angle_deg": 1.0, "rate_deg_s": -1.0})),
          "simulation.noise.rate_deg_s: must be non-negative and finite, got -1",

@@ -173,28 +173,28 @@ def mc(**kw):
 
 # The CLI's hostile-case rows for the study (tests/bad_input.rs): (what, call, message, field).
 # A flag's name in a message is the keyword's in Python (`--push-max` there, `push_max` here);
-# the field is the document's key; `{OUT}` is the folder given.
+# the field the keyword; `{OUT}` is the folder given.
 HOSTILE = [
     ("montecarlo shard 0/4", mc(shard="0/4"), "shard: K must be in 1..=4, got 0",
-     "montecarlo.shard"),
+     "shard"),
     ("montecarlo shard 5/4", mc(shard="5/4"), "shard: K must be in 1..=4, got 5",
-     "montecarlo.shard"),
+     "shard"),
     ("montecarlo shard of non-numbers", mc(shard="a/b"),
-     "shard: expected K/N with whole numbers 1 ≤ K ≤ N, got `a/b`", "montecarlo.shard"),
+     "shard: expected K/N with whole numbers 1 ≤ K ≤ N, got `a/b`", "shard"),
     ("montecarlo shard N = 0", mc(shard="1/0"), "shard: N must be at least 1, got 0",
-     "montecarlo.shard"),
+     "shard"),
     ("montecarlo with no trials", mc(trials=0), "trials: must be at least 1, got 0",
-     "montecarlo.trials"),
+     "trials"),
     ("montecarlo trials beyond the cap", mc(trials=1000000),
      "trials: 1000000 exceeds the cap of 100000; raise it with "
-     "`--limit monte-carlo-trials=N`", "montecarlo.trials"),
+     "`--limit monte-carlo-trials=N`", "trials"),
     ("montecarlo negative push magnitude", mc(push_max=-5),
-     "push_max: must be non-negative and finite, got -5", "montecarlo.push_max"),
+     "push_max: must be non-negative and finite, got -5", "push_max"),
     ("montecarlo non-finite mismatch", mc(mismatch_max=float("nan")),
-     "mismatch_max: must be in [0, 0.9), got NaN", "montecarlo.mismatch_max"),
+     "mismatch_max: must be in [0, 0.9), got NaN", "mismatch_max"),
     ("montecarlo negative noise", mc(noise={"angle_deg": 0.05, "rate_deg_s": -1}),
      "noise: rate_deg_s: must be non-negative and finite, got -1",
-     "montecarlo.noise.rate_deg_s"),
+     "noise.rate_deg_s"),
     ("montecarlo merge of a folder that is no shard", "merge",
      "{OUT}/manifest.json: cannot read", "{OUT}/manifest.json"),
 ]
@@ -234,22 +234,22 @@ def test_bad_study_settings_raise_error_naming_the_field(tmp_path, what, setting
 
 
 def test_python_values_of_the_wrong_kind_are_errors_naming_the_keyword(tmp_path):
-    # (keywords, the keyword the message starts with, the document's key it is about)
+    # (keywords, the keyword the message starts with, the field)
     for kw, name, field in [
-            ({"trials": -1}, "trials", "montecarlo.trials"),
-            ({"trials": 2.5}, "trials", "montecarlo.trials"),
-            ({"trials": True}, "trials", "montecarlo.trials"),
-            ({"seed": "x"}, "seed", "montecarlo.seed"),
-            ({"seed": -1}, "seed", "montecarlo.seed"),
-            ({"shard": (1, 4)}, "shard", "montecarlo.shard"), ({"shard": 5}, "shard", "montecarlo.shard"),
-            ({"noise": (1.0, 2.0)}, "noise", "montecarlo.noise"),
-            ({"noise": "loud"}, "noise", "montecarlo.noise"),
-            ({"friction": "maybe"}, "friction", "montecarlo.friction"),
-            ({"friction": False}, "friction", "montecarlo.friction"),
-            ({"mismatch_max": "x"}, "mismatch_max", "montecarlo.mismatch_max"),
-            ({"offset_max": -0.1}, "offset_max", "montecarlo.offset_max"),
-            ({"mismatch_max": 0.95}, "mismatch_max", "montecarlo.mismatch_max"),
-            ({"push_duration": 0.0}, "push_duration", "montecarlo.push_duration")]:
+            ({"trials": -1}, "trials", "trials"),
+            ({"trials": 2.5}, "trials", "trials"),
+            ({"trials": True}, "trials", "trials"),
+            ({"seed": "x"}, "seed", "seed"),
+            ({"seed": -1}, "seed", "seed"),
+            ({"shard": (1, 4)}, "shard", "shard"), ({"shard": 5}, "shard", "shard"),
+            ({"noise": (1.0, 2.0)}, "noise", "noise"),
+            ({"noise": "loud"}, "noise", "noise"),
+            ({"friction": "maybe"}, "friction", "friction"),
+            ({"friction": False}, "friction", "friction"),
+            ({"mismatch_max": "x"}, "mismatch_max", "mismatch_max"),
+            ({"offset_max": -0.1}, "offset_max", "offset_max"),
+            ({"mismatch_max": 0.95}, "mismatch_max", "mismatch_max"),
+            ({"push_duration": 0.0}, "push_duration", "push_duration")]:
         with pytest.raises(shapeplan.Error) as e:
             shapeplan.montecarlo(SCENARIO, **{"trials": 2, **kw}, out=tmp_path / "out")
         assert e.value.field == field, (kw, str(e.value), e.value.field)

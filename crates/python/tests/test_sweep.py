@@ -64,7 +64,7 @@ def test_bad_specs_are_the_documents_errors():
         with pytest.raises(shapeplan.Error) as e:
             shapeplan.sweep(vary=vary)
         assert want in str(e.value), str(e.value)
-        assert e.value.field.startswith("sweep.vary"), e.value.field
+        assert e.value.field.startswith("vary"), e.value.field
     with pytest.raises(shapeplan.Error) as e:
         shapeplan.sweep({"trajectory": shapeplan.bezier43()}, vary="duration=5,10")
     assert "cannot be varied on a `bezier43` trajectory" in str(e.value)

@@ -82,9 +82,9 @@ impl Document {
     pub fn read(path: &Path) -> Result<Self, ScenarioError> {
         let text = shapeplan_problem::input::read(path, shapeplan_problem::input::Kind::Scenario)
             .map_err(|e| ScenarioError::File {
-                file: e.path,
-                reason: e.reason,
-            })?;
+            file: e.path,
+            reason: e.reason,
+        })?;
         Self::parse(&path.display().to_string(), &text)
     }
 
@@ -137,6 +137,7 @@ impl Document {
             return Err(ScenarioError::Given {
                 given: origin.to_string(),
                 field: key.join("."),
+                part: None,
                 reason: if g.origin == origin {
                     "given more than once".to_string()
                 } else {
@@ -251,6 +252,10 @@ impl Document {
                     None => reason,
                 };
                 // The part of the field below the given key names what in the value is wrong.
+                let part = field
+                    .strip_prefix(&format!("{key}."))
+                    .or_else(|| field.strip_prefix(&key).filter(|r| r.starts_with('[')))
+                    .map(str::to_string);
                 let reason = match field.strip_prefix(&format!("{key}.")) {
                     Some(rest) => format!("{rest}: {reason}"),
                     None => reason,
@@ -258,6 +263,7 @@ impl Document {
                 ScenarioError::Given {
                     given: origin.to_string(),
                     field,
+                    part,
                     reason,
                 }
             }
@@ -300,6 +306,7 @@ impl Document {
             return ScenarioError::Given {
                 given: origin.to_string(),
                 field: key.join("."),
+                part: None,
                 reason,
             };
         }
@@ -348,6 +355,7 @@ impl Document {
             let value = DeValue::parse(&g.value).map_err(|e| ScenarioError::Given {
                 given: g.origin.to_string(),
                 field: g.key.join("."),
+                part: None,
                 reason: format!("`{}`: {}", g.value, e.message().trim()),
             })?;
             let value = shift(value, base);

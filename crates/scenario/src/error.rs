@@ -26,6 +26,9 @@ pub enum ScenarioError {
         given: String,
         /// The document's key it is about (dotted).
         field: String,
+        /// The part of the given value it is about, below the given key (`rate_deg_s` of
+        /// `--noise`), if it is about a part.
+        part: Option<String>,
         /// What is wrong and what is allowed.
         reason: String,
     },

@@ -166,6 +166,7 @@ impl Document {
             .map_err(|reason| ScenarioError::Given {
                 given,
                 field: key.to_string(),
+                part: None,
                 reason,
             })?;
         if setting.trajectory {

@@ -25,12 +25,13 @@ pub fn named(name: &str) -> Option<&'static str> {
     NAMED.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
-/// Whether `--scenario text` names a file (a path that exists and is no folder, or one ending
-/// in `.toml`)
-/// rather than a built-in scenario.
+/// Whether `--scenario text` names a file rather than a built-in scenario: a path ending in
+/// `.toml`, or one that exists, unless it is a folder named as a built-in scenario is. A
+/// folder or a FIFO given is read as a file, so its error is the reader's (`a folder, not a
+/// file`), not "no built-in scenario of that name".
 pub fn is_file(text: &str) -> bool {
     let p = std::path::Path::new(text);
-    text.ends_with(".toml") || (p.exists() && !p.is_dir())
+    text.ends_with(".toml") || (p.exists() && !(p.is_dir() && named(text).is_some()))
 }
 
 /// The names `--scenario` takes, for messages.
