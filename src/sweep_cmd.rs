@@ -15,15 +15,17 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     // table of them.
     let s = cli::scenario(Cmd::Sweep, m)?;
     let sweep = s.sweep()?;
-    let progress = Progress::new("sweep", "plans", sweep.grid.len(), json).counting_failures();
-    let rows = sweep.run(&|row| progress.tick(row.status == "error", None));
-    progress.finish();
     let dir = s
         .spec
         .output
         .dir
         .clone()
         .unwrap_or_else(|| PathBuf::from("out"));
+    // The output folder is checked before the first plan (issue 22), not after the grid.
+    shapeplan_report::atomic::check_output(&dir, &["sweep.csv", "sweep.svg"])?;
+    let progress = Progress::new("sweep", "plans", sweep.grid.len(), json).counting_failures();
+    let rows = sweep.run(&|row| progress.tick(row.status == "error", None));
+    progress.finish();
     let csv = dir.join("sweep.csv");
     let svg = dir.join("sweep.svg");
     // One set, replaced atomically (shapeplan_report::write_files); a sweep without a

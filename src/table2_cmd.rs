@@ -12,6 +12,25 @@ use shapeplan_scenario::Cmd;
 pub fn run(m: &ArgMatches) -> Result<()> {
     let json = cli::json(m);
     let settings = cli::scenario(Cmd::Table2, m)?.table2()?;
+    // The output is checked before the eight solves (issue 22: outputs are checked before any
+    // work), with the same folder and name the write below uses.
+    let target = match &settings.out {
+        Some(out) => {
+            let dir = out
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(std::path::Path::new("."))
+                .to_path_buf();
+            let name = out
+                .file_name()
+                .with_context(|| format!("--out {}: not a file name", out.display()))?
+                .to_string_lossy()
+                .into_owned();
+            shapeplan_report::atomic::check_output(&dir, &[&name])?;
+            Some((out, dir, name))
+        }
+        None => None,
+    };
     let table = Table2 {
         runs: settings.runs,
         settings: settings.collocation,
@@ -26,20 +45,10 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     } else {
         out!("{}", table.text(&rows))?;
     }
-    if let Some(out) = &settings.out {
+    if let Some((out, dir, name)) = target {
         let md = table.markdown(&rows, out, &command);
         // Through the one atomic writer: the folder is the file's parent (`.` when none).
-        let dir = out
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(std::path::Path::new("."));
-        let name = out
-            .file_name()
-            .with_context(|| format!("--out {}: not a file name", out.display()))?;
-        shapeplan_report::write_files(
-            dir,
-            &[shapeplan_report::File::new(name.to_string_lossy(), md)],
-        )?;
+        shapeplan_report::write_files(&dir, &[shapeplan_report::File::new(name, md)])?;
         if !json {
             outln!("wrote {}", out.display())?;
         }

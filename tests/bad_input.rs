@@ -722,6 +722,20 @@ fn hostile_cases() -> Vec<Hostile> {
             Unused,
         ),
         hostile(
+            "a sweep's --out under a device, found before any plan",
+            &["sweep", "--vary", "duration=2:10:400", "--out", "/dev/full/x"],
+            None,
+            "error: /dev/full: is a character device, not a folder",
+            Unused,
+        ),
+        hostile(
+            "table2's --out under a device, found before any solve",
+            &["table2", "--out", "/dev/full/x/table2.md"],
+            None,
+            "error: /dev/full: is a character device, not a folder",
+            Unused,
+        ),
+        hostile(
             "animate --out a device node",
             &["animate", "{OUT}/clash/plan.json", "--out", "/dev/full"],
             None,

@@ -166,6 +166,11 @@ pub fn sweep(
     check_uses(&s, Cmd::Sweep).map_err(scenario)?;
     let sweep = s.sweep().map_err(scenario)?;
     let dir = s.spec.output.dir.clone();
+    // `out` is checked before the first plan, as the CLI's sweep does (issue 22).
+    if let Some(dir) = &dir {
+        shapeplan_report::atomic::check_output(dir, &["sweep.csv", "sweep.svg"])
+            .map_err(|e| PyErr::from(Failure::at("out", e.to_string())))?;
+    }
     off_gil(py, move |cancel| {
         // Only after a Ctrl-C, whose exception was raised instead.
         let Some(rows) = sweep.run_until(&|_| {}, &|| cancel.load(Ordering::Relaxed)) else {

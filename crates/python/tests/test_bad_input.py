@@ -184,6 +184,13 @@ def test_issue_22_twins_refuse_at_once_and_name_the_keyword(tmp_path):
             S.montecarlo(trials=100_000, out=out)
         assert e.value.field == field, str(e.value)
     assert time.monotonic() - start < 30
+    # The sweep's out too, before the first of its 400 plans.
+    start = time.monotonic()
+    with pytest.raises(shapeplan.Error) as e:
+        S.sweep(vary=["duration=2:10:400"], out="/dev/full/x")
+    assert e.value.field == "out", str(e.value)
+    assert "character device" in str(e.value), str(e.value)
+    assert time.monotonic() - start < 30
     # numpy integers where Python's are taken.
     small = S.Problem(trajectory=S.line([0.5], 2.0), system="cart-pole")
     mc = S.montecarlo(small, trials=np.int64(1), seed=np.uint64(3), push_max=np.float32(5.0))
