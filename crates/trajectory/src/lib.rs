@@ -136,15 +136,44 @@ fn finite_point(field: &str, p: &Vector2<f64>) -> Result<(), TrajectoryError> {
 /// Coefficients of the nonic `s(τ)`, lowest power first.
 const NONIC: [f64; 10] = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
 
+/// `NONIC_D[k][p]`: the coefficient of `τ^(p−k)` in `d^k s / dτ^k`, `NONIC[p] · p!/(p−k)!`
+/// (exact integers, so evaluating from this table gives the same bits as differentiating the
+/// series at every call did).
+const NONIC_D: [[f64; 10]; ORDER + 1] = {
+    let mut table = [[0.0; 10]; ORDER + 1];
+    let mut k = 0;
+    while k <= ORDER {
+        let mut p = k;
+        while p < 10 {
+            let mut falling = 1.0;
+            let mut j = 0;
+            while j < k {
+                falling *= (p - j) as f64;
+                j += 1;
+            }
+            table[k][p] = NONIC[p] * falling;
+            p += 1;
+        }
+        k += 1;
+    }
+    table
+};
+
 /// `d^k s / dτ^k` at `tau` for the nonic.
 fn nonic_derivative(k: usize, tau: f64) -> f64 {
-    // Differentiate the power series k times, then Horner.
+    // Horner on the k-times differentiated power series.
     let mut acc = 0.0;
     for p in (k..NONIC.len()).rev() {
-        let falling: f64 = (0..k).map(|j| (p - j) as f64).product();
-        acc = acc * tau + NONIC[p] * falling;
+        acc = acc * tau + NONIC_D[k][p];
     }
     acc
+}
+
+/// `T^k` for k = 0..=4 as `f64::powi` computes it at run time (by squaring: `T³ = T·T²`,
+/// `T⁴ = (T²)²`), without a call per power.
+fn powers(t: f64) -> [f64; ORDER + 1] {
+    let t2 = t * t;
+    [1.0, t, t2, t * t2, t2 * t2]
 }
 
 /// One piece of a trajectory.
@@ -235,17 +264,18 @@ impl Segment {
         let big_t = self.duration();
         let tau = (t / big_t).clamp(0.0, 1.0);
         let mut d = [Vector2::zeros(); ORDER + 1];
+        let t_k = powers(big_t);
         match self {
             Segment::Nonic { from, to, .. } => {
                 let delta = to - from;
                 for (k, dk) in d.iter_mut().enumerate() {
-                    *dk = delta * (nonic_derivative(k, tau) / big_t.powi(k as i32));
+                    *dk = delta * (nonic_derivative(k, tau) / t_k[k]);
                 }
                 d[0] += from;
             }
             Segment::Bezier { diffs, .. } => {
                 for (k, dk) in d.iter_mut().enumerate() {
-                    *dk = de_casteljau(&diffs[k], tau) / big_t.powi(k as i32);
+                    *dk = de_casteljau(&diffs[k], tau) / t_k[k];
                 }
             }
             Segment::Hold { at, .. } => d[0] = *at,
@@ -462,6 +492,29 @@ mod tests {
                 mid.d[k],
                 fd
             );
+        }
+    }
+
+    /// The tables that replaced the per-call differentiation and `powi` give the same bits
+    /// (the planner's golden outputs depend on them).
+    #[test]
+    fn nonic_tables_give_the_same_bits() {
+        for k in 0..=ORDER {
+            for p in k..NONIC.len() {
+                let falling: f64 = (0..k).map(|j| (p - j) as f64).product();
+                assert_eq!(NONIC_D[k][p].to_bits(), (NONIC[p] * falling).to_bits());
+            }
+        }
+        // `black_box`: at run time, as the durations are (the compiler would fold constants
+        // with the host's `pow` instead of `powi`'s squaring).
+        let mut t = 0.013_f64;
+        while t < 400.0 {
+            let got = powers(std::hint::black_box(t));
+            for (k, g) in got.iter().enumerate() {
+                let want = std::hint::black_box(t).powi(std::hint::black_box(k as i32));
+                assert_eq!(g.to_bits(), want.to_bits(), "{t}^{k}");
+            }
+            t = t * 1.37 + 0.0011;
         }
     }
 
