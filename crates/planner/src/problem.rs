@@ -4,6 +4,7 @@
 use argmin::core::{CostFunction, Error, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
+use std::cell::RefCell;
 
 /// Work (samples × forward passes per sample × n_s²: Γ's cost grows about with the square of
 /// the number of shape variables) from which the samples are split across rayon's threads.
@@ -138,11 +139,22 @@ pub fn integrate<const NX: usize>(
     let (mut x, mut v) = (x0, v0);
     out.push(x);
     for w in acc.windows(2) {
-        x += v * dt + (w[0] * 2.0 + w[1]) * (dt * dt / 6.0);
-        v += (w[0] + w[1]) * (dt / 2.0);
+        step(&mut x, &mut v, w[0], w[1], dt);
         out.push(x);
     }
     out
+}
+
+/// One step of [`integrate`]'s recurrence from `a_prev` to `a`, on vectors or on one
+/// component (the same arithmetic, so the residuals, the Jacobian's columns and the plan agree
+/// bit for bit).
+#[inline]
+pub(crate) fn step<T>(x: &mut T, v: &mut T, a_prev: T, a: T, dt: f64)
+where
+    T: Copy + std::ops::AddAssign + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    *x += *v * dt + (a_prev * 2.0 + a) * (dt * dt / 6.0);
+    *v += (a_prev + a) * (dt / 2.0);
 }
 
 /// The planner's least-squares problem for a system.
@@ -178,38 +190,57 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
             .then_some(acc)
     }
 
-    fn residuals_for<const N: usize>(&self, p: &DVector<f64>) -> DVector<f64>
+    /// The residuals at `p` and the accelerations they were made from (`None`, and every
+    /// residual infinite, where Γ is undefined at some sample). One pass of Γ over the samples;
+    /// the objective's error (integrated for [`Objective::Position`]), its scaling and the
+    /// prior's rows are written straight into the residual vector in one sequential loop.
+    pub(crate) fn evaluate<const N: usize>(
+        &self,
+        p: &DVector<f64>,
+    ) -> (DVector<f64>, Option<Vec<SVector<f64, NX>>>)
     where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
-        let m = self.prep.net.len();
-        let Some(acc) = self.accelerations(&self.prep.k_from(p)) else {
+        let prep = self.prep;
+        let m = prep.net.len();
+        let rows = m * NX + self.prior_rows();
+        let Some(acc) = self.accelerations(&prep.k_from(p)) else {
             // Γ undefined somewhere: an infinitely bad point, which LM rejects.
-            return DVector::from_element(m * NX + self.prior_rows(), f64::INFINITY);
+            return (DVector::from_element(rows, f64::INFINITY), None);
         };
-        let err: Vec<SVector<f64, NX>> = match self.prep.objective {
-            Objective::Acceleration => acc
-                .iter()
-                .zip(&self.prep.acc_desired)
-                .map(|(a, d)| a - d)
-                .collect(),
-            Objective::Position => {
-                let x = integrate(&acc, self.prep.pos_desired[0], self.prep.vel0, self.prep.dt);
-                x.iter()
-                    .zip(&self.prep.pos_desired)
-                    .map(|(a, d)| a - d)
-                    .collect()
+        let mut r = DVector::zeros(rows);
+        let out = r.as_mut_slice();
+        let scale = &prep.scale;
+        match prep.objective {
+            Objective::Acceleration => {
+                for (i, (a, d)) in acc.iter().zip(&prep.acc_desired).enumerate() {
+                    let e = a - d;
+                    for c in 0..NX {
+                        out[i * NX + c] = e[c] * scale[c];
+                    }
+                }
             }
-        };
-        let mut r = DVector::from_fn(m * NX, |r, _| err[r / NX][r % NX] * self.prep.scale[r % NX]);
-        if let Some((p0, weight)) = &self.prep.prior {
-            let n = r.len();
-            r = r.resize_vertically(n + p0.len(), 0.0);
-            for i in 0..p0.len() {
-                r[n + i] = weight[i] * (p[i] - p0[i]);
+            Objective::Position => {
+                // `integrate`'s recurrence, sample by sample, without storing the positions.
+                let dt = prep.dt;
+                let (mut x, mut v) = (prep.pos_desired[0], prep.vel0);
+                for i in 0..m {
+                    if i > 0 {
+                        step(&mut x, &mut v, acc[i - 1], acc[i], dt);
+                    }
+                    let e = x - prep.pos_desired[i];
+                    for c in 0..NX {
+                        out[i * NX + c] = e[c] * scale[c];
+                    }
+                }
             }
         }
-        r
+        if let Some((p0, weight)) = &prep.prior {
+            for i in 0..p0.len() {
+                out[m * NX + i] = weight[i] * (p[i] - p0[i]);
+            }
+        }
+        (r, Some(acc))
     }
 
     /// Rows the parameter prior adds.
@@ -222,12 +253,9 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
     /// moves the y column), and a parameter that never moves `q_s` has a zero Jacobian column.
     pub fn active_params(&self) -> Vec<usize> {
         let prep = self.prep;
-        (0..prep.n_params())
-            .filter(|p| {
-                let c = p % NX;
-                prep.net.iter().any(|n| n.iter().any(|v| v[c] != 0.0))
-            })
-            .collect()
+        let moving: [bool; NX] =
+            std::array::from_fn(|c| prep.net.iter().any(|n| n.iter().any(|v| v[c] != 0.0)));
+        (0..prep.n_params()).filter(|p| moving[p % NX]).collect()
     }
 
     /// The tangent directions of the parameters `active` at sample `i`, into `out` (cleared
@@ -235,50 +263,56 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
     /// `q⃛_net[c]` and `q̈_s[f]` by `q⁗_net[c]` (the chain rule through `q_s = K a(t)`). What
     /// the Jacobian pass hands [`ShapeAcceleratedSystem::gamma_directional`] per sample (public
     /// so that the `limit` bench times exactly that call).
+    #[inline]
     pub fn directions(&self, i: usize, active: &[usize], out: &mut Vec<[SVector<f64, NS>; 3]>) {
         let prep = self.prep;
         let net = &prep.net[i];
-        out.clear();
-        out.extend(active.iter().map(|&p| {
+        // Overwritten in place: the buffer keeps its length from sample to sample.
+        out.resize(active.len(), [SVector::zeros(); 3]);
+        for (d, &p) in out.iter_mut().zip(active) {
             let (f, c) = (prep.free[p / NX], p % NX);
-            std::array::from_fn(|o| SVector::from_fn(|r, _| if r == f { net[o][c] } else { 0.0 }))
-        }));
+            for (o, v) in d.iter_mut().enumerate() {
+                *v = SVector::zeros();
+                v[f] = net[o][c];
+            }
+        }
     }
 
-    /// Rows of `∂(q̈_x^p scaled)/∂θ` for the samples in `range`, row-major into `out`
-    /// (`range.len() · n_x` rows × n_params; the columns not in `active` are left untouched).
-    fn acceleration_jacobian_rows<const N: usize>(
+    /// `∂q̈_x^p/∂θ` (unscaled) along the parameters `active` for the samples in `range`, into
+    /// `out` (`active.len()` tangents per sample, sample-major): one
+    /// [`ShapeAcceleratedSystem::gamma_directional`] call per sample for all of them. The
+    /// system's default is one `Dual64` pass per direction (docs/planner.md, "Speed", step 1);
+    /// a closed-form fast path computes Γ's Jacobian once and applies it to each direction.
+    /// The directions' buffer is allocated once per range, not per sample.
+    fn tangents<const N: usize>(
         &self,
         k: &SMatrix<f64, NS, NX>,
         active: &[usize],
         range: std::ops::Range<usize>,
-        out: &mut [f64],
+        out: &mut [SVector<f64, NX>],
     ) where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
-        // One call per sample for all the active parameters: the system's default is one
-        // `Dual64` pass per direction (docs/planner.md, "Speed", step 1); a closed-form fast
-        // path computes Γ's Jacobian once and applies it to each direction. The buffers are
-        // allocated once per range, not per sample.
         let prep = self.prep;
-        let np = prep.n_params();
-        let mut dirs = Vec::with_capacity(active.len());
-        let mut tangents = vec![SVector::<f64, NX>::zeros(); active.len()];
-        for (local, i) in range.enumerate() {
+        let na = active.len();
+        // `directions`, built once per range: each direction moves one shape row `f`, so per
+        // sample only that row's three entries change (the rest stay zero).
+        let rows: Vec<(usize, usize)> = active
+            .iter()
+            .map(|&p| (prep.free[p / NX], p % NX))
+            .collect();
+        let mut dirs = vec![[SVector::<f64, NS>::zeros(); 3]; na];
+        for (slot, i) in out.chunks_exact_mut(na).zip(range) {
             let x = prep.shapes(k, i);
-            self.directions(i, active, &mut dirs);
-            if self
-                .sys
-                .gamma_directional(&x, &dirs, &mut tangents)
-                .is_err()
-            {
-                // Γ undefined here: the residuals are infinite, and LM rejects the point.
-                continue;
-            }
-            for (&p, t) in active.iter().zip(&tangents) {
-                for r in 0..NX {
-                    out[(local * NX + r) * np + p] = t[r] * prep.scale[r];
+            let net = &prep.net[i];
+            for (d, &(f, c)) in dirs.iter_mut().zip(&rows) {
+                for (o, v) in d.iter_mut().enumerate() {
+                    v[f] = net[o][c];
                 }
+            }
+            if self.sys.gamma_directional(&x, &dirs, slot).is_err() {
+                // Γ undefined here: the residuals are infinite, and LM rejects the point.
+                slot.fill(SVector::zeros());
             }
         }
     }
@@ -289,41 +323,48 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
     {
         let prep = self.prep;
         let m = prep.net.len();
-        let np = prep.n_params();
         let k = prep.k_from(p);
         let active = self.active_params();
-        let mut buf = vec![0.0; m * NX * np];
-        for_samples(
-            m,
-            NX * np,
-            m * active.len() * NS * NS,
-            &mut buf,
-            |range, out| self.acceleration_jacobian_rows::<N>(&k, &active, range, out),
-        );
-        let mut jac = DMatrix::from_row_slice(m * NX, np, &buf);
-        if prep.objective == Objective::Position {
-            // The integration is linear: apply it to every column (zero initial conditions).
+        let na = active.len();
+        let rows = m * NX + self.prior_rows();
+        let mut jac = DMatrix::zeros(rows, prep.n_params());
+        if na > 0 {
+            let mut tangents = vec![SVector::<f64, NX>::zeros(); m * na];
+            for_samples(m, na, m * na * NS * NS, &mut tangents, |range, out| {
+                self.tangents::<N>(&k, &active, range, out)
+            });
+            // Each active column, scaled, and for the position objective integrated (the
+            // integration is linear: zero initial conditions), written in place.
             let dt = prep.dt;
-            for col in 0..jac.ncols() {
+            let data = jac.as_mut_slice();
+            for (ai, &col) in active.iter().enumerate() {
+                let column = &mut data[col * rows..(col + 1) * rows];
                 for r in 0..NX {
-                    let (mut x, mut v) = (0.0, 0.0);
-                    let mut a_prev = jac[(r, col)];
-                    jac[(r, col)] = 0.0;
-                    for i in 1..m {
-                        let a = jac[(i * NX + r, col)];
-                        x += v * dt + (2.0 * a_prev + a) * (dt * dt / 6.0);
-                        v += (a_prev + a) * (dt / 2.0);
-                        a_prev = a;
-                        jac[(i * NX + r, col)] = x;
+                    let scale = prep.scale[r];
+                    let a_at = |i: usize| tangents[i * na + ai][r] * scale;
+                    match prep.objective {
+                        Objective::Acceleration => {
+                            for i in 0..m {
+                                column[i * NX + r] = a_at(i);
+                            }
+                        }
+                        Objective::Position => {
+                            let (mut x, mut v) = (0.0, 0.0);
+                            let mut a_prev = a_at(0);
+                            for i in 1..m {
+                                let a = a_at(i);
+                                step(&mut x, &mut v, a_prev, a, dt);
+                                a_prev = a;
+                                column[i * NX + r] = x;
+                            }
+                        }
                     }
                 }
             }
         }
         if let Some((_, weight)) = &prep.prior {
-            let n = jac.nrows();
-            jac = jac.resize_vertically(n + weight.len(), 0.0);
             for i in 0..weight.len() {
-                jac[(n + i, i)] = weight[i];
+                jac[(m * NX + i, i)] = weight[i];
             }
         }
         jac
@@ -341,7 +382,7 @@ where
 {
     /// Residuals at `p`.
     pub fn residuals(&self, p: &DVector<f64>) -> DVector<f64> {
-        self.0.residuals_for::<N>(p)
+        self.0.evaluate::<N>(p).0
     }
     /// Jacobian at `p`.
     pub fn jacobian_at(&self, p: &DVector<f64>) -> DMatrix<f64> {
@@ -373,6 +414,94 @@ where
 
 impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
     for Bound<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Self::Param) -> Result<f64, Error> {
+        let c = self.residuals(p).norm_squared();
+        Ok(if c.is_finite() { c } else { f64::MAX })
+    }
+}
+
+/// The accelerations of the lowest-cost point evaluated so far, kept so that the final plan
+/// need not evaluate Γ over the samples again at the optimiser's best point.
+pub(crate) struct Best<const NX: usize> {
+    /// The parameters evaluated.
+    pub params: DVector<f64>,
+    /// Their J (`‖r‖²`, as the optimiser computes it).
+    pub cost: f64,
+    /// `q̈_x^p` per sample at `params`.
+    pub acc: Vec<SVector<f64, NX>>,
+}
+
+impl<const NX: usize> Best<NX> {
+    /// The accelerations at `p` if `best` holds them.
+    pub fn accelerations_at(
+        best: &RefCell<Option<Self>>,
+        p: &DVector<f64>,
+    ) -> Option<Vec<SVector<f64, NX>>> {
+        let best = best.borrow_mut().take()?;
+        (best.params == *p).then_some(best.acc)
+    }
+}
+
+/// [`Bound`] for the optimiser's run: every residual evaluation is also offered to a
+/// [`Best`] record, which outlives the run (argmin's executor owns the problem).
+pub(crate) struct Tracked<'a, Sys, const NX: usize, const NS: usize, const N: usize> {
+    /// The problem.
+    pub bound: Bound<'a, Sys, NX, NS, N>,
+    /// The lowest-cost evaluation so far.
+    pub best: &'a RefCell<Option<Best<NX>>>,
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Tracked<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    /// Residuals at `p`, recorded when their J is the lowest so far.
+    pub fn residuals(&self, p: &DVector<f64>) -> DVector<f64> {
+        let (r, acc) = self.bound.0.evaluate::<N>(p);
+        if let Some(acc) = acc {
+            let cost = r.norm_squared();
+            let mut best = self.best.borrow_mut();
+            if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.cost) {
+                *best = Some(Best {
+                    params: p.clone(),
+                    cost,
+                    acc,
+                });
+            }
+        }
+        r
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator for Tracked<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, p: &Self::Param) -> Result<Self::Output, Error> {
+        Ok(self.residuals(p))
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> Jacobian for Tracked<'_, Sys, NX, NS, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(&self, p: &Self::Param) -> Result<Self::Jacobian, Error> {
+        Ok(self.bound.jacobian_at(p))
+    }
+}
+
+impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
+    for Tracked<'_, Sys, NX, NS, N>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {

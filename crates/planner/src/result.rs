@@ -2,7 +2,8 @@
 //! complete, once, from the prepared data, the optimised gain and the solver's outcome.
 
 use crate::limits::feasibility;
-use crate::{Objective, PlanError, PlanProblem, Prepared, Request, integrate};
+use crate::problem::step;
+use crate::{Objective, PlanError, PlanProblem, Prepared, Request};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 use std::time::{Duration, Instant};
@@ -105,22 +106,16 @@ pub(crate) struct Outcome {
     pub j_history: Vec<f64>,
     /// J at the optimised gain.
     pub j: f64,
-    /// Passes over the samples so far (the final plan's own pass is added when it is built).
+    /// Passes over the samples so far (a pass for the final plan is added when it needs one).
     pub evaluations: Evaluations,
-}
-
-fn to_dmatrix<const K: usize>(rows: &[SVector<f64, K>]) -> DMatrix<f64> {
-    DMatrix::from_fn(rows.len(), K, |i, j| rows[i][j])
-}
-
-fn rms<const K: usize>(a: &[SVector<f64, K>], b: &[SVector<f64, K>]) -> f64 {
-    let ss: f64 = a.iter().zip(b).map(|(x, y)| (x - y).norm_squared()).sum();
-    (ss / a.len() as f64).sqrt()
 }
 
 impl Plan {
     /// The plan of gain `k` (Eqs. 31–32 sampled, then integrated), with the solver's `outcome`;
-    /// `start` is when planning began, for [`Plan::wall_time`].
+    /// `acc` are `q̈_x^p` at `k` when the optimiser has them (else one more pass of Γ over the
+    /// samples computes them); `start` is when planning began, for [`Plan::wall_time`]. Every
+    /// matrix is written once, in one loop over the samples.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn assemble<Sys, const NX: usize, const NS: usize, const N: usize>(
         sys: &Sys,
         prep: &Prepared<NX, NS>,
@@ -128,38 +123,66 @@ impl Plan {
         k0: &SMatrix<f64, NS, NX>,
         req: &Request,
         outcome: Outcome,
+        acc: Option<Vec<SVector<f64, NX>>>,
         start: Instant,
     ) -> Result<Plan, PlanError>
     where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let m = prep.net.len();
-        let acc = PlanProblem { sys, prep }
-            .accelerations::<N>(k)
-            .ok_or(PlanError::Singular)?;
-        let qx = integrate(&acc, prep.pos_desired[0], prep.vel0, prep.dt);
-        let shapes: Vec<[SVector<f64, NS>; 3]> = (0..m).map(|i| prep.shapes(k, i)).collect();
-        let world: Vec<SVector<f64, NX>> = (0..m)
-            .map(|i| sys.world_position(&qx[i], &shapes[i][0]))
-            .collect();
-        let world_d: Vec<SVector<f64, NX>> = prep
-            .pos_desired
-            .iter()
-            .map(|q| sys.world_position(q, &SVector::zeros()))
-            .collect();
-        let scaled = |v: &[SVector<f64, NX>]| -> Vec<SVector<f64, NX>> {
-            v.iter().map(|x| x.component_mul(&prep.scale)).collect()
+        let (acc, passes) = match acc {
+            Some(acc) => (acc, 0),
+            None => {
+                let acc = PlanProblem { sys, prep }
+                    .accelerations::<N>(k)
+                    .ok_or(PlanError::Singular)?;
+                (acc, 1)
+            }
         };
-        let peak_shape: Vec<f64> = (0..NS)
-            .map(|r| shapes.iter().map(|s| s[0][r].abs()).fold(0.0, f64::max))
-            .collect();
-        let peak_acceleration: Vec<f64> = (0..NX)
-            .map(|r| {
-                acc.iter()
-                    .map(|a| (a[r] * prep.scale[r]).abs())
-                    .fold(0.0, f64::max)
-            })
-            .collect();
+        let mut qs = [(); 3].map(|_| DMatrix::zeros(m, NS));
+        let [
+            mut qx_ddot,
+            mut qx,
+            mut qx_desired,
+            mut world,
+            mut world_desired,
+        ] = [(); 5].map(|_| DMatrix::zeros(m, NX));
+        let mut peak_shape = vec![0.0_f64; NS];
+        let mut peak_acceleration = vec![0.0_f64; NX];
+        // Sums of squared errors, in sample order.
+        let (mut ss_world, mut ss_theta) = (0.0_f64, 0.0_f64);
+        // `integrate`'s recurrence from the desired initial conditions.
+        let dt = prep.dt;
+        let (mut x, mut v) = (prep.pos_desired[0], prep.vel0);
+        for i in 0..m {
+            if i > 0 {
+                step(&mut x, &mut v, acc[i - 1], acc[i], dt);
+            }
+            let shapes = prep.shapes(k, i);
+            let d = &prep.pos_desired[i];
+            let w = sys.world_position(&x, &shapes[0]);
+            let wd = sys.world_position(d, &SVector::zeros());
+            ss_world += (w - wd).norm_squared();
+            ss_theta +=
+                (x.component_mul(&prep.scale) - d.component_mul(&prep.scale)).norm_squared();
+            for (o, s) in shapes.iter().enumerate() {
+                for r in 0..NS {
+                    qs[o][(i, r)] = s[r];
+                }
+            }
+            for r in 0..NS {
+                peak_shape[r] = peak_shape[r].max(shapes[0][r].abs());
+            }
+            for c in 0..NX {
+                qx_ddot[(i, c)] = acc[i][c];
+                qx[(i, c)] = x[c];
+                qx_desired[(i, c)] = d[c];
+                world[(i, c)] = w[c];
+                world_desired[(i, c)] = wd[c];
+                peak_acceleration[c] = peak_acceleration[c].max((acc[i][c] * prep.scale[c]).abs());
+            }
+        }
+        let rms = |ss: f64| (ss / m as f64).sqrt();
         let (feasible, warnings) = feasibility(
             sys,
             &req.limits(),
@@ -167,7 +190,6 @@ impl Plan {
             &peak_shape,
             &prep.free,
         );
-        let col = |o: usize| DMatrix::from_fn(m, NS, |i, r| shapes[i][o][r]);
         let Outcome {
             status,
             iterations,
@@ -184,21 +206,21 @@ impl Plan {
             k: DMatrix::from_column_slice(NS, NX, k.as_slice()),
             k0: DMatrix::from_column_slice(NS, NX, k0.as_slice()),
             t: (0..m).map(|i| i as f64 * prep.dt).collect(),
-            qs: [col(0), col(1), col(2)],
-            qx_ddot: to_dmatrix(&acc),
-            qx: to_dmatrix(&qx),
-            qx_desired: to_dmatrix(&prep.pos_desired),
-            world: to_dmatrix(&world),
-            world_desired: to_dmatrix(&world_d),
-            rmse_world: rms(&world, &world_d),
-            rmse_theta: rms(&scaled(&qx), &scaled(&prep.pos_desired)),
+            qs,
+            qx_ddot,
+            qx,
+            qx_desired,
+            world,
+            world_desired,
+            rmse_world: rms(ss_world),
+            rmse_theta: rms(ss_theta),
             peak_shape,
             peak_acceleration,
             feasible,
             warnings,
-            // The accelerations above are one more pass of Γ over the samples.
+            // Without the optimiser's accelerations, one more pass of Γ over the samples.
             evaluations: Evaluations {
-                residuals: evaluations.residuals + 1,
+                residuals: evaluations.residuals + passes,
                 ..evaluations
             },
             // Last, so the wall time includes building this result (fields are evaluated in

@@ -1,6 +1,7 @@
 //! The driver of Algorithm 1: prepare, optimise the free entries of `K` from `K⁰_qx` under
 //! argmin's executor (LM, Nelder–Mead, or none), then build the [`Plan`].
 
+use crate::problem::{Best, Tracked};
 use crate::result::{Evaluations, Outcome};
 use crate::{
     Bound, LevenbergMarquardt, Method, Plan, PlanError, PlanProblem, Request, Status, prepare,
@@ -10,6 +11,7 @@ use argmin::solver::neldermead::NelderMead;
 use nalgebra::{DMatrix, DVector, SMatrix};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::Trajectory;
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// Plans shape trajectories for `desired` (Algorithm 1).
@@ -23,7 +25,13 @@ where
 {
     let start = Instant::now();
     let (prep, k0) = prepare::<Sys, NX, NS, N>(sys, desired, req)?;
-    let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep });
+    // Every residual pass offers its accelerations to `best`: the final plan is built from
+    // those at the best point rather than from one more pass over the samples.
+    let best = RefCell::new(None);
+    let problem = Tracked {
+        bound: Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep }),
+        best: &best,
+    };
     let p0 = prep.params_from(&k0);
     let r0 = problem.residuals(&p0);
     let j0 = r0.norm_squared();
@@ -117,7 +125,8 @@ where
     };
     outcome.j_history.dedup();
     let k = prep.k_from(&p_best);
-    Plan::assemble(sys, &prep, &k, &k0, req, outcome, start)
+    let acc = Best::accelerations_at(&best, &p_best);
+    Plan::assemble(sys, &prep, &k, &k0, req, outcome, acc, start)
 }
 
 /// The best parameters of a finished run and its [`Outcome`]; `history` makes J's history from

@@ -1,7 +1,7 @@
 //! The planner against Table II, optimality, an independent LM, constraints and bad input.
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt as MinpackLm};
-use nalgebra::{DMatrix, DVector, Dyn, Owned, SVector, Vector2};
+use nalgebra::{DMatrix, DVector, Dyn, Owned, SMatrix, SVector, Vector2};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_cart_pole::CartPole;
@@ -554,15 +554,17 @@ fn bad_input_is_typed() {
 }
 
 /// The plan's pass counts (its compute limit, docs/benchmarks.md): LM evaluates one Jacobian
-/// per iteration and at least one trial step's residuals, besides K⁰'s residuals and the final
-/// plan's pass; without optimisation only those two passes happen.
+/// per iteration and at least one trial step's residuals, besides K⁰'s residuals; the final plan
+/// reuses the accelerations of the best point's residual pass, so without optimisation only
+/// K⁰'s pass happens.
 #[test]
 fn evaluations_count_the_passes_over_the_samples() {
     let lm = plan(&Ballbot::default(), &table2(), &Request::default()).unwrap();
     let e = lm.evaluations;
     assert!(lm.iterations >= 2, "{lm:?}");
     assert_eq!(e.jacobians, lm.iterations, "{e:?}");
-    assert!(e.residuals >= lm.iterations + 2, "{e:?}");
+    // Table II converges without a rejected step: K⁰'s pass and one per iteration.
+    assert_eq!(e.residuals, lm.iterations + 1, "{e:?}");
     let k0 = plan(
         &Ballbot::default(),
         &table2(),
@@ -572,8 +574,25 @@ fn evaluations_count_the_passes_over_the_samples() {
     assert_eq!(
         k0.evaluations,
         Evaluations {
-            residuals: 2,
+            residuals: 1,
             jacobians: 0
         }
     );
+    // The plan built from the reused pass is its gain's, bit for bit.
+    let sys = Ballbot::default();
+    let (prep, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &Request::default()).unwrap();
+    let k = SMatrix::<f64, 2, 2>::from_column_slice(lm.k.as_slice());
+    let acc = PlanProblem {
+        sys: &sys,
+        prep: &prep,
+    }
+    .accelerations::<4>(&k)
+    .unwrap();
+    for (i, a) in acc.iter().enumerate() {
+        assert_eq!(
+            (a[0], a[1]),
+            (lm.qx_ddot[(i, 0)], lm.qx_ddot[(i, 1)]),
+            "sample {i}"
+        );
+    }
 }
