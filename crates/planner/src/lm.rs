@@ -8,7 +8,11 @@
 //! (a MINPACK port) is the independent implementation the tests cross-check against.
 //!
 //! Cost: `J = ‖r‖²` (Eq. 33's sum of squares). Step: `(JᵀJ + λ D) δ = −Jᵀ r` with
-//! `D = diag(JᵀJ)` (Marquardt's scaling); λ updated by the gain ratio (Nielsen's rule).
+//! `D = diag(JᵀJ)` (Marquardt's scaling); λ updated by the gain ratio (Nielsen's rule). A
+//! rejected step that is itself within the step tolerance, or whose predicted and actual
+//! changes of J are within the J tolerance, ends the run (MINPACK's tests on every trial step):
+//! at a converged point round-off can make J rise along the last step, and damping further
+//! only shortens it.
 //!
 //! Residuals set on the initial state together with the parameters
 //! (`state.param(p0).residuals(r0)`) must be those at `p0`; they are then not evaluated again.
@@ -107,6 +111,32 @@ impl LevenbergMarquardt {
     }
 }
 
+impl LevenbergMarquardt {
+    /// Why a rejected trial step `delta` from `p` ends the run, if it does (MINPACK's `lmder`
+    /// makes the same two tests on every trial step): the step is below the step tolerance, or
+    /// both the predicted and the actual change of J are below the J tolerance relative to J.
+    fn converged_on_rejection(
+        &self,
+        delta: &DVector<f64>,
+        p: &DVector<f64>,
+        predicted: f64,
+        cost: f64,
+        cost_new: f64,
+    ) -> Option<&'static str> {
+        let scale = cost.max(f64::MIN_POSITIVE);
+        let short = delta.norm() <= self.step_tolerance * (p.norm() + self.step_tolerance);
+        let flat = predicted.abs() <= self.j_tolerance * scale
+            && (cost_new - cost).abs() <= self.j_tolerance * scale;
+        if short {
+            Some("step tolerance")
+        } else if flat {
+            Some("J tolerance")
+        } else {
+            None
+        }
+    }
+}
+
 fn check_tol(name: &str, tol: f64) -> Result<(), Error> {
     if !tol.is_finite() || tol < 0.0 {
         return Err(argmin::core::ArgminError::InvalidParameter {
@@ -197,6 +227,17 @@ where
                         .jacobian(jac),
                     Some(kv),
                 ));
+            }
+            // Rejected. Where even this step is within the tolerances, the point is converged
+            // to them: more damping only shortens the step and lowers the predicted decrease,
+            // so a later step, if accepted, would end the run at once on the same tolerance,
+            // a step-tolerance length away. Without this test a converged point whose last
+            // step round-off makes J rise tries all 40 ever more damped steps, each a pass
+            // over the samples (docs/benchmarks.md, "Rejected steps").
+            if let Some(why) = self.converged_on_rejection(&delta, &p, predicted, cost, cost_new) {
+                self.lambda = Some(lambda);
+                self.exit = Some(why);
+                return Ok((state.jacobian(jac), None));
             }
             lambda *= self.nu;
             self.nu *= 2.0;

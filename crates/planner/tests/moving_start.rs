@@ -4,6 +4,7 @@
 use nalgebra::{SVector, Vector2};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_cart_pole::CartPole;
 use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
 use shapeplan_planner::*;
 use shapeplan_trajectory::Trajectory;
@@ -117,6 +118,43 @@ fn a_moving_start_with_arms_is_continuous_in_every_shape() {
     let p = plan(&sys, &table2(), &req.with_start(Some(start))).unwrap();
     assert!(matches!(p.status, Status::Converged(_)), "{:?}", p.status);
     check_continuity(&p, &q, &qd);
+}
+
+/// A replan whose optimum is reached to round-off (the cart-pole, 1 s into Table II's line,
+/// 2 cm behind and slow): the step after it makes J rise by round-off. Levenberg–Marquardt
+/// then stops on that rejected step, which is within the step tolerance, instead of trying 40
+/// ever more damped steps (one pass over the samples each; 44 passes before, docs/benchmarks.md
+/// "Rejected steps"), and the plan is the optimum: J's gradient vanishes there.
+#[test]
+fn a_converged_replan_stops_at_its_first_rejected_step() {
+    let sys = CartPole::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let (q, qd) = state_of(
+        &base,
+        100,
+        &[-0.02, 0.5f64.to_radians()],
+        &[-0.05, 2f64.to_radians()],
+    );
+    let req = Request::default().with_start(Some(Start::new(1.0, 2.0, q, qd).unwrap()));
+    let p = plan(&sys, &table2(), &req).unwrap();
+    assert_eq!(p.status, Status::Converged("step tolerance".into()));
+    let e = p.evaluations;
+    // K⁰'s pass, one accepted step per iteration but the last, and the one rejected step.
+    assert_eq!(
+        (e.jacobians, e.residuals),
+        (p.iterations, p.iterations + 1),
+        "{e:?}"
+    );
+    let (prep, _) = prepare::<_, 1, 1, 2>(&sys, &table2(), &req).unwrap();
+    let (_, g0) = cost_and_gradient::<_, 1, 1, 2>(&sys, &prep, &p.k0);
+    let (j, g) = cost_and_gradient::<_, 1, 1, 2>(&sys, &prep, &p.k);
+    assert!(
+        g.amax() < 1e-8 * g0.amax(),
+        "gradient {} vs {} at K0",
+        g.amax(),
+        g0.amax()
+    );
+    assert_eq!(j, p.j);
 }
 
 const RESPONSIVE: BlendKind = BlendKind::Responsive { shape_blend: 0.5 };
