@@ -3,6 +3,7 @@
 //! [`ShapeAcceleratedSystem::gamma_directional`] and its overrides.
 
 use crate::error::ModelError;
+use crate::lanes::Lanes64;
 use crate::system::ShapeAcceleratedSystem;
 use nalgebra::{SMatrix, SVector};
 use num_dual::Dual64;
@@ -72,10 +73,14 @@ pub fn moved_shapes<const NS: usize>(directions: &[[SVector<f64, NS>; 3]]) -> [b
     moved
 }
 
-/// [`ShapeAcceleratedSystem::gamma_directional`]'s default: one `Dual64` pass of
-/// [`ShapeAcceleratedSystem::gamma`] per direction (exact forward-mode AD; `out[i]` the
-/// derivative along `directions[i]`), or one `f64` pass when there is no direction; returns Γ.
-/// Public so that an override can fall back on it.
+/// [`ShapeAcceleratedSystem::gamma_directional`]'s default: exact forward-mode AD of
+/// [`ShapeAcceleratedSystem::gamma`] (`out[i]` the derivative along `directions[i]`), or one
+/// `f64` pass when there is no direction; returns Γ. Public so that an override can fall back
+/// on it.
+///
+/// One direction is one `Dual64` pass; several are carried together, up to four per pass, on
+/// [`Lanes`](crate::Lanes) (the value, its sines, cosines and divisions computed once for all of
+/// them), whose every tangent is the `Dual64` pass's bit for bit.
 pub fn gamma_directional_ad<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     x: &[SVector<f64, NS>; 3],
@@ -86,21 +91,68 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N> + ?Sized,
 {
     debug_assert_eq!(directions.len(), out.len());
-    let seed = |v: &SVector<f64, NS>, t: &SVector<f64, NS>| -> SVector<Dual64, NS> {
-        SVector::from_fn(|r, _| Dual64::new(v[r], t[r]))
-    };
+    match directions.len() {
+        0 => sys.gamma(&x[0], &x[1], &x[2]),
+        1 => {
+            let seed = |v: &SVector<f64, NS>, t: &SVector<f64, NS>| -> SVector<Dual64, NS> {
+                SVector::from_fn(|r, _| Dual64::new(v[r], t[r]))
+            };
+            let d = &directions[0];
+            let g = sys.gamma(
+                &seed(&x[0], &d[0]),
+                &seed(&x[1], &d[1]),
+                &seed(&x[2], &d[2]),
+            )?;
+            out[0] = g.map(|v| v.eps);
+            Ok(g.map(|v| v.re))
+        }
+        _ => several(sys, x, directions, out),
+    }
+}
+
+/// Two directions in one pass of two lanes, more in passes of four.
+#[inline(never)]
+fn several<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    x: &[SVector<f64, NS>; 3],
+    directions: &[[SVector<f64, NS>; 3]],
+    out: &mut [SVector<f64, NX>],
+) -> Result<SVector<f64, NX>, ModelError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N> + ?Sized,
+{
+    if directions.len() == 2 {
+        return lanes::<Sys, NX, NS, N, 2>(sys, x, directions, out);
+    }
     let mut value = None;
-    for (d, o) in directions.iter().zip(out.iter_mut()) {
-        let g = sys.gamma(
-            &seed(&x[0], &d[0]),
-            &seed(&x[1], &d[1]),
-            &seed(&x[2], &d[2]),
-        )?;
-        *o = g.map(|v| v.eps);
-        value.get_or_insert(g.map(|v| v.re));
+    for (d, o) in directions.chunks(4).zip(out.chunks_mut(4)) {
+        let v = lanes::<Sys, NX, NS, N, 4>(sys, x, d, o)?;
+        value.get_or_insert(v);
     }
-    match value {
-        Some(v) => Ok(v),
-        None => sys.gamma(&x[0], &x[1], &x[2]),
+    Ok(value.expect("at least one direction"))
+}
+
+/// One [`Lanes`](crate::Lanes) pass of Γ for up to `L` directions (the lanes past
+/// `directions.len()` carry zero tangents); returns Γ.
+fn lanes<Sys, const NX: usize, const NS: usize, const N: usize, const L: usize>(
+    sys: &Sys,
+    x: &[SVector<f64, NS>; 3],
+    directions: &[[SVector<f64, NS>; 3]],
+    out: &mut [SVector<f64, NX>],
+) -> Result<SVector<f64, NX>, ModelError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N> + ?Sized,
+{
+    debug_assert!(directions.len() <= L && directions.len() == out.len());
+    let seed = |o: usize| -> SVector<Lanes64<L>, NS> {
+        SVector::from_fn(|r, _| {
+            let eps = SVector::<f64, L>::from_fn(|l, _| directions.get(l).map_or(0.0, |d| d[o][r]));
+            Lanes64::<L>::new(x[o][r], eps)
+        })
+    };
+    let g = sys.gamma(&seed(0), &seed(1), &seed(2))?;
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = g.map(|v| v.eps[l]);
     }
+    Ok(g.map(|v| v.re))
 }

@@ -2,6 +2,7 @@
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt as MinpackLm};
 use nalgebra::{DMatrix, DVector, Dyn, Owned, SMatrix, SVector, Vector2};
+use num_dual::Dual64;
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_cart_pole::CartPole;
@@ -595,4 +596,58 @@ fn evaluations_count_the_passes_over_the_samples() {
             "sample {i}"
         );
     }
+}
+
+/// The Jacobian pass's default ([`shapeplan_core::gamma_directional_ad`]) carries up to four
+/// directions per pass on `Lanes`; each tangent must be the one `Dual64` pass along it gives,
+/// bit for bit (the plans, and their golden outputs, depend on every bit), and so must Γ.
+fn lanes_match<Sys, const NX: usize, const NS: usize, const N: usize>(sys: &Sys)
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for n in 1..=9 {
+        let x: [SVector<f64, NS>; 3] =
+            std::array::from_fn(|o| SVector::from_fn(|_, _| next() * [0.3, 1.0, 4.0][o]));
+        let dirs: Vec<[SVector<f64, NS>; 3]> = (0..n)
+            .map(|_| std::array::from_fn(|_| SVector::from_fn(|_, _| next())))
+            .collect();
+        let mut out = vec![SVector::<f64, NX>::zeros(); n];
+        let value = shapeplan_core::gamma_directional_ad(sys, &x, &dirs, &mut out).unwrap();
+        for (d, got) in dirs.iter().zip(&out) {
+            let dual = |v: &SVector<f64, NS>, t: &SVector<f64, NS>| {
+                SVector::<Dual64, NS>::from_fn(|r, _| Dual64::new(v[r], t[r]))
+            };
+            let g = sys
+                .gamma(
+                    &dual(&x[0], &d[0]),
+                    &dual(&x[1], &d[1]),
+                    &dual(&x[2], &d[2]),
+                )
+                .unwrap();
+            for r in 0..NX {
+                assert_eq!(
+                    got[r].to_bits(),
+                    g[r].eps.to_bits(),
+                    "{}: {n} directions",
+                    sys.name()
+                );
+                assert_eq!(value[r].to_bits(), g[r].re.to_bits(), "{}", sys.name());
+            }
+        }
+    }
+}
+
+#[test]
+fn lanes_match_dual64_passes_bit_for_bit() {
+    lanes_match(&CartPole::default());
+    lanes_match(&PlanarBallbot::default());
+    lanes_match(&Ballbot::default());
+    lanes_match(&BallbotArms::default());
 }
