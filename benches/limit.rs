@@ -1,30 +1,36 @@
-//! `limit/<system>/…`: the Table II plan and one replan (the `replan` bench's) against their
-//! compute limit, in one run (issue 13, docs/benchmarks.md "Compute limit").
+//! `limit/<system>/<problem>/…`: the Table II plan and one replan (the `replan` bench's)
+//! against their compute limit, in one run (issue 13, issue 24; docs/benchmarks.md "Compute
+//! limit").
 //!
-//! The limit is what the plan cannot do without: `m` samples times, for each pass over the
-//! samples the plan made ([`shapeplan_planner::Evaluations`]), one Γ evaluation (`R` residual
-//! passes × `gamma-value`) or one Γ Jacobian (`J` Jacobian passes × `gamma-jacobian`, the full
-//! forward-mode Jacobian of the `gamma` bench):
+//! The limit is what the plan cannot do without: for each pass over the samples the plan made
+//! ([`shapeplan_planner::Evaluations`]), the system's own Γ calls on those samples, nothing
+//! else. A residual pass is one `gamma` per sample, a Jacobian pass one `gamma_directional`
+//! per sample with the directions the planner hands it there (one per active gain entry,
+//! [`PlanProblem::directions`]): the call the planner makes, whatever the system runs in it
+//! (one `Dual64` pass per direction by default; ballbot-arms' generated closed-form Jacobian).
+//! Both are timed as bare loops over the plan's own inputs (the shapes of its final gain at
+//! every sample, computed beforehand), so their cost is Γ's on the values the plan meets:
 //!
-//! `limit = m · (R · t_Γ + J · t_∂Γ)`,  `ratio = t_plan / limit`.
+//! `limit = R · t_Γpass + J · t_∂Γpass`,  `ratio = t_plan / limit`.
 //!
-//! Everything else the plan does (the trajectory's samples, the least-squares algebra, the
-//! integration, building the result) is overhead over the limit. After criterion's own
-//! report, the bench prints one table with the medians of its measurements. The Γ timings are
-//! single-threaded; run with `RAYON_NUM_THREADS=1` to compare the plan on one thread as well
-//! (the table says how many threads the plan had).
+//! Everything else the plan does (the trajectory's samples, the shapes `K·q̈_net`, the
+//! directions, the least-squares algebra, the integration, building the result) is overhead
+//! over the limit. After criterion's own report, the bench prints one table with the medians
+//! of its measurements. The Γ passes are single-threaded; run with `RAYON_NUM_THREADS=1` to
+//! compare the plan on one thread as well (the table says how many threads the plan had).
 //!
 //! Run: `RAYON_NUM_THREADS=1 cargo bench --bench limit`.
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
+use nalgebra::{SMatrix, SVector};
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
-use shapeplan_benches::{gamma_jacobian, replan_problem, state, table2};
+use shapeplan_benches::{replan_problem, table2};
 use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
-use shapeplan_planner::{Evaluations, Request, plan};
+use shapeplan_planner::{Evaluations, PlanProblem, Request, plan, prepare};
 use shapeplan_two_wheeled::TwoWheeled;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -38,17 +44,20 @@ struct Row {
     /// `plan` (Table II's) or `replan` (the `replan` bench's).
     what: &'static str,
     samples: usize,
+    /// Gain entries moved per Jacobian sample (the directions handed to `gamma_directional`).
+    active: usize,
     evaluations: Evaluations,
+    /// One bare pass of Γ values over the samples, s.
     t_value: f64,
+    /// One bare pass of `gamma_directional` over the samples, s.
     t_jacobian: f64,
     t_plan: f64,
 }
 
 impl Row {
     fn limit(&self) -> f64 {
-        self.samples as f64
-            * (self.evaluations.residuals as f64 * self.t_value
-                + self.evaluations.jacobians as f64 * self.t_jacobian)
+        self.evaluations.residuals as f64 * self.t_value
+            + self.evaluations.jacobians as f64 * self.t_jacobian
     }
 }
 
@@ -72,7 +81,7 @@ fn timed(g: &mut BenchmarkGroup<'_, WallTime>, id: &str, mut f: impl FnMut()) ->
     last.get(last.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-fn one<Sys, const NX: usize, const NS: usize, const N: usize, const D: usize>(
+fn one<Sys, const NX: usize, const NS: usize, const N: usize>(
     c: &mut Criterion,
     sys: &Sys,
     replan: bool,
@@ -80,55 +89,71 @@ fn one<Sys, const NX: usize, const NS: usize, const N: usize, const D: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let x = state::<NS>();
-    let mut g = c.benchmark_group(format!("limit/{}", sys.name()));
-    g.sample_size(SAMPLES)
-        .measurement_time(Duration::from_secs(4));
-    let t_value = timed(&mut g, "gamma-value", || {
-        black_box(
-            sys.gamma(black_box(&x[0]), black_box(&x[1]), black_box(&x[2]))
-                .unwrap(),
-        );
-    });
-    let t_jacobian = timed(&mut g, "gamma-jacobian", || {
-        black_box(gamma_jacobian::<Sys, NX, NS, N, D>(sys, black_box(&x)));
-    });
     let mut problems = vec![("plan", (table2(), Request::default()))];
     if replan {
         problems.push(("replan", replan_problem(sys)));
     }
-    let rows = problems.into_iter().map(|(what, (line, req))| {
+    let mut rows = Vec::new();
+    for (what, (line, req)) in problems {
+        let mut g = c.benchmark_group(format!("limit/{}/{what}", sys.name()));
+        g.sample_size(SAMPLES)
+            .measurement_time(Duration::from_secs(4));
         // The passes are the same on every run of the same problem (the optimiser is
         // deterministic); the test `evaluations_count_the_passes_over_the_samples` pins them.
         let reference = plan(sys, &line, &req).unwrap();
-        let t_plan = timed(&mut g, what, || {
+        let (prep, _) = prepare::<Sys, NX, NS, N>(sys, &line, &req).unwrap();
+        let problem = PlanProblem { sys, prep: &prep };
+        let k = SMatrix::<f64, NS, NX>::from_column_slice(reference.k.as_slice());
+        let m = prep.net.len();
+        let inputs: Vec<[SVector<f64, NS>; 3]> = (0..m).map(|i| prep.shapes(&k, i)).collect();
+        let active = problem.active_params();
+        let directions: Vec<Vec<[SVector<f64, NS>; 3]>> = (0..m)
+            .map(|i| {
+                let mut d = Vec::new();
+                problem.directions(i, &active, &mut d);
+                d
+            })
+            .collect();
+        let mut out = vec![SVector::<f64, NX>::zeros(); active.len()];
+        let t_value = timed(&mut g, "gamma-pass", || {
+            for [q, qd, qdd] in black_box(&inputs) {
+                black_box(sys.gamma(q, qd, qdd).unwrap());
+            }
+        });
+        let t_jacobian = timed(&mut g, "gamma-directional-pass", || {
+            for (x, d) in black_box(&inputs).iter().zip(&directions) {
+                black_box(sys.gamma_directional(x, d, &mut out).unwrap());
+                black_box(&out);
+            }
+        });
+        let t_plan = timed(&mut g, "plan", || {
             black_box(plan(sys, black_box(&line), &req).unwrap());
         });
-        Row {
+        g.finish();
+        rows.push(Row {
             name: sys.name(),
             what,
-            samples: reference.t.len(),
+            samples: m,
+            active: active.len(),
             evaluations: reference.evaluations,
             t_value,
             t_jacobian,
             t_plan,
-        }
-    });
-    let rows = rows.collect();
-    g.finish();
+        });
+    }
     rows
 }
 
 fn main() {
     let mut c = Criterion::default().configure_from_args();
     let rows = [
-        one::<_, 1, 1, 2, 3>(&mut c, &CartPole::default(), true),
-        one::<_, 1, 1, 2, 3>(&mut c, &PlanarBallbot::default(), true),
-        one::<_, 2, 2, 4, 6>(&mut c, &Ballbot::default(), true),
-        one::<_, 2, 6, 8, 18>(&mut c, &BallbotArms::default(), true),
+        one::<_, 1, 1, 2>(&mut c, &CartPole::default(), true),
+        one::<_, 1, 1, 2>(&mut c, &PlanarBallbot::default(), true),
+        one::<_, 2, 2, 4>(&mut c, &Ballbot::default(), true),
+        one::<_, 2, 6, 8>(&mut c, &BallbotArms::default(), true),
         // The `replan` bench's perturbed start takes the two-wheeled robot's lean past its
         // linear region (10.3° against 10°): Table II's plan only, as in that bench.
-        one::<_, 1, 1, 2, 3>(&mut c, &TwoWheeled::default(), false),
+        one::<_, 1, 1, 2>(&mut c, &TwoWheeled::default(), false),
     ];
     c.final_summary();
     let rows: Vec<Row> = rows.into_iter().flatten().collect();
@@ -137,19 +162,20 @@ fn main() {
         "\nTable II plan and one replan against their compute limit (plan threads: {threads}; medians)"
     );
     println!(
-        "| system | problem | samples m | residual passes R | Jacobian passes J | Γ value, ns | Γ Jacobian, ns | limit, µs | plan, µs | plan / limit |"
+        "| system | problem | samples m | directions | residual passes R | Jacobian passes J | Γ, ns/sample | ∂Γ, ns/sample | limit, µs | plan, µs | plan / limit |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in &rows {
         println!(
-            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} |",
+            "| {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} |",
             r.name,
             r.what,
             r.samples,
+            r.active,
             r.evaluations.residuals,
             r.evaluations.jacobians,
-            r.t_value * 1e9,
-            r.t_jacobian * 1e9,
+            r.t_value / r.samples as f64 * 1e9,
+            r.t_jacobian / r.samples as f64 * 1e9,
             r.limit() * 1e6,
             r.t_plan * 1e6,
             r.t_plan / r.limit()
