@@ -13,19 +13,11 @@ use std::cell::RefCell;
 /// (18 036 / 36 072) is split. The measurements behind it: docs/planner.md, "Speed".
 pub const PARALLEL_MIN_WORK: usize = 10_000;
 
-/// The cores to use, read once (the query is a system call).
-fn cores() -> usize {
-    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    *CORES.get_or_init(|| {
-        std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(8)
-    })
-}
-
 /// Runs `f(range, out_chunk)` over the samples `0..m`, where `out` holds `width` values per
-/// sample, split across the cores when `work` reaches [`PARALLEL_MIN_WORK`]. The samples are
-/// independent, so the split changes nothing but the time.
+/// sample, split across the threads of the rayon pool it runs in (the global one, sized by
+/// `RAYON_NUM_THREADS` or the cores; a Monte Carlo study's, whose trials already keep the
+/// threads busy) when `work` reaches [`PARALLEL_MIN_WORK`]. The samples are independent, so
+/// the split changes nothing but the time.
 fn for_samples<T: Send>(
     m: usize,
     width: usize,
@@ -33,12 +25,13 @@ fn for_samples<T: Send>(
     out: &mut [T],
     f: impl Fn(std::ops::Range<usize>, &mut [T]) + Sync,
 ) {
-    let threads = if work >= PARALLEL_MIN_WORK {
-        cores()
+    // Asked only for work worth splitting: the first question starts rayon's global pool.
+    let threads = if work >= PARALLEL_MIN_WORK && m >= 2 {
+        rayon::current_num_threads().min(8)
     } else {
         1
     };
-    if threads <= 1 || m < 2 {
+    if threads <= 1 {
         return f(0..m, out);
     }
     // rayon's pool keeps its threads, so a dispatch is far cheaper than spawning scoped
