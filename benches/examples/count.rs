@@ -2,7 +2,7 @@
 //! else the machine runs: `N` repetitions of one problem of the benches.
 //!
 //! `cargo build --profile bench -p shapeplan-benches --example count`, then e.g.
-//! `valgrind --tool=callgrind target/bench/examples/count replan ballbot-arms 20` and the same
+//! `valgrind --tool=callgrind target/release/examples/count replan ballbot-arms 20` and the same
 //! with `0`; the difference divided by 20 is one call's instructions (docs/benchmarks.md).
 //!
 //! Problems: `plan` (Table II), `replan` (the `replan` bench's), `replan-capped` (the same,
