@@ -1,15 +1,16 @@
 //! Forward dynamics `q̈ = a(q, q̇, u) = M(q)⁻¹ (B u − C(q, q̇) q̇ − G(q))` (Eq. 2) at one point,
-//! and its exact Jacobian.
+//! and its exact Jacobian: the system's own
+//! [`ShapeAcceleratedSystem::forward_dynamics`] and
+//! [`forward_dynamics_linearized`](ShapeAcceleratedSystem::forward_dynamics_linearized) (the
+//! core's provided methods; a system's generated closed-form equations of motion where it has
+//! them, the AD engine otherwise), with `τ = B u`.
 //!
-//! The Jacobian uses the implicit-function identity instead of differentiating through `M⁻¹`:
-//! `r(q, q̇, a(q, q̇, u)) = B u` with `r = M q̈ + C q̇ + G` gives
-//! `∂a/∂q = −M⁻¹ ∂r/∂q`, `∂a/∂q̇ = −M⁻¹ ∂r/∂q̇` (at `q̈ = a` held fixed) and `∂a/∂u = M⁻¹ B`.
-//! `∂r/∂q` and `∂r/∂q̇` come from two forward-mode passes of the system's own
-//! [`ShapeAcceleratedSystem::residual`] on `DualVec` numbers of width `n`; `M` is factored once
-//! (Cholesky, it is SPD) on `f64`. Everything is fixed-size and on the stack.
+//! The Jacobian is the implicit-function identity of the core's linearisation:
+//! `∂a/∂q = −M⁻¹ ∂r/∂q`, `∂a/∂q̇ = −M⁻¹ ∂r/∂q̇` (`r = M q̈ + C q̇ + G` at `q̈ = a` held fixed, by
+//! two forward-mode passes on `DualVec` numbers of width `n`) and `∂a/∂u = M⁻¹ B`, with `M`
+//! factored once (Cholesky) on `f64`. Everything is fixed-size and on the stack.
 
-use nalgebra::{Const, SMatrix, SVector, U1};
-use num_dual::DualVec;
+use nalgebra::{SMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 
 /// The dynamics at one point and their derivatives.
@@ -36,12 +37,6 @@ impl<const N: usize, const NS: usize> Default for Lin<N, NS> {
     }
 }
 
-type D<const N: usize> = DualVec<f64, f64, Const<N>>;
-
-fn grad_rows<const N: usize>(r: &SVector<D<N>, N>) -> SMatrix<f64, N, N> {
-    SMatrix::from_fn(|i, j| r[i].eps.unwrap_generic(Const::<N>, U1)[j])
-}
-
 /// `q̈` alone (line-search trial points). `None` if `M` is not positive definite or the
 /// result is not finite.
 pub(crate) fn accel<Sys, const NX: usize, const NS: usize, const N: usize>(
@@ -54,13 +49,11 @@ pub(crate) fn accel<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let m = sys.mass_matrix(q);
-    let h = sys.residual(q, v, &SVector::zeros());
-    let a = m.cholesky()?.solve(&(b * u - h));
-    a.iter().all(|x| x.is_finite()).then_some(a)
+    sys.forward_dynamics(q, v, &(b * u)).ok()
 }
 
-/// `q̈` and its exact Jacobian.
+/// `q̈` and its exact Jacobian. `None` if `M` is not positive definite or a value or
+/// derivative is not finite.
 pub(crate) fn linearize<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     b: &SMatrix<f64, N, NS>,
@@ -71,26 +64,11 @@ pub(crate) fn linearize<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let m = sys.mass_matrix(q);
-    let h = sys.residual(q, v, &SVector::zeros());
-    let chol = m.cholesky()?;
-    let a = chol.solve(&(b * u - h));
-    let seeded =
-        |x: &SVector<f64, N>| SVector::<D<N>, N>::from_fn(|i, _| D::from_re(x[i]).derivative(i));
-    let lift = |x: &SVector<f64, N>| x.map(D::<N>::from_re);
-    let r_q = grad_rows(&sys.residual(&seeded(q), &lift(v), &lift(&a)));
-    let r_v = grad_rows(&sys.residual(&lift(q), &seeded(v), &lift(&a)));
-    let lin = Lin {
-        a,
-        a_q: -chol.solve(&r_q),
-        a_v: -chol.solve(&r_v),
-        a_u: chol.solve(b),
-    };
-    let finite = lin
-        .a
-        .iter()
-        .chain(lin.a_q.iter())
-        .chain(lin.a_v.iter())
-        .all(|x| x.is_finite());
-    finite.then_some(lin)
+    let lin = sys.forward_dynamics_linearized(q, v, &(b * u)).ok()?;
+    Some(Lin {
+        a: lin.qdd,
+        a_q: lin.d_q,
+        a_v: lin.d_qd,
+        a_u: lin.mass.solve_matrix(b),
+    })
 }

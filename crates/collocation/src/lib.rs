@@ -10,7 +10,8 @@
 //!   ([`ShapeAcceleratedSystem::world_position`]), `ε` = [`Settings::epsilon`].
 //! - Constraints: defects, start at rest on the path, optional rest at the end, `|φ| ≤ 30°` on
 //!   every unactuated shape, optional torque bounds.
-//! - Solver: SQP. Exact sparse constraint Jacobians by forward-mode AD (num-dual) assembled as
+//! - Solver: SQP. Exact sparse constraint Jacobians (the core's forward-mode linearisation of
+//!   the dynamics, `forward_dynamics_linearized`) assembled as
 //!   clarabel CSC matrices; a convex QP per iteration (the objective's exact Hessian plus
 //!   `δ I`, a constrained Gauss–Newton model), solved through its KKT system by one sparse
 //!   LDLᵀ when no bound is active at its solution, else by clarabel; a backtracking filter (or

@@ -5,6 +5,10 @@
 //! system crate's tests expands to one `#[test]` per check.
 //!
 //! - `M` symmetric positive definite at random shapes;
+//! - forward dynamics (the trait's provided method over the system's `mass_and_bias`:
+//!   generated closed-form equations of motion where a system has them) equal to the AD
+//!   engine's and solving the independent Lagrangian derivation's Eq. 2, value for value, and
+//!   its linearisation (the collocation's Jacobian) equal to AD of the engine's;
 //! - `M`, `C q̇`, `G` unchanged when `q_x`, `q̇_x` change (the shape-accelerated property), and
 //!   `G` zero in the `q_x` rows (Eq. 5);
 //! - the engine's equations of motion equal an independent energy-based derivation
@@ -912,7 +916,8 @@ where
     })
 }
 
-/// Passive forward dynamics `q̈ = −M⁻¹ (C q̇ + G)`.
+/// Passive forward dynamics `q̈ = −M⁻¹ (C q̇ + G)`: the system's
+/// [`forward_dynamics`](ShapeAcceleratedSystem::forward_dynamics) with no force.
 pub fn passive_acceleration<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     q: &SVector<f64, N>,
@@ -921,8 +926,149 @@ pub fn passive_acceleration<Sys, const NX: usize, const NS: usize, const N: usiz
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let (m, h) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
-    engine::solve(&m, &(-h)).ok_or_else(|| format!("M singular at q = {q:?}"))
+    sys.forward_dynamics(q, qd, &SVector::zeros())
+        .map_err(|e| e.to_string())
+}
+
+/// Forward dynamics by the AD engine alone, whatever the system overrides: `M` and the bias
+/// from [`engine::mass_and_residual`], solved by the core's Cholesky. The reference the
+/// system's [`forward_dynamics`](ShapeAcceleratedSystem::forward_dynamics) is compared with.
+pub fn engine_forward_dynamics<Sys, S, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    q: &SVector<S, N>,
+    qd: &SVector<S, N>,
+    tau: &SVector<S, N>,
+) -> Result<SVector<S, N>, String>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    S: shapeplan_core::Scalar,
+{
+    let (m, b) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
+    shapeplan_core::dynamics::solve_forward(q, &m, &b, tau).map_err(|e| e.to_string())
+}
+
+/// The system's forward dynamics (the trait's provided method over its
+/// [`mass_and_bias`](ShapeAcceleratedSystem::mass_and_bias): generated equations of motion
+/// where it has them, AD otherwise) equal, value for value to [`Settings::tolerance`]
+/// (relative to the largest entry, absolute below 1), at random states `(q, q̇)` and random
+/// generalised forces `τ`:
+/// - `M` and `C q̇ + G` from `mass_and_bias` equal the AD engine's
+///   ([`engine::mass_and_residual`]), and `mass_matrix` and `residual` agree with them;
+/// - `q̈ = forward_dynamics(q, q̇, τ)` equals [`engine_forward_dynamics`] (the engine);
+/// - the independent Lagrangian derivation ([`lagrange::residual`]) at that `q̈` gives back
+///   `τ` (so `q̈` solves Eq. 2 as derived from energy).
+pub fn check_forward_dynamics<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        vector::<N>(s.shape_range),
+        vector::<N>(s.rate_range),
+        vector::<N>(20.0),
+        vector::<N>(s.accel_range),
+    );
+    run(s.cases, strat, |(q, qd, tau, qdd)| {
+        let (m, b) = sys.mass_and_bias(&q, &qd);
+        let (m_ad, b_ad) = engine::mass_and_residual(sys, &q, &qd, &SVector::zeros());
+        let scale = max_abs(&m_ad) + max_abs(&b_ad);
+        prop_assert!(
+            max_abs(&(m - m_ad)) <= s.tolerance * scale.max(1.0),
+            "mass_and_bias M vs the engine's at q = {q:?}: {m} vs {m_ad}"
+        );
+        prop_assert!(
+            max_abs(&(b - b_ad)) <= s.tolerance * scale.max(1.0),
+            "mass_and_bias C q̇ + G vs the engine's at q = {q:?}, q̇ = {qd:?}: {b:?} vs {b_ad:?}"
+        );
+        prop_assert!(
+            max_abs(&(sys.mass_matrix(&q) - m)) <= s.tolerance * scale.max(1.0),
+            "mass_matrix disagrees with mass_and_bias at q = {q:?}"
+        );
+        let r = sys.residual(&q, &qd, &qdd);
+        prop_assert!(
+            max_abs(&(r - (m * qdd + b))) <= s.tolerance * (scale * (1.0 + max_abs(&qdd))).max(1.0),
+            "residual {r:?} vs M q̈ + C q̇ + G {:?} at q = {q:?}",
+            m * qdd + b
+        );
+        let ours = sys
+            .forward_dynamics(&q, &qd, &tau)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let reference = engine_forward_dynamics(sys, &q, &qd, &tau).map_err(TestCaseError::fail)?;
+        let ascale = max_abs(&reference).max(1.0);
+        prop_assert!(
+            max_abs(&(ours - reference)) <= s.tolerance * ascale,
+            "forward_dynamics {ours:?} vs the engine's {reference:?} at q = {q:?}, q̇ = {qd:?}, \
+             τ = {tau:?}"
+        );
+        let back = lagrange::residual(sys, &q, &qd, &ours);
+        let fscale = max_abs(&tau) + scale * (1.0 + max_abs(&ours));
+        prop_assert!(
+            max_abs(&(back - tau)) <= s.tolerance * fscale.max(1.0),
+            "Lagrange's M q̈ + C q̇ + G at q̈ = forward_dynamics is {back:?}, not τ = {tau:?}"
+        );
+        Ok(())
+    })
+}
+
+/// [`forward_dynamics_linearized`](ShapeAcceleratedSystem::forward_dynamics_linearized) (the
+/// collocation's Jacobian) equals forward-mode AD (`Dual64`) of the engine's forward dynamics
+/// ([`engine_forward_dynamics`]) along random directions `(δq, δq̇, δτ)`:
+/// `∂q̈/∂q δq + ∂q̈/∂q̇ δq̇ + M⁻¹ δτ`, and its `q̈` the system's `forward_dynamics`; relative
+/// tolerance [`Settings::tolerance`] (absolute below 1). `Dual64` through the system's own
+/// `forward_dynamics` (generated code where it has it) must agree too.
+pub fn check_forward_dynamics_jacobian<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    s: &Settings,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let strat = (
+        (
+            vector::<N>(s.shape_range),
+            vector::<N>(s.rate_range),
+            vector::<N>(20.0),
+        ),
+        (vector::<N>(1.0), vector::<N>(1.0), vector::<N>(1.0)),
+    );
+    run(s.cases, strat, |((q, qd, tau), (dq, dqd, dtau))| {
+        let lin = sys
+            .forward_dynamics_linearized(&q, &qd, &tau)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let value = sys
+            .forward_dynamics(&q, &qd, &tau)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        prop_assert!(
+            max_abs(&(lin.qdd - value)) <= s.tolerance * max_abs(&value).max(1.0),
+            "linearised q̈ {:?} vs forward_dynamics {value:?}",
+            lin.qdd
+        );
+        let ours = lin.d_q * dq + lin.d_qd * dqd + lin.mass.solve(&dtau);
+        let dual = |v: &SVector<f64, N>, d: &SVector<f64, N>| -> SVector<Dual64, N> {
+            SVector::from_fn(|i, _| Dual64::new(v[i], d[i]))
+        };
+        let (a, b, c) = (dual(&q, &dq), dual(&qd, &dqd), dual(&tau, &dtau));
+        let want = engine_forward_dynamics(sys, &a, &b, &c)
+            .map_err(TestCaseError::fail)?
+            .map(|x| x.eps);
+        let own = sys
+            .forward_dynamics(&a, &b, &c)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?
+            .map(|x| x.eps);
+        let scale = max_abs(&want).max(1.0);
+        prop_assert!(
+            max_abs(&(ours - want)) <= s.tolerance * scale,
+            "∂q̈ along ({dq:?}, {dqd:?}, {dtau:?}): linearised {ours:?} vs AD of the engine \
+             {want:?} at q = {q:?}"
+        );
+        prop_assert!(
+            max_abs(&(own - want)) <= s.tolerance * scale,
+            "∂q̈ by Dual64 through forward_dynamics {own:?} vs AD of the engine {want:?}"
+        );
+        Ok(())
+    })
 }
 
 /// Largest `|E(t) − E(0)| / max(|E(0)|, max T)` over a passive RK4 run of `duration` s.
@@ -968,6 +1114,11 @@ where
 {
     vec![
         ("mass_matrix", check_mass_matrix(sys, s)),
+        ("forward_dynamics", check_forward_dynamics(sys, s)),
+        (
+            "forward_dynamics_jacobian",
+            check_forward_dynamics_jacobian(sys, s),
+        ),
         ("position_independence", check_position_independence(sys, s)),
         ("against_lagrange", check_against_lagrange(sys, s)),
         ("theorem1", check_theorem1(sys, s)),
@@ -1007,6 +1158,20 @@ macro_rules! conformance_tests {
                 $crate::assert_ok(
                     "mass_matrix",
                     $crate::check_mass_matrix(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn forward_dynamics_equals_the_engine_and_lagrange() {
+                $crate::assert_ok(
+                    "forward_dynamics",
+                    $crate::check_forward_dynamics(&$make, &settings()),
+                );
+            }
+            #[test]
+            fn forward_dynamics_jacobian_equals_ad() {
+                $crate::assert_ok(
+                    "forward_dynamics_jacobian",
+                    $crate::check_forward_dynamics_jacobian(&$make, &settings()),
                 );
             }
             #[test]

@@ -107,6 +107,13 @@ pub enum ModelError {
         /// The shape configuration (real parts).
         at: Vec<f64>,
     },
+    /// The mass matrix could not be factored, or a force or the acceleration is not finite
+    /// (forward dynamics, Eq. 2: the state left the model's domain).
+    #[error("mass matrix not positive definite (or non-finite forces) at q = {at:?}")]
+    SingularMass {
+        /// The configuration (real parts).
+        at: Vec<f64>,
+    },
     /// A textual input could not be parsed.
     #[error("{field}: {reason}")]
     Parse {

@@ -70,6 +70,7 @@
 pub mod body;
 pub mod contributions;
 pub mod coordinates;
+pub mod dynamics;
 pub mod engine;
 pub mod error;
 pub mod jacobian;
@@ -85,6 +86,7 @@ pub const G: f64 = 9.81;
 pub use body::Body;
 pub use contributions::Contributions;
 pub use coordinates::{Coordinate, Role, ShapeSet, body_set, with_roles};
+pub use dynamics::{Cholesky, Linearized};
 pub use engine::{MAX_BODIES, Mechanism};
 pub use error::{ModelError, check_finite, check_vector};
 pub use jacobian::{GammaJacobian, gamma_directional_ad, moved_shapes};

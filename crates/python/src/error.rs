@@ -75,6 +75,7 @@ fn model_field(e: &ModelError) -> Option<String> {
         | ModelError::ContributionSum { .. }
         | ModelError::RankDeficient { .. } => "contributions".into(),
         ModelError::SingularMsux { .. } => "qs".into(),
+        ModelError::SingularMass { .. } => "q".into(),
     })
 }
 

@@ -34,7 +34,7 @@ use crate::SimError;
 use crate::plant::{finite, nonneg, positive};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use num_dual::Dual64;
-use shapeplan_core::{Contributions, ShapeAcceleratedSystem, engine};
+use shapeplan_core::{Contributions, ShapeAcceleratedSystem};
 
 /// Bryson's-rule weights of the balancing LQR: each state or input is weighted by the inverse
 /// square of its largest acceptable excursion. Defaults in the field docs.
@@ -433,7 +433,7 @@ where
         });
         let qs_d = SVector::<f64, NS>::from_fn(|i, _| r.q[NX + i] + qs_c[i]);
         // Feedforward: the input that realises the plan on the model.
-        let (mp, hp) = engine::mass_and_residual(self.model, &r.q, &r.qd, &SVector::zeros());
+        let (mp, hp) = self.model.mass_and_bias(&r.q, &r.qd);
         let ff = mp * r.qdd + hp;
         // Arms: computed torque at the measured state with PID on the arm error.
         let (kp, kd, ki) = self.arm_pid;
@@ -444,7 +444,7 @@ where
             self.integral[i] += err * self.dt;
             qdd_star[c] = r.qdd[c] + kp * err + kd * (r.qd[c] - qd[c]) + ki * self.integral[i];
         }
-        let (m, h) = engine::mass_and_residual(self.model, q, qd, &SVector::zeros());
+        let (m, h) = self.model.mass_and_bias(q, qd);
         let arm_tau = m * qdd_star + h;
         // Balancing: ball torque tracking φ^d = φ^p + φ^c.
         let phi_err = SVector::<f64, NX>::from_fn(|i, _| q[N - NX + i] - qs_d[NS - NX + i]);

@@ -1,19 +1,20 @@
 //! Forward dynamics of the full model, energy, and the body Jacobian used by external pushes.
 //!
 //! `q̈ = M(q)⁻¹ (τ_full − C(q, q̇) q̇ − G(q))` (Eq. 2 solved for `q̈`), where `τ_full` is the
-//! generalised force on every coordinate (inputs through `B`, friction, pushes). `M`, `C q̇` and
-//! `G` come from the core's engine in one pass ([`engine::mass_and_residual`] with `q̈ = 0`), so
-//! the plant is the same derived model the planner uses, for any [`ShapeAcceleratedSystem`].
-//! Everything is fixed-size: no allocation per evaluation.
+//! generalised force on every coordinate (inputs through `B`, friction, pushes), is the
+//! system's own [`ShapeAcceleratedSystem::forward_dynamics`]: the core's provided method over
+//! the system's `mass_and_bias`, so the plant runs a system's generated closed-form equations
+//! of motion where it has them (ballbot, ballbot-arms) and the AD engine's otherwise, the same
+//! model the planner uses. Everything is fixed-size: no allocation per evaluation.
 
 use crate::SimError;
 use nalgebra::{Const, SMatrix, SVector, U1, Vector3};
 use num_dual::DualVec;
-use shapeplan_core::{Body, ShapeAcceleratedSystem, engine};
+use shapeplan_core::{Body, ModelError, ShapeAcceleratedSystem};
 
-/// `q̈ = M⁻¹(τ_full − C q̇ − G)`. `M` is symmetric positive definite (checked by the conformance
-/// kit), so a Cholesky factorisation solves it; a failure means the state left the model's
-/// domain and is reported, not hidden.
+/// `q̈ = M⁻¹(τ_full − C q̇ − G)` by [`ShapeAcceleratedSystem::forward_dynamics`]. A mass matrix
+/// that cannot be factored (or non-finite forces) means the state left the model's domain and
+/// is reported ([`SimError::Singular`]), not hidden.
 pub fn forward_dynamics<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     q: &SVector<f64, N>,
@@ -23,14 +24,10 @@ pub fn forward_dynamics<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let (m, h) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
-    let rhs = tau_full - h;
-    match m.cholesky() {
-        Some(c) if rhs.iter().all(|x| x.is_finite()) => Ok(c.solve(&rhs)),
-        _ => Err(SimError::Singular {
-            at: q.iter().copied().collect(),
-        }),
-    }
+    sys.forward_dynamics(q, qd, tau_full).map_err(|e| match e {
+        ModelError::SingularMass { at } => SimError::Singular { at },
+        other => SimError::Model(other),
+    })
 }
 
 /// Total mechanical energy `T + V`: `T = ½ q̇ᵀ M q̇`, `V = Σ m_b g z_b` over the bodies' centres
