@@ -10,7 +10,7 @@ use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Request, plan};
-use shapeplan_sim::{Friction, PlanReference, PlantOptions, Settings, simulate};
+use shapeplan_sim::{PlanReference, PlantFriction, PlantOptions, Settings, simulate};
 use shapeplan_trajectory::Trajectory;
 use std::hint::black_box;
 
@@ -23,7 +23,7 @@ where
     let p = plan(sys, &line, &req).unwrap();
     let reference = PlanReference::<NX, NS, N>::from_plan(&p).unwrap();
     let plant = PlantOptions {
-        friction: Some(Friction::CMU),
+        friction: PlantFriction::Own,
         ..Default::default()
     };
     let settings = Settings {

@@ -24,6 +24,7 @@
 //!   unactuated one named `body`);
 //! - `world_position` equal to the first body's horizontal position (the ground reference),
 //!   linear, and inverted by `position_at_rest` (itself linear);
+//! - the friction the system declares valid, on coordinates in m or rad (its units);
 //! - `lean_body` a body with mass and an orientation that turns with `q_su` and not with `q_x`;
 //! - K⁰_qs (automatic differentiation) equal to central finite differences of Γ';
 //! - Theorem 2: K⁰_qs square and invertible when `n_s = n_x`, else rank `n_x`; K⁰_qs·K⁰_qx = I
@@ -1104,6 +1105,31 @@ where
     Ok(worst / e0.abs().max(t_max).max(f64::MIN_POSITIVE))
 }
 
+/// Every friction the system declares ([`ShapeAcceleratedSystem::friction`]) has valid values
+/// (`c`, `b` ≥ 0 and finite, `ε` > 0) and sits on a coordinate measured in m or rad, so that
+/// its units are known ([`shapeplan_core::FrictionUnits::of`]: N or N·m, ...).
+pub fn check_friction<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+) -> CheckResult
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let coords = sys.coordinates();
+    for (i, f) in sys.friction().iter().enumerate() {
+        let Some(f) = f else { continue };
+        f.validate()
+            .map_err(|e| format!("friction on q[{i}] = `{}`: {e}", coords[i].name))?;
+        if shapeplan_core::FrictionUnits::of(coords[i].unit).is_none() {
+            return Err(format!(
+                "friction on q[{i}] = `{}`, measured in `{}`: friction is declared on \
+                 coordinates in m or rad only (its units follow from the coordinate's)",
+                coords[i].name, coords[i].unit
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Runs every check; `(name, outcome)` in a fixed order.
 pub fn check_all<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
@@ -1128,6 +1154,7 @@ where
         ("world_position", check_world_position(sys, s)),
         ("structure", check_structure(sys)),
         ("lean_body", check_lean_body(sys)),
+        ("friction", check_friction(sys)),
         ("appearance", check_appearance(sys)),
         ("k0_qs", check_k0_qs(sys)),
         ("theorem2", check_theorem2(sys, s)),
@@ -1227,6 +1254,10 @@ macro_rules! conformance_tests {
             #[test]
             fn lean_body_is_the_massive_leaning_body() {
                 $crate::assert_ok("lean_body", $crate::check_lean_body(&$make));
+            }
+            #[test]
+            fn friction_declared_in_known_units() {
+                $crate::assert_ok("friction", $crate::check_friction(&$make));
             }
             #[test]
             fn appearance_draws_every_body_on_the_floor() {

@@ -128,6 +128,17 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
         1
     }
 
+    /// Friction the real robot has, per coordinate in the order of `q` (`None`: none there),
+    /// in that coordinate's units ([`FrictionUnits::of`](crate::FrictionUnits::of): N and
+    /// N·s/m on a length, N·m and N·m·s/rad on an angle), acting as a generalised force on
+    /// that coordinate. The simulator's plant applies it when friction is on; the planner and
+    /// the controllers never see it. Default: none. The ballbots declare the CMU ballbot's
+    /// ball-drive friction on `θ`; values and sources of every system are in docs/model.md.
+    /// The conformance kit checks each declared entry (valid values, a coordinate in m or rad).
+    fn friction(&self) -> [Option<crate::Friction>; N] {
+        [None; N]
+    }
+
     /// How the system looks (visual geometry for viewers such as `shapeplan animate`): simple
     /// shapes on its bodies and the floor's height. Default: derived from the body description
     /// ([`derive_appearance`](crate::visual::derive_appearance)): a ball is a sphere, a cart a

@@ -3,7 +3,7 @@
 //! in what order, on how many threads or in which shard.
 
 use crate::study::{Ranges, Study};
-use shapeplan_sim::{Friction, Mismatch, Noise, PlantOptions, Push, Rng};
+use shapeplan_sim::{Mismatch, Noise, PlantFriction, PlantOptions, Push, Rng};
 
 /// SplitMix64's finaliser: a bijective 64-bit mix (the generator's own output function).
 fn mix(mut z: u64) -> u64 {
@@ -84,7 +84,11 @@ impl Draw {
     pub fn plant(&self, ranges: &Ranges) -> PlantOptions {
         let (s, c) = self.push_dir_deg.to_radians().sin_cos();
         PlantOptions {
-            friction: ranges.friction.then_some(Friction::CMU),
+            friction: if ranges.friction {
+                PlantFriction::Own
+            } else {
+                PlantFriction::Off
+            },
             push: (ranges.push_max > 0.0).then_some(Push {
                 force: [self.push_n * c, self.push_n * s],
                 start: self.push_start,

@@ -21,7 +21,9 @@ pub struct Ranges {
     pub noise_angle_deg: f64,
     /// Sensor noise standard deviation on every rate, degrees/s (0: none). Default 0.5.
     pub noise_rate_deg_s: f64,
-    /// Ball friction (the CMU values, [`shapeplan_sim::Friction::CMU`]) on every trial.
+    /// Friction on every trial: the system's own
+    /// ([`ShapeAcceleratedSystem::friction`](shapeplan_core::ShapeAcceleratedSystem::friction):
+    /// the CMU ball-drive values on the ballbots; docs/model.md).
     /// Default true.
     pub friction: bool,
     /// Largest initial position offset per world coordinate, m (uniform in `[−o, o]`).

@@ -5,7 +5,7 @@ use crate::PaperError;
 use crate::experiments::{ALL, Experiment};
 use shapeplan_problem::Simulated;
 use shapeplan_report::{File, under};
-use shapeplan_sim::{Friction, Mismatch, Noise, PlantOptions, Push, Setup};
+use shapeplan_sim::{Mismatch, Noise, PlantFriction, PlantOptions, Push, Setup};
 use std::fmt::Write as _;
 
 /// The plant of the "realistic" column: +10 % body mass and CoM height, seeded sensor noise.
@@ -35,7 +35,7 @@ pub fn robust(sign: f64, outer: bool) -> Setup {
             inertia: 0.0,
         },
         plant: PlantOptions {
-            friction: Some(Friction::CMU),
+            friction: PlantFriction::Own,
             push: Some(Push {
                 force: [0.0, 20.0],
                 start: 1.0,

@@ -2,7 +2,7 @@
 //! plant, the arms' feedback, the lateral move's two phases, and Table II's rows.
 
 use shapeplan_paper::experiments::{self, ALL, Experiment};
-use shapeplan_sim::{Friction, Mismatch, PlantOptions, Push, Settings, Setup, SimStatus};
+use shapeplan_sim::{Mismatch, PlantFriction, PlantOptions, Push, Settings, Setup, SimStatus};
 
 /// The robustness requirement: ±10 % body mass and CoM height, 5 cm initial offset, a 20 N push
 /// for 0.5 s and CMU friction. The closed loop balances and finishes on the plan; the same plan
@@ -11,7 +11,7 @@ use shapeplan_sim::{Friction, Mismatch, PlantOptions, Push, Settings, Setup, Sim
 fn feedback_is_what_makes_it_robust() {
     for sign in [1.0, -1.0] {
         let plant = PlantOptions {
-            friction: Some(Friction::CMU),
+            friction: PlantFriction::Own,
             push: Some(Push {
                 force: [0.0, 20.0],
                 start: 1.0,

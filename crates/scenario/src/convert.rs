@@ -6,7 +6,7 @@ use shapeplan_collocation::{CollocationError, Settings};
 use shapeplan_core::Contributions;
 use shapeplan_planner::{PlanError, Request};
 use shapeplan_problem::{Output, Problem, SystemChoice, TrajectorySpec, registry};
-use shapeplan_sim::{Friction, Mismatch, Noise, Push, SimError};
+use shapeplan_sim::{Mismatch, Noise, PlantFriction, Push, SimError};
 
 use crate::schema::{FrictionSetting, NoiseSetting};
 
@@ -343,17 +343,17 @@ impl Scenario {
         }
     }
 
-    /// The friction of `table`'s `friction` (off when not given).
+    /// The friction of `table`'s `friction` (off when not given): `own` is the plant system's
+    /// own declaration (`ShapeAcceleratedSystem::friction`, docs/model.md "Friction"), values
+    /// go on the position coordinates.
     pub(crate) fn friction(
         &self,
         f: Option<FrictionSetting>,
         table: &str,
-    ) -> Result<Option<Friction>, ScenarioError> {
+    ) -> Result<PlantFriction, ScenarioError> {
         Ok(match f {
-            None | Some(FrictionSetting::Off) => None,
-            // The system's own friction. Until each system declares its own (issue 21, item
-            // 6), the CMU ballbot's values are every system's, as before.
-            Some(FrictionSetting::Own) => Some(Friction::CMU),
+            None | Some(FrictionSetting::Off) => PlantFriction::Off,
+            Some(FrictionSetting::Own) => PlantFriction::Own,
             Some(FrictionSetting::Values(v)) => {
                 for (k, x) in [("coulomb", v.coulomb), ("viscous", v.viscous)] {
                     if !(x.is_finite() && x >= 0.0) {
@@ -365,11 +365,10 @@ impl Scenario {
                         ));
                     }
                 }
-                Some(Friction {
+                PlantFriction::Position {
                     coulomb: v.coulomb,
                     viscous: v.viscous,
-                    ..Friction::CMU
-                })
+                }
             }
         })
     }

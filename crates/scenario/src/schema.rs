@@ -106,7 +106,7 @@ pub struct SimulationTable {
     pub mismatch: Option<MismatchTable>,
     /// A push on the body.
     pub push: Option<PushTable>,
-    /// Friction on the position coordinates. Default off.
+    /// Friction: the system's own, off, or values on the position coordinates. Default off.
     pub friction: Option<FrictionSetting>,
     /// Sensor noise. Default off.
     pub noise: Option<NoiseSetting>,
@@ -227,7 +227,8 @@ fn default_rate_noise() -> f64 {
     0.5
 }
 
-/// Friction on the position coordinates: `"own"`, `"off"`, or explicit values.
+/// Friction: `"own"` (the system's own declaration), `"off"`, or explicit values on the
+/// position coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionSetting {
     /// The system's own friction.

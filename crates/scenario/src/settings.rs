@@ -362,7 +362,7 @@ pub static SETTINGS: &[Setting] = &[
         .flag("friction")
         .default("\"off\"", "off")
         .unit("N·m, N·m·s/rad")
-        .doc("Friction on the position coordinates: `own` (the system's own: the CMU ballbot's Coulomb 3.82 N·m, viscous 3.68 N·m·s/rad), `off`, or `COULOMB,VISCOUS` (file: `{ coulomb, viscous }`)"),
+        .doc("Friction: `own` (the system's own, per coordinate in its units: the ballbots' CMU values on the ball, Coulomb 3.82 N·m, viscous 3.68 N·m·s/rad; docs/model.md), `off`, or `COULOMB,VISCOUS` on the position coordinates (N·m on an angle, N on a cart; file: `{ coulomb, viscous }`)"),
     row("simulation.noise", Grammar::Noise, &[Simulate])
         .flag("noise")
         .default("\"off\"", "off")

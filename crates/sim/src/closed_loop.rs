@@ -318,6 +318,7 @@ where
 {
     let sub = settings.validate()?;
     options.validate()?;
+    let friction = crate::plant::declared_friction(plant, options)?;
     let mut ctl = Controller::<Sys, NX, NS, N>::new(model, &settings.control)?;
     let dt_c = 1.0 / settings.control.control_hz;
     let h = dt_c / sub as f64;
@@ -380,11 +381,7 @@ where
             let push = options.push.filter(|p| p.active(ts));
             let step = settings.integrator.step(&mut q, &mut qd, h, |q, v| {
                 let mut f = command.tau;
-                if let Some(fr) = &options.friction {
-                    for i in 0..NX {
-                        f[i] += fr.torque(v[i]);
-                    }
-                }
+                crate::plant::add_friction(&friction, v, &mut f);
                 if let Some(p) = &push {
                     let body = plant.lean_body();
                     let j = body_jacobian::<Sys, NX, NS, N>(plant, q, body).ok_or(

@@ -55,7 +55,7 @@ pub use control::{
     BalanceGains, Command, CompensationLimits, ControlSettings, Controller, LqrWeights, RefState,
 };
 pub use integrator::Integrator;
-pub use plant::{Friction, Noise, PlantOptions, Push, Rng};
+pub use plant::{Friction, Noise, PlantFriction, PlantOptions, Push, Rng};
 pub use replan::{
     BLEND, Replan, ReplanStats, SHAPE_BLEND, ShapeStart, Timing, simulate_replanning,
 };

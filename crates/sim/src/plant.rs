@@ -1,47 +1,98 @@
 //! Plant options: what the real robot has and the model does not (friction, pushes, sensor
-//! noise, initial offsets). Parameter mismatch is the plant being built from different
+//! noise, initial offsets). Friction is the system's own declaration
+//! ([`ShapeAcceleratedSystem::friction`], in each coordinate's units) or given values,
+//! chosen here ([`PlantFriction`]). Parameter mismatch is the plant being built from different
 //! parameters than the controller's model (see [`crate::Mismatch`]).
 
 use crate::SimError;
+use nalgebra::SVector;
+pub use shapeplan_core::Friction;
+use shapeplan_core::ShapeAcceleratedSystem;
 
-/// Ball friction on each position coordinate `θ`: `τ_f = −(c tanh(θ̇/ε) + b θ̇)`.
-///
-/// The Coulomb term is smoothed by `tanh` over `ε` so that the right-hand side stays Lipschitz
-/// for the fixed-step integrator (a sign function would make RK4 chatter at `θ̇ = 0`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Friction {
-    /// Coulomb torque `c`, N·m.
-    pub coulomb: f64,
-    /// Viscous coefficient `b`, N·m·s/rad.
-    pub viscous: f64,
-    /// Smoothing rate `ε` of the Coulomb term, rad/s. Default 0.05 (5 mm/s of a 0.1 m ball).
-    pub smoothing: f64,
+/// Which friction the plant applies ([`PlantOptions::friction`]).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum PlantFriction {
+    /// None (the default: an ideal plant).
+    #[default]
+    Off,
+    /// The plant system's own declaration ([`ShapeAcceleratedSystem::friction`], per coordinate
+    /// and in its units: the ballbots' CMU ball-drive friction on `θ`, the cart-pole's cart on
+    /// its track and its pole's pivot, the two-wheeled robot's motors; docs/model.md).
+    Own,
+    /// These values on every position coordinate `q_x` instead, in that coordinate's units
+    /// (N·m and N·m·s/rad on an angle, N and N·s/m on a length); the Coulomb smoothing is the
+    /// system's own on that coordinate where it declares one, else [`DEFAULT_SMOOTHING_RAD`]
+    /// or [`DEFAULT_SMOOTHING_M`].
+    Position {
+        /// Coulomb force or torque `c`, ≥ 0.
+        coulomb: f64,
+        /// Viscous coefficient `b`, ≥ 0.
+        viscous: f64,
+    },
 }
 
-impl Friction {
-    /// The values published for the CMU ballbot: Coulomb 3.82 N·m, viscous 3.68 N·m·s/rad.
-    pub const CMU: Friction = Friction {
-        coulomb: 3.82,
-        viscous: 3.68,
-        smoothing: 0.05,
+/// The Coulomb smoothing of [`PlantFriction::Position`] on an angle without its own: the CMU
+/// value, 0.05 rad/s.
+pub const DEFAULT_SMOOTHING_RAD: f64 = 0.05;
+
+/// The Coulomb smoothing of [`PlantFriction::Position`] on a length without its own: 5 mm/s
+/// (about the CMU value's ball surface speed, 0.05 rad/s on its 0.106 m ball; the cart-pole's
+/// own).
+pub const DEFAULT_SMOOTHING_M: f64 = 0.005;
+
+/// The friction the plant applies, per coordinate (see [`PlantFriction`]), validated; every
+/// entry `None` when friction is off.
+pub fn declared_friction<Sys, const NX: usize, const NS: usize, const N: usize>(
+    plant: &Sys,
+    options: &PlantOptions,
+) -> Result<[Option<Friction>; N], SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let chosen = match options.friction {
+        PlantFriction::Off => return Ok([None; N]),
+        PlantFriction::Own => plant.friction(),
+        PlantFriction::Position { coulomb, viscous } => {
+            let own = plant.friction();
+            let mut f = [None; N];
+            for (i, (_, unit)) in Sys::COORDINATES.iter().enumerate().take(NX) {
+                let smoothing = match (own[i], *unit) {
+                    (Some(o), _) => o.smoothing,
+                    (None, "m") => DEFAULT_SMOOTHING_M,
+                    (None, _) => DEFAULT_SMOOTHING_RAD,
+                };
+                f[i] = Some(Friction {
+                    coulomb,
+                    viscous,
+                    smoothing,
+                });
+            }
+            f
+        }
     };
-
-    /// The friction torque on a coordinate turning at `rate` rad/s.
-    #[inline]
-    pub fn torque(&self, rate: f64) -> f64 {
-        -(self.coulomb * (rate / self.smoothing).tanh() + self.viscous * rate)
+    for f in chosen.iter().flatten() {
+        f.validate()?;
     }
+    Ok(chosen)
+}
 
-    /// Checks the fields.
-    pub fn validate(&self) -> Result<(), SimError> {
-        nonneg("friction.coulomb", self.coulomb)?;
-        nonneg("friction.viscous", self.viscous)?;
-        positive("friction.smoothing", self.smoothing)
+/// Adds the friction forces `τ_f,i = −(c_i tanh(q̇_i/ε_i) + b_i q̇_i)` at the rates `v` to the
+/// generalised forces `tau`, on the coordinates that have friction.
+#[inline]
+pub fn add_friction<const N: usize>(
+    friction: &[Option<Friction>; N],
+    v: &SVector<f64, N>,
+    tau: &mut SVector<f64, N>,
+) {
+    for i in 0..N {
+        if let Some(f) = &friction[i] {
+            tau[i] += f.force(v[i]);
+        }
     }
 }
 
 /// A horizontal push on the centre of mass of the system's lean body
-/// ([`ShapeAcceleratedSystem::lean_body`](shapeplan_core::ShapeAcceleratedSystem::lean_body):
+/// ([`ShapeAcceleratedSystem::lean_body`]:
 /// the ballbot's body, the cart-pole's pole), constant over `[start, start + duration)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Push {
@@ -93,8 +144,9 @@ impl Noise {
 /// or offset).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PlantOptions {
-    /// Ball friction.
-    pub friction: Option<Friction>,
+    /// Friction: off (the default), the plant system's own, or given values on the position
+    /// coordinates ([`PlantFriction`]; applied as [`declared_friction`] says).
+    pub friction: PlantFriction,
     /// An external push.
     pub push: Option<Push>,
     /// Sensor noise.
@@ -107,9 +159,6 @@ pub struct PlantOptions {
 impl PlantOptions {
     /// Checks every option.
     pub fn validate(&self) -> Result<(), SimError> {
-        if let Some(f) = &self.friction {
-            f.validate()?;
-        }
         if let Some(p) = &self.push {
             p.validate()?;
         }

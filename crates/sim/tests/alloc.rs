@@ -7,7 +7,7 @@
 use nalgebra::Vector2;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_planner::{Request, plan};
-use shapeplan_sim::{Friction, PlanReference, PlantOptions, Push, Settings, simulate};
+use shapeplan_sim::{PlanReference, PlantFriction, PlantOptions, Push, Settings, simulate};
 use shapeplan_trajectory::Trajectory;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -47,7 +47,7 @@ fn simulation_steps_do_not_allocate() {
     let p = plan(&sys, &line, &Request::default()).unwrap();
     let reference = PlanReference::<2, 6, 8>::from_plan(&p).unwrap();
     let plant = PlantOptions {
-        friction: Some(Friction::CMU),
+        friction: PlantFriction::Own,
         push: Some(Push {
             force: [10.0, 0.0],
             start: 0.5,

@@ -252,7 +252,7 @@ fn one_warm_started_iteration_per_replan_tracks_like_converged_replans() {
             start: 0.027550101619453482,
             duration: 0.5,
         }),
-        friction: Some(Friction::CMU),
+        friction: PlantFriction::Own,
         noise: Some(Noise {
             seed: 11666444760485407087,
             angle_std: 0.05f64.to_radians(),

@@ -6,8 +6,10 @@ use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_core::{ParameterSet, ShapeAcceleratedSystem};
 use shapeplan_sim::control::{design_balance, dlqr};
 use shapeplan_sim::dynamics::{body_jacobian, energy, forward_dynamics};
+use shapeplan_sim::plant::{add_friction, declared_friction};
 use shapeplan_sim::{
-    Friction, Integrator, LqrWeights, Mismatch, PlantOptions, Push, Rng, Settings, SimError,
+    Friction, Integrator, LqrWeights, Mismatch, PlantFriction, PlantOptions, Push, Rng, Settings,
+    SimError,
 };
 
 fn passive<const N: usize>(
@@ -158,12 +160,105 @@ fn rng_is_seeded_and_standard_normal() {
     assert_ne!(Rng::new(8).normal(), xs[0]);
 }
 
+/// Friction is the plant system's own: the CMU ball-drive values on the ballbot's `θ` (N·m),
+/// the cart-pole's on its cart (N) and pivot, nothing when off; applied to those coordinates
+/// only.
+#[test]
+fn friction_is_the_system_s_own() {
+    let on = PlantOptions {
+        friction: PlantFriction::Own,
+        ..Default::default()
+    };
+    let b = declared_friction(&Ballbot::default(), &on).unwrap();
+    assert_eq!(
+        b,
+        [
+            Some(shapeplan_ballbot::CMU_FRICTION),
+            Some(shapeplan_ballbot::CMU_FRICTION),
+            None,
+            None
+        ]
+    );
+    let f = b[0].unwrap();
+    assert!((f.force(10.0) + 3.82 + 36.8).abs() < 1e-6);
+    assert_eq!(f.force(0.0), 0.0);
+    assert!(f.force(-1.0) > 0.0);
+    let off = declared_friction(&Ballbot::default(), &PlantOptions::default()).unwrap();
+    assert_eq!(off, [None; 4]);
+    let mut tau = SVector::<f64, 4>::zeros();
+    add_friction(&b, &SVector::from([1.0, -2.0, 3.0, 4.0]), &mut tau);
+    assert_eq!(tau[2], 0.0);
+    assert_eq!(tau[3], 0.0);
+    assert_eq!(tau[0], f.force(1.0));
+    assert_eq!(tau[1], f.force(-2.0));
+    // The cart-pole's cart: Coulomb μ_c (m_c + m_p) g newtons on x, far below the ball's
+    // 3.82 N·m (which is what it used to get).
+    let cp = shapeplan_cart_pole::CartPole::default();
+    let c = declared_friction(&cp, &on).unwrap();
+    let cart = c[0].unwrap();
+    assert!(
+        (cart.coulomb - 0.0005 * 2.0 * shapeplan_core::G).abs() < 1e-15,
+        "{cart:?}"
+    );
+    assert_eq!(cart.viscous, 0.0);
+    assert_eq!(c[1].unwrap().viscous, 2e-6);
+    let units = shapeplan_core::FrictionUnits::of(cp.coordinates()[0].unit).unwrap();
+    assert_eq!((units.coulomb, units.viscous), ("N", "N·s/m"));
+    let bad = Friction {
+        coulomb: -1.0,
+        ..shapeplan_ballbot::CMU_FRICTION
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("friction.coulomb")
+    );
+}
+
+/// Given values go on the position coordinates only, in their units, with the system's own
+/// smoothing there (the ballbot's θ: CMU's 0.05 rad/s) or the default (the planar ballbot's
+/// θ declares CMU's too; the cart-pole's x its own 5 mm/s); bad values are refused.
+#[test]
+fn given_friction_is_on_the_position_coordinates() {
+    let given = PlantOptions {
+        friction: PlantFriction::Position {
+            coulomb: 1.5,
+            viscous: 0.25,
+        },
+        ..Default::default()
+    };
+    let b = declared_friction(&Ballbot::default(), &given).unwrap();
+    let theta = Friction {
+        coulomb: 1.5,
+        viscous: 0.25,
+        smoothing: 0.05,
+    };
+    assert_eq!(b, [Some(theta), Some(theta), None, None]);
+    let c = declared_friction(&shapeplan_cart_pole::CartPole::default(), &given).unwrap();
+    assert_eq!(
+        c,
+        [
+            Some(Friction {
+                smoothing: 0.005,
+                ..theta
+            }),
+            None
+        ]
+    );
+    let bad = PlantOptions {
+        friction: PlantFriction::Position {
+            coulomb: f64::NAN,
+            viscous: 0.0,
+        },
+        ..Default::default()
+    };
+    let e = declared_friction(&Ballbot::default(), &bad).unwrap_err();
+    assert!(e.to_string().contains("friction.coulomb"), "{e}");
+}
+
 #[test]
 fn friction_and_bad_settings() {
-    let f = Friction::CMU;
-    assert!((f.torque(10.0) + 3.82 + 36.8).abs() < 1e-6);
-    assert_eq!(f.torque(0.0), 0.0);
-    assert!(f.torque(-1.0) > 0.0);
     let bad = Settings {
         integration_hz: 1234.0,
         ..Default::default()
