@@ -6,6 +6,7 @@
 use nalgebra::{Const, SVector, Vector2};
 use num_dual::DualVec;
 use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_core::numeric::cumulative_trapezoid;
 use shapeplan_planner::{Request, Start, plan};
 use shapeplan_trajectory::Trajectory;
 
@@ -30,9 +31,7 @@ where
     let mut q = vec![0.0; N];
     let mut qd = vec![0.0; N];
     for c in 0..NX {
-        let v: f64 = (1..=i)
-            .map(|k| 0.5 * dt * (base.qx_ddot[(k - 1, c)] + base.qx_ddot[(k, c)]))
-            .sum();
+        let v = cumulative_trapezoid(i + 1, 0.0, |_| dt, |k| base.qx_ddot[(k, c)])[i];
         q[c] = base.qx[(i, c)] - 0.02 / r_w;
         qd[c] = v - 0.05 / r_w;
     }

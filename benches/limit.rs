@@ -76,9 +76,8 @@ fn timed(g: &mut BenchmarkGroup<'_, WallTime>, id: &str, mut f: impl FnMut()) ->
             d
         })
     });
-    let mut last = per_call.split_off(per_call.len().saturating_sub(SAMPLES));
-    last.sort_by(f64::total_cmp);
-    last.get(last.len() / 2).copied().unwrap_or(f64::NAN)
+    let last = per_call.split_off(per_call.len().saturating_sub(SAMPLES));
+    shapeplan_core::numeric::quantile_of(&last, 0.5).unwrap_or(f64::NAN)
 }
 
 fn one<Sys, const NX: usize, const NS: usize, const N: usize>(

@@ -6,6 +6,7 @@ use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_cart_pole::CartPole;
 use shapeplan_collocation::*;
+use shapeplan_core::numeric::cumulative_trapezoid;
 use shapeplan_core::{ModelError, ShapeAcceleratedSystem};
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Plan, Request, plan};
@@ -20,10 +21,9 @@ fn seed<const NX: usize, const NS: usize, const N: usize>(p: &Plan) -> InitialGu
     let m = p.t.len();
     let dt = p.t[1] - p.t[0];
     let mut vx = DMatrix::zeros(m, NX);
-    for i in 1..m {
-        for j in 0..NX {
-            vx[(i, j)] = vx[(i - 1, j)] + dt / 2.0 * (p.qx_ddot[(i - 1, j)] + p.qx_ddot[(i, j)]);
-        }
+    for j in 0..NX {
+        let v = cumulative_trapezoid(m, 0.0, |_| dt, |i| p.qx_ddot[(i, j)]);
+        vx.set_column(j, &nalgebra::DVector::from_vec(v));
     }
     let q = DMatrix::from_fn(m, N, |i, j| {
         if j < NX {

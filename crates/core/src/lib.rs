@@ -76,6 +76,7 @@ pub mod error;
 pub mod friction;
 pub mod jacobian;
 pub mod lanes;
+pub mod numeric;
 pub mod params;
 pub mod scalar;
 pub mod system;

@@ -29,11 +29,9 @@ pub struct Quantiles {
     pub max: f64,
 }
 
-/// The `p`-quantile (nearest rank) of sorted values; `None` if there are none.
-pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
-    let n = sorted.len();
-    (n > 0).then(|| sorted[((p * (n - 1) as f64).round() as usize).min(n - 1)])
-}
+/// The `p`-quantile (nearest rank) of sorted values; `None` if there are none (the
+/// workspace's one quantile, [`shapeplan_core::numeric::quantile`]).
+pub use shapeplan_core::numeric::quantile;
 
 impl Quantiles {
     /// Of `values` (any order); `None` if empty.

@@ -69,9 +69,9 @@ pub struct Row {
     pub paper: [f64; 5],
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+/// The median by nearest rank (the upper one of an even count); NaN without runs.
+fn median(v: Vec<f64>) -> f64 {
+    shapeplan_core::numeric::quantile_of(&v, 0.5).unwrap_or(f64::NAN)
 }
 
 impl Table2 {

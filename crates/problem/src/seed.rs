@@ -4,6 +4,7 @@
 
 use nalgebra::DMatrix;
 use shapeplan_collocation::InitialGuess;
+use shapeplan_core::numeric::cumulative_trapezoid;
 use shapeplan_planner::Plan;
 
 /// `q = [q_x^p, q_s^p]`, `q̇ = [q̇_x^p, q̇_s^p]` at the plan's samples, with `q̇_x^p` the
@@ -13,11 +14,9 @@ use shapeplan_planner::Plan;
 pub fn from_plan(p: &Plan) -> InitialGuess {
     let (m, nx, ns) = (p.t.len(), p.qx.ncols(), p.qs[0].ncols());
     let mut vx = DMatrix::zeros(m, nx);
-    for i in 1..m {
-        let dt = p.t[i] - p.t[i - 1];
-        for j in 0..nx {
-            vx[(i, j)] = vx[(i - 1, j)] + dt / 2.0 * (p.qx_ddot[(i - 1, j)] + p.qx_ddot[(i, j)]);
-        }
+    for j in 0..nx {
+        let v = cumulative_trapezoid(m, 0.0, |i| p.t[i] - p.t[i - 1], |i| p.qx_ddot[(i, j)]);
+        vx.set_column(j, &nalgebra::DVector::from_vec(v));
     }
     let pick = |x: &DMatrix<f64>, s: &DMatrix<f64>| {
         DMatrix::from_fn(

@@ -8,6 +8,7 @@ use crate::integrator::Integrator;
 use crate::plant::{PlantOptions, Rng, nonneg, positive};
 use nalgebra::{SVector, Vector3};
 use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_core::numeric::cumulative_trapezoid;
 use shapeplan_planner::Plan;
 
 /// Simulation settings. Plain struct with documented defaults; [`Settings::validate`] runs
@@ -117,13 +118,11 @@ impl<const NX: usize, const NS: usize, const N: usize> PlanReference<NX, NS, N> 
         }
         let dt = plan.t[1] - plan.t[0];
         let mut states = Vec::with_capacity(n);
-        let mut v = *v0;
+        let vx: [Vec<f64>; NX] = std::array::from_fn(|i| {
+            cumulative_trapezoid(n, v0[i], |_| dt, |k| plan.qx_ddot[(k, i)])
+        });
         for k in 0..n {
-            if k > 0 {
-                for i in 0..NX {
-                    v[i] += 0.5 * dt * (plan.qx_ddot[(k - 1, i)] + plan.qx_ddot[(k, i)]);
-                }
-            }
+            let v = SVector::<f64, NX>::from_fn(|i, _| vx[i][k]);
             let pick = |x: &SVector<f64, NX>, s: &nalgebra::DMatrix<f64>| {
                 SVector::<f64, N>::from_fn(|i, _| if i < NX { x[i] } else { s[(k, i - NX)] })
             };

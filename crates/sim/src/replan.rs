@@ -176,12 +176,7 @@ pub struct ReplanStats {
 impl ReplanStats {
     /// The `p`-quantile (0..=1, nearest rank) of the planning times, s; 0 without replans.
     pub fn time_quantile(&self, p: f64) -> f64 {
-        let mut t = self.times_s.clone();
-        t.sort_by(f64::total_cmp);
-        match t.len() {
-            0 => 0.0,
-            n => t[((p * (n - 1) as f64).round() as usize).min(n - 1)],
-        }
+        shapeplan_core::numeric::quantile_of(&self.times_s, p).unwrap_or(0.0)
     }
 }
 
