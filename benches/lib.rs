@@ -3,10 +3,10 @@
 //! library holds what two of them share. Run them from the workspace root:
 //! `cargo bench --bench planner`.
 
-use nalgebra::{Const, SVector, Vector2};
+use nalgebra::{Const, SMatrix, SVector, U1, Vector2};
 use num_dual::DualVec;
-use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_core::numeric::cumulative_trapezoid;
+use shapeplan_core::{Cholesky, ShapeAcceleratedSystem, dynamics, engine};
 use shapeplan_planner::{Request, Start, plan};
 use shapeplan_trajectory::Trajectory;
 
@@ -68,4 +68,57 @@ where
     let (a, b, c) = (seed(qs, 0), seed(qsd, NS), seed(qsdd, 2 * NS));
     sys.gamma(&a, &b, &c)
         .expect("Γ is defined at the benches' state")
+}
+
+/// A fixed, generic state for timing the dynamics: `q` leaning by a few degrees in every
+/// coordinate, non-zero rates, and inputs on the actuated coordinates.
+pub fn dynamics_state<const NS: usize, const N: usize>()
+-> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
+    let q = SVector::<f64, N>::from_fn(|i, _| 0.1 + 0.01 * i as f64);
+    let qd = SVector::<f64, N>::from_fn(|i, _| 0.2 - 0.03 * i as f64);
+    let tau = SVector::<f64, N>::from_fn(|i, _| if i < NS { 1.0 } else { 0.0 });
+    (q, qd, tau)
+}
+
+/// Forward dynamics by the AD engine alone (what the simulator ran before the generated
+/// equations of motion): `M` and `C q̇ + G` from `engine::mass_and_residual`, the core's
+/// Cholesky.
+pub fn ad_forward_dynamics<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+) -> SVector<f64, N>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let (m, h) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
+    dynamics::solve_forward(q, &m, &h, tau).unwrap()
+}
+
+/// The collocation's linearisation by the AD engine alone (what it ran before):
+/// `forward_dynamics_linearized`'s arithmetic with `engine::residual` in place of the system's
+/// residual.
+pub fn ad_linearized<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+    tau: &SVector<f64, N>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>)
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    type D<const K: usize> = DualVec<f64, f64, Const<K>>;
+    let (m, h) = engine::mass_and_residual(sys, q, qd, &SVector::zeros());
+    let chol = Cholesky::new(&m).unwrap();
+    let a = chol.solve(&(tau - h));
+    let seeded =
+        |x: &SVector<f64, N>| SVector::<D<N>, N>::from_fn(|i, _| D::from_re(x[i]).derivative(i));
+    let lift = |x: &SVector<f64, N>| x.map(D::<N>::from_re);
+    let rows = |r: SVector<D<N>, N>| {
+        SMatrix::<f64, N, N>::from_fn(|i, j| r[i].eps.unwrap_generic(Const::<N>, U1)[j])
+    };
+    let r_q = rows(engine::residual(sys, &seeded(q), &lift(qd), &lift(&a)));
+    let r_v = rows(engine::residual(sys, &lift(q), &seeded(qd), &lift(&a)));
+    (a, -chol.solve_matrix(&r_q), -chol.solve_matrix(&r_v))
 }

@@ -1,6 +1,9 @@
 //! `sim/<system>`: one simulated second of the closed loop (500 control ticks, 2000 RK4 steps,
-//! CMU friction on) following a planned 0.5 m line in 1 s. The plan is made once, outside the
-//! timing; the controller design (LQR) runs inside, once per simulation.
+//! the system's own friction on) following a planned 0.5 m line in 1 s, so a figure divided by
+//! 2000 is the cost of one RK4 step (four forward-dynamics evaluations) with its share of the
+//! control. The plan is made once, outside the timing; the controller design (LQR) runs
+//! inside, once per simulation. Not on the two-wheeled robot: that 4 cm-wheeled robot falls
+//! 0.23 s into this line.
 //!
 //! Run: `cargo bench --bench sim -- --warm-up-time 1 --measurement-time 3`.
 
@@ -8,7 +11,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
+use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
 use shapeplan_sim::{PlanReference, PlantFriction, PlantOptions, Settings, simulate};
 use shapeplan_trajectory::Trajectory;
@@ -41,6 +46,8 @@ where
 fn sim(c: &mut Criterion) {
     bench_one(c, &Ballbot::default());
     bench_one(c, &BallbotArms::default());
+    bench_one(c, &CartPole::default());
+    bench_one(c, &PlanarBallbot::default());
 }
 
 criterion_group!(benches, sim);

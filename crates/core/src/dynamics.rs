@@ -32,16 +32,20 @@ impl<S: Scalar, const K: usize> Cholesky<S, K> {
     /// Factors `a`; `None` when a pivot is not positive (on its real part) or not finite: `a` is
     /// not positive definite, or not a number.
     pub fn new(a: &SMatrix<S, K, K>) -> Option<Self> {
-        let mut l = *a;
+        // Column-major arrays (`l[column][row]`): fixed-size loops the compiler unrolls, with
+        // no bounds checks left (the factor runs once per forward-dynamics evaluation).
+        let mut l = a.data.0;
         for j in 0..K {
-            for k in 0..j {
+            let (done, rest) = l.split_at_mut(j);
+            let col = &mut rest[0];
+            for ck in done.iter() {
                 // nalgebra's column axpy: l[i, j] = (−l[j, k]) l[i, k] + l[i, j].
-                let f = -l[(j, k)];
+                let f = -ck[j];
                 for i in j..K {
-                    l[(i, j)] = f * l[(i, k)] + l[(i, j)];
+                    col[i] = f * ck[i] + col[i];
                 }
             }
-            let d = l[(j, j)];
+            let d = col[j];
             // nalgebra's `try_sqrt` refuses zero, negative and NaN pivots; an infinite one is
             // refused too.
             let dr = re(d);
@@ -49,34 +53,36 @@ impl<S: Scalar, const K: usize> Cholesky<S, K> {
                 return None;
             }
             let root = d.sqrt();
-            l[(j, j)] = root;
-            for i in j + 1..K {
-                l[(i, j)] /= root;
+            col[j] = root;
+            for x in col[j + 1..].iter_mut() {
+                *x /= root;
             }
         }
-        Some(Self { l })
+        Some(Self {
+            l: SMatrix::from_data(nalgebra::ArrayStorage(l)),
+        })
     }
 
     /// Solves `A x = b`: `L y = b` forward, then `Lᵀ x = y` backward.
     pub fn solve(&self, b: &SVector<S, K>) -> SVector<S, K> {
-        let l = &self.l;
-        let mut x = *b;
+        let l = &self.l.data.0;
+        let mut x = b.data.0[0];
         for i in 0..K {
-            let c = x[i] / l[(i, i)];
+            let c = x[i] / l[i][i];
             x[i] = c;
             for r in i + 1..K {
-                x[r] = -c * l[(r, i)] + x[r];
+                x[r] = -c * l[i][r] + x[r];
             }
         }
         for i in (0..K).rev() {
             // nalgebra's dot product of the column below the diagonal with x, summed in order.
             let mut dot = S::zero();
             for r in i + 1..K {
-                dot += l[(r, i)] * x[r];
+                dot += l[i][r] * x[r];
             }
-            x[i] = (x[i] - dot) / l[(i, i)];
+            x[i] = (x[i] - dot) / l[i][i];
         }
-        x
+        SVector::from_data(nalgebra::ArrayStorage([x]))
     }
 
     /// Solves `A X = B` column by column.
@@ -209,6 +215,33 @@ mod tests {
             Cholesky::new(&a).unwrap().solve_matrix(&bm),
             a.cholesky().unwrap().solve(&bm)
         );
+    }
+
+    /// Bit for bit at every size the systems use (2, 4, 8) on many SPD matrices.
+    fn same_as_nalgebra<const K: usize>(seed: u64) {
+        let mut s = seed;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let g = SMatrix::<f64, K, K>::from_fn(|_, _| next());
+            let a = g * g.transpose() + SMatrix::<f64, K, K>::identity() * 0.05;
+            let b = SVector::<f64, K>::from_fn(|_, _| next() * 10.0);
+            let ours = Cholesky::new(&a).unwrap();
+            let theirs = a.cholesky().unwrap();
+            assert_eq!(ours.solve(&b), theirs.solve(&b));
+            assert_eq!(ours.solve_matrix(&a), theirs.solve(&a));
+        }
+    }
+
+    #[test]
+    fn cholesky_is_nalgebra_s_bit_for_bit_at_every_size() {
+        same_as_nalgebra::<2>(1);
+        same_as_nalgebra::<4>(2);
+        same_as_nalgebra::<8>(3);
     }
 
     #[test]
