@@ -199,29 +199,31 @@ for flag, value, want in [
     ("--replan-blend", "1e308", "simulation.replan.blend"),
     ("--replan-blend", "0", "blend"),
     ("--replan-shape-blend", "1e-300", "shape_blend"),
-    ("--replan-shape-blend", "0", "shape_blend"),
-    ("--replan-max-iters", "0", "max_iters"),
+    ("--replan-shape-blend", "0", "--replan-shape-blend"),
+    ("--replan-max-iters", "0", "--replan-max-iters"),
 ]:
     case(K, f"simulate --replan 50 {flag} {value}",
          ["simulate", "--scenario", "body-line", "--replan", "50", flag, value], want)
-# A huge iteration cap is a cap, not an allocation: the replans converge long before it.
+# An iteration cap beyond i64 is refused by the one grammar of the settings (issue 21: one
+# format per setting), with the bound named, not wrapped.
 case(K, "simulate --replan 50 --replan-max-iters 2^64-1",
      ["simulate", "--scenario", "body-line", "--replan", "50", "--replan-max-iters",
-      "18446744073709551615"], ok=True)
+      "18446744073709551615"], "--replan-max-iters: `18446744073709551615` is too large")
 for hz, want in [("1e9", "simulation.steps"), ("1e300", "simulation.steps"),
-                 ("0", "integration_hz"), ("-5", "integration_hz")]:
+                 ("0", "--integration-hz"), ("-5", "--integration-hz")]:
     case(K, f"simulate --integration-hz {hz}",
          ["simulate", "--scenario", "body-line", "--integration-hz", hz], want)
 for hz in ["0", "-1", "1e12", "nan"]:
     case(K, f"simulate --control-hz {hz}", ["simulate", "--scenario", "body-line",
-                                            "--control-hz", hz], "control_hz")
+                                            "--control-hz", hz],
+         "control_hz" if hz == "1e12" else "--control-hz")
 case(K, "replan rate beyond the control rate",
-     ["simulate", "--scenario", "body-line", "--replan", "5000"], "replan.hz")
+     ["simulate", "--scenario", "body-line", "--replan", "5000"], "--replan: the control rate")
 case(K, "montecarlo trials 2^64-1", ["montecarlo", "--trials", "18446744073709551615",
-                                     "--out", "{D}/mc"], "monte-carlo.trials")
+                                     "--out", "{D}/mc"], "--trials: `18446744073709551615` is too large")
 case(K, "montecarlo trials beyond a lowered cap",
      ["montecarlo", "--trials", "5", "--limit", "monte-carlo-trials=4", "--out", "{D}/mc"],
-     "monte-carlo.trials: 5 exceeds the cap of 4")
+     "--trials: 5 exceeds the cap of 4")
 case(K, "montecarlo shard 1/2^64-1 (an empty part)",
      ["montecarlo", "--shard", "1/18446744073709551615", "--trials", "2", "--out", "{D}/mc"],
      "holds none of the study's 2 trials")
@@ -375,7 +377,7 @@ case(K, "montecarlo where every trial falls writes its summary",
      [*STUDY, "--push-max", "5000", "--out", "{D}/mc"], ok=True,
      check=lambda d: None if (d / "mc/summary.json").is_file() and
      (d / "mc/final_error_cdf.svg").is_file() else "no summary")
-case(K, "plan --out ''", ["plan", "--out", ""], "a value is required")
+case(K, "plan --out ''", ["plan", "--out", ""], "--out: must name a folder")
 case(K, "scenario [output] dir a file", ["plan", "--scenario", "{D}/o.toml"], "not a folder",
      setup=lambda d: (write(d / "f", "x"), write(d / "o.toml", f'[output]\ndir = "{d}/f"\n')))
 
@@ -482,10 +484,10 @@ case(K, "a shape held at 1e6 degrees (file)", ["validate", "{D}/s.toml"], "beyon
                            'profile = { kind = "hold", deg = 1e6 }\n'))
 case(K, "goals beyond the range", ["plan", "--system", "ballbot-arms", "--constrain",
                                    "alpha_ly=goals:1@400"], "beyond")
-case(K, "study offsets of 1000 km", [*STUDY, "--offset", "1e6", "--out", "{D}/mc"],
-     "ranges.offset")
+case(K, "study offsets of 1000 km", [*STUDY, "--offset-max", "1e6", "--out", "{D}/mc"],
+     "--offset-max")
 case(K, "study pushes of 1e9 N", [*STUDY, "--push-max", "1e9", "--out", "{D}/mc"],
-     "ranges.push_max")
+     "--push-max: must be at most")
 case(K, "a ramp with rise = 0", ["plan", "--system", "ballbot-arms", "--constrain",
                                  "alpha_ly=ramp:10:0:0"], "rise")
 case(K, "a pulse with fall = 0", ["plan", "--system", "ballbot-arms", "--constrain",
