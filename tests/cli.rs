@@ -121,26 +121,29 @@ fn inspect_set_overrides_parameters() {
     assert_eq!(v["parameters"]["l_b"], 0.87);
 }
 
+/// `systems` lists the registry, in its order: the list comes from
+/// `shapeplan_problem::registry`, so a sixth system needs no edit here.
 #[test]
-fn systems_lists_all_five() {
+fn systems_lists_every_registered_system() {
+    use shapeplan_problem::registry;
     let v = json(&["systems", "--json"]);
-    let names: Vec<&str> = v["systems"]
-        .as_array()
-        .unwrap()
+    let listed = v["systems"].as_array().unwrap();
+    let names: Vec<&str> = listed.iter().map(|s| s["name"].as_str().unwrap()).collect();
+    assert_eq!(names, registry::names());
+    for (s, e) in listed.iter().zip(registry::SYSTEMS) {
+        let dims = (s["n"].as_u64(), s["n_x"].as_u64(), s["n_s"].as_u64());
+        let want = (e.dims.n as u64, e.dims.nx as u64, e.dims.ns as u64);
+        assert_eq!(
+            dims,
+            (Some(want.0), Some(want.1), Some(want.2)),
+            "{}",
+            e.name
+        );
+    }
+    let arms = listed
         .iter()
-        .map(|s| s["name"].as_str().unwrap())
-        .collect();
-    assert_eq!(
-        names,
-        [
-            "cart-pole",
-            "planar-ballbot",
-            "ballbot",
-            "ballbot-arms",
-            "two-wheeled"
-        ]
-    );
-    let arms = &v["systems"][3];
+        .find(|s| s["name"] == registry::BALLBOT_ARMS.name)
+        .unwrap();
     assert_eq!(
         (
             arms["n"].as_u64(),

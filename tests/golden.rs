@@ -8,7 +8,11 @@
 //! output folder), which also keeps those figures reproducible.
 //!
 //! After an intended change, regenerate with `SHAPEPLAN_BLESS=1 cargo test --release --test
-//! tests golden` and review the diff (`git diff --stat tests/golden docs/results`).
+//! tests golden` and review the diff (`git diff --stat tests/golden docs/results`). A new
+//! system's file (`plan-NAME.json`) is written, and nothing else rewritten, by
+//! `SHAPEPLAN_BLESS=missing cargo test --release --test tests golden` (docs/adding-a-system.md,
+//! step 12): files that exist are still compared, so a change to their numbers still fails.
+//! Without `SHAPEPLAN_BLESS` a missing file fails, so a fresh clone cannot pass by writing them.
 
 use crate::cli::{run, scratch};
 use serde_json::Value;
@@ -32,8 +36,45 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn bless() -> bool {
-    std::env::var_os("SHAPEPLAN_BLESS").is_some()
+/// What `SHAPEPLAN_BLESS` asks for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Bless {
+    /// Unset: compare every file; a missing one fails.
+    No,
+    /// `missing`: write the files that do not exist yet (a new system's), compare the rest.
+    Missing,
+    /// Any other value: rewrite every file.
+    All,
+}
+
+fn bless() -> Bless {
+    match std::env::var_os("SHAPEPLAN_BLESS") {
+        None => Bless::No,
+        Some(v) if v == "missing" => Bless::Missing,
+        Some(_) => Bless::All,
+    }
+}
+
+/// Whether `path` is to be written rather than compared.
+fn writes(path: &Path) -> bool {
+    writes_in(bless(), path)
+}
+
+fn writes_in(mode: Bless, path: &Path) -> bool {
+    match mode {
+        Bless::No => false,
+        Bless::Missing => !path.exists(),
+        Bless::All => true,
+    }
+}
+
+/// The message of a golden file that does not exist.
+fn missing(path: &Path, e: std::io::Error) -> String {
+    format!(
+        "{}: {e} (a new system's golden file: write the missing ones with \
+         `SHAPEPLAN_BLESS=missing cargo test --release --test tests golden`)",
+        path.display()
+    )
 }
 
 /// Runs the CLI, strips the volatile fields and compares with (or, blessing, writes)
@@ -49,13 +90,12 @@ fn check(name: &str, args: &[&str]) {
     strip(&mut got);
     let path = golden_dir().join(format!("{name}.json"));
     let text = serde_json::to_string(&got).unwrap() + "\n";
-    if bless() {
+    if writes(&path) {
         std::fs::create_dir_all(golden_dir()).unwrap();
         std::fs::write(&path, text).unwrap();
         return;
     }
-    let want = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (bless with SHAPEPLAN_BLESS=1)", path.display()));
+    let want = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}", missing(&path, e)));
     if text != want {
         let want: Value = serde_json::from_str(&want).unwrap();
         panic!(
@@ -125,6 +165,17 @@ fn golden_table2() {
     check("table2", &["table2", "--json", "--no-write", "--runs", "1"]);
 }
 
+/// `SHAPEPLAN_BLESS=missing` writes a new file only: an existing golden file is compared.
+#[test]
+fn blessing_missing_files_leaves_the_others_compared() {
+    let existing = golden_dir().join("table2.json");
+    let new = golden_dir().join("plan-no-such-system.json");
+    assert!(existing.is_file() && !new.exists());
+    assert!(!writes_in(Bless::No, &existing) && !writes_in(Bless::No, &new));
+    assert!(!writes_in(Bless::Missing, &existing) && writes_in(Bless::Missing, &new));
+    assert!(writes_in(Bless::All, &existing) && writes_in(Bless::All, &new));
+}
+
 /// Every file under `dir`, relative to it, sorted.
 fn files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -163,7 +214,7 @@ fn golden_experiments_match_docs_results() {
     for f in &generated {
         let got = normalise(&std::fs::read_to_string(dir.join(f)).unwrap(), &dir);
         let path = docs.join(f);
-        if bless() {
+        if writes(&path) {
             std::fs::create_dir_all(path.parent().unwrap()).unwrap();
             std::fs::write(&path, got).unwrap();
             continue;

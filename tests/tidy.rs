@@ -72,6 +72,28 @@ fn no_system_name_outside_the_registry() {
     );
 }
 
+/// Every system crate is registered, under its folder's name (`systems/NAME`, the crate
+/// `shapeplan-NAME`, `ParameterSet::SYSTEM = "NAME"`), and the registry holds nothing else: a
+/// folder added without its registry line fails here, naming the step that is missing.
+#[test]
+fn every_system_folder_is_registered() {
+    let mut folders: Vec<String> = std::fs::read_dir(root().join("systems"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().join("Cargo.toml").is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    folders.sort();
+    let mut names = shapeplan_problem::registry::names();
+    names.sort();
+    assert_eq!(
+        folders, names,
+        "systems/* against the registry: a system is its folder, one line in the root \
+         [workspace.dependencies], one in crates/problem/Cargo.toml and one in `registry!` \
+         (crates/problem/src/registry.rs; docs/adding-a-system.md, step 10), all of one name"
+    );
+}
+
 /// The simulator's engine is generic: `shapeplan-sim` depends on the core, the planner and the
 /// trajectory crates only (systems are dev-dependencies of its tests).
 #[test]

@@ -144,3 +144,66 @@ fn quoted_figures_are_current() {
         );
     }
 }
+
+/// The counts of step 6 are what the kit and the crate have: one line per check of
+/// `conformance_tests!` in the output shown, "N checks", "M tests of the crate's own" and the
+/// total `cargo test` prints (the kit runs twice, on the preset and the geared set).
+#[test]
+fn conformance_counts_are_current() {
+    const WORDS: [&str; 21] = [
+        "zero",
+        "one",
+        "two",
+        "three",
+        "four",
+        "five",
+        "six",
+        "seven",
+        "eight",
+        "nine",
+        "ten",
+        "eleven",
+        "twelve",
+        "thirteen",
+        "fourteen",
+        "fifteen",
+        "sixteen",
+        "seventeen",
+        "eighteen",
+        "nineteen",
+        "twenty",
+    ];
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let kit = std::fs::read_to_string(root.join("crates/conformance/src/lib.rs")).unwrap();
+    let kit = &kit[kit.find("macro_rules! conformance_tests").unwrap()..];
+    let mut checks = Vec::new();
+    let mut lines = kit.lines();
+    while let Some(l) = lines.next() {
+        if l.trim() == "#[test]" {
+            let f = lines.next().unwrap().trim();
+            let name = f.strip_prefix("fn ").unwrap().split('(').next().unwrap();
+            checks.push(name.to_string());
+        }
+    }
+    assert!(checks.len() >= 14, "{checks:?}");
+    for c in &checks {
+        let want = format!("test tests::conformance::{c} ... ok");
+        assert!(
+            DOC.contains(&want),
+            "docs/adding-a-system.md lacks `{want}`"
+        );
+    }
+    let crate_src = std::fs::read_to_string(root.join("systems/two-wheeled/src/lib.rs")).unwrap();
+    let own = crate_src.matches("#[test]").count();
+    let capital = |w: &str| w[..1].to_uppercase() + &w[1..];
+    for want in [
+        format!("({} checks on each", capital(WORDS[checks.len()])),
+        format!("plus {} tests of the crate's own", WORDS[own]),
+        format!("test result: ok. {} passed", 2 * checks.len() + own),
+    ] {
+        assert!(
+            DOC.contains(&want),
+            "docs/adding-a-system.md does not contain `{want}`"
+        );
+    }
+}

@@ -162,18 +162,16 @@ impl Entry {
 mod tests {
     use super::*;
 
+    /// Derived from the registry itself (no list of names to edit when a system is added):
+    /// each name is the system crate's `ParameterSet::SYSTEM`, found by `find`, and unique.
     #[test]
     fn names_come_from_the_system_crates_and_are_unique() {
         let names = names();
+        assert_eq!(names.len(), SYSTEMS.len());
+        assert!(names.contains(&<shapeplan_cart_pole::Params as ParameterSet>::SYSTEM));
         assert_eq!(
-            names,
-            [
-                "cart-pole",
-                "planar-ballbot",
-                "ballbot",
-                "ballbot-arms",
-                "two-wheeled"
-            ]
+            BALLBOT_ARMS.name,
+            <shapeplan_ballbot_arms::Params as ParameterSet>::SYSTEM
         );
         for (i, e) in SYSTEMS.iter().enumerate() {
             assert_eq!(find(e.name).unwrap(), *e);
@@ -183,9 +181,10 @@ mod tests {
         }
         assert_eq!(BALLBOT_ARMS.dims.ns, 6);
         let err = find("ballbat").unwrap_err().to_string();
+        assert!(err.contains("ballbat"), "{err}");
         assert!(
-            err.contains("ballbat") && err.contains("two-wheeled"),
-            "{err}"
+            names.iter().all(|n| err.contains(n)),
+            "lists every system: {err}"
         );
     }
 }
