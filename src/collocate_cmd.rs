@@ -4,7 +4,7 @@
 use crate::cli;
 use anyhow::{Result, bail};
 use clap::ArgMatches;
-use shapeplan_collocation::Status;
+use shapeplan_collocation::{Iteration, Status};
 use shapeplan_report::{collocation as report, write_files};
 use shapeplan_scenario::Cmd;
 use std::path::PathBuf;
@@ -13,10 +13,9 @@ use std::path::PathBuf;
 pub fn run(m: &ArgMatches) -> Result<()> {
     let s = cli::scenario(Cmd::Collocate, m)?;
     let json = cli::json(m);
-    let mut problem = s.problem()?;
+    let problem = s.problem()?;
     // Progress (iteration, objective, violation) on a terminal, never with --json.
-    problem.collocation = std::mem::take(&mut problem.collocation)
-        .with_verbose(!json && crate::output::stderr_is_terminal());
+    let verbose = !json && crate::output::stderr_is_terminal();
     let (plot, animate) = (problem.output.plot, problem.output.animate);
     let out_dir = problem
         .output
@@ -27,7 +26,11 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     if let Some(dir) = &out_dir {
         shapeplan_report::atomic::check_output(dir, &report::NAMES)?;
     }
-    let c = problem.collocate()?;
+    let c = problem.collocate_observed(&mut |it: &Iteration| {
+        if verbose {
+            print_iteration(it)
+        }
+    })?;
     let (sol, sys) = (&c.solution, &c.system);
     if let Some(dir) = &out_dir {
         let mut files = report::files(&c, plot)?;
@@ -86,4 +89,18 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         Status::Solved => Ok(()),
         _ => bail!("collocation ended with status {}", sol.status.as_str()),
     }
+}
+
+/// One line per accepted SQP step on stderr (`note!`: progress that cannot be shown never
+/// stops the solve).
+fn print_iteration(it: &Iteration) {
+    note!(
+        "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
+        it.iteration,
+        it.objective,
+        it.violation,
+        it.worst_time,
+        it.kkt,
+        it.step
+    );
 }

@@ -31,6 +31,7 @@ mod info_cmd;
 mod montecarlo_cmd;
 mod plan_cmd;
 mod progress;
+mod provenance;
 mod sim_cmd;
 mod sweep_cmd;
 mod table2_cmd;

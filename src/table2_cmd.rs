@@ -37,7 +37,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     };
     // Two collocation solves per system (from zeros, from the plan).
     let progress = Progress::new("table2", "solves", 8, json);
-    let rows = table.run(false, &mut |what| progress.tick(false, Some(what)))?;
+    let rows = table.run(&mut (), &mut |what| progress.tick(false, Some(what)))?;
     progress.finish();
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     if json {
@@ -46,7 +46,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         out!("{}", table.text(&rows))?;
     }
     if let Some((out, dir, name)) = target {
-        let md = table.markdown(&rows, out, &command);
+        let md = table.markdown(&rows, &crate::provenance::gather(out), &command);
         // Through the one atomic writer: the folder is the file's parent (`.` when none).
         shapeplan_report::write_files(&dir, &[shapeplan_report::File::new(name, md)])?;
         if !json {

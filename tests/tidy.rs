@@ -94,6 +94,64 @@ fn every_system_folder_is_registered() {
     );
 }
 
+/// Library crates do no I/O of their own (docs/ARCHITECTURE.md, invariants): no printing, no
+/// programs run, no stdout/stderr; files are read by `shapeplan_problem::input` and written by
+/// `shapeplan_report::atomic` only, whose job it is. The Python crate is a front end, like
+/// `src/`, and is not a library here.
+#[test]
+fn library_crates_do_no_io_of_their_own() {
+    const NEVER: &[&str] = &[
+        "println!",
+        "eprintln!",
+        "print!(",
+        "eprint!(",
+        "std::io::stdout",
+        "std::io::stderr",
+        "io::stdout()",
+        "io::stderr()",
+        "process::Command",
+        "Command::new",
+    ];
+    // The files whose job is I/O, and what else may touch the file system: two
+    // `canonicalize` calls that compare an output folder with the inputs (montecarlo merge,
+    // the view's reader).
+    const FILES_ARE_ITS_JOB: &[&str] =
+        &["crates/problem/src/input.rs", "crates/report/src/atomic.rs"];
+    const CANONICALIZE: &[&str] = &["crates/montecarlo/src/merge.rs", "crates/view/src/read.rs"];
+    let mut found = Vec::new();
+    for krate in std::fs::read_dir(root().join("crates")).unwrap().flatten() {
+        if krate.file_name() == "python" {
+            continue;
+        }
+        for f in rust_files(&krate.path().join("src")) {
+            if f.file_name().is_some_and(|n| n == "tests.rs") {
+                continue;
+            }
+            let rel = f
+                .strip_prefix(root())
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            for (line, text) in code_lines(&f) {
+                let fs_ok = FILES_ARE_ITS_JOB.contains(&rel.as_str())
+                    || (CANONICALIZE.contains(&rel.as_str())
+                        && text.contains("std::fs::canonicalize"));
+                let bad = NEVER.iter().find(|n| text.contains(*n)).copied().or((!fs_ok
+                    && (text.contains("std::fs") || text.contains("fs::")))
+                .then_some("std::fs"));
+                if let Some(what) = bad {
+                    found.push(format!("{rel}:{line}: {what}"));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "I/O in a library crate (give it an observer or a value from the front end):\n{}",
+        found.join("\n")
+    );
+}
+
 /// The simulator's engine is generic: `shapeplan-sim` depends on the core, the planner and the
 /// trajectory crates only (systems are dev-dependencies of its tests).
 #[test]

@@ -45,7 +45,8 @@
 //! path at the points), `guess` (where it starts), `dynamics` (forward dynamics and their
 //! exact Jacobian at one point), `problem` (the transcribed NLP: layout, objective,
 //! constraints, Jacobian structure, bounds), `sqp` (driver, one iteration, QP assembly and
-//! solver, line searches, termination, best iterate), `solution` (what comes back).
+//! solver, line searches, termination, best iterate), `observer` (progress, to the caller),
+//! `solution` (what comes back).
 
 #![warn(missing_docs)]
 
@@ -54,6 +55,7 @@ mod dynamics;
 pub mod error;
 mod guess;
 mod norms;
+pub mod observer;
 mod problem;
 pub mod settings;
 mod solution;
@@ -61,6 +63,7 @@ mod sqp;
 
 pub use error::CollocationError;
 pub use guess::InitialGuess;
+pub use observer::Observer;
 pub use settings::{Globalization, Settings, Transcription};
 pub use solution::{Iteration, Solution, Status};
 
@@ -73,7 +76,7 @@ use std::time::Instant;
 ///
 /// Errors are for bad input only (a non-finite path or guess, a malformed guess, a sideways
 /// path for a planar system; settings are checked when they are set); how the solve went is
-/// [`Solution::status`].
+/// [`Solution::status`]. Progress goes nowhere; [`collocate_observed`] reports it.
 pub fn collocate<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     desired: &Trajectory,
@@ -83,11 +86,25 @@ pub fn collocate<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
+    collocate_observed(sys, desired, guess, settings, &mut ())
+}
+
+/// [`collocate`], telling `observer` of each accepted SQP step as the solve goes.
+pub fn collocate_observed<Sys, const NX: usize, const NS: usize, const N: usize>(
+    sys: &Sys,
+    desired: &Trajectory,
+    guess: &InitialGuess,
+    settings: &Settings,
+    observer: &mut dyn Observer,
+) -> Result<Solution, CollocationError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
     let start = Instant::now();
     let pd = desired::sample(sys, desired, settings.points())?;
     let mut prob = Transcribed::<Sys, NX, NS, N>::new(sys, desired.duration(), pd, settings);
     let mut x0 = guess.variables::<Sys, NX, NS, N>(sys, &prob.b, &prob.t)?;
     problem::project(&prob.bounded, &mut x0);
-    let out = sqp::solve(&mut prob, x0, settings)?;
+    let out = sqp::solve(&mut prob, x0, settings, observer)?;
     Ok(Solution::new(sys, &mut prob, out, start))
 }

@@ -1,50 +1,27 @@
 //! Where a generated report came from: the machine, the commit, the date.
+//!
+//! A plain value that the caller gathers and passes in (the CLI does, at the edge:
+//! `src/provenance.rs` runs `git` and reads the clock). This crate runs no program and reads
+//! no file for it, so a report is a function of its inputs, and a test can give a fixed one.
 
-pub(crate) fn sh(cmd: &str, args: &[&str]) -> Option<String> {
-    let out = std::process::Command::new(cmd).args(args).output().ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+/// The machine, commit and date a report names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Provenance {
+    /// The CPU, the cores available and the OS, e.g. `AMD EPYC 7B13, 2 cores available, linux`.
+    pub machine: String,
+    /// The commit, e.g. `73ba372` or `73ba372 (with uncommitted changes)`.
+    pub commit: String,
+    /// The date and time, e.g. `2025-01-31 12:00 UTC`.
+    pub date: String,
 }
 
-/// The CPU, the cores available and the OS.
-pub fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpu
-        .lines()
-        .find(|l| l.starts_with("model name"))
-        .and_then(|l| l.split(':').nth(1))
-        .map(str::trim)
-        .unwrap_or("unknown CPU")
-        .to_string();
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{model}, {cores} cores available, {}", std::env::consts::OS)
-}
-
-/// The commit, marked when tracked files other than the table itself have changed.
-pub fn commit(out: &std::path::Path) -> String {
-    let hash = sh("git", &["rev-parse", "--short", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    let exclude = format!(":(exclude){}", out.display());
-    let dirty = sh(
-        "git",
-        &[
-            "status",
-            "--porcelain",
-            "--untracked-files=no",
-            "--",
-            ".",
-            &exclude,
-        ],
-    )
-    .is_some_and(|s| !s.is_empty());
-    if dirty {
-        format!("{hash} (with uncommitted changes)")
-    } else {
-        hash
+impl Provenance {
+    /// Every field `unknown`: for a caller that cannot or will not say.
+    pub fn unknown() -> Self {
+        Self {
+            machine: "unknown".into(),
+            commit: "unknown".into(),
+            date: "unknown".into(),
+        }
     }
-}
-
-/// The date and time now, UTC (`date -u`), or `unknown`.
-pub fn date() -> String {
-    sh("date", &["-u", "+%Y-%m-%d %H:%M UTC"]).unwrap_or_else(|| "unknown".into())
 }

@@ -3,13 +3,12 @@
 //! paper's own columns next to ours.
 
 use crate::PaperError;
-use crate::provenance::{commit, date, machine};
+use crate::provenance::Provenance;
 use serde_json::{Value, json};
-use shapeplan_collocation::{Settings, Solution, Transcription};
+use shapeplan_collocation::{Observer, Settings, Solution, Transcription};
 use shapeplan_planner::Plan;
 use shapeplan_problem::{Entry, Init, Problem, SystemChoice, registry};
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// The paper's Table II, per system: PROPT s, planner s, speed factor, RMSE PROPT m, RMSE
 /// planner m.
@@ -77,11 +76,11 @@ fn median(v: Vec<f64>) -> f64 {
 impl Table2 {
     /// Runs every row: Table II's problem (2 m in 5 s, nonic) planned, then solved by
     /// collocation from zeros and from the plan, each timed `runs` times. `progress` hears of
-    /// each collocation before it starts; with `verbose`, the first solve of each prints its
-    /// iterations on stderr.
+    /// each collocation before it starts; `observer` hears of the SQP steps of the first
+    /// (untimed) solve of each (`&mut ()`: of none).
     pub fn run(
         &self,
-        verbose: bool,
+        observer: &mut dyn Observer,
         progress: &mut dyn FnMut(&str),
     ) -> Result<Vec<Row>, PaperError> {
         if self.runs == 0 {
@@ -111,21 +110,22 @@ impl Table2 {
                 .map_err(|e| PaperError::Context(format!("{name}: plan: {e}")))?
                 .plan;
             let plan_s = time_runs(&mut || Ok(problem.plan()?.plan.wall_time.as_secs_f64()))?;
-            let solve = |init: Init, verbose: bool| -> Result<Solution, PaperError> {
+            let solve = |init: Init, obs: &mut dyn Observer| -> Result<Solution, PaperError> {
                 let p = Problem {
                     init,
-                    collocation: self.settings.clone().with_verbose(verbose),
+                    collocation: self.settings.clone(),
                     ..problem.clone()
                 };
-                Ok(p.collocate()?.solution)
+                Ok(p.collocate_observed(obs)?.solution)
             };
             progress(&format!("{name}: collocation from zeros"));
-            let zero = solve(Init::Zeros, verbose)?;
-            let zero_s = time_runs(&mut || Ok(solve(Init::Zeros, false)?.wall_time.as_secs_f64()))?;
+            let zero = solve(Init::Zeros, &mut *observer)?;
+            let zero_s =
+                time_runs(&mut || Ok(solve(Init::Zeros, &mut ())?.wall_time.as_secs_f64()))?;
             progress(&format!("{name}: collocation from the plan"));
-            let seeded = solve(Init::Plan, verbose)?;
+            let seeded = solve(Init::Plan, &mut *observer)?;
             let seeded_s =
-                time_runs(&mut || Ok(solve(Init::Plan, false)?.wall_time.as_secs_f64()))?;
+                time_runs(&mut || Ok(solve(Init::Plan, &mut ())?.wall_time.as_secs_f64()))?;
             rows.push(Row {
                 system: entry,
                 preset: entry.default_preset,
@@ -231,22 +231,21 @@ impl Table2 {
         o
     }
 
-    /// The rows as Markdown (docs/results/table2.md), with the machine, the commit (`out`, the
-    /// file being written, is not counted as a change) and `command`.
-    pub fn markdown(&self, rows: &[Row], out: &Path, command: &str) -> String {
+    /// The rows as Markdown (docs/results/table2.md), with where they came from (`provenance`,
+    /// gathered by the caller) and `command`.
+    pub fn markdown(&self, rows: &[Row], provenance: &Provenance, command: &str) -> String {
         let tr: Transcription = self.settings.transcription();
         let mut o = String::new();
-        let date = date();
         let _ = writeln!(o, "# Table II reproduced\n");
         let _ = writeln!(
             o,
             "Written by `shapeplan table2` (do not edit by hand; see docs/collocation.md for the \
              reading).\n"
         );
-        let _ = writeln!(o, "- machine: {}", machine());
-        let _ = writeln!(o, "- commit: {}", commit(out));
+        let _ = writeln!(o, "- machine: {}", provenance.machine);
+        let _ = writeln!(o, "- commit: {}", provenance.commit);
         let _ = writeln!(o, "- command: `{command}`");
-        let _ = writeln!(o, "- date: {date}");
+        let _ = writeln!(o, "- date: {}", provenance.date);
         let _ = writeln!(
             o,
             "- problem: 2 m straight line along x in 5 s, nonic; planner dt = 0.01 s, position \

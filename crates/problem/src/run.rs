@@ -8,7 +8,7 @@ use crate::problem::{Init, Problem};
 use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
 use crate::visitor::SystemVisitor;
-use shapeplan_collocation::{InitialGuess, Solution};
+use shapeplan_collocation::{InitialGuess, Observer, Solution};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
 use shapeplan_sim::PlanReference;
@@ -55,10 +55,20 @@ impl Problem {
     /// Solves the problem with the direct-collocation baseline, from zeros or from the plan
     /// ([`Problem::init`]).
     pub fn collocate(&self) -> Result<Collocated, ProblemError> {
+        self.collocate_observed(&mut ())
+    }
+
+    /// [`Problem::collocate`], telling `observer` of each accepted SQP step (the CLI prints
+    /// them on a terminal; the library writes nothing).
+    pub fn collocate_observed(
+        &self,
+        observer: &mut dyn Observer,
+    ) -> Result<Collocated, ProblemError> {
         let desired = self.desired()?;
         self.system.visit(CollocateOn {
             problem: self,
             desired,
+            observer,
         })?
     }
 
@@ -126,6 +136,7 @@ impl SystemVisitor for PlanOn<'_> {
 struct CollocateOn<'a> {
     problem: &'a Problem,
     desired: Trajectory,
+    observer: &'a mut dyn Observer,
 }
 
 impl SystemVisitor for CollocateOn<'_> {
@@ -141,11 +152,12 @@ impl SystemVisitor for CollocateOn<'_> {
             Init::Zeros => InitialGuess::Zero,
             Init::Plan => seed::from_plan(&plan_checked(sys, &self.desired, &request)?),
         };
-        let solution = shapeplan_collocation::collocate(
+        let solution = shapeplan_collocation::collocate_observed(
             sys,
             &self.desired,
             &guess,
             &self.problem.collocation,
+            self.observer,
         )?;
         Ok(Collocated {
             system,

@@ -43,7 +43,6 @@ pub struct Settings {
     globalization: Globalization,
     armijo: f64,
     min_step: f64,
-    verbose: bool,
 }
 
 impl Default for Settings {
@@ -62,7 +61,6 @@ impl Default for Settings {
             globalization: Globalization::Filter,
             armijo: 1e-4,
             min_step: 1e-8,
-            verbose: false,
         }
     }
 }
@@ -272,18 +270,6 @@ impl Settings {
         self.min_step = below("min_step", min_step, 1.0)?;
         Ok(self)
     }
-
-    /// Print one line per iteration (iteration, objective, violation and where it is largest,
-    /// KKT, step) to stderr. Default false.
-    pub fn verbose(&self) -> bool {
-        self.verbose
-    }
-
-    /// Sets [`Settings::verbose`].
-    pub fn with_verbose(mut self, verbose: bool) -> Self {
-        self.verbose = verbose;
-        self
-    }
 }
 
 #[cfg(test)]
@@ -307,8 +293,7 @@ mod tests {
             .with_regularization(d.regularization())?
             .with_globalization(d.globalization())
             .with_armijo(d.armijo())?
-            .with_min_step(d.min_step())?
-            .with_verbose(d.verbose());
+            .with_min_step(d.min_step())?;
         assert_eq!(rebuilt, d);
         Ok(())
     }

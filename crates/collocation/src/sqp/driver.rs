@@ -3,6 +3,7 @@
 
 use super::line_search::{Filter, L1Merit, LineSearch};
 use super::step::{Next, SqpState, SqpStep};
+use crate::Observer;
 use crate::error::CollocationError;
 use crate::problem::Transcribed;
 use crate::settings::{Globalization, Settings};
@@ -23,25 +24,35 @@ pub(crate) struct Outcome {
     pub history: Vec<Iteration>,
 }
 
-/// Runs SQP from `x` (already inside the bounds) with the line search `st` asks for.
+/// Runs SQP from `x` (already inside the bounds) with the line search `st` asks for, telling
+/// `observer` of each accepted step.
 pub(crate) fn solve<Sys, const NX: usize, const NS: usize, const N: usize>(
     prob: &mut Transcribed<'_, Sys, NX, NS, N>,
     x: Vec<f64>,
     st: &Settings,
+    observer: &mut dyn Observer,
 ) -> Result<Outcome, CollocationError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     match st.globalization() {
-        Globalization::Filter => drive(SqpStep::new(prob, st, Filter::new(st.armijo())), x, st),
-        Globalization::L1Merit => drive(SqpStep::new(prob, st, L1Merit::new(st.armijo())), x, st),
+        Globalization::Filter => drive(
+            SqpStep::new(prob, st, Filter::new(st.armijo())),
+            x,
+            observer,
+        ),
+        Globalization::L1Merit => drive(
+            SqpStep::new(prob, st, L1Merit::new(st.armijo())),
+            x,
+            observer,
+        ),
     }
 }
 
 fn drive<Sys, L, const NX: usize, const NS: usize, const N: usize>(
     mut step: SqpStep<'_, '_, Sys, L, NX, NS, N>,
     x: Vec<f64>,
-    st: &Settings,
+    observer: &mut dyn Observer,
 ) -> Result<Outcome, CollocationError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -52,21 +63,7 @@ where
     let status = loop {
         match step.next_iter(&mut state)? {
             Next::Accepted(it) => {
-                if st.verbose() {
-                    // Progress only: a stderr that cannot be written must not stop the solve
-                    // (`eprintln!` would panic).
-                    use std::io::Write as _;
-                    let _ = writeln!(
-                        std::io::stderr(),
-                        "collocation {:>3}  objective {:.6e}  violation {:.3e} (at t = {:.3} s)  kkt {:.3e}  step {:.3e}",
-                        it.iteration,
-                        it.objective,
-                        it.violation,
-                        it.worst_time,
-                        it.kkt,
-                        it.step
-                    );
-                }
+                observer.iteration(&it);
                 history.push(it);
             }
             Next::Stop(status) => break status,
