@@ -240,27 +240,38 @@ fn the_python_stubs_keywords_are_the_tables() {
 }
 
 /// The built-in scenarios are the Section V experiments: the document's problem, simulated on
-/// the ideal plant, gives the experiment's run bit for bit (so `--scenario body-line` in
-/// `montecarlo` or `plan` is the paper's problem, and `simulate --scenario body-line` the
-/// experiment as `experiments` runs it).
+/// the ideal plant (`--friction off`), gives the experiment's run bit for bit (so
+/// `--scenario body-line` in `montecarlo` or `plan` is the paper's problem, and
+/// `simulate --scenario body-line --friction off` the experiment as `experiments` runs it). At
+/// its default the document's plant has the system's own friction (issue 21 item 6), the
+/// experiment's run with `PlantFriction::Own`.
 #[test]
 fn builtin_scenarios_are_the_experiments() {
     use shapeplan_paper::experiments::Experiment;
     use shapeplan_scenario::named;
+    use shapeplan_sim::PlantFriction;
     for (name, _) in named::NAMED {
-        let problem = Document::scenario_named(name)
-            .unwrap()
-            .scenario()
-            .unwrap()
-            .problem()
-            .unwrap();
-        let ours = problem.simulate().unwrap();
-        let theirs = Experiment::parse(name)
-            .unwrap()
-            .run(&shapeplan_sim::Setup::default())
-            .unwrap();
-        assert_eq!(ours.system.name, theirs.system.name, "{name}");
-        assert_eq!(ours.signals, theirs.signals, "{name}: the runs differ");
+        for (friction, plant) in [("\"off\"", PlantFriction::Off), ("", PlantFriction::Own)] {
+            let mut doc = Document::scenario_named(name).unwrap();
+            if !friction.is_empty() {
+                doc.set(
+                    "simulation.friction",
+                    friction.to_string(),
+                    Origin::Flag("--friction".into()),
+                )
+                .unwrap();
+            }
+            let problem = doc.scenario().unwrap().problem().unwrap();
+            let ours = problem.simulate().unwrap();
+            let mut setup = shapeplan_sim::Setup::default();
+            setup.plant.friction = plant;
+            let theirs = Experiment::parse(name).unwrap().run(&setup).unwrap();
+            assert_eq!(ours.system.name, theirs.system.name, "{name}");
+            assert!(
+                ours.signals == theirs.signals,
+                "{name} with friction {plant:?}: the runs differ"
+            );
+        }
     }
     // Every experiment is a built-in scenario, but the one planned in phases.
     for e in shapeplan_paper::experiments::ALL {

@@ -343,17 +343,18 @@ impl Scenario {
         }
     }
 
-    /// The friction of `table`'s `friction` (off when not given): `own` is the plant system's
-    /// own declaration (`ShapeAcceleratedSystem::friction`, docs/model.md "Friction"), values
-    /// go on the position coordinates.
+    /// The friction of `table`'s `friction` (the system's own when not given, as the study's:
+    /// issue 21 item 6): `own` is the plant system's own declaration
+    /// (`ShapeAcceleratedSystem::friction`, docs/model.md "Friction"), values go on the position
+    /// coordinates.
     pub(crate) fn friction(
         &self,
         f: Option<FrictionSetting>,
         table: &str,
     ) -> Result<PlantFriction, ScenarioError> {
         Ok(match f {
-            None | Some(FrictionSetting::Off) => PlantFriction::Off,
-            Some(FrictionSetting::Own) => PlantFriction::Own,
+            Some(FrictionSetting::Off) => PlantFriction::Off,
+            None | Some(FrictionSetting::Own) => PlantFriction::Own,
             Some(FrictionSetting::Values(v)) => {
                 for (k, x) in [("coulomb", v.coulomb), ("viscous", v.viscous)] {
                     if !(x.is_finite() && x >= 0.0) {

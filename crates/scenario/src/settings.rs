@@ -360,7 +360,7 @@ pub static SETTINGS: &[Setting] = &[
         .doc("A push on the lean body, `FX,FY,START,DURATION` (file: `{ force = [fx, fy], start, duration }`; no y force on a planar system)"),
     row("simulation.friction", Grammar::Friction, &[Simulate])
         .flag("friction")
-        .default("\"off\"", "off")
+        .default("\"own\"", "own")
         .unit("N·m, N·m·s/rad")
         .doc("Friction: `own` (the system's own, per coordinate in its units: the ballbots' CMU values on the ball, Coulomb 3.82 N·m, viscous 3.68 N·m·s/rad; docs/model.md), `off`, or `COULOMB,VISCOUS` on the position coordinates (N·m on an angle, N on a cart; file: `{ coulomb, viscous }`)"),
     row("simulation.noise", Grammar::Noise, &[Simulate])
