@@ -59,12 +59,14 @@ fn finish(
     let whole = manifest.range == (0..manifest.trials);
     let summaries = Summary::of(&trials.rows);
     if as_json {
-        let doc = if whole {
-            shapeplan_montecarlo::files::summary_json(manifest, &summaries)
+        let text = if whole {
+            serde_json::to_string_pretty(&shapeplan_montecarlo::files::summary_doc(
+                manifest, &summaries,
+            ))?
         } else {
-            manifest.json()
+            serde_json::to_string_pretty(&manifest.json())?
         };
-        outln!("{}", serde_json::to_string_pretty(&doc)?)?;
+        outln!("{text}")?;
         return Ok(());
     }
     if !whole {

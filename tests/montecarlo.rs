@@ -82,9 +82,31 @@ fn four_shards_merged_are_byte_identical_to_one_run_and_bad_merges_are_refused()
         let b = std::fs::read(merged.join(f)).unwrap();
         assert!(a == b, "{f} differs between one run and 4 shards merged");
     }
+    // The summary reads back through the writer's type, to the byte.
+    let text = std::fs::read_to_string(single.join("summary.json")).unwrap();
+    let typed = shapeplan_montecarlo::files::SummaryDoc::read("summary.json", &text).unwrap();
+    assert_eq!(serde_json::to_string_pretty(&typed).unwrap(), text);
+    // A summary that is not one is refused, naming the part: an unknown field, a missing
+    // architecture, a missing metric.
+    {
+        use shapeplan_montecarlo::files::SummaryDoc;
+        let extra = text.replacen("\"seed\"", "\"sneaky\": 1,\n  \"seed\"", 1);
+        assert_ne!(extra, text, "the summary names its seed");
+        let e = SummaryDoc::read("summary.json", &extra).unwrap_err();
+        assert!(e.to_string().contains("sneaky"), "{e}");
+        let mut short = typed.clone();
+        short.architectures.pop();
+        let e =
+            SummaryDoc::read("summary.json", &serde_json::to_string(&short).unwrap()).unwrap_err();
+        assert!(e.to_string().contains("architectures"), "{e}");
+        let mut odd = typed.clone();
+        odd.architectures[0].metrics.remove("final_error_m");
+        let e =
+            SummaryDoc::read("summary.json", &serde_json::to_string(&odd).unwrap()).unwrap_err();
+        assert!(e.to_string().contains("metrics"), "{e}");
+    }
     // The summary is not empty: 8 trials under each of the 4 architectures.
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(single.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
     let archs = summary["architectures"].as_array().unwrap();
     assert_eq!(archs.len(), 4);
     assert!(archs.iter().all(|a| a["trials"] == 8));

@@ -9,7 +9,7 @@ use crate::shard::Shard;
 use crate::study::{Architecture, Ranges, Study};
 use crate::summary::{METRICS, Quantiles, Summary};
 use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
+use serde_json::Value;
 use shapeplan_plot::{Chart, Series};
 use shapeplan_problem::{fmt, limits};
 use shapeplan_report::File;
@@ -348,7 +348,7 @@ pub fn files(manifest: &Manifest, trials: &Trials) -> Result<Vec<File>, StudyErr
         let summaries = Summary::of(&trials.rows);
         out.push(File::json(
             "summary.json",
-            &summary_json(manifest, &summaries),
+            &summary_doc(manifest, &summaries),
         )?);
         out.push(File::new("summary.md", summary_md(manifest, &summaries)));
         out.push(File::new(
@@ -375,39 +375,130 @@ pub fn files(manifest: &Manifest, trials: &Trials) -> Result<Vec<File>, StudyErr
     Ok(out)
 }
 
-fn quantiles_json(q: &Option<Quantiles>) -> Value {
-    match q {
-        Some(q) => json!({"median": q.median, "p95": q.p95, "max": q.max}),
-        None => Value::Null,
+/// `summary.json` as written and read (the serde type writer and reader share; fields in the
+/// file's order, which is alphabetical): per architecture, survival and the metrics'
+/// quantiles. Built by [`summary_doc`]; read back by [`SummaryDoc::read`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SummaryDoc {
+    /// One entry per architecture, in [`Architecture::ALL`] order.
+    pub architectures: Vec<ArchitectureDoc>,
+    /// The study's seed, as a string (JSON numbers are not exact beyond 2^53).
+    pub seed: String,
+    /// [`Manifest::settings_hash`].
+    pub settings_hash: String,
+    /// [`Manifest::system`].
+    pub system: String,
+    /// [`Manifest::trials`].
+    pub trials: usize,
+    /// [`Manifest::version`].
+    pub version: String,
+}
+
+/// One architecture's entry of [`SummaryDoc`] (a [`Summary`] as the file holds it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArchitectureDoc {
+    /// [`Architecture::as_str`].
+    pub architecture: String,
+    /// [`Summary::degraded`].
+    pub degraded: usize,
+    /// [`Summary::failures`].
+    pub failures: usize,
+    /// [`Summary::falls`].
+    pub falls: usize,
+    /// Per metric of [`METRICS`] by name, its quantiles over the surviving trials (`null`
+    /// if none survived).
+    pub metrics: BTreeMap<String, Option<QuantilesDoc>>,
+    /// [`Summary::replan_failures`].
+    pub replan_failures: usize,
+    /// [`Summary::success_rate`].
+    pub success_rate: f64,
+    /// [`Summary::survived`].
+    pub survived: usize,
+    /// [`Summary::trials`].
+    pub trials: usize,
+}
+
+/// A metric's [`Quantiles`] as [`SummaryDoc`] holds them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuantilesDoc {
+    /// [`Quantiles::max`].
+    pub max: f64,
+    /// [`Quantiles::median`].
+    pub median: f64,
+    /// [`Quantiles::p95`].
+    pub p95: f64,
+}
+
+impl SummaryDoc {
+    /// Reads `summary.json`'s text (`file` names it in errors): every field of the type, no
+    /// other, each architecture and metric the study has.
+    pub fn read(file: &str, text: &str) -> Result<Self, StudyError> {
+        let doc: SummaryDoc = serde_json::from_str(text)
+            .map_err(|e| StudyError::field(file, format!("cannot be read: {e}")))?;
+        let names: Vec<&str> = doc
+            .architectures
+            .iter()
+            .map(|a| a.architecture.as_str())
+            .collect();
+        let want: Vec<&str> = Architecture::ALL.iter().map(|a| a.as_str()).collect();
+        if names != want {
+            return Err(StudyError::field(
+                format!("{file}: architectures"),
+                format!("expected {want:?}, got {names:?}"),
+            ));
+        }
+        for a in &doc.architectures {
+            let metrics: Vec<&str> = a.metrics.keys().map(String::as_str).collect();
+            let mut want: Vec<&str> = METRICS.iter().map(|(n, _)| *n).collect();
+            want.sort_unstable();
+            if metrics != want {
+                return Err(StudyError::field(
+                    format!("{file}: {}.metrics", a.architecture),
+                    format!("expected {want:?}, got {metrics:?}"),
+                ));
+            }
+        }
+        Ok(doc)
     }
 }
 
 /// `summary.json`: per architecture, survival and the metrics' quantiles.
-pub fn summary_json(manifest: &Manifest, summaries: &[Summary]) -> Value {
-    json!({
-        "system": manifest.system,
-        "version": manifest.version,
-        "seed": manifest.seed.to_string(),
-        "trials": manifest.trials,
-        "settings_hash": manifest.settings_hash,
-        "architectures": summaries.iter().map(|s| {
-            let mut m = serde_json::Map::new();
-            for ((name, _), q) in METRICS.iter().zip(&s.metrics) {
-                m.insert((*name).to_string(), quantiles_json(q));
-            }
-            json!({
-                "architecture": s.architecture.as_str(),
-                "trials": s.trials,
-                "survived": s.survived,
-                "success_rate": s.success_rate(),
-                "falls": s.falls,
-                "failures": s.failures,
-                "degraded": s.degraded,
-                "replan_failures": s.replan_failures,
-                "metrics": m,
+pub fn summary_doc(manifest: &Manifest, summaries: &[Summary]) -> SummaryDoc {
+    SummaryDoc {
+        architectures: summaries
+            .iter()
+            .map(|s| ArchitectureDoc {
+                architecture: s.architecture.as_str().to_string(),
+                degraded: s.degraded,
+                failures: s.failures,
+                falls: s.falls,
+                metrics: METRICS
+                    .iter()
+                    .zip(&s.metrics)
+                    .map(|((name, _), q)| {
+                        let q = q.map(|q| QuantilesDoc {
+                            max: q.max,
+                            median: q.median,
+                            p95: q.p95,
+                        });
+                        ((*name).to_string(), q)
+                    })
+                    .collect(),
+                replan_failures: s.replan_failures,
+                success_rate: s.success_rate(),
+                survived: s.survived,
+                trials: s.trials,
             })
-        }).collect::<Vec<_>>(),
-    })
+            .collect(),
+        seed: manifest.seed.to_string(),
+        settings_hash: manifest.settings_hash.clone(),
+        system: manifest.system.clone(),
+        trials: manifest.trials,
+        version: manifest.version.clone(),
+    }
 }
 
 fn fmt(q: Option<Quantiles>, scale: f64) -> String {

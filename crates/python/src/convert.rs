@@ -128,7 +128,10 @@ fn type_name(v: &Bound<'_, PyAny>) -> String {
 /// A JSON document as Python objects (dicts, lists, floats, ints, strings, None), through
 /// Python's own `json` module so the numbers are parsed exactly as `json.loads` of the
 /// CLI's output parses them.
-pub fn json_to_py<'py>(py: Python<'py>, doc: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+pub fn json_to_py<'py>(
+    py: Python<'py>,
+    doc: &impl serde::Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
     let text = serde_json::to_string(doc)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     py.import("json")?.call_method1("loads", (text,))

@@ -14,7 +14,7 @@ use crate::solve::off_gil;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use shapeplan_montecarlo::files::summary_json;
+use shapeplan_montecarlo::files::summary_doc;
 use shapeplan_montecarlo::outcome::{COLUMNS, Column};
 use shapeplan_montecarlo::{Architecture, Manifest, Row, StudyError, Summary, Trials, files};
 use shapeplan_scenario::grammar::inline;
@@ -203,8 +203,8 @@ impl PyMonteCarlo {
     /// none did): the `architectures` list of summary.json.
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let doc = summary_json(&self.manifest, &Summary::of(&self.trials.rows));
-        json_to_py(py, &doc["architectures"])
+        let doc = summary_doc(&self.manifest, &Summary::of(&self.trials.rows));
+        json_to_py(py, &doc.architectures)
     }
 
     /// What `shapeplan montecarlo --json` prints: summary.json for a whole study, the
@@ -212,7 +212,7 @@ impl PyMonteCarlo {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         if self.whole() {
             let summaries = Summary::of(&self.trials.rows);
-            json_to_py(py, &summary_json(&self.manifest, &summaries))
+            json_to_py(py, &summary_doc(&self.manifest, &summaries))
         } else {
             json_to_py(py, &self.manifest.json())
         }

@@ -94,7 +94,7 @@ impl File {
     }
 
     /// A JSON document, pretty-printed.
-    pub fn json(name: &str, doc: &serde_json::Value) -> Result<Self, ReportError> {
+    pub fn json(name: &str, doc: &impl serde::Serialize) -> Result<Self, ReportError> {
         let contents = serde_json::to_string_pretty(doc).map_err(|source| ReportError::Json {
             name: name.to_string(),
             source,
