@@ -383,40 +383,52 @@ where
     }
 }
 
-impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator for Bound<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Output = DVector<f64>;
-    fn apply(&self, p: &Self::Param) -> Result<Self::Output, Error> {
-        Ok(self.residuals(p))
-    }
+/// argmin's `Operator` (the residuals), `Jacobian` and `CostFunction` (`J = ‖r‖²`, Eq. 30;
+/// `f64::MAX` where it is not finite, so a line search backs off) for a type with `residuals`
+/// and `jacobian_at`: [`Bound`] and `Tracked` differ only in what `residuals` records.
+macro_rules! argmin_problem {
+    ($ty:ident) => {
+        impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator
+            for $ty<'_, Sys, NX, NS, N>
+        where
+            Sys: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            type Param = DVector<f64>;
+            type Output = DVector<f64>;
+            fn apply(&self, p: &Self::Param) -> Result<Self::Output, Error> {
+                Ok(self.residuals(p))
+            }
+        }
+
+        impl<Sys, const NX: usize, const NS: usize, const N: usize> Jacobian
+            for $ty<'_, Sys, NX, NS, N>
+        where
+            Sys: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            type Param = DVector<f64>;
+            type Jacobian = DMatrix<f64>;
+            fn jacobian(&self, p: &Self::Param) -> Result<Self::Jacobian, Error> {
+                Ok(self.jacobian_at(p))
+            }
+        }
+
+        impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
+            for $ty<'_, Sys, NX, NS, N>
+        where
+            Sys: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            type Param = DVector<f64>;
+            type Output = f64;
+            fn cost(&self, p: &Self::Param) -> Result<f64, Error> {
+                let c = self.residuals(p).norm_squared();
+                Ok(if c.is_finite() { c } else { f64::MAX })
+            }
+        }
+    };
 }
 
-impl<Sys, const NX: usize, const NS: usize, const N: usize> Jacobian for Bound<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Jacobian = DMatrix<f64>;
-    fn jacobian(&self, p: &Self::Param) -> Result<Self::Jacobian, Error> {
-        Ok(self.jacobian_at(p))
-    }
-}
-
-impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
-    for Bound<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Output = f64;
-    fn cost(&self, p: &Self::Param) -> Result<f64, Error> {
-        let c = self.residuals(p).norm_squared();
-        Ok(if c.is_finite() { c } else { f64::MAX })
-    }
-}
+argmin_problem!(Bound);
+argmin_problem!(Tracked);
 
 /// The accelerations of the lowest-cost point evaluated so far, kept so that the final plan
 /// need not evaluate Γ over the samples again at the optimiser's best point.
@@ -469,40 +481,10 @@ where
         }
         r
     }
-}
 
-impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator for Tracked<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Output = DVector<f64>;
-    fn apply(&self, p: &Self::Param) -> Result<Self::Output, Error> {
-        Ok(self.residuals(p))
-    }
-}
-
-impl<Sys, const NX: usize, const NS: usize, const N: usize> Jacobian for Tracked<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Jacobian = DMatrix<f64>;
-    fn jacobian(&self, p: &Self::Param) -> Result<Self::Jacobian, Error> {
-        Ok(self.bound.jacobian_at(p))
-    }
-}
-
-impl<Sys, const NX: usize, const NS: usize, const N: usize> CostFunction
-    for Tracked<'_, Sys, NX, NS, N>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    type Param = DVector<f64>;
-    type Output = f64;
-    fn cost(&self, p: &Self::Param) -> Result<f64, Error> {
-        let c = self.residuals(p).norm_squared();
-        Ok(if c.is_finite() { c } else { f64::MAX })
+    /// Jacobian at `p` (nothing to record: the residuals at `p` were offered already).
+    pub fn jacobian_at(&self, p: &DVector<f64>) -> DMatrix<f64> {
+        self.bound.jacobian_at(p)
     }
 }
 
