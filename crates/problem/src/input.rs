@@ -40,6 +40,9 @@ pub enum Kind {
     /// A study's `trials.csv` or `timing.csv`: [`Limits::read_bytes`] (and `merge` checks the
     /// row count against the manifest's).
     Trials,
+    /// A map's YAML file and its occupancy image (PGM or PNG), read by the navigation crate:
+    /// [`Limits::read_bytes`] (a 4096 × 4096 grey PGM is 16 MiB).
+    Map,
 }
 
 impl Kind {
@@ -47,7 +50,7 @@ impl Kind {
     pub fn cap(self, l: &Limits) -> (u64, &'static str) {
         match self {
             Kind::Scenario | Kind::Manifest => (l.input_bytes, "input-bytes"),
-            Kind::Plan | Kind::Signals | Kind::Trials => (l.read_bytes, "read-bytes"),
+            Kind::Plan | Kind::Signals | Kind::Trials | Kind::Map => (l.read_bytes, "read-bytes"),
         }
     }
 }
@@ -137,6 +140,18 @@ pub fn read(path: &Path, kind: Kind) -> Result<String, InputError> {
 
 /// [`read`] under an explicit cap; `name` is the `--limit` name that raises it.
 pub fn read_capped(path: &Path, cap: u64, name: &str) -> Result<String, InputError> {
+    let bytes = read_bytes_capped(path, cap, name)?;
+    String::from_utf8(bytes).map_err(|e| error(path, format!("not UTF-8 text ({e})")))
+}
+
+/// Reads the regular file `path` as bytes (an image) of at most `kind`'s cap, refusing what
+/// [`read`] refuses.
+pub fn read_binary(path: &Path, kind: Kind) -> Result<Vec<u8>, InputError> {
+    let (cap, name) = kind.cap(&limits::current());
+    read_bytes_capped(path, cap, name)
+}
+
+fn read_bytes_capped(path: &Path, cap: u64, name: &str) -> Result<Vec<u8>, InputError> {
     let file = open_regular(path)?;
     let mut bytes = Vec::new();
     file.take(cap.saturating_add(1))
@@ -148,7 +163,7 @@ pub fn read_capped(path: &Path, cap: u64, name: &str) -> Result<String, InputErr
             format!("larger than the input cap of {cap} bytes; raise it with `--limit {name}=N`"),
         ));
     }
-    String::from_utf8(bytes).map_err(|e| error(path, format!("not UTF-8 text ({e})")))
+    Ok(bytes)
 }
 
 /// Whether `path` names an existing regular file (following links), without opening it: for
@@ -180,6 +195,13 @@ mod tests {
             "larger than the input cap of 5 bytes; raise it with `--limit input-bytes=N`"
         );
         std::fs::write(&f, [0xff, 0xfe]).unwrap();
+        assert_eq!(read_binary(&f, Kind::Map).unwrap(), [0xff, 0xfe]);
+        assert!(
+            read_bytes_capped(&f, 1, "read-bytes")
+                .unwrap_err()
+                .reason
+                .starts_with("larger than the input cap of 1 bytes")
+        );
         assert!(
             read(&f, Kind::Scenario)
                 .unwrap_err()

@@ -1,0 +1,24 @@
+//! Navigation on a map (issue 25; docs/navigation.md): the map a robot moves on, read from the
+//! ROS map_server format ([`ros`]) or a scenario's `[map]` table of shapes ([`shapes`]), as one
+//! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
+//! footprint from its body description ([`footprint`]).
+//!
+//! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
+
+pub mod error;
+pub mod field;
+pub mod footprint;
+pub mod grid;
+pub mod map;
+pub mod ros;
+pub mod shapes;
+
+pub use error::{ErrorKind, MapError};
+pub use field::Field;
+pub use footprint::{Capsule, footprint, footprint_into};
+pub use grid::{FULL_HEIGHT, Grid};
+pub use map::Map;
+pub use shapes::MapSpec;
+
+#[cfg(test)]
+mod tests;
