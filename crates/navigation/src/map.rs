@@ -62,6 +62,15 @@ impl Map {
         &self.fields[k]
     }
 
+    /// How far below the true clearance [`Map::footprint_clearance`] may be, m: the field's
+    /// bound at a point is within `(3/√2) r` of the true distance (the obstacle cell's half
+    /// diagonal, and twice the point's offset from its cell's centre; crate::field), and a
+    /// capsule's sampling adds a quarter cell. A route searched with this much more clearance
+    /// than the footprint needs is measured clear along it (crate::navigate).
+    pub fn slack(&self) -> f64 {
+        self.grid.resolution() * (3.0 * std::f64::consts::FRAC_1_SQRT_2 + 0.25)
+    }
+
     /// The field of every obstacle.
     pub fn field(&self) -> &Field {
         &self.fields[0]

@@ -1,0 +1,66 @@
+//! A navigation file: the `[map]` table ([`MapSpec`]), the `[navigation]` table
+//! ([`Navigation`]) and, optionally, the system by its registry name (docs/navigation.md).
+//!
+//! ```toml
+//! system = "ballbot"
+//! [map]
+//! bounds = [[0.0, 0.0], [6.0, 4.0]]
+//! resolution = 0.05
+//! boxes = [{ min = [2.8, 0.0], max = [3.2, 3.0] }]
+//! [navigation]
+//! start = [1.0, 1.0]
+//! goal = [5.0, 1.0]
+//! margin = 0.05
+//! ```
+
+use crate::error::{ErrorKind, MapError};
+use crate::map::Map;
+use crate::navigate::Navigation;
+use crate::shapes::MapSpec;
+use serde::Deserialize;
+use shapeplan_problem::input::{self, Kind};
+use std::path::Path;
+
+/// A navigation file's tables.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavFile {
+    /// The system, by its registry name (default: the registry's default).
+    pub system: Option<String>,
+    /// The map.
+    pub map: MapSpec,
+    /// Where from, where to, the margin.
+    pub navigation: Navigation,
+}
+
+/// A navigation file read and its map built: the tables and the map. A ROS map it names
+/// (`map.file`) is read relative to its folder.
+pub fn load(path: &Path) -> Result<(NavFile, Map), MapError> {
+    let name = path.display().to_string();
+    let text = input::read(path, Kind::Scenario)
+        .map_err(|e| MapError::new(ErrorKind::Read, &name, "(file)", e.reason))?;
+    let nav = parse(&text, &name)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let grid = nav.map.build(&name, base)?;
+    let map = Map::new(grid, &name)?;
+    Ok((nav, map))
+}
+
+/// A navigation file's text parsed; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<NavFile, MapError> {
+    toml::from_str(text).map_err(|e| {
+        let reason = e.message().trim().to_string();
+        let (field, kind) = match (reason.strip_prefix("missing field `"), e.span()) {
+            (Some(rest), _) => (
+                rest.split('`').next().unwrap_or("").to_string(),
+                ErrorKind::Missing,
+            ),
+            (None, Some(span)) => {
+                let line = text[..span.start.min(text.len())].lines().count().max(1);
+                (format!("line {line}"), ErrorKind::Invalid)
+            }
+            (None, None) => ("(toml)".into(), ErrorKind::Invalid),
+        };
+        MapError::new(kind, file, field, reason)
+    })
+}

@@ -1,0 +1,414 @@
+//! Navigation end to end (docs/navigation.md): the route ([`crate::search`]) for the
+//! footprint at rest plus the margin, the desired trajectory along it ([`crate::smooth`]), and
+//! the fastest timing for which the shape plan stays inside the linear region and the planned
+//! footprint, leaning bodies and raised arms included ([`crate::footprint`]), clears the map
+//! by the margin at every sample.
+//!
+//! The timing is one factor `λ` on every leg's duration (accelerations scale by `1/λ²`, and
+//! with them the lean). From `λ = 1` (the acceleration bound of the linear region, by the
+//! steady lean) it steps down by [`STEP`] while the plan holds, or up while it does not, then
+//! bisects the bracket to [`TOLERANCE`]: the result holds, and the bracket's other end, at
+//! most that much faster, does not. A [`SystemVisitor`], so it runs on every system.
+
+use crate::error::{ErrorKind, MapError};
+use crate::footprint::{Capsule, footprint_into, radius_at_rest};
+use crate::map::Map;
+use crate::search::{Route, search};
+use crate::smooth::{acceleration_bound, desired};
+use nalgebra::SVector;
+use serde::Deserialize;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::PlanError;
+use shapeplan_problem::{Planned, Problem, ProblemError, SystemVisitor, TrajectorySpec, info_of};
+use thiserror::Error;
+
+/// The factor of each step of the bracketing search, down or up.
+pub const STEP: f64 = 1.25;
+/// The bisection stops when the bracket's ends are this close (ratio − 1): 1 %.
+pub const TOLERANCE: f64 = 0.01;
+/// The slowest timing tried, as a factor on the linear region's durations.
+pub const MAX_SCALE: f64 = 16.0;
+/// The fastest timing tried.
+pub const MIN_SCALE: f64 = 1.0 / 16.0;
+/// The default margin, m.
+pub const DEFAULT_MARGIN: f64 = 0.05;
+
+/// The `[navigation]` table: where from, where to, and the clearance to keep.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Navigation {
+    /// Start, world x, y (m); the robot is at rest there.
+    pub start: [f64; 2],
+    /// Goal, world x, y (m).
+    pub goal: [f64; 2],
+    /// Clearance every part of the robot keeps from the obstacles, m. Default
+    /// [`DEFAULT_MARGIN`].
+    #[serde(default = "default_margin")]
+    pub margin: f64,
+}
+
+fn default_margin() -> f64 {
+    DEFAULT_MARGIN
+}
+
+/// Why a navigation failed.
+#[derive(Debug, Error)]
+pub enum NavError {
+    /// The map, the start or the goal, or the route: typed, by file and field.
+    #[error(transparent)]
+    Map(#[from] MapError),
+    /// The problem around it (system, planner settings) or its planning.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// A system whose position is one coordinate on a 2D map.
+    #[error(
+        "{file}: map: {system} moves along a line (n_x = 1); a 2D map needs a system with x and y \
+         (a planar system navigates a line map, which is not read yet)"
+    )]
+    Planar {
+        /// The scenario or map file.
+        file: String,
+        /// The system's name.
+        system: String,
+    },
+    /// No timing up to [`MAX_SCALE`] times the linear region's durations holds.
+    #[error(
+        "{file}: navigation: no timing holds up to {MAX_SCALE} times the linear region's durations; \
+         at the slowest: {last}"
+    )]
+    NoTiming {
+        /// The scenario or map file.
+        file: String,
+        /// What failed at the slowest timing tried.
+        last: String,
+    },
+}
+
+/// The outcome of one timing.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    /// The plan is feasible and the footprint clears the map by the margin; its least
+    /// clearance, m.
+    Holds(f64),
+    /// The planner refused the initial plan or marked the plan infeasible (linear region,
+    /// floor contact): why.
+    Infeasible(String),
+    /// The planned footprint comes nearer than the margin: its least clearance, m, and when, s.
+    Collides(f64, f64),
+}
+
+impl Verdict {
+    /// Whether the timing holds.
+    pub fn holds(&self) -> bool {
+        matches!(self, Verdict::Holds(_))
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Verdict::Holds(c) => write!(f, "holds (least clearance {c:.3} m)"),
+            Verdict::Infeasible(why) => write!(f, "infeasible: {why}"),
+            Verdict::Collides(c, t) => {
+                write!(
+                    f,
+                    "the footprint comes to {c:.3} m of an obstacle at t = {t:.2} s"
+                )
+            }
+        }
+    }
+}
+
+/// One timing tried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Try {
+    /// The factor on the linear region's durations.
+    pub scale: f64,
+    /// The desired trajectory's duration, s.
+    pub duration: f64,
+    /// How it went.
+    pub verdict: Verdict,
+}
+
+/// A navigation: the route, the timing found, its plan and the footprint's clearance along it.
+#[derive(Clone, Debug)]
+pub struct Navigated {
+    /// The route searched.
+    pub route: Route,
+    /// The footprint's radius at rest about the ground reference, m.
+    pub radius: f64,
+    /// The margin kept, m.
+    pub margin: f64,
+    /// The acceleration bound the durations start from, m/s².
+    pub acceleration: f64,
+    /// The fastest timing that holds (a factor on the durations at `acceleration`).
+    pub scale: f64,
+    /// The desired trajectory at that timing, as a scenario would write it.
+    pub trajectory: TrajectorySpec,
+    /// The plan at that timing.
+    pub planned: Planned,
+    /// The planned footprint's clearance at each plan sample, m (the plan's `t`).
+    pub clearance: Vec<f64>,
+    /// Every timing tried, in order.
+    pub tries: Vec<Try>,
+}
+
+impl Navigated {
+    /// The least clearance of the planned footprint, m.
+    pub fn min_clearance(&self) -> f64 {
+        self.clearance.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Navigates `problem`'s system on `map` as `nav` asks; `problem.trajectory` is replaced by the
+/// route's and the rest of the problem (system, planner settings, limits) is used as is.
+/// `file` names the scenario or map file in errors.
+pub fn navigate(
+    problem: &Problem,
+    map: &Map,
+    nav: &Navigation,
+    file: &str,
+) -> Result<Navigated, NavError> {
+    if !(nav.margin.is_finite() && nav.margin >= 0.0) {
+        return Err(MapError::new(
+            ErrorKind::Invalid,
+            file,
+            "navigation.margin",
+            format!("{} must be a finite length ≥ 0 (m)", nav.margin),
+        )
+        .into());
+    }
+    match problem
+        .system
+        .visit(NavigateOn {
+            problem,
+            map,
+            nav,
+            file,
+            scale: None,
+        })
+        .map_err(ProblemError::from)??
+    {
+        Out::Done(n) => Ok(*n),
+        Out::Tried(_) => unreachable!("a search returns its navigation"),
+    }
+}
+
+/// One timing of a navigation, `scale` times the linear region's durations: for tests and
+/// for reporting what a faster timing would do. The route is searched as [`navigate`] does.
+pub fn try_timing(
+    problem: &Problem,
+    map: &Map,
+    nav: &Navigation,
+    file: &str,
+    scale: f64,
+) -> Result<Try, NavError> {
+    match problem
+        .system
+        .visit(NavigateOn {
+            problem,
+            map,
+            nav,
+            file,
+            scale: Some(scale),
+        })
+        .map_err(ProblemError::from)??
+    {
+        Out::Tried(t) => Ok(t),
+        Out::Done(_) => unreachable!("one timing returns its try"),
+    }
+}
+
+/// What the visitor returns: a navigation, or the one timing it was asked to try.
+enum Out {
+    Done(Box<Navigated>),
+    Tried(Try),
+}
+
+struct NavigateOn<'a> {
+    problem: &'a Problem,
+    map: &'a Map,
+    nav: &'a Navigation,
+    file: &'a str,
+    /// Only this timing (no search).
+    scale: Option<f64>,
+}
+
+/// The planned footprint's clearance at every sample of `planned`, m.
+fn clearance_along<S, const NX: usize, const NS: usize, const N: usize>(
+    sys: &S,
+    map: &Map,
+    planned: &Planned,
+) -> Vec<f64>
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let look = sys.appearance();
+    let plan = &planned.plan;
+    let mut caps: Vec<Capsule> = Vec::new();
+    (0..plan.t.len())
+        .map(|k| {
+            let mut q = SVector::<f64, N>::zeros();
+            for i in 0..NX {
+                q[i] = plan.qx[(k, i)];
+            }
+            for i in 0..NS {
+                q[NX + i] = plan.qs[0][(k, i)];
+            }
+            footprint_into(sys, &look, &q, &mut caps);
+            map.footprint_clearance(&caps)
+        })
+        .collect()
+}
+
+impl SystemVisitor for NavigateOn<'_> {
+    type Output = Result<Out, NavError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let file = self.file;
+        if NX != 2 {
+            return Err(NavError::Planar {
+                file: file.into(),
+                system: sys.name().into(),
+            });
+        }
+        let radius = radius_at_rest(sys);
+        let margin = self.nav.margin;
+        // The route keeps the footprint at rest clear by the margin as measured (the map's
+        // slack over the true distance).
+        let route = search(
+            self.map,
+            self.nav.start,
+            self.nav.goal,
+            radius + margin + self.map.slack(),
+            file,
+        )?;
+        let accel = acceleration_bound(self.problem.planner.limits().body_deg);
+        let dt = self.problem.planner.dt();
+        let info = info_of(sys, self.problem.system.preset_name().to_string());
+        let shapes = info.shapes();
+        let mut tries = Vec::new();
+        // Plans one timing: its verdict, and the plan and clearance when it was made.
+        let mut attempt = |scale: f64| -> Result<(bool, Option<(Planned, Vec<f64>)>), NavError> {
+            let spec = desired(&route, accel, scale, dt);
+            let traj = spec.build().map_err(ProblemError::from)?;
+            let request = self.problem.request_for(&shapes, traj.duration())?;
+            shapeplan_problem::limits::check_samples(traj.duration(), request.dt())
+                .map_err(ProblemError::from)?;
+            let duration = traj.duration();
+            let (verdict, made) =
+                match shapeplan_planner::plan(sys, &traj, &request) {
+                    Err(e @ PlanError::OutsideLinearRegion { .. }) => {
+                        (Verdict::Infeasible(e.to_string()), None)
+                    }
+                    Err(e) => return Err(ProblemError::from(e).into()),
+                    Ok(plan) => {
+                        let planned = Planned {
+                            system: info.clone(),
+                            request,
+                            desired: traj,
+                            plan,
+                        };
+                        let clearance = clearance_along(sys, self.map, &planned);
+                        let (worst, at) = clearance.iter().enumerate().fold(
+                            (f64::INFINITY, 0),
+                            |(c, a), (k, &v)| {
+                                if v < c { (v, k) } else { (c, a) }
+                            },
+                        );
+                        let verdict = if !planned.plan.feasible {
+                            Verdict::Infeasible(planned.plan.warnings.join("; "))
+                        } else if worst < margin {
+                            Verdict::Collides(worst, planned.plan.t.get(at).copied().unwrap_or(0.0))
+                        } else {
+                            Verdict::Holds(worst)
+                        };
+                        (verdict, Some((planned, clearance)))
+                    }
+                };
+            let holds = verdict.holds();
+            tries.push(Try {
+                scale,
+                duration,
+                verdict,
+            });
+            Ok((holds, made))
+        };
+        let done = |scale: f64, made: Option<(Planned, Vec<f64>)>, tries: Vec<Try>| {
+            let (planned, clearance) = made.expect("a plan was made at a timing that holds");
+            Navigated {
+                trajectory: desired(&route, accel, scale, dt),
+                route: route.clone(),
+                radius,
+                margin,
+                acceleration: accel,
+                scale,
+                planned,
+                clearance,
+                tries,
+            }
+        };
+        if let Some(scale) = self.scale {
+            attempt(scale)?;
+            drop(attempt);
+            return Ok(Out::Tried(tries.pop().expect("one timing tried")));
+        }
+        // Bracket: `hi` holds, `lo` does not.
+        let mut s = 1.0;
+        let (mut ok, mut made) = attempt(s)?;
+        let (mut lo, mut hi, mut best);
+        if ok {
+            best = made;
+            hi = s;
+            loop {
+                s /= STEP;
+                if s < MIN_SCALE {
+                    lo = hi;
+                    break;
+                }
+                (ok, made) = attempt(s)?;
+                if !ok {
+                    lo = s;
+                    break;
+                }
+                hi = s;
+                best = made;
+            }
+        } else {
+            lo = s;
+            loop {
+                s *= STEP;
+                if s > MAX_SCALE {
+                    drop(attempt);
+                    return Err(NavError::NoTiming {
+                        file: file.into(),
+                        last: tries
+                            .last()
+                            .map_or(String::new(), |t| t.verdict.to_string()),
+                    });
+                }
+                (ok, made) = attempt(s)?;
+                if ok {
+                    hi = s;
+                    best = made;
+                    break;
+                }
+                lo = s;
+            }
+        }
+        while hi / lo > 1.0 + TOLERANCE {
+            let mid = (lo * hi).sqrt();
+            let (ok, made) = attempt(mid)?;
+            if ok {
+                hi = mid;
+                best = made;
+            } else {
+                lo = mid;
+            }
+        }
+        drop(attempt);
+        Ok(Out::Done(Box::new(done(hi, best, tries))))
+    }
+}

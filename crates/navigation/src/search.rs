@@ -1,0 +1,253 @@
+//! The route search: A* over the grid's cell centres, 8-connected, on the cells and edges
+//! whose clearance holds for a disc of the footprint's radius at rest plus the margin (the
+//! inflation), then shortened by string pulling (a leg is kept when it holds the same
+//! clearance: an any-angle route, as Theta* gives, from the A* route; docs/navigation.md).
+//!
+//! Clearance along a segment is checked on samples at most half a cell apart: a sample of
+//! clearance bound `c ≥ inflation + s/2` (`s` the spacing) keeps every point within `s/2` of
+//! it at least `inflation` from the obstacles, as the true distance is 1-Lipschitz and the
+//! field's value is a lower bound of it (crate::field). So a route this module returns keeps
+//! the inflation everywhere, not only at its vertices.
+
+use crate::error::{ErrorKind, MapError};
+use crate::field::Field;
+use crate::map::Map;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// A route on the map: a polyline from the start to the goal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    /// Its vertices, the start first and the goal last, m.
+    pub points: Vec<[f64; 2]>,
+    /// The clearance it was searched for (footprint radius at rest + margin), m.
+    pub inflation: f64,
+    /// Cells A* expanded (0 when the straight line holds).
+    pub expanded: usize,
+}
+
+impl Route {
+    /// Its length, m.
+    pub fn length(&self) -> f64 {
+        self.points
+            .windows(2)
+            .map(|w| dist(w[0], w[1]))
+            .sum::<f64>()
+    }
+
+    /// The least clearance bound of the obstacles along the route, sampled every half cell
+    /// of `map` (the obstacles' distance, not the footprint's), m.
+    pub fn clearance(&self, map: &Map) -> f64 {
+        let f = map.field();
+        let step = map.grid().resolution() / 2.0;
+        let mut best = f.clearance(self.points[0]);
+        for w in self.points.windows(2) {
+            let n = (dist(w[0], w[1]) / step).ceil().max(1.0) as usize;
+            for k in 1..=n {
+                best = best.min(f.clearance(lerp(w[0], w[1], k as f64 / n as f64)));
+            }
+        }
+        best
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (b[0] - a[0]).hypot(b[1] - a[1])
+}
+
+fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
+    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+}
+
+/// Whether every point of the segment `a b` is at least `need` from the obstacles of `f`
+/// (samples at most `step` apart, each with `need` plus half the spacing).
+fn segment_clear(f: &Field, step: f64, a: [f64; 2], b: [f64; 2], need: f64) -> bool {
+    let len = dist(a, b);
+    let n = (len / step).ceil().max(1.0) as usize;
+    let s = len / n as f64;
+    (0..=n).all(|k| f.clearance(lerp(a, b, k as f64 / n as f64)) >= need + s / 2.0)
+}
+
+/// An open-list entry: a node and its `f = g + h`, ordered so the heap pops the least `f`.
+#[derive(PartialEq)]
+struct Open(f64, usize);
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// The route from `start` to `goal` on `map` for a robot that needs `inflation` (m) of
+/// clearance all along it. `file` names the scenario or map file in errors; the fields are
+/// `navigation.start` and `navigation.goal`.
+///
+/// Errors: the start or goal off the map ([`ErrorKind::OffMap`]), inside an obstacle or
+/// nearer to one than `inflation` ([`ErrorKind::Blocked`]), no route ([`ErrorKind::Unreachable`]),
+/// a negative or non-finite inflation ([`ErrorKind::Invalid`]).
+pub fn search(
+    map: &Map,
+    start: [f64; 2],
+    goal: [f64; 2],
+    inflation: f64,
+    file: &str,
+) -> Result<Route, MapError> {
+    if !(inflation.is_finite() && inflation >= 0.0) {
+        return Err(MapError::new(
+            ErrorKind::Invalid,
+            file,
+            "navigation.margin",
+            format!("the inflation {inflation} m must be finite and ≥ 0"),
+        ));
+    }
+    let grid = map.grid();
+    let field = map.field();
+    for (name, p) in [("navigation.start", start), ("navigation.goal", goal)] {
+        grid.check_point(file, name, p)?;
+        let c = field.clearance(p);
+        if c < inflation {
+            return Err(MapError::new(
+                ErrorKind::Blocked,
+                file,
+                name,
+                format!(
+                    "({}, {}) is {c:.3} m from an obstacle or the map's edge; the footprint \
+                     needs {inflation:.3} m (its radius at rest and the margin)",
+                    p[0], p[1]
+                ),
+            ));
+        }
+    }
+    let r = grid.resolution();
+    let step = r / 2.0;
+    let route = |points: Vec<[f64; 2]>, expanded| Route {
+        points,
+        inflation,
+        expanded,
+    };
+    if segment_clear(field, step, start, goal, inflation) {
+        return Ok(route(vec![start, goal], 0));
+    }
+    let (w, h) = (grid.width(), grid.height());
+    let n = w * h;
+    // Nodes: the cells, then the start and the goal.
+    let (s_node, g_node) = (n, n + 1);
+    let pos = |k: usize| -> [f64; 2] {
+        match k {
+            _ if k == s_node => start,
+            _ if k == g_node => goal,
+            _ => grid.center(k % w, k / w),
+        }
+    };
+    let passable: Vec<bool> = (0..n)
+        .map(|k| field.clearance(pos(k)) >= inflation + step / 2.0)
+        .collect();
+    let mut g = vec![f64::INFINITY; n + 2];
+    let mut parent = vec![usize::MAX; n + 2];
+    let mut closed = vec![false; n + 2];
+    let mut open = BinaryHeap::new();
+    let heur = |k: usize| dist(pos(k), goal);
+    g[s_node] = 0.0;
+    open.push(Open(heur(s_node), s_node));
+    // The cells within two cells of a point, for the start's and the goal's edges.
+    let near = |p: [f64; 2]| -> Vec<usize> {
+        let Some((ci, cj)) = grid.cell_of(p) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for j in cj.saturating_sub(2)..(cj + 3).min(h) {
+            for i in ci.saturating_sub(2)..(ci + 3).min(w) {
+                out.push(j * w + i);
+            }
+        }
+        out
+    };
+    let near_goal = near(goal);
+    let mut expanded = 0;
+    let mut neighbours = Vec::with_capacity(25);
+    while let Some(Open(_, k)) = open.pop() {
+        if closed[k] {
+            continue;
+        }
+        closed[k] = true;
+        if k == g_node {
+            break;
+        }
+        expanded += 1;
+        neighbours.clear();
+        if k == s_node {
+            neighbours.extend(near(start));
+        } else {
+            let (i, j) = (k % w, k / w);
+            for (di, dj) in [
+                (-1, 0),
+                (1, 0),
+                (0, -1),
+                (0, 1),
+                (-1, -1),
+                (-1, 1),
+                (1, -1),
+                (1, 1),
+            ] {
+                let (a, b) = (i as isize + di, j as isize + dj);
+                if a >= 0 && b >= 0 && (a as usize) < w && (b as usize) < h {
+                    neighbours.push(b as usize * w + a as usize);
+                }
+            }
+            if near_goal.contains(&k) {
+                neighbours.push(g_node);
+            }
+        }
+        for &m in &neighbours {
+            if closed[m] || (m < n && !passable[m]) {
+                continue;
+            }
+            let d = dist(pos(k), pos(m));
+            let cost = g[k] + d;
+            if cost < g[m] && segment_clear(field, step, pos(k), pos(m), inflation) {
+                g[m] = cost;
+                parent[m] = k;
+                open.push(Open(cost + heur(m), m));
+            }
+        }
+    }
+    if !closed[g_node] {
+        return Err(MapError::new(
+            ErrorKind::Unreachable,
+            file,
+            "navigation.goal",
+            format!(
+                "({}, {}) cannot be reached from ({}, {}) with {inflation:.3} m of clearance \
+                 (the footprint's radius at rest and the margin; {expanded} cells searched)",
+                goal[0], goal[1], start[0], start[1]
+            ),
+        ));
+    }
+    let mut path = vec![g_node];
+    while let Some(&k) = path.last() {
+        if k == s_node {
+            break;
+        }
+        path.push(parent[k]);
+    }
+    path.reverse();
+    let cells: Vec<[f64; 2]> = path.into_iter().map(pos).collect();
+    // String pulling: from each kept vertex, the farthest vertex of the A* route whose leg
+    // holds (each A* edge holds, so every step moves on at least one vertex).
+    let mut points = vec![cells[0]];
+    let mut i = 0;
+    while i + 1 < cells.len() {
+        let mut j = cells.len() - 1;
+        while j > i + 1 && !segment_clear(field, step, cells[i], cells[j], inflation) {
+            j -= 1;
+        }
+        points.push(cells[j]);
+        i = j;
+    }
+    Ok(route(points, expanded))
+}
