@@ -200,6 +200,51 @@ mod timing {
         assert_eq!(again.verdict, Verdict::Holds(n.min_clearance()));
     }
 
+    /// A 1 m leg from (1, 2) to (2, 2) in a room at 1 cm, with a wall `behind` m behind the
+    /// start (none: no wall).
+    fn behind(behind: Option<f64>) -> Map {
+        let wall = behind.map_or(String::new(), |d| {
+            format!(
+                "boxes = [{{ min = [0.5, 0.0], max = [{}, 4.0] }}]\n",
+                1.0 - d
+            )
+        });
+        map_of(&format!(
+            "[map]\nbounds = [[0.0, 0.0], [6.0, 4.0]]\nresolution = 0.01\n{wall}"
+        ))
+    }
+
+    #[test]
+    fn the_planned_motion_not_the_desired_path_sets_the_timing() {
+        // A balancing robot sets off by rolling back (the ball moves against the motion so
+        // the body can lean into it): the faster the start, the farther back. A wall behind
+        // the start that the desired path (and the footprint at rest) clears by the margin
+        // is touched by the fastest plan of the open room, so the navigation goes slower.
+        let nav = Navigation {
+            start: [1.0, 2.0],
+            goal: [2.0, 2.0],
+            margin: 0.05,
+        };
+        let problem = ballbot();
+        let open = navigate(&problem, &behind(None), &nav, "s.toml").unwrap();
+        let walled = behind(Some(0.23));
+        let at_open = try_timing(&problem, &walled, &nav, "s.toml", open.scale).unwrap();
+        assert!(
+            matches!(at_open.verdict, Verdict::Collides(..)),
+            "{at_open:?}"
+        );
+        let n = navigate(&problem, &walled, &nav, "s.toml").unwrap();
+        // The route is the straight leg in both rooms: only the timing differs.
+        assert_eq!(n.route.points, open.route.points);
+        assert!(n.scale > open.scale * 1.05, "{} vs {}", n.scale, open.scale);
+        assert!(n.min_clearance() >= nav.margin, "{}", n.min_clearance());
+        let faster = try_timing(&problem, &walled, &nav, "s.toml", n.scale / 1.05).unwrap();
+        assert!(
+            matches!(faster.verdict, Verdict::Collides(..)),
+            "{faster:?}"
+        );
+    }
+
     /// The ballbot's ball radius: the footprint at rest is at least the ball.
     fn problem_radius_floor() -> f64 {
         use shapeplan_core::ShapeAcceleratedSystem;
