@@ -77,6 +77,13 @@ pub fn command() -> Command {
                 .arg(Arg::new("out").long("out").value_name("FILE").help("The HTML file to write. Default: animation.html in the input's folder")),
         )
         .subcommand(
+            Command::new("navigate")
+                .about("Navigate a map (docs/navigation.md): a route that keeps the footprint clear, the desired trajectory along it, and the fastest timing whose planned footprint (leaning body and arms included) clears the map by the margin")
+                .arg(Arg::new("file").required(true).value_name("FILE").help("A navigation file: [map] (a ROS map_server YAML file and/or circles, boxes, polygons), [navigation] (start, goal, margin) and optionally system = NAME"))
+                .arg(Arg::new("out").long("out").value_name("DIR").help("Write plan.csv, plan.json, route.csv, clearance.csv and navigation.json here"))
+                .arg(json()),
+        )
+        .subcommand(
             cmd(Cmd::Montecarlo, "A Monte Carlo robustness study: N seeded trials (mismatch, push, noise, friction, offset) under open loop, Fig. 4 and replanning; `--shard K/N` and `montecarlo merge` split it across machines (docs/montecarlo.md)")
                 .args_conflicts_with_subcommands(true)
                 .subcommand(

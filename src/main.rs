@@ -18,6 +18,7 @@
 //! shapeplan table2 [--runs R] [--points N] [--transcription T] [--out FILE.md] [--no-write]
 //! shapeplan experiments [--out docs/results]
 //! shapeplan animate PATH [--system NAME] [--preset P] [--set ..] [--out FILE.html]
+//! shapeplan navigate FILE [--out DIR] [--json]
 //! ```
 
 // First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
@@ -29,6 +30,7 @@ mod cli;
 mod collocate_cmd;
 mod info_cmd;
 mod montecarlo_cmd;
+mod navigate_cmd;
 mod plan_cmd;
 mod progress;
 mod provenance;
@@ -54,6 +56,7 @@ fn run(m: &ArgMatches) -> Result<()> {
         "montecarlo" => montecarlo_cmd::run(sub),
         "table2" => table2_cmd::run(sub),
         "animate" => animate_cmd::run(sub),
+        "navigate" => navigate_cmd::run(sub),
         other => unreachable!("no command {other}"),
     }
 }

@@ -11,6 +11,7 @@ mod document;
 mod golden;
 mod interrupt;
 mod montecarlo;
+mod navigation;
 mod plot;
 mod replan;
 mod settings;

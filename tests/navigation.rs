@@ -1,0 +1,144 @@
+//! `shapeplan navigate` as a user runs it (docs/navigation.md): every example map navigated
+//! with the planned footprint clear by the margin, and every bad map or request refused in one
+//! line naming the file and the field.
+
+use crate::cli::{run, scratch};
+use std::path::Path;
+
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_planned_footprint_clears_every_example_map_by_the_margin() {
+    let mut maps: Vec<_> = std::fs::read_dir("examples/maps")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    maps.sort();
+    assert!(maps.len() >= 2, "{maps:?}");
+    for map in &maps {
+        let name = map.file_stem().unwrap().to_string_lossy().into_owned();
+        let dir = scratch("navigation", &name);
+        let out = run(&[
+            "navigate",
+            map.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            map.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(&read("navigation.json")).unwrap();
+        let margin = summary["margin_m"].as_f64().unwrap();
+        assert!(margin > 0.0);
+        let clearance = column(&read("clearance.csv"), "clearance_m");
+        let t = column(&read("clearance.csv"), "t_s");
+        let plan_t = column(&read("plan.csv"), "t");
+        assert_eq!(t, plan_t, "{name}: a clearance at every plan sample");
+        let least = clearance.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(least >= margin, "{name}: the footprint comes to {least} m");
+        assert_eq!(summary["min_clearance_m"].as_f64().unwrap(), least);
+        // The last timing tried faster than the one found does not hold.
+        let scale = summary["scale"].as_f64().unwrap();
+        let tries = summary["tries"].as_array().unwrap();
+        assert!(
+            tries.iter().any(|t| t["scale"].as_f64().unwrap() < scale
+                && t["scale"].as_f64().unwrap() >= scale / 1.02
+                && !t["holds"].as_bool().unwrap()),
+            "{name}: {tries:?}"
+        );
+        let plan: serde_json::Value = serde_json::from_str(&read("plan.json")).unwrap();
+        assert_eq!(plan["feasible"], true, "{name}");
+        let x = column(&read("route.csv"), "x_m");
+        let y = column(&read("route.csv"), "y_m");
+        let start = &summary["route"][0];
+        assert_eq!((x[0], y[0]), (start[0].as_f64().unwrap(), start[1].as_f64().unwrap()));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+/// Writes `files` (name, contents) into a scratch folder and runs `navigate` on the first.
+fn navigate_files(test: &str, files: &[(&str, &str)]) -> (bool, String) {
+    let dir = scratch("navigation", test);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let out = run(&["navigate", dir.join(files[0].0).to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const ROOM: &str = "[map]\nbounds = [[0.0, 0.0], [6.0, 4.0]]\nresolution = 0.05\n\
+                    boxes = [{ min = [2.8, 0.0], max = [3.2, 3.0] }]\n";
+
+#[test]
+fn bad_maps_and_requests_name_the_file_and_the_field() {
+    let nav = |start: &str, goal: &str| {
+        format!("{ROOM}[navigation]\nstart = {start}\ngoal = {goal}\n")
+    };
+    let yaml = "image: room.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\n\
+                occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n";
+    let ros = "[map]\nfile = \"room.yaml\"\n[navigation]\nstart = [0.75, 0.75]\ngoal = [1.25, 0.75]\n";
+    let cases: Vec<(&str, Vec<(&str, String)>, &str)> = vec![
+        ("missing-image", vec![("n.toml", ros.into()), ("room.yaml", yaml.into())], "room.yaml: image: "),
+        (
+            "thresholds",
+            vec![
+                ("n.toml", ros.into()),
+                ("room.yaml", yaml.replace("free_thresh: 0.196", "free_thresh: 0.7")),
+                ("room.pgm", "P2 4 3 255\n254 254 254 254\n254 254 254 254\n254 254 254 254\n".into()),
+            ],
+            "room.yaml: free_thresh: ",
+        ),
+        (
+            "image-size",
+            vec![
+                ("n.toml", ros.into()),
+                ("room.yaml", yaml.into()),
+                ("room.pgm", "P2 4 3 255\n254 254 254 254\n".into()),
+            ],
+            "room.pgm",
+        ),
+        ("start-blocked", vec![("n.toml", nav("[3.0, 1.0]", "[5.0, 1.0]"))], "n.toml: navigation.start: (3, 1) is inside an obstacle"),
+        ("goal-off-map", vec![("n.toml", nav("[1.0, 1.0]", "[7.0, 1.0]"))], "n.toml: navigation.goal: (7, 1) is off the map"),
+        (
+            "unreachable",
+            vec![("n.toml", nav("[1.0, 1.0]", "[5.0, 1.0]").replace("3.0] }", "4.0] }"))],
+            "n.toml: navigation.goal: (5, 1) cannot be reached",
+        ),
+        (
+            "bad-shape",
+            vec![("n.toml", nav("[1.0, 1.0]", "[5.0, 1.0]").replace("max = [3.2, 3.0]", "max = [2.0, 3.0]"))],
+            "n.toml: map.boxes[0].max: ",
+        ),
+        ("no-navigation", vec![("n.toml", ROOM.into())], "n.toml: navigation: "),
+        (
+            "planar",
+            vec![("n.toml", format!("system = \"planar-ballbot\"\n{}", nav("[1.0, 1.0]", "[5.0, 1.0]")))],
+            "a 2D map needs a system with x and y",
+        ),
+    ];
+    for (test, files, expected) in cases {
+        let files: Vec<(&str, &str)> = files.iter().map(|(n, t)| (*n, t.as_str())).collect();
+        let (ok, err) = navigate_files(test, &files);
+        assert!(!ok, "{test}: accepted");
+        assert!(err.contains(expected), "{test}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{test}: {err}");
+    }
+    assert!(Path::new("examples/maps/corridor.pgm").is_file());
+}
