@@ -63,7 +63,10 @@ fn the_planned_footprint_clears_every_example_map_by_the_margin() {
         let x = column(&read("route.csv"), "x_m");
         let y = column(&read("route.csv"), "y_m");
         let start = &summary["route"][0];
-        assert_eq!((x[0], y[0]), (start[0].as_f64().unwrap(), start[1].as_f64().unwrap()));
+        assert_eq!(
+            (x[0], y[0]),
+            (start[0].as_f64().unwrap(), start[1].as_f64().unwrap())
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
@@ -86,22 +89,35 @@ fn navigate_files(test: &str, files: &[(&str, &str)]) -> (bool, String) {
 const ROOM: &str = "[map]\nbounds = [[0.0, 0.0], [6.0, 4.0]]\nresolution = 0.05\n\
                     boxes = [{ min = [2.8, 0.0], max = [3.2, 3.0] }]\n";
 
+/// A bad case: its name, its files (name, contents) and what its error line holds.
+type Case = (&'static str, Vec<(&'static str, String)>, &'static str);
+
 #[test]
 fn bad_maps_and_requests_name_the_file_and_the_field() {
-    let nav = |start: &str, goal: &str| {
-        format!("{ROOM}[navigation]\nstart = {start}\ngoal = {goal}\n")
-    };
+    let nav =
+        |start: &str, goal: &str| format!("{ROOM}[navigation]\nstart = {start}\ngoal = {goal}\n");
     let yaml = "image: room.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\n\
                 occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n";
-    let ros = "[map]\nfile = \"room.yaml\"\n[navigation]\nstart = [0.75, 0.75]\ngoal = [1.25, 0.75]\n";
-    let cases: Vec<(&str, Vec<(&str, String)>, &str)> = vec![
-        ("missing-image", vec![("n.toml", ros.into()), ("room.yaml", yaml.into())], "room.yaml: image: "),
+    let ros =
+        "[map]\nfile = \"room.yaml\"\n[navigation]\nstart = [0.75, 0.75]\ngoal = [1.25, 0.75]\n";
+    let cases: Vec<Case> = vec![
+        (
+            "missing-image",
+            vec![("n.toml", ros.into()), ("room.yaml", yaml.into())],
+            "room.yaml: image: ",
+        ),
         (
             "thresholds",
             vec![
                 ("n.toml", ros.into()),
-                ("room.yaml", yaml.replace("free_thresh: 0.196", "free_thresh: 0.7")),
-                ("room.pgm", "P2 4 3 255\n254 254 254 254\n254 254 254 254\n254 254 254 254\n".into()),
+                (
+                    "room.yaml",
+                    yaml.replace("free_thresh: 0.196", "free_thresh: 0.7"),
+                ),
+                (
+                    "room.pgm",
+                    "P2 4 3 255\n254 254 254 254\n254 254 254 254\n254 254 254 254\n".into(),
+                ),
             ],
             "room.yaml: free_thresh: ",
         ),
@@ -114,22 +130,46 @@ fn bad_maps_and_requests_name_the_file_and_the_field() {
             ],
             "room.pgm",
         ),
-        ("start-blocked", vec![("n.toml", nav("[3.0, 1.0]", "[5.0, 1.0]"))], "n.toml: navigation.start: (3, 1) is inside an obstacle"),
-        ("goal-off-map", vec![("n.toml", nav("[1.0, 1.0]", "[7.0, 1.0]"))], "n.toml: navigation.goal: (7, 1) is off the map"),
+        (
+            "start-blocked",
+            vec![("n.toml", nav("[3.0, 1.0]", "[5.0, 1.0]"))],
+            "n.toml: navigation.start: (3, 1) is inside an obstacle",
+        ),
+        (
+            "goal-off-map",
+            vec![("n.toml", nav("[1.0, 1.0]", "[7.0, 1.0]"))],
+            "n.toml: navigation.goal: (7, 1) is off the map",
+        ),
         (
             "unreachable",
-            vec![("n.toml", nav("[1.0, 1.0]", "[5.0, 1.0]").replace("3.0] }", "4.0] }"))],
+            vec![(
+                "n.toml",
+                nav("[1.0, 1.0]", "[5.0, 1.0]").replace("3.0] }", "4.0] }"),
+            )],
             "n.toml: navigation.goal: (5, 1) cannot be reached",
         ),
         (
             "bad-shape",
-            vec![("n.toml", nav("[1.0, 1.0]", "[5.0, 1.0]").replace("max = [3.2, 3.0]", "max = [2.0, 3.0]"))],
+            vec![(
+                "n.toml",
+                nav("[1.0, 1.0]", "[5.0, 1.0]").replace("max = [3.2, 3.0]", "max = [2.0, 3.0]"),
+            )],
             "n.toml: map.boxes[0].max: ",
         ),
-        ("no-navigation", vec![("n.toml", ROOM.into())], "n.toml: navigation: "),
+        (
+            "no-navigation",
+            vec![("n.toml", ROOM.into())],
+            "n.toml: navigation: ",
+        ),
         (
             "planar",
-            vec![("n.toml", format!("system = \"planar-ballbot\"\n{}", nav("[1.0, 1.0]", "[5.0, 1.0]")))],
+            vec![(
+                "n.toml",
+                format!(
+                    "system = \"planar-ballbot\"\n{}",
+                    nav("[1.0, 1.0]", "[5.0, 1.0]")
+                ),
+            )],
             "a 2D map needs a system with x and y",
         ),
     ];

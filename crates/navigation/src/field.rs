@@ -166,7 +166,7 @@ mod tests {
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             let (i, j) = ((s >> 33) as usize % 23, (s >> 13) as usize % 17);
-            let h: f32 = if s % 3 == 0 { 0.3 } else { 2.0 };
+            let h: f32 = if s.is_multiple_of(3) { 0.3 } else { 2.0 };
             g.raise(i, j, h);
             obstacles.push((i, j, h));
         }

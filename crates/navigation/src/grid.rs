@@ -55,7 +55,7 @@ impl Grid {
                 "must be finite",
             ));
         }
-        let cells = width.checked_mul(height).unwrap_or(usize::MAX);
+        let cells = width.saturating_mul(height);
         if width == 0 || height == 0 {
             return Err(MapError::new(
                 ErrorKind::Invalid,
@@ -137,7 +137,7 @@ impl Grid {
         let u = (p[0] - self.origin[0]) / self.resolution;
         let v = (p[1] - self.origin[1]) / self.resolution;
         (u >= 0.0 && v >= 0.0 && u < self.width as f64 && v < self.height as f64)
-            .then(|| (u as usize, v as usize))
+            .then_some((u as usize, v as usize))
     }
 
     /// Checks that point `p` (the value of `field`, from `file`) is on the map and not inside

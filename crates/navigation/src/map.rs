@@ -9,6 +9,10 @@ use crate::grid::Grid;
 /// Distinct obstacle heights of one map at most (each is one distance field).
 pub const MAX_HEIGHT_LEVELS: usize = 16;
 
+/// Cells of all of a map's distance fields together at most (8 bytes each: 512 MiB), checked
+/// before they are built: a map at the grid's cell cap has room for one field and a second.
+pub const MAX_FIELD_CELLS: usize = 1 << 26;
+
 /// A grid and its distance fields.
 #[derive(Clone, Debug)]
 pub struct Map {
@@ -38,6 +42,19 @@ impl Map {
                 format!(
                     "{} distinct obstacle heights; at most {MAX_HEIGHT_LEVELS} are measured",
                     heights.len()
+                ),
+            ));
+        }
+        let cells = grid.width() * grid.height();
+        if cells.saturating_mul(heights.len() + 1) > MAX_FIELD_CELLS {
+            return Err(MapError::new(
+                ErrorKind::Invalid,
+                file,
+                "height",
+                format!(
+                    "{cells} cells and {} distinct obstacle heights need {} distance fields,                      more than the cap of {MAX_FIELD_CELLS} cells of fields (fewer heights or                      a coarser map)",
+                    heights.len(),
+                    heights.len() + 1
                 ),
             ));
         }

@@ -225,6 +225,9 @@ enum Out {
     Tried(Try),
 }
 
+/// A timing's plan and its footprint clearance, when the planner made one.
+type Made = Option<(Planned, Vec<f64>)>;
+
 struct NavigateOn<'a> {
     problem: &'a Problem,
     map: &'a Map,
@@ -291,7 +294,7 @@ impl SystemVisitor for NavigateOn<'_> {
         let shapes = info.shapes();
         let mut tries = Vec::new();
         // Plans one timing: its verdict, and the plan and clearance when it was made.
-        let mut attempt = |scale: f64| -> Result<(bool, Option<(Planned, Vec<f64>)>), NavError> {
+        let mut attempt = |scale: f64| -> Result<(bool, Made), NavError> {
             let spec = desired(&route, accel, scale, dt);
             let traj = spec.build().map_err(ProblemError::from)?;
             let request = self.problem.request_for(&shapes, traj.duration())?;
@@ -336,7 +339,7 @@ impl SystemVisitor for NavigateOn<'_> {
             });
             Ok((holds, made))
         };
-        let done = |scale: f64, made: Option<(Planned, Vec<f64>)>, tries: Vec<Try>| {
+        let done = |scale: f64, made: Made, tries: Vec<Try>| {
             let (planned, clearance) = made.expect("a plan was made at a timing that holds");
             Navigated {
                 trajectory: desired(&route, accel, scale, dt),
@@ -352,7 +355,6 @@ impl SystemVisitor for NavigateOn<'_> {
         };
         if let Some(scale) = self.scale {
             attempt(scale)?;
-            drop(attempt);
             return Ok(Out::Tried(tries.pop().expect("one timing tried")));
         }
         // Bracket: `hi` holds, `lo` does not.
@@ -381,7 +383,6 @@ impl SystemVisitor for NavigateOn<'_> {
             loop {
                 s *= STEP;
                 if s > MAX_SCALE {
-                    drop(attempt);
                     return Err(NavError::NoTiming {
                         file: file.into(),
                         last: tries
@@ -408,7 +409,6 @@ impl SystemVisitor for NavigateOn<'_> {
                 lo = mid;
             }
         }
-        drop(attempt);
         Ok(Out::Done(Box::new(done(hi, best, tries))))
     }
 }

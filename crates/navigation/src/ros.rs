@@ -201,7 +201,7 @@ pub struct Image {
 }
 
 fn check_size(file: &str, width: usize, height: usize) -> Result<(), MapError> {
-    let cells = width.checked_mul(height).unwrap_or(usize::MAX);
+    let cells = width.saturating_mul(height);
     if width == 0 || height == 0 || cells > MAX_CELLS {
         return Err(MapError::new(
             ErrorKind::Inconsistent,

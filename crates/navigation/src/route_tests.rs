@@ -271,3 +271,28 @@ mod timing {
         );
     }
 }
+
+#[test]
+fn the_distance_fields_are_capped_before_they_are_built() {
+    // 4000 × 4000 cells (under the grid's cap) with four distinct heights: five fields.
+    let m = map_of_spec(
+        "[map]\nbounds = [[0.0, 0.0], [40.0, 40.0]]\nresolution = 0.01\n\
+         boxes = [{ min = [1.0, 1.0], max = [1.1, 1.1], height = 0.2 }, \
+                  { min = [2.0, 1.0], max = [2.1, 1.1], height = 0.3 }, \
+                  { min = [3.0, 1.0], max = [3.1, 1.1], height = 0.4 }, \
+                  { min = [4.0, 1.0], max = [4.1, 1.1], height = 0.5 }]\n",
+    );
+    assert_eq!((m.width(), m.height()), (4000, 4000));
+    let e = Map::new(m, "s.toml").unwrap_err();
+    assert_eq!((e.kind, e.field.as_str()), (ErrorKind::Invalid, "height"));
+    assert!(e.reason.contains("5 distance fields"), "{e}");
+}
+
+fn map_of_spec(toml_text: &str) -> Grid {
+    #[derive(serde::Deserialize)]
+    struct Doc {
+        map: MapSpec,
+    }
+    let d: Doc = toml::from_str(toml_text).unwrap();
+    d.map.build("s.toml", Path::new(".")).unwrap()
+}

@@ -195,8 +195,11 @@ impl MapSpec {
                 )),
             }
         };
-        // Each shape's test of whether it touches the cell of centre `c` and half side `s`.
-        let mut shapes: Vec<(f32, Box<dyn Fn([f64; 2], f64) -> bool + '_>)> = Vec::new();
+        // Each shape's height, bounding box and test of whether it touches the cell of centre
+        // `c` and half side `s`; only the cells of its box are tested (a shape costs its own
+        // area, not the map's).
+        type Touches<'a> = Box<dyn Fn([f64; 2], f64) -> bool + 'a>;
+        let mut shapes: Vec<(f32, [[f64; 2]; 2], Touches<'_>)> = Vec::new();
         for (k, c) in self.circles.iter().enumerate() {
             let f = |n: &str| format!("map.circles[{k}].{n}");
             finite(f("center"), &c.center)?;
@@ -210,6 +213,10 @@ impl MapSpec {
             let (o, r2) = (c.center, c.radius * c.radius);
             shapes.push((
                 height(f("height"), c.height)?,
+                [
+                    [o[0] - c.radius, o[1] - c.radius],
+                    [o[0] + c.radius, o[1] + c.radius],
+                ],
                 Box::new(move |c, s| {
                     let dx = ((c[0] - o[0]).abs() - s).max(0.0);
                     let dy = ((c[1] - o[1]).abs() - s).max(0.0);
@@ -231,6 +238,7 @@ impl MapSpec {
             let (lo, hi) = (b.min, b.max);
             shapes.push((
                 height(f("height"), b.height)?,
+                [lo, hi],
                 Box::new(move |c, s| {
                     c[0] + s >= lo[0] && c[0] - s <= hi[0] && c[1] + s >= lo[1] && c[1] - s <= hi[1]
                 }),
@@ -247,8 +255,18 @@ impl MapSpec {
             }
             finite(f("points"), &poly.points.concat())?;
             let v = poly.points.as_slice();
+            let bbox = v.iter().fold(
+                [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]],
+                |[lo, hi], p| {
+                    [
+                        [lo[0].min(p[0]), lo[1].min(p[1])],
+                        [hi[0].max(p[0]), hi[1].max(p[1])],
+                    ]
+                },
+            );
             shapes.push((
                 height(f("height"), poly.height)?,
+                bbox,
                 Box::new(move |c, s| {
                     // Inside, or an edge within the cell's circumscribed circle (conservative).
                     inside_polygon(v, c)
@@ -260,11 +278,21 @@ impl MapSpec {
             ));
         }
         let s = grid.resolution() / 2.0;
-        for j in 0..grid.height() {
-            for i in 0..grid.width() {
-                let c = grid.center(i, j);
-                for (h, touches) in &shapes {
-                    if touches(c, s) {
+        let (o, r) = (grid.origin(), grid.resolution());
+        // The cells whose centres are within a cell of `[a, b]` along one axis of `n` cells.
+        let span = |a: f64, b: f64, o: f64, n: usize| {
+            let lo = ((a - o) / r - 1.0).floor().max(0.0);
+            let hi = ((b - o) / r + 1.0).ceil().min(n as f64);
+            if hi <= lo {
+                0..0
+            } else {
+                lo as usize..hi as usize
+            }
+        };
+        for (h, [lo, hi], touches) in &shapes {
+            for j in span(lo[1], hi[1], o[1], grid.height()) {
+                for i in span(lo[0], hi[0], o[0], grid.width()) {
+                    if touches(grid.center(i, j), s) {
                         grid.raise(i, j, *h);
                     }
                 }
