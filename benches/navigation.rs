@@ -33,8 +33,8 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     let map = room();
     let nav = Navigation {
-        start: [6.0, 2.0],
-        goal: [12.0, 2.0],
+        start: [5.0, 2.0],
+        goal: [14.0, 2.0],
         margin: 0.05,
     };
     let problem = Problem::default();

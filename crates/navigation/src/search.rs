@@ -117,7 +117,7 @@ pub fn search(
                 name,
                 format!(
                     "({}, {}) is {c:.3} m from an obstacle or the map's edge; the footprint \
-                     needs {inflation:.3} m (its radius at rest and the margin)",
+                     needs {inflation:.3} m (its radius at rest, the margin and the map's slack)",
                     p[0], p[1]
                 ),
             ));
@@ -223,7 +223,7 @@ pub fn search(
             "navigation.goal",
             format!(
                 "({}, {}) cannot be reached from ({}, {}) with {inflation:.3} m of clearance \
-                 (the footprint's radius at rest and the margin; {expanded} cells searched)",
+                 (the footprint's radius at rest, the margin and the map's slack; {expanded} cells searched)",
                 goal[0], goal[1], start[0], start[1]
             ),
         ));
