@@ -113,7 +113,7 @@ where
 }
 
 /// The radius of the smallest disc about the ground reference (the first body) holding the
-/// footprint at rest (`q = 0`): the route search's inflation ([`crate::search`]).
+/// footprint at rest (`q = 0`): the route search's inflation ([`mod@crate::search`]).
 pub fn radius_at_rest<S, const NX: usize, const NS: usize, const N: usize>(sys: &S) -> f64
 where
     S: ShapeAcceleratedSystem<NX, NS, N> + ?Sized,

@@ -1,9 +1,9 @@
 //! Navigation on a map (issue 25; docs/navigation.md): the map a robot moves on, read from the
 //! ROS map_server format ([`ros`]) or a scenario's `[map]` table of shapes ([`shapes`]), as one
 //! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
-//! footprint from its body description ([`footprint`]); the route ([`search`]), the desired
+//! footprint from its body description ([`mod@footprint`]); the route ([`mod@search`]), the desired
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
-//! map ([`navigate`]).
+//! map ([`mod@navigate`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 

@@ -1,7 +1,7 @@
-//! Navigation end to end (docs/navigation.md): the route ([`crate::search`]) for the
+//! Navigation end to end (docs/navigation.md): the route ([`mod@crate::search`]) for the
 //! footprint at rest plus the margin, the desired trajectory along it ([`crate::smooth`]), and
 //! the fastest timing for which the shape plan stays inside the linear region and the planned
-//! footprint, leaning bodies and raised arms included ([`crate::footprint`]), clears the map
+//! footprint, leaning bodies and raised arms included ([`mod@crate::footprint`]), clears the map
 //! by the margin at every sample.
 //!
 //! The timing is one factor `λ` on every leg's duration (accelerations scale by `1/λ²`, and

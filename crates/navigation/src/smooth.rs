@@ -4,10 +4,10 @@
 //!
 //! The desired path is then exactly the route, so the route's clearance is the desired
 //! footprint's at rest; the robot stops (and stands upright) at each corner, which the string
-//! pulling of [`crate::search`] keeps few. A leg of length `L` and duration `T` peaks at the
+//! pulling of [`mod@crate::search`] keeps few. A leg of length `L` and duration `T` peaks at the
 //! acceleration `c L / T²` with `c = max |s''(τ)|` of the nonic ([`NONIC_PEAK`]), so the
 //! duration that keeps the linear region's acceleration bound `a` is `T = √(c L / a)`; the
-//! timing ([`crate::navigate`]) scales every leg's duration by one factor.
+//! timing ([`mod@crate::navigate`]) scales every leg's duration by one factor.
 
 use crate::search::Route;
 use shapeplan_problem::{SegmentSpec, TrajectorySpec};
