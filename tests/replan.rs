@@ -167,3 +167,100 @@ fn bad_replan_input_is_a_one_line_error() {
             .contains("--replan-max-iters: `-1` is not a whole number >= 0")
     );
 }
+
+/// `signals.csv` of a run in `dir`, as columns by header name.
+fn signals(dir: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for line in lines {
+        for (c, v) in cols.iter_mut().zip(line.split(',')) {
+            c.push(v.parse().unwrap());
+        }
+    }
+    names.into_iter().zip(cols).collect()
+}
+
+/// Issue 23, item 1 (docs/replanning.md, "Constraints under replanning"): every replan keeps
+/// the constrained shapes on their profiles (`c + Δ` with the profile evaluated from the
+/// replan's time on). Before the fix the profiles restarted at every replan, so with
+/// `--replan 50` the arms of arms-raised stayed at 0° instead of rising to −90° (90° off).
+/// The profile is the plan made without replanning (`_planned`, exact on a constrained row;
+/// zero on the rows of a set that does not contribute, which the plan holds upright).
+/// Tolerance: the shape's own deviation from its profile without replanning, or
+/// [`PROFILE_TOL_DEG`] where that is smaller. The arms-only experiments run with a 4 s blend
+/// and a 1 s shape blend: at the defaults (2 s, 0.5 s) their replans spin the arms and lean
+/// the body 23° (arms-forward) or fall (arms-lateral), issue 23's item 2, not kept here.
+#[test]
+fn replans_keep_the_constrained_shapes_on_their_profiles() {
+    const GENTLE: &[&str] = &["--replan-blend", "4", "--replan-shape-blend", "1"];
+    let cases: &[(&str, &[&str], &[&str])] = &[
+        (
+            "examples/scenarios/arms-raised.toml",
+            &["alpha_ly", "alpha_ry"],
+            &[],
+        ),
+        (
+            "arms-waving",
+            &["alpha_lx", "alpha_ly", "alpha_rx", "alpha_ry"],
+            &[],
+        ),
+        ("carry", &["alpha_ly", "alpha_ry"], &[]),
+        // Arms only: the body's set does not contribute, its plan holds it upright.
+        ("arms-forward", &["phi_x", "phi_y"], GENTLE),
+        ("arms-lateral", &["phi_x", "phi_y"], GENTLE),
+    ];
+    std::thread::scope(|scope| {
+        for (i, (scenario, shapes, flags)) in cases.iter().enumerate() {
+            scope.spawn(move || {
+                let dir = scratch("replan", &format!("profiles-{i}"));
+                let (fig4, replanned) = (dir.join("fig4"), dir.join("replanned"));
+                let go = |out: &std::path::Path, extra: &[&str]| {
+                    let out = out.to_string_lossy().into_owned();
+                    let mut args = vec!["simulate", "--scenario", scenario, "--out", &out];
+                    args.extend(extra);
+                    let o = run(&args);
+                    assert!(
+                        o.status.success(),
+                        "{args:?}: {}",
+                        String::from_utf8_lossy(&o.stderr)
+                    );
+                };
+                go(&fig4, &[]);
+                let mut extra = vec!["--replan", "50"];
+                extra.extend(*flags);
+                go(&replanned, &extra);
+                let (a, b) = (signals(&fig4), signals(&replanned));
+                assert_eq!(a["t"], b["t"], "{scenario}: the replanned run did not complete");
+                for shape in *shapes {
+                    let profile = &a[&format!("{shape}_planned")];
+                    let off = |x: &[f64]| {
+                        x.iter()
+                            .zip(profile)
+                            .map(|(x, p)| (x - p).abs().to_degrees())
+                            .fold(0.0, f64::max)
+                    };
+                    let tol = off(&a[*shape]).max(PROFILE_TOL_DEG);
+                    let (sim, planned) = (off(&b[*shape]), off(&b[&format!("{shape}_planned")]));
+                    assert!(
+                        sim <= tol && planned <= tol,
+                        "{scenario} {shape}: replanned {sim}° (plans {planned}°) off its profile, tolerance {tol}°"
+                    );
+                }
+                let _ = std::fs::remove_dir_all(&dir);
+            });
+        }
+    });
+}
+
+/// The tolerance of [`replans_keep_the_constrained_shapes_on_their_profiles`], degrees: Fig. 4
+/// follows the profiles within 0.002°–0.04°, below what a replan that starts at the measured
+/// shape holds while it blends the measurement's difference out (measured: up to 0.29°,
+/// docs/replanning.md).
+const PROFILE_TOL_DEG: f64 = 0.5;

@@ -123,6 +123,7 @@ where
     // out (docs/replanning.md).
     let tb = req.start().map_or(1.0, |s| s.blend().min(s.horizon()));
     let kind = req.start().map_or(BlendKind::Smooth, Start::kind);
+    let t_start = req.start().map_or(0.0, Start::time);
     let errors = req.start().map(|s| {
         let (d0, d1) = (to_qx(&samples.jets[0].d[0]), to_qx(&samples.jets[0].d[1]));
         let e0 = SVector::<f64, NX>::from_fn(|i, _| s.q()[i] - d0[i]);
@@ -153,9 +154,12 @@ where
         }
         // Constrained shapes and q̈_ac = Γ(q_ac, q̇_ac, q̈_ac) (Eq. 34) with its first two time
         // derivatives, by a second-order jet in time through Γ.
+        // On a moving start the profiles are evaluated from the start's time on, as the first
+        // plan evaluated them from 0 (Sec. IV-C: a replan keeps the constrained shapes on
+        // their profiles, issue 23 item 1; evaluated from 0 they restarted at every replan).
         let mut cq: [[f64; 5]; NS] = [[0.0; 5]; NS];
         for c in constraints {
-            let pj = c.profile.eval(t);
+            let pj = c.profile.eval(t_start + t);
             cq[c.shape] = std::array::from_fn(|k| pj.d[k].x);
         }
         let ac = if constraints.is_empty() {
