@@ -194,30 +194,23 @@ fn signals(dir: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>>
 /// The profile is the plan made without replanning (`_planned`, exact on a constrained row;
 /// zero on the rows of a set that does not contribute, which the plan holds upright).
 /// Tolerance: the shape's own deviation from its profile without replanning, or
-/// [`PROFILE_TOL_DEG`] where that is smaller. The arms-only experiments run with a 4 s blend
-/// and a 1 s shape blend: at the defaults (2 s, 0.5 s) their replans spin the arms and lean
-/// the body 23° (arms-forward) or fall (arms-lateral), issue 23's item 2, not kept here.
+/// [`PROFILE_TOL_DEG`] where that is smaller. Every case replans with a 4 s blend and a 1 s
+/// shape blend: at the earlier defaults (2 s, 0.5 s) the replans swing the body (carry to 28°,
+/// with failed replans), and the arms' computed torque, pulled by the swinging body, leaves
+/// its profile by up to 1.9° (measured, docs/replanning.md): issue 23's item 2, not this one.
 #[test]
 fn replans_keep_the_constrained_shapes_on_their_profiles() {
-    const GENTLE: &[&str] = &["--replan-blend", "4", "--replan-shape-blend", "1"];
-    let cases: &[(&str, &[&str], &[&str])] = &[
-        (
-            "examples/scenarios/arms-raised.toml",
-            &["alpha_ly", "alpha_ry"],
-            &[],
-        ),
-        (
-            "arms-waving",
-            &["alpha_lx", "alpha_ly", "alpha_rx", "alpha_ry"],
-            &[],
-        ),
-        ("carry", &["alpha_ly", "alpha_ry"], &[]),
+    const BLEND: &[&str] = &["--replan-blend", "4", "--replan-shape-blend", "1"];
+    let cases: &[(&str, &[&str])] = &[
+        ("examples/scenarios/arms-raised.toml", &["alpha_ly", "alpha_ry"]),
+        ("arms-waving", &["alpha_lx", "alpha_ly", "alpha_rx", "alpha_ry"]),
+        ("carry", &["alpha_ly", "alpha_ry"]),
         // Arms only: the body's set does not contribute, its plan holds it upright.
-        ("arms-forward", &["phi_x", "phi_y"], GENTLE),
-        ("arms-lateral", &["phi_x", "phi_y"], GENTLE),
+        ("arms-forward", &["phi_x", "phi_y"]),
+        ("arms-lateral", &["phi_x", "phi_y"]),
     ];
     std::thread::scope(|scope| {
-        for (i, (scenario, shapes, flags)) in cases.iter().enumerate() {
+        for (i, (scenario, shapes)) in cases.iter().enumerate() {
             scope.spawn(move || {
                 let dir = scratch("replan", &format!("profiles-{i}"));
                 let (fig4, replanned) = (dir.join("fig4"), dir.join("replanned"));
@@ -234,7 +227,7 @@ fn replans_keep_the_constrained_shapes_on_their_profiles() {
                 };
                 go(&fig4, &[]);
                 let mut extra = vec!["--replan", "50"];
-                extra.extend(*flags);
+                extra.extend(BLEND);
                 go(&replanned, &extra);
                 let (a, b) = (signals(&fig4), signals(&replanned));
                 assert_eq!(a["t"], b["t"], "{scenario}: the replanned run did not complete");
