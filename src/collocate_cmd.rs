@@ -74,7 +74,14 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         )?;
         outln!("violation   {:.3e}, KKT {:.3e}", sol.violation, sol.kkt)?;
         outln!("RMSE world  {:.4} m", sol.rmse_world)?;
-        outln!("peak lean   {:.2}°", sol.peak_lean_deg)?;
+        let peaks: Vec<String> = sys
+            .shapes()
+            .iter()
+            .zip(&sol.peak_shape_deg)
+            .zip(&sol.shape_bound_deg)
+            .map(|((n, p), b)| crate::output::peak_of(n, *p, Some(*b)))
+            .collect();
+        outln!("peak shape  {} (each against its bound)", peaks.join(", "))?;
         outln!("time        {:.3} ms", sol.wall_time.as_secs_f64() * 1e3)?;
         if let Some(dir) = &out_dir {
             outln!(

@@ -107,3 +107,13 @@ pub fn one_line(e: &anyhow::Error) -> String {
     }
     line
 }
+
+/// One shape's peak against its bound, as plan, collocate and simulate print it:
+/// `phi_y 4.97° of 10°`, or `alpha_ly 90.00° (constrained)` where no bound applies (a
+/// constrained shape follows its profile).
+pub fn peak_of(name: &str, peak_deg: f64, bound_deg: Option<f64>) -> String {
+    match bound_deg {
+        Some(b) => format!("{name} {peak_deg:.2}° of {b}°"),
+        None => format!("{name} {peak_deg:.2}° (constrained)"),
+    }
+}

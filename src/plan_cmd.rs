@@ -140,9 +140,13 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         .shapes()
         .iter()
         .zip(&plan.peak_shape)
-        .map(|(n, p)| format!("{n} {:.2}°", p.to_degrees()))
+        .zip(&plan.shape_bound_deg)
+        .map(|((n, p), b)| crate::output::peak_of(n, p.to_degrees(), *b))
         .collect();
-    outln!("peak shape  {}", peaks.join(", "))?;
+    outln!(
+        "peak shape  {} (each against its linear-region bound)",
+        peaks.join(", ")
+    )?;
     for w in &plan.warnings {
         outln!("warning     {w}")?;
     }

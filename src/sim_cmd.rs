@@ -161,13 +161,34 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
     if let SimStatus::Failed { t, reason } = &o.status {
         outln!("  failed at t = {t:.3} s: {reason}")?;
     }
-    outln!(
-        "  RMSE sim vs plan {:.4} m (paper {}), max {:.4} m, final {:.4} m",
-        m.rmse_world,
-        paper.rmse_m.map_or("—".into(), |v| format!("{v} m")),
-        m.max_error,
-        m.final_error
-    )?;
+    let paper_rmse = paper.rmse_m.map_or("—".into(), |v| format!("{v} m"));
+    let line = |what: &str, t: &shapeplan_problem::simulation::Tracking| {
+        format!(
+            "  RMSE sim vs {what} {:.4} m, max {:.4} m, final {:.4} m",
+            t.rmse, t.max, t.last
+        )
+    };
+    outln!("{}", line("desired path", &o.vs_desired))?;
+    match &o.vs_first_plan {
+        // Under replanning the newest plan starts at the measured state, so the distance to
+        // it stays small whatever the run does: reported for what it is, after the two that
+        // tell how the run went.
+        Some(first) => {
+            outln!("{} (paper {paper_rmse})", line("first plan", first))?;
+            outln!(
+                "  RMSE sim vs newest plan (what the controllers tracked; each replan starts at the measured state) {:.4} m, max {:.4} m, final {:.4} m",
+                m.rmse_world,
+                m.max_error,
+                m.final_error
+            )?;
+        }
+        None => outln!(
+            "  RMSE sim vs plan {:.4} m (paper {paper_rmse}), max {:.4} m, final {:.4} m",
+            m.rmse_world,
+            m.max_error,
+            m.final_error
+        )?,
+    }
     outln!(
         "  peak compensation: body {:.3}°, arms {:.3}°; max lean {:.2}°; saturated {}/{} ticks",
         o.peak_body_compensation_deg(),
@@ -175,6 +196,18 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
         m.max_lean_deg,
         m.saturated_ticks,
         m.ticks
+    )?;
+    let peaks: Vec<String> = o
+        .system
+        .shapes()
+        .iter()
+        .zip(o.peak_shape_deg())
+        .zip(&o.plan.bound_deg)
+        .map(|((n, p), b)| crate::output::peak_of(n, p, *b))
+        .collect();
+    outln!(
+        "  peak shapes (simulated, each against its linear-region bound): {}",
+        peaks.join(", ")
     )?;
     let torques: Vec<String> = o
         .system

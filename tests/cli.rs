@@ -826,3 +826,51 @@ fn collocate_from_flags_and_from_a_scenario_file() {
     assert_eq!(v["init"], "plan");
     assert_eq!(matrix(&v["samples"]["q"]).len(), 31);
 }
+
+/// Issue 23, item 3: plan and collocate report each shape's peak against its own bound: the
+/// arms against the actuated shapes' linear region (55°), the body against its own (the
+/// plan's 10°, the collocation's lean limit), and a constrained shape against none (it follows
+/// its profile: `null`).
+#[test]
+fn plan_and_collocate_report_each_shape_against_its_own_bound() {
+    let p = json(&["plan", "--scenario", "carry", "--json"]);
+    let names: Vec<&str> = p["shape"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let bound =
+        |name: &str| p["shape_bound_deg"][names.iter().position(|n| *n == name).unwrap()].clone();
+    assert_eq!(bound("alpha_lx"), 55.0, "{p}");
+    assert!(
+        bound("alpha_ly").is_null(),
+        "constrained: {}",
+        bound("alpha_ly")
+    );
+    assert_eq!(bound("phi_y"), 10.0);
+    assert_eq!(p["peak_shape_deg"].as_array().unwrap().len(), names.len());
+    let c = json(&[
+        "collocate",
+        "--system",
+        "ballbot-arms",
+        "--points",
+        "21",
+        "--json",
+    ]);
+    let bounds: Vec<f64> = c["shape_bound_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(bounds, [55.0, 55.0, 55.0, 55.0, 30.0, 30.0], "{c}");
+    let peaks = c["peak_shape_deg"].as_array().unwrap();
+    assert!(
+        peaks
+            .iter()
+            .zip(&bounds)
+            .all(|(p, b)| p.as_f64().unwrap() <= *b + 1e-6),
+        "{peaks:?}"
+    );
+}

@@ -194,20 +194,24 @@ fn signals(dir: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>>
 /// The profile is the plan made without replanning (`_planned`, exact on a constrained row;
 /// zero on the rows of a set that does not contribute, which the plan holds upright).
 /// Tolerance: the shape's own deviation from its profile without replanning, or
-/// [`PROFILE_TOL_DEG`] where that is smaller. Every case replans with a 4 s blend and a 1 s
-/// shape blend: at the earlier defaults (2 s, 0.5 s) the replans swing the body (carry to 28°,
-/// with failed replans), and the arms' computed torque, pulled by the swinging body, leaves
-/// its profile by up to 1.9° (measured, docs/replanning.md): issue 23's item 2, not this one.
+/// [`PROFILE_TOL_DEG`] where that is smaller. Replanning at its defaults on budget timing:
+/// reproducible whatever else the machine runs (on measured timing a loaded machine misses
+/// deadlines, and a late plan is a disturbance of its own).
 #[test]
 fn replans_keep_the_constrained_shapes_on_their_profiles() {
-    const BLEND: &[&str] = &["--replan-blend", "4", "--replan-shape-blend", "1"];
+    const REPLAN: &[&str] = &["--replan", "50", "--replan-timing", "budget"];
     let cases: &[(&str, &[&str])] = &[
-        ("examples/scenarios/arms-raised.toml", &["alpha_ly", "alpha_ry"]),
-        ("arms-waving", &["alpha_lx", "alpha_ly", "alpha_rx", "alpha_ry"]),
+        (
+            "examples/scenarios/arms-raised.toml",
+            &["alpha_ly", "alpha_ry"],
+        ),
+        (
+            "arms-waving",
+            &["alpha_lx", "alpha_ly", "alpha_rx", "alpha_ry"],
+        ),
         ("carry", &["alpha_ly", "alpha_ry"]),
-        // Arms only: the body's set does not contribute, its plan holds it upright.
-        ("arms-forward", &["phi_x", "phi_y"]),
-        ("arms-lateral", &["phi_x", "phi_y"]),
+        // arms-forward, arms-lateral and body-arms constrain no shape (no `[[constrain]]`: their
+        // sets only share the compensation), so they have no profile to keep.
     ];
     std::thread::scope(|scope| {
         for (i, (scenario, shapes)) in cases.iter().enumerate() {
@@ -226,9 +230,7 @@ fn replans_keep_the_constrained_shapes_on_their_profiles() {
                     );
                 };
                 go(&fig4, &[]);
-                let mut extra = vec!["--replan", "50"];
-                extra.extend(BLEND);
-                go(&replanned, &extra);
+                go(&replanned, REPLAN);
                 let (a, b) = (signals(&fig4), signals(&replanned));
                 assert_eq!(a["t"], b["t"], "{scenario}: the replanned run did not complete");
                 for shape in *shapes {
@@ -253,7 +255,51 @@ fn replans_keep_the_constrained_shapes_on_their_profiles() {
 }
 
 /// The tolerance of [`replans_keep_the_constrained_shapes_on_their_profiles`], degrees: Fig. 4
-/// follows the profiles within 0.002°–0.04°, below what a replan that starts at the measured
-/// shape holds while it blends the measurement's difference out (measured: up to 0.29°,
+/// follows the profiles within 0.001°–0.004°, below what a replan that starts at the measured
+/// shape holds while it blends the measurement's difference out (measured: up to 0.27°,
 /// docs/replanning.md).
 const PROFILE_TOL_DEG: f64 = 0.5;
+
+/// Issue 23, item 3: a replanning run is reported against the desired path and against the
+/// first plan, and the RMSE against the newest plan is labelled for what it is. The pushed
+/// ballbot of the issue (examples/scenarios/ballbot-line-pushed.toml) on budget timing: the
+/// push moves the robot off the first plan, which every newest plan follows, so the distance
+/// to the newest plan is smaller than to the first; without replanning there is no first-plan
+/// figure, and the desired-path figure is there too. Every shape's simulated peak is reported
+/// with its own bound.
+#[test]
+fn replanning_is_reported_against_the_desired_path_and_the_first_plan() {
+    let file = "examples/scenarios/ballbot-line-pushed.toml";
+    let args = ["simulate", "--scenario", file, "--replan", "50"];
+    let budget = [&args[..], &["--replan-timing", "budget", "--json"]].concat();
+    let s = json(&budget);
+    let first = s["vs_first_plan"]["rmse_m"].as_f64().unwrap();
+    let desired = s["vs_desired"]["rmse_m"].as_f64().unwrap();
+    let newest = s["rmse_world_m"].as_f64().unwrap();
+    assert!(first.is_finite() && desired.is_finite(), "{s}");
+    assert!(
+        newest < first,
+        "newest plan {newest} m, first plan {first} m"
+    );
+    let shapes = s["shapes"].as_array().unwrap().len();
+    assert_eq!(s["peak_shape_deg"].as_array().unwrap().len(), shapes);
+    assert_eq!(s["shape_bound_deg"].as_array().unwrap().len(), shapes);
+    assert_eq!(
+        s["shape_bound_deg"][0], 10.0,
+        "the ballbot's body lean bound"
+    );
+    let plain = json(&["simulate", "--scenario", file, "--json"]);
+    assert!(plain.get("vs_first_plan").is_none(), "{plain}");
+    assert!(plain["vs_desired"]["final_m"].as_f64().is_some());
+    // The text summary says which plan each RMSE is against.
+    let o = run(&[&args[..], &["--replan-timing", "budget"]].concat());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for line in [
+        "RMSE sim vs desired path",
+        "RMSE sim vs first plan",
+        "RMSE sim vs newest plan (what the controllers tracked",
+        "peak shapes (simulated, each against its linear-region bound): phi_x",
+    ] {
+        assert!(text.contains(line), "no `{line}` in:\n{text}");
+    }
+}

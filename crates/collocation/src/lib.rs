@@ -106,5 +106,5 @@ where
     let mut x0 = guess.variables::<Sys, NX, NS, N>(sys, &prob.b, &prob.t)?;
     problem::project(&prob.bounded, &mut x0);
     let out = sqp::solve(&mut prob, x0, settings, observer)?;
-    Ok(Solution::new(sys, &mut prob, out, start))
+    Ok(Solution::new(sys, &mut prob, out, start, settings))
 }

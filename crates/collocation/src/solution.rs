@@ -3,7 +3,7 @@
 
 use crate::norms::inf_norm;
 use crate::problem::Transcribed;
-use crate::settings::Transcription;
+use crate::settings::{Settings, Transcription};
 use crate::sqp::Outcome;
 use nalgebra::{DMatrix, SMatrix};
 use shapeplan_core::{Role, ShapeAcceleratedSystem};
@@ -95,18 +95,24 @@ pub struct Solution {
     pub rmse_world: f64,
     /// Largest |unactuated shape| (body lean), degrees.
     pub peak_lean_deg: f64,
+    /// Peak |q_s| per shape, degrees.
+    pub peak_shape_deg: Vec<f64>,
+    /// Each shape's bound in the solve, degrees ([`Settings::shape_bounds_deg`]), what
+    /// [`Self::peak_shape_deg`] is reported against.
+    pub shape_bound_deg: Vec<f64>,
     /// Per-iteration log.
     pub history: Vec<Iteration>,
 }
 
 impl Solution {
     /// The solution at the iterate of `out` on `prob`; `start` is when the solve began (the
-    /// wall time includes the set-up).
+    /// wall time includes the set-up); `settings` gave the bounds.
     pub(crate) fn new<Sys, const NX: usize, const NS: usize, const N: usize>(
         sys: &Sys,
         prob: &mut Transcribed<'_, Sys, NX, NS, N>,
         out: Outcome,
         start: Instant,
+        settings: &Settings,
     ) -> Self
     where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -139,6 +145,13 @@ impl Solution {
             .flat_map(|k| lean.iter().map(move |&j| (k, j)))
             .map(|(k, j)| q[(k, j)].abs().to_degrees())
             .fold(0.0, f64::max);
+        let peak_shape_deg = (NX..N)
+            .map(|j| {
+                (0..pts)
+                    .map(|k| q[(k, j)].abs().to_degrees())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
         Solution {
             status: out.status,
             iterations: out.iterations,
@@ -156,6 +169,8 @@ impl Solution {
             world_desired,
             rmse_world: (tracking / pts as f64).sqrt(),
             peak_lean_deg,
+            peak_shape_deg,
+            shape_bound_deg: settings.shape_bounds_deg(sys),
             history: out.history,
         }
     }

@@ -41,6 +41,25 @@ impl LinearLimits {
         Ok(())
     }
 
+    /// Every shape's linear-region bound, degrees, in shape order: [`Self::arm_deg`] for the
+    /// shapes of actuated sets, [`Self::body_deg`] otherwise (what plans, collocations and
+    /// simulations report each shape's peak against).
+    pub fn shape_bounds_deg<Sys, const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        sys: &Sys,
+    ) -> Vec<f64>
+    where
+        Sys: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let mut out = vec![self.body_deg; NS];
+        for set in sys.shape_sets() {
+            for &i in set.indices.iter().filter(|&&i| i < NS) {
+                out[i] = self.bound_deg(set);
+            }
+        }
+        out
+    }
+
     /// The linear-region bound of a shape set, degrees: arms for actuated sets, body otherwise.
     fn bound_deg(&self, set: &ShapeSet) -> f64 {
         if set.actuated {

@@ -74,6 +74,10 @@ pub struct Plan {
     pub rmse_theta: f64,
     /// Peak |q_s^p| per shape, rad.
     pub peak_shape: Vec<f64>,
+    /// Each shape's linear-region bound (Sec. IV-E, the request's limits), degrees, what
+    /// [`Self::peak_shape`] is reported against; `None` on a constrained shape (Sec. IV-C: it
+    /// follows its profile, which no linear region bounds).
+    pub shape_bound_deg: Vec<Option<f64>>,
     /// Peak |q̈_x^p| per position variable (world units, m/s²).
     pub peak_acceleration: Vec<f64>,
     /// False when the plan is not executable: the body leans beyond the floor-contact angle, or
@@ -215,6 +219,13 @@ impl Plan {
             rmse_world: rms(ss_world),
             rmse_theta: rms(ss_theta),
             peak_shape,
+            shape_bound_deg: req
+                .limits()
+                .shape_bounds_deg(sys)
+                .into_iter()
+                .enumerate()
+                .map(|(i, b)| (!req.constraints().iter().any(|c| c.shape == i)).then_some(b))
+                .collect(),
             peak_acceleration,
             feasible,
             warnings,

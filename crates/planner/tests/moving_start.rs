@@ -255,3 +255,39 @@ fn a_start_of_the_wrong_size_names_its_field() {
         "{e}"
     );
 }
+
+/// Issue 23, item 1: a plan from a moving start at `t₀` keeps the constrained shapes on their
+/// profiles from `t₀` on (`c(t₀ + t)`), as the plan from rest has them from 0. Started exactly
+/// on the rest-to-rest plan's state (no difference to blend out, `Δ = 0`), the replan's
+/// constrained rows are the profile to round-off; evaluated from 0 instead (the bug), they
+/// would restart the arms' rise.
+#[test]
+fn a_moving_start_keeps_the_constrained_shapes_on_their_profiles() {
+    let sys = BallbotArms::default();
+    // Both arms raised forward by 1.2 rad over the 5 s of the line, the body compensating.
+    let profile = Trajectory::line(Vector2::zeros(), Vector2::new(-1.2, 0.0), 5.0).unwrap();
+    let constraints = [1, 3]
+        .map(|shape| ShapeConstraint {
+            shape,
+            profile: profile.clone(),
+        })
+        .to_vec();
+    let req = Request::default()
+        .with_contributions(Contributions::body_only())
+        .with_constraints(constraints);
+    let base = plan(&sys, &table2(), &req).unwrap();
+    let (i0, ns) = (150, base.qs[0].ncols());
+    let (q, qd) = state_of(&base, i0, &[0.0; 8], &[0.0; 8]);
+    let t0 = base.t[i0];
+    let start = Start::new(t0, 5.0 - t0, q, qd).unwrap();
+    let p = plan(&sys, &table2(), &req.with_start(Some(start))).unwrap();
+    assert!(p.feasible, "{:?}", p.warnings);
+    let mut worst = 0.0_f64;
+    for (j, &t) in p.t.iter().enumerate() {
+        let want = profile.eval(t0 + t).d[0].x;
+        for shape in [1, 3] {
+            worst = worst.max((p.qs[0][(j, shape)] - want).abs());
+        }
+    }
+    assert!(ns == 6 && worst < 1e-9, "{worst} rad off the profile");
+}

@@ -152,17 +152,25 @@ impl SystemVisitor for CollocateOn<'_> {
             Init::Zeros => InitialGuess::Zero,
             Init::Plan => seed::from_plan(&plan_checked(sys, &self.desired, &request)?),
         };
+        // The actuated shapes are bounded by the linear region the planner checks them
+        // against (the request's limits), so a collocation cannot swing an arm or a torso
+        // where the plan may not (issue 23, item 3).
+        let settings = self
+            .problem
+            .collocation
+            .clone()
+            .with_arm_limit_deg(request.limits().arm_deg)?;
         let solution = shapeplan_collocation::collocate_observed(
             sys,
             &self.desired,
             &guess,
-            &self.problem.collocation,
+            &settings,
             self.observer,
         )?;
         Ok(Collocated {
             system,
             init,
-            settings: self.problem.collocation.clone(),
+            settings,
             desired: self.desired,
             solution,
         })
@@ -297,7 +305,19 @@ where
         )),
         e => e.into(),
     })?;
-    Ok(Simulated::from_run(system, desired, plan, &run))
+    // Under replanning the first plan (made from rest before the run) is the reference the
+    // run is also reported against: the newest plan follows the run wherever it goes.
+    let first = |t: f64| {
+        let q = reference.at(t).q;
+        let (px, ps) = (
+            nalgebra::SVector::<f64, NX>::from_fn(|i, _| q[i]),
+            nalgebra::SVector::<f64, NS>::from_fn(|i, _| q[NX + i]),
+        );
+        model.world_position(&px, &ps)
+    };
+    let first: Option<&dyn Fn(f64) -> nalgebra::SVector<f64, NX>> =
+        run.metrics.replan.as_ref().map(|_| &first as _);
+    Ok(Simulated::from_run(system, desired, plan, &run, first))
 }
 
 /// A motion planned in phases, each segment with its own request (e.g. one arm per phase,
@@ -373,6 +393,7 @@ pub fn simulate_phases(
                     .collect::<Vec<_>>()
                     .join(" + "),
                 peak_deg: peak.iter().map(|x| x.to_degrees()).collect(),
+                bound_deg: plans[0].shape_bound_deg.clone(),
             };
             let info = info_of(model, self.preset);
             simulate_reference(

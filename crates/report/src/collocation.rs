@@ -50,6 +50,8 @@ pub fn json(c: &Collocated) -> Value {
         "kkt": s.kkt,
         "rmse_world": s.rmse_world,
         "peak_lean_deg": s.peak_lean_deg,
+        "peak_shape_deg": s.peak_shape_deg,
+        "shape_bound_deg": s.shape_bound_deg,
         "wall_time_s": s.wall_time.as_secs_f64(),
         "transcription": s.transcription.as_str(),
         "coordinates": names,

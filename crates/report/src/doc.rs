@@ -37,6 +37,10 @@ pub struct PlanDoc {
     /// Peak |q_s| per shape, degrees.
     #[serde(default)]
     pub peak_shape_deg: Vec<f64>,
+    /// Each shape's linear-region bound (Sec. IV-E), degrees, what its peak is reported
+    /// against; `null` on a constrained shape (it follows its profile).
+    #[serde(default)]
+    pub shape_bound_deg: Vec<Option<f64>>,
     /// The position coordinates' names.
     #[serde(default)]
     pub position: Vec<String>,
@@ -130,6 +134,13 @@ pub struct SimulationSummary {
     /// Peak planned angle per shape, degrees.
     #[serde(default)]
     pub peak_planned_deg: Vec<f64>,
+    /// Peak simulated |q_s| per shape, degrees.
+    #[serde(default)]
+    pub peak_shape_deg: Vec<f64>,
+    /// Each shape's linear-region bound (Sec. IV-E), degrees, what its peaks are reported
+    /// against; `null` on a constrained shape (it follows its profile).
+    #[serde(default)]
+    pub shape_bound_deg: Vec<Option<f64>>,
     /// Peak shape tracking error per shape, degrees.
     #[serde(default)]
     pub peak_shape_error_deg: Vec<f64>,
@@ -145,9 +156,18 @@ pub struct SimulationSummary {
     /// Replanning's counts and times (only runs that replanned).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub replan: Option<serde_json::Value>,
-    /// RMSE of the simulated against the planned world position, m.
+    /// RMSE of the simulated against the planned world position, m: the plan the controllers
+    /// tracked at each tick (under replanning the newest, which follows the run wherever it
+    /// goes: see [`Self::vs_desired`] and [`Self::vs_first_plan`]).
     #[serde(default)]
     pub rmse_world_m: f64,
+    /// The simulated world position against the desired path: `rmse_m`, `max_m`, `final_m`.
+    #[serde(default)]
+    pub vs_desired: serde_json::Value,
+    /// The simulated world position against the first plan (made from rest before the run),
+    /// where the run replanned: `rmse_m`, `max_m`, `final_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vs_first_plan: Option<serde_json::Value>,
     /// Control ticks with a clipped compensation.
     #[serde(default)]
     pub saturated_ticks: u64,

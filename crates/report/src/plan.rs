@@ -102,6 +102,7 @@ pub fn doc(planned: &Planned) -> PlanDoc {
         k: rows(&p.k),
         k0: rows(&p.k0),
         peak_shape_deg: p.peak_shape.iter().map(|x| x.to_degrees()).collect(),
+        shape_bound_deg: p.shape_bound_deg.clone(),
         peak_acceleration: p.peak_acceleration.clone(),
         feasible: p.feasible,
         warnings: p.warnings.clone(),

@@ -262,6 +262,11 @@ pub fn summary(s: &Simulated, name: &str, paper: &Reference) -> Value {
     doc
 }
 
+/// A [`Tracking`](shapeplan_problem::simulation::Tracking) as summary.json has it.
+fn tracking(t: &shapeplan_problem::simulation::Tracking) -> Value {
+    json!({"rmse_m": t.rmse, "max_m": t.max, "final_m": t.last})
+}
+
 fn summary_without_replan(s: &Simulated, name: &str, paper: &Reference) -> Value {
     serde_json::to_value(summary_doc(s, name, paper)).unwrap_or(Value::Null)
 }
@@ -277,6 +282,8 @@ pub fn summary_doc(s: &Simulated, name: &str, paper: &Reference) -> SimulationSu
         outcome: status_json(&s.status),
         plan: json!({"status": s.plan.status, "rmse_vs_desired_m": s.plan.rmse}),
         rmse_world_m: m.rmse_world,
+        vs_desired: tracking(&s.vs_desired),
+        vs_first_plan: s.vs_first_plan.as_ref().map(tracking),
         max_error_m: m.max_error,
         final_error_m: m.final_error,
         max_excursion_m: s.max_excursion(),
@@ -284,6 +291,8 @@ pub fn summary_doc(s: &Simulated, name: &str, paper: &Reference) -> SimulationSu
         mean_lean_deg: s.mean_lean_deg.clone(),
         shapes: strings(s.system.shapes()),
         peak_planned_deg: s.plan.peak_deg.clone(),
+        peak_shape_deg: s.peak_shape_deg(),
+        shape_bound_deg: s.plan.bound_deg.clone(),
         peak_compensation_deg: m.peak_compensation_deg.clone(),
         peak_shape_error_deg: m.peak_shape_error_deg.clone(),
         inputs: strings(s.system.inputs()),

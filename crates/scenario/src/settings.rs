@@ -427,6 +427,7 @@ pub static SETTINGS: &[Setting] = &[
         .none("true")
         .doc("With timing = budget: plan for the instant the plan takes over, from the predicted state"),
     row("simulation.replan.timing", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-timing")
         .none("measured (montecarlo: budget, the only timing it takes)")
         .doc("How planning time is charged: `measured` (real time on this machine) or `budget` (each plan charged the whole period: reproducible)"),
     // The Monte Carlo study: the ranges each trial's plant is drawn from.

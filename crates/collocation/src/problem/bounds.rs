@@ -1,4 +1,5 @@
-//! Simple variable bounds: `|φ| ≤ lean limit` on every unactuated shape and, optionally,
+//! Simple variable bounds: `|φ| ≤ lean limit` on every unactuated shape, `|α| ≤ arm limit` on
+//! every actuated shape (the linear region the planner checks, Sec. IV-E) and, optionally,
 //! `|τ_i| ≤ torque limit` on every input, at every point.
 
 use crate::settings::Settings;
@@ -24,16 +25,20 @@ where
     let w = 2 * N + NS;
     let mut bounded = Vec::new();
     let lean = st.lean_limit_deg().to_radians();
+    let arm = st.arm_limit_deg().to_radians();
     let coords = sys.coordinates();
     for k in 0..points {
         for (j, c) in coords.iter().enumerate() {
-            if c.role == Role::UnactuatedShape {
-                bounded.push(Bounded {
-                    var: k * w + j,
-                    lo: -lean,
-                    hi: lean,
-                });
-            }
+            let bound = match c.role {
+                Role::UnactuatedShape => lean,
+                Role::ActuatedShape => arm,
+                Role::Position => continue,
+            };
+            bounded.push(Bounded {
+                var: k * w + j,
+                lo: -bound,
+                hi: bound,
+            });
         }
         if let Some(tau) = st.torque_limit() {
             for j in 0..NS {

@@ -34,6 +34,7 @@ pub struct Settings {
     transcription: Transcription,
     epsilon: f64,
     lean_limit_deg: f64,
+    arm_limit_deg: f64,
     torque_limit: Option<f64>,
     rest_at_end: bool,
     max_iters: usize,
@@ -52,6 +53,7 @@ impl Default for Settings {
             transcription: Transcription::Trapezoidal,
             epsilon: 1e-4,
             lean_limit_deg: 30.0,
+            arm_limit_deg: 55.0,
             torque_limit: None,
             rest_at_end: false,
             max_iters: 100,
@@ -155,6 +157,49 @@ impl Settings {
         }
         self.lean_limit_deg = lean_limit_deg;
         Ok(self)
+    }
+
+    /// Bound on every actuated shape (an arm, a torso on a hip), `|α| <= arm_limit_deg`,
+    /// degrees, at every point: the linear region the planner checks its actuated shapes
+    /// against (Sec. IV-E; `shapeplan_planner::LinearLimits::arm_deg`, whose default this
+    /// is, and which the problem sets it from). Default 55.
+    pub fn arm_limit_deg(&self) -> f64 {
+        self.arm_limit_deg
+    }
+
+    /// Sets [`Settings::arm_limit_deg`]; finite, `> 0` and `< 180`.
+    pub fn with_arm_limit_deg(mut self, arm_limit_deg: f64) -> Result<Self, CollocationError> {
+        positive("arm_limit_deg", arm_limit_deg)?;
+        if arm_limit_deg >= 180.0 {
+            return Err(refuse(
+                "arm_limit_deg",
+                format!("{arm_limit_deg} must be < 180"),
+            ));
+        }
+        self.arm_limit_deg = arm_limit_deg;
+        Ok(self)
+    }
+
+    /// Each shape's bound, degrees, in shape order: [`Self::lean_limit_deg`] on the unactuated
+    /// shapes, [`Self::arm_limit_deg`] on the actuated ones (what a solution's peaks are
+    /// reported against).
+    pub fn shape_bounds_deg<Sys, const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        sys: &Sys,
+    ) -> Vec<f64>
+    where
+        Sys: shapeplan_core::ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        sys.coordinates()[NX..]
+            .iter()
+            .map(|c| {
+                if c.role == shapeplan_core::Role::UnactuatedShape {
+                    self.lean_limit_deg
+                } else {
+                    self.arm_limit_deg
+                }
+            })
+            .collect()
     }
 
     /// Optional bound on every input, `|τ_i| <= torque_limit` (N·m, or N for the cart).
@@ -285,6 +330,7 @@ mod tests {
             .with_transcription(d.transcription())
             .with_epsilon(d.epsilon())?
             .with_lean_limit_deg(d.lean_limit_deg())?
+            .with_arm_limit_deg(d.arm_limit_deg())?
             .with_torque_limit(d.torque_limit())?
             .with_rest_at_end(d.rest_at_end())
             .with_max_iters(d.max_iters())?
