@@ -155,6 +155,16 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
             o.status.as_str()
         }
     )?;
+    if let Some(r) = &o.rate {
+        outln!(
+            "  control rate {} Hz, chosen from the model: the default {} Hz is unstable (closed-loop spectral radius {:.4}; {:.6} at {} Hz)",
+            r.control_hz,
+            r.default_hz,
+            r.default_radius,
+            r.radius,
+            r.control_hz
+        )?;
+    }
     if let SimStatus::Fell { t, lean_deg } = &o.status {
         outln!("  fell at t = {t:.3} s (lean {lean_deg:.1}°)")?;
     }

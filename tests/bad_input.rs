@@ -704,7 +704,7 @@ fn hostile_cases() -> Vec<Hostile> {
             "a 0.001 Hz control rate names control_hz",
             &["simulate", "--scenario", "body-line", "--control-hz", "0.001", "--integration-hz", "2"],
             None,
-            "error: simulation.control_hz: the balancing controller cannot be designed at 0.001 Hz",
+            "error: --control-hz: the balancing controller cannot be designed at 0.001 Hz",
             Unused,
         ),
         hostile(

@@ -109,6 +109,16 @@ pub trait ShapeAcceleratedSystem<const NX: usize, const NS: usize, const N: usiz
         coordinates::body_set::<NX, NS>()
     }
 
+    /// The actuated shapes (indices into `q_s`, each below `n_s − n_x`) that are **arms**:
+    /// each tracks its planned angle with its own computed-torque controller, carries its
+    /// share of the compensation through the slower arm loop, and is locked in the balancing
+    /// design (docs/simulation.md, "Controller design"). Every other actuated shape (a hip, a
+    /// torso: a link that matters to balance) is part of the balancing design, its torque an
+    /// input of the same LQR as the ball's or wheels'. Default: none (a system without arms).
+    fn arm_shapes(&self) -> &'static [usize] {
+        &[]
+    }
+
     /// The parameters in use.
     fn params(&self) -> &Self::Params;
 

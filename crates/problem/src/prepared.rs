@@ -101,3 +101,24 @@ impl SystemVisitor for SimulateOn<'_> {
         )
     }
 }
+
+/// The designed loops of `settings` checked on `choice`'s nominal model at its control rate
+/// (`shapeplan_sim::stability::require_stable`, with the default contributions): what a front
+/// end asks before any work when the user gave the rate, so the refusal names the setting as
+/// the user wrote it. The run checks again with the plan's contributions.
+pub fn check_control_rate(
+    choice: &SystemChoice,
+    settings: &shapeplan_sim::Settings,
+) -> Result<(), ProblemError> {
+    struct Check<'a>(&'a shapeplan_sim::Settings);
+    impl SystemVisitor for Check<'_> {
+        type Output = Result<(), shapeplan_sim::SimError>;
+        fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+        where
+            S: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            shapeplan_sim::stability::require_stable(sys, self.0).map(|_| ())
+        }
+    }
+    choice.visit(Check(settings))?.map_err(ProblemError::Sim)
+}

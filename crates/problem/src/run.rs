@@ -275,6 +275,14 @@ where
     // integration steps, before the simulator allocates its log.
     settings.validate()?;
     limits::check_simulation(&settings, reference.duration(), request.dt())?;
+    // The designed loops checked at the rate (the default one replaced by a stable rate the
+    // model needs; docs/simulation.md, "Checked before they run").
+    let resolved = shapeplan_sim::stability::resolve_rate(model, &settings);
+    let (settings, rate) = match resolved {
+        Ok(r) => r,
+        Err(e) => return Err(control_rate_error(e, &settings)),
+    };
+    limits::check_simulation(&settings, reference.duration(), request.dt())?;
     // With replanning, the planner runs in the loop on `model` from the measured state.
     let run = shapeplan_sim::simulate_replanning(
         &plant,
@@ -285,7 +293,20 @@ where
         &setup.plant,
         &settings,
     )
-    .map_err(|e| match e {
+    .map_err(|e| control_rate_error(e, &settings))?;
+    let mut out = Simulated::from_run(system, desired, plan, &run);
+    out.rate = rate;
+    Ok(out)
+}
+
+/// A simulator error as the problem's: the design and the stability check are functions of
+/// the model and the control rate, and the rate is the setting a user changes
+/// (`simulation.control_hz`).
+pub fn control_rate_error(
+    e: shapeplan_sim::SimError,
+    settings: &shapeplan_sim::Settings,
+) -> ProblemError {
+    match e {
         // The design is a function of the model and the control rate; the rate is the
         // setting a user changes (a 0.001 Hz loop cannot be designed).
         shapeplan_sim::SimError::Design { reason } => ProblemError::Spec(crate::SpecError::new(
@@ -295,9 +316,12 @@ where
                 crate::fmt::number(settings.control.control_hz)
             ),
         )),
+        e @ shapeplan_sim::SimError::Unstable { .. } => ProblemError::Spec(crate::SpecError::new(
+            "simulation.control_hz",
+            e.to_string().replacen("setting `control_hz`: ", "", 1),
+        )),
         e => e.into(),
-    })?;
-    Ok(Simulated::from_run(system, desired, plan, &run))
+    }
 }
 
 /// A motion planned in phases, each segment with its own request (e.g. one arm per phase,

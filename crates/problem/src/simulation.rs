@@ -77,6 +77,9 @@ pub struct Simulated {
     /// Mean lean over the middle of the motion (30 % to 70 % of its duration), degrees, one
     /// per unactuated shape (a ballbot's `φx, φy`: negative `φy` leans back).
     pub mean_lean_deg: Vec<f64>,
+    /// The control rate chosen from the model when the default one is unstable
+    /// (`shapeplan_sim::stability::resolve_rate`); `None`: the settings' rate ran.
+    pub rate: Option<shapeplan_sim::stability::RateChoice>,
 }
 
 impl Simulated {
@@ -118,6 +121,7 @@ impl Simulated {
             plan,
             signals,
             mean_lean_deg: (N - NX..N).map(mean).collect(),
+            rate: None,
         }
     }
 

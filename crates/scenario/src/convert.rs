@@ -69,6 +69,27 @@ impl Scenario {
         }
         let (collocation, init) = self.collocation()?;
         let simulation = self.simulation(&info)?;
+        // A rate the user gave is checked here, before any work, so that a refusal names the
+        // setting as written (`--control-hz` or `simulation.control_hz`); the default rate is
+        // the run's to replace (docs/simulation.md, "Checked before they run").
+        if simulation.settings.control.control_hz_given {
+            let why = |reason: String| {
+                self.error_at_path("simulation.control_hz", "simulation.control_hz", reason)
+            };
+            match shapeplan_problem::prepared::check_control_rate(&system, &simulation.settings) {
+                Ok(()) => {}
+                Err(shapeplan_problem::ProblemError::Sim(e @ SimError::Unstable { .. })) => {
+                    return Err(why(e.to_string().replacen("setting `control_hz`: ", "", 1)));
+                }
+                Err(shapeplan_problem::ProblemError::Sim(SimError::Design { reason })) => {
+                    return Err(why(format!(
+                        "the balancing controller cannot be designed at {} Hz ({reason}); the default is 500 Hz",
+                        shapeplan_problem::fmt::number(simulation.settings.control.control_hz)
+                    )));
+                }
+                Err(e) => return Err(self.system_error(e)),
+            }
+        }
         // An empty folder would write into the working directory, unasked.
         if self
             .spec
@@ -281,6 +302,7 @@ impl Scenario {
         o.settings.control.outer_loop = f.open_loop != Some(true);
         if let Some(hz) = f.control_hz {
             o.settings.control.control_hz = hz;
+            o.settings.control.control_hz_given = true;
         }
         if let Some(hz) = f.integration_hz {
             o.settings.integration_hz = hz;

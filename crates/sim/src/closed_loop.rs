@@ -319,6 +319,8 @@ where
     options.validate()?;
     let friction = crate::plant::declared_friction(plant, options)?;
     let mut ctl = Controller::<Sys, NX, NS, N>::new(model, &settings.control)?;
+    // The designed loops at this rate, on the nominal model: refused when unstable.
+    crate::stability::require_stable::<Sys, NX, NS, N>(model, settings)?;
     let dt_c = 1.0 / settings.control.control_hz;
     let h = dt_c / sub as f64;
     let total = duration + settings.tail;

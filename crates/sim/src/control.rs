@@ -6,8 +6,9 @@
 //! ## Gains from the model
 //!
 //! The balancing and outer-loop gains come from one discrete LQR on the model linearised at
-//! the upright rest state, restricted to the ball and body coordinates `[θ, φ]` (arms locked):
-//! `M_r q̈_r + (∂G_r/∂q_r) q_r = [I; 0] τ_θ`, discretised by zero-order hold at the control
+//! the upright rest state, restricted to the ball and body coordinates `[θ, φ]` (arms locked;
+//! an actuated shape that is not an arm, a hip or a torso, is in the design with its torque:
+//! [`balance_shapes`]): `M_r q̈_r + (∂G_r/∂q_r) q_r = [I; 0] τ_θ`, discretised by zero-order hold at the control
 //! period, Bryson weights ([`LqrWeights`]). The LQR law on the deviation from the plan,
 //! `τ_θ = τ_θ^p − K_θ e_θ − K_θ̇ ė_θ − K_φ (φ − φ^p) − K_φ̇ (φ̇ − φ̇^p)`, is *exactly* Fig. 4's
 //! cascade once written as
@@ -89,6 +90,10 @@ impl Default for CompensationLimits {
 pub struct ControlSettings {
     /// Control rate, Hz. Default 500.
     pub control_hz: f64,
+    /// Whether `control_hz` is the user's: a user's rate at which the designed loops are
+    /// unstable is refused ([`SimError::Unstable`]); the default is replaced by the lowest
+    /// stable rate the model needs ([`crate::stability::resolve_rate`]). Default false.
+    pub control_hz_given: bool,
     /// LQR weights of the balancing/outer-loop design.
     pub weights: LqrWeights,
     /// Arm error-dynamics bandwidth `ω_a`, rad/s. Default 20.
@@ -118,6 +123,7 @@ impl Default for ControlSettings {
     fn default() -> Self {
         Self {
             control_hz: 500.0,
+            control_hz_given: false,
             weights: LqrWeights::default(),
             arm_bandwidth: 20.0,
             arm_outer_bandwidth: 1.0,
@@ -149,31 +155,78 @@ impl ControlSettings {
     }
 }
 
-/// The balancing LQR gain split by state block (each `n_x × n_x`), `τ_θ = −K x`,
-/// `x = [θ, φ, θ̇, φ̇]` (deviations from the plan).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BalanceGains<const NX: usize> {
-    /// On the position error `e_θ`.
-    pub k_theta: SMatrix<f64, NX, NX>,
-    /// On the lean error `φ − φ^d`.
-    pub k_phi: SMatrix<f64, NX, NX>,
+/// The balancing LQR gain split by state block, `u = −K x` with `u = [τ_x, τ_b]` the inputs on
+/// the positions and on the actuated shapes in the balancing design (a hip, a torso:
+/// [`balance_shapes`]; none on the ballbots), and `x = [q_x, q_l, q̇_x, q̇_l]` (deviations from
+/// the plan) with `q_l = [q_b, q_su]` the shapes of the design. Without such shapes `u = τ_x`,
+/// `q_l = φ`, and the blocks are `n_x × n_x`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BalanceGains {
+    /// On the position error `e_θ` (inputs × `n_x`).
+    pub k_theta: DMatrix<f64>,
+    /// On the shape error `q_l − q_l^d` (inputs × shapes of the design, square).
+    pub k_phi: DMatrix<f64>,
     /// On the position-rate error `ė_θ`.
-    pub k_theta_dot: SMatrix<f64, NX, NX>,
-    /// On the lean-rate error.
-    pub k_phi_dot: SMatrix<f64, NX, NX>,
+    pub k_theta_dot: DMatrix<f64>,
+    /// On the shape-rate error.
+    pub k_phi_dot: DMatrix<f64>,
+    /// Indices into `q_s` of the shapes of the design, `q_l = [q_b, q_su]`.
+    pub shapes: Vec<usize>,
     /// Spectral radius of the discrete closed loop `A − B K` on the linear model (< 1).
     pub closed_loop_radius: f64,
 }
 
-/// The model linearised at rest (`q = 0`, `q̇ = 0`), restricted to `q_r = [q_x, q_su]`:
-/// `(M_r, ∂G_r/∂q_r)`, both `2n_x × 2n_x`. `∂G/∂q` is exact (forward-mode AD).
+/// Indices into `q_s` of the actuated shapes in the balancing design: those that are not arms
+/// ([`ShapeAcceleratedSystem::arm_shapes`]). An arm index that is not an actuated shape is a
+/// design error (the system's declaration is wrong).
+pub fn balance_shapes<Sys, const NX: usize, const NS: usize, const N: usize>(
+    model: &Sys,
+) -> Result<Vec<usize>, SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let arms = model.arm_shapes();
+    if let Some(bad) = arms.iter().find(|&&i| i >= NS - NX) {
+        return Err(SimError::Design {
+            reason: format!(
+                "arm shape {bad} is not an actuated shape (there are {})",
+                NS - NX
+            ),
+        });
+    }
+    Ok((0..NS - NX).filter(|i| !arms.contains(i)).collect())
+}
+
+/// The model linearised at rest (`q = 0`, `q̇ = 0`), restricted to `q_r = [q_x, q_b, q_su]`
+/// (the arms locked, [`balance_shapes`]): `(M_r, ∂G_r/∂q_r)`, both square. `∂G/∂q` is exact
+/// (forward-mode AD).
 pub fn linearise<Sys, const NX: usize, const NS: usize, const N: usize>(
+    model: &Sys,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let b = balance_shapes::<Sys, NX, NS, N>(model)?;
+    let idx: Vec<usize> = (0..NX)
+        .chain(b.iter().map(|i| NX + i))
+        .chain(N - NX..N)
+        .collect();
+    let (m, dg) = linear_model::<Sys, NX, NS, N>(model);
+    let r = idx.len();
+    Ok((
+        DMatrix::from_fn(r, r, |a, b| m[(idx[a], idx[b])]),
+        DMatrix::from_fn(r, r, |a, b| dg[(idx[a], idx[b])]),
+    ))
+}
+
+/// `M(0)` and `∂G/∂q` at rest, every coordinate (`∂G/∂q` by forward-mode AD): the model
+/// linearised at the upright rest state, `M q̈ + (∂G/∂q) q = τ` (`C q̇` is of second order).
+pub fn linear_model<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
 ) -> (DMatrix<f64>, DMatrix<f64>)
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let idx: Vec<usize> = (0..NX).chain(N - NX..N).collect();
     let m = model.mass_matrix(&SVector::<f64, N>::zeros());
     let mut dg = DMatrix::zeros(N, N);
     for j in 0..N {
@@ -189,13 +242,8 @@ where
             dg[(i, j)] = g[i].eps;
         }
     }
-    let r = idx.len();
-    (
-        DMatrix::from_fn(r, r, |a, b| m[(idx[a], idx[b])]),
-        DMatrix::from_fn(r, r, |a, b| dg[(idx[a], idx[b])]),
-    )
+    (DMatrix::from_fn(N, N, |a, b| m[(a, b)]), dg)
 }
-
 /// Discrete-time LQR gain `K = (R + BᵀPB)⁻¹ BᵀPA` with `P` the stabilising solution of the
 /// discrete algebraic Riccati equation, by the structure-preserving doubling algorithm
 /// (quadratic convergence, no eigen-decomposition).
@@ -248,53 +296,65 @@ pub fn design_balance<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
     control_dt: f64,
     w: &LqrWeights,
-) -> Result<BalanceGains<NX>, SimError>
+) -> Result<BalanceGains, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let (m, dg) = linearise::<Sys, NX, NS, N>(model);
-    let r2 = 2 * NX;
+    let shapes: Vec<usize> = balance_shapes::<Sys, NX, NS, N>(model)?
+        .into_iter()
+        .chain(NS - NX..NS)
+        .collect();
+    let (m, dg) = linearise::<Sys, NX, NS, N>(model)?;
+    // Reduced coordinates [q_x, q_b, q_su]; the inputs act on the first `nu` of them.
+    let r2 = m.nrows();
+    let nl = r2 - NX;
+    let nu = nl;
     let m_inv = m.clone().try_inverse().ok_or_else(|| SimError::Design {
         reason: "reduced mass matrix singular".into(),
     })?;
     // Continuous model, x = [q_r, q̇_r], augmented with the input for the ZOH exponential.
     let n = 2 * r2;
-    let mut aug = DMatrix::<f64>::zeros(n + NX, n + NX);
+    let mut aug = DMatrix::<f64>::zeros(n + nu, n + nu);
     let minv_dg = &m_inv * &dg;
     for i in 0..r2 {
         aug[(i, r2 + i)] = 1.0;
         for j in 0..r2 {
             aug[(r2 + i, j)] = -minv_dg[(i, j)];
         }
-        for u in 0..NX {
+        for u in 0..nu {
             aug[(r2 + i, n + u)] = m_inv[(i, u)];
         }
     }
     let e = (aug * control_dt).exp();
     let ad = e.view((0, 0), (n, n)).into_owned();
-    let bd = e.view((0, n), (n, NX)).into_owned();
-    // Bryson weights; θ is scaled to metres through position_at_rest (rad per metre).
+    let bd = e.view((0, n), (n, nu)).into_owned();
+    // Bryson weights; θ is scaled to metres through position_at_rest (rad per metre). The
+    // actuated shapes of the design (a hip) are weighted as the lean is, their torques as the
+    // ball's.
     let per_m = model.position_at_rest(&SVector::repeat(1.0));
     let mut qd = DMatrix::<f64>::zeros(n, n);
     for i in 0..NX {
         qd[(i, i)] = (w.position_m * per_m[i]).powi(-2);
-        qd[(NX + i, NX + i)] = w.lean_deg.to_radians().powi(-2);
         qd[(r2 + i, r2 + i)] = (w.speed_m_s * per_m[i]).powi(-2);
-        qd[(r2 + NX + i, r2 + NX + i)] = w.lean_rate_deg_s.to_radians().powi(-2);
     }
-    let rd = DMatrix::<f64>::identity(NX, NX) * w.torque_nm.powi(-2);
+    for i in NX..r2 {
+        qd[(i, i)] = w.lean_deg.to_radians().powi(-2);
+        qd[(r2 + i, r2 + i)] = w.lean_rate_deg_s.to_radians().powi(-2);
+    }
+    let rd = DMatrix::<f64>::identity(nu, nu) * w.torque_nm.powi(-2);
     let (k, _) = dlqr(&ad, &bd, &qd, &rd)?;
     let cl = &ad - &bd * &k;
     let radius = cl
         .complex_eigenvalues()
         .iter()
         .fold(0.0_f64, |m, z| m.max(z.norm()));
-    let block = |c: usize| SMatrix::<f64, NX, NX>::from_fn(|r, j| k[(r, c + j)]);
+    let block = |c: usize, w: usize| k.view((0, c), (nu, w)).into_owned();
     Ok(BalanceGains {
-        k_theta: block(0),
-        k_phi: block(NX),
-        k_theta_dot: block(r2),
-        k_phi_dot: block(r2 + NX),
+        k_theta: block(0, NX),
+        k_phi: block(NX, nl),
+        k_theta_dot: block(r2, NX),
+        k_phi_dot: block(r2 + NX, nl),
+        shapes,
         closed_loop_radius: radius,
     })
 }
@@ -328,7 +388,13 @@ pub struct Command<const NS: usize, const N: usize> {
 /// The controllers of Fig. 4, on a model (the controller's, possibly mismatched from the plant).
 pub struct Controller<'a, Sys, const NX: usize, const NS: usize, const N: usize> {
     model: &'a Sys,
-    gains: BalanceGains<NX>,
+    gains: BalanceGains,
+    /// The LQR's shape blocks laid out on `[q_x, q_sa]` (rows, the inputs) × `q_s` (columns),
+    /// zero outside the design (arm rows and columns).
+    k_shape: SMatrix<f64, NS, NS>,
+    k_shape_dot: SMatrix<f64, NS, NS>,
+    /// Whether shape `i` of `q_s` is an arm (its own computed-torque controller).
+    arm: [bool; NS],
     comp_theta: SMatrix<f64, NS, NX>,
     comp_theta_dot: SMatrix<f64, NS, NX>,
     limits: SVector<f64, NS>,
@@ -350,22 +416,71 @@ where
         s.validate()?;
         let dt = 1.0 / s.control_hz;
         let gains = design_balance::<Sys, NX, NS, N>(model, dt, &s.weights)?;
-        let k_phi_inv = gains.k_phi.try_inverse().ok_or_else(|| SimError::Design {
+        let singular = || SimError::Design {
             reason: "K_phi is singular: the lean does not enter the balancing law".into(),
-        })?;
+        };
         let k0 = model.k0_qs()?;
         let k0_body = SMatrix::<f64, NX, NX>::from_fn(|r, c| k0[(r, NS - NX + c)]);
         let k0_qx = model.k0_qx(&s.contributions)?;
-        let arm = |i: usize| i < NS - NX;
-        // The body's share of the compensation comes from the LQR (exactly the LQR law for a
+        let arm_shapes = model.arm_shapes();
+        let arm: [bool; NS] = std::array::from_fn(|i| arm_shapes.contains(&i));
+        let lean = |i: usize| i >= NS - NX;
+        // The lean's share of the compensation comes from the LQR (exactly the LQR law for a
         // body-only plan); the arms' share from the slower critically damped PD.
         let body_rows =
-            SMatrix::<f64, NS, NX>::from_fn(|r, c| if arm(r) { 0.0 } else { k0_qx[(r, c)] });
-        let arm_rows = k0_qx - body_rows;
+            SMatrix::<f64, NS, NX>::from_fn(|r, c| if lean(r) { k0_qx[(r, c)] } else { 0.0 });
+        let arm_rows =
+            SMatrix::<f64, NS, NX>::from_fn(|r, c| if arm[r] { k0_qx[(r, c)] } else { 0.0 });
         let share = body_rows * k0_body;
+        let (comp_theta, comp_theta_dot) = if gains.shapes.len() == NX {
+            // The lean alone in the design (every actuated shape an arm): Fig. 4's cascade.
+            let k_phi = SMatrix::<f64, NX, NX>::from_fn(|r, c| gains.k_phi[(r, c)]);
+            let k_phi_inv = k_phi.try_inverse().ok_or_else(singular)?;
+            let k_theta = SMatrix::<f64, NX, NX>::from_fn(|r, c| gains.k_theta[(r, c)]);
+            let k_theta_dot = SMatrix::<f64, NX, NX>::from_fn(|r, c| gains.k_theta_dot[(r, c)]);
+            (
+                -share * k_phi_inv * k_theta,
+                -share * k_phi_inv * k_theta_dot,
+            )
+        } else {
+            // A hip or torso in the design: the same rewriting with the square shape block,
+            // `q_l^c = −K_l⁻¹ (K_θ e + K_θ̇ ė)`; the hip takes the LQR's own share, the lean
+            // the share the contributions leave it (all of it when the arms take none).
+            let k_l_inv = gains.k_phi.clone().try_inverse().ok_or_else(singular)?;
+            let nl = gains.shapes.len();
+            let mut d = DMatrix::<f64>::zeros(NS, nl);
+            for (p, &i) in gains.shapes.iter().enumerate() {
+                if lean(i) {
+                    for (q, &j) in gains.shapes.iter().enumerate() {
+                        if lean(j) {
+                            d[(i, q)] = share[(i, j - (NS - NX))];
+                        }
+                    }
+                } else {
+                    d[(i, p)] = 1.0;
+                }
+            }
+            let to_s = |m: DMatrix<f64>| SMatrix::<f64, NS, NX>::from_fn(|r, c| m[(r, c)]);
+            (
+                to_s(-(&d * &k_l_inv) * &gains.k_theta),
+                to_s(-(&d * &k_l_inv) * &gains.k_theta_dot),
+            )
+        };
+        let mut k_shape = SMatrix::<f64, NS, NS>::zeros();
+        let mut k_shape_dot = SMatrix::<f64, NS, NS>::zeros();
+        // Input rows: q_x, then the design's actuated shapes (at q index NX + i).
+        let inputs: Vec<usize> = (0..NX)
+            .chain(gains.shapes.iter().filter(|&&i| !lean(i)).map(|i| NX + i))
+            .collect();
+        for (a, &row) in inputs.iter().enumerate() {
+            for (b, &col) in gains.shapes.iter().enumerate() {
+                k_shape[(row, col)] = gains.k_phi[(a, b)];
+                k_shape_dot[(row, col)] = gains.k_phi_dot[(a, b)];
+            }
+        }
         let wo = s.arm_outer_bandwidth;
         let limits = SVector::<f64, NS>::from_fn(|i, _| {
-            if arm(i) {
+            if arm[i] {
                 s.limits.arm_deg.to_radians()
             } else {
                 s.limits.body_deg.to_radians()
@@ -374,8 +489,11 @@ where
         let w = s.arm_bandwidth;
         Ok(Self {
             model,
-            comp_theta: -share * k_phi_inv * gains.k_theta,
-            comp_theta_dot: -share * k_phi_inv * gains.k_theta_dot,
+            comp_theta,
+            comp_theta_dot,
+            k_shape,
+            k_shape_dot,
+            arm,
             arm_body: (-arm_rows * (wo * wo), -arm_rows * (2.0 * wo)),
             arm_filtered: SVector::zeros(),
             arm_alpha: 1.0 - (-s.arm_filter * dt).exp(),
@@ -389,8 +507,25 @@ where
     }
 
     /// The balancing gains in use.
-    pub fn gains(&self) -> &BalanceGains<NX> {
+    pub fn gains(&self) -> &BalanceGains {
         &self.gains
+    }
+
+    /// Whether shape `i` of `q_s` is an arm (tracked by its own computed-torque controller).
+    pub fn is_arm(&self, i: usize) -> bool {
+        self.arm[i]
+    }
+
+    /// The controller's own state: the arms' error integrals and the arms' filtered
+    /// compensation (both zero outside the arms).
+    pub(crate) fn state(&self) -> (SVector<f64, NS>, SVector<f64, NS>) {
+        (self.integral, self.arm_filtered)
+    }
+
+    /// Sets the controller's own state ([`Self::state`]).
+    pub(crate) fn set_state(&mut self, integral: SVector<f64, NS>, filtered: SVector<f64, NS>) {
+        self.integral = integral;
+        self.arm_filtered = filtered;
     }
 
     /// The outer-loop PD gains `(C_θ, C_θ̇)` of the body share: `q_s^c = C_θ e_θ + C_θ̇ ė_θ`
@@ -439,6 +574,9 @@ where
         let (kp, kd, ki) = self.arm_pid;
         let mut qdd_star = r.qdd;
         for i in 0..NS - NX {
+            if !self.arm[i] {
+                continue;
+            }
             let c = NX + i;
             let err = qs_d[i] - q[c];
             self.integral[i] += err * self.dt;
@@ -446,15 +584,23 @@ where
         }
         let (m, h) = self.model.mass_and_bias(q, qd);
         let arm_tau = m * qdd_star + h;
-        // Balancing: ball torque tracking φ^d = φ^p + φ^c.
-        let phi_err = SVector::<f64, NX>::from_fn(|i, _| q[N - NX + i] - qs_d[NS - NX + i]);
-        let phid_err = SVector::<f64, NX>::from_fn(|i, _| qd[N - NX + i] - r.qd[N - NX + i]);
-        let ball = SVector::<f64, NX>::from_fn(|i, _| ff[i])
-            - self.gains.k_phi * phi_err
-            - self.gains.k_phi_dot * phid_err;
+        // Balancing: the ball (wheel) torque, and a hip's, tracking q_l^d = q_l^p + q_l^c.
+        let arm = &self.arm;
+        let shape_err =
+            SVector::<f64, NS>::from_fn(|i, _| if arm[i] { 0.0 } else { q[NX + i] - qs_d[i] });
+        let shape_rate_err = SVector::<f64, NS>::from_fn(|i, _| {
+            if arm[i] {
+                0.0
+            } else {
+                qd[NX + i] - r.qd[NX + i]
+            }
+        });
+        let balance = SVector::<f64, NS>::from_fn(|i, _| ff[i])
+            - self.k_shape * shape_err
+            - self.k_shape_dot * shape_rate_err;
         let tau = SVector::<f64, N>::from_fn(|i, _| {
-            if i < NX {
-                ball[i]
+            if i < NX || (i < N - NX && !arm[i - NX]) {
+                balance[i]
             } else if i < N - NX {
                 arm_tau[i]
             } else {

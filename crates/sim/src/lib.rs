@@ -15,6 +15,8 @@
 //! - [`closed_loop`]: the loop itself ([`simulate`]), with logs and metrics.
 //! - [`replan`]: the planner in the loop, from the measured state ([`simulate_replanning`],
 //!   docs/replanning.md).
+//! - [`stability`]: the designed loops checked for discrete-time stability at the control
+//!   rate before a run, a stable rate chosen for the default one where it is not.
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
 //!   plant options and settings ([`Setup`]).
 //!
@@ -49,6 +51,7 @@ pub mod integrator;
 pub mod plant;
 pub mod replan;
 pub mod setup;
+pub mod stability;
 
 pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimStatus, simulate};
 pub use control::{
@@ -84,6 +87,18 @@ pub enum SimError {
         /// The configuration.
         at: Vec<f64>,
     },
+    /// The designed loops are unstable at the control rate on the nominal linear model.
+    #[error("setting `control_hz`: the controllers designed at {control_hz} Hz are unstable on the nominal linearised model (discrete closed-loop spectral radius {radius:.4} >= 1); {}", needed_text(*needed, *integration_hz))]
+    Unstable {
+        /// The rate, Hz.
+        control_hz: f64,
+        /// The integration rate, Hz.
+        integration_hz: f64,
+        /// The closed loop's spectral radius.
+        radius: f64,
+        /// The lowest stable rate found ([`stability::needed_rate`]), Hz.
+        needed: Option<f64>,
+    },
     /// The controller design failed.
     #[error("controller design: {reason}")]
     Design {
@@ -99,4 +114,19 @@ pub enum SimError {
     /// A scenario trajectory is invalid.
     #[error("trajectory: {0}")]
     Trajectory(#[from] TrajectoryError),
+}
+
+fn needed_text(needed: Option<f64>, integration_hz: f64) -> String {
+    match needed {
+        Some(hz) if hz <= integration_hz => format!(
+            "{hz} Hz is stable (the lowest rate above it that integration_hz, {integration_hz} Hz, is a whole multiple of)"
+        ),
+        Some(hz) => format!(
+            "no rate up to integration_hz ({integration_hz} Hz) is stable: it needs {hz} Hz, with integration_hz raised to a whole multiple of it"
+        ),
+        None => format!(
+            "no rate up to {} Hz is stable",
+            integration_hz * stability::MAX_RATE_FACTOR as f64
+        ),
+    }
 }

@@ -3,3 +3,4 @@
 mod alloc;
 mod replan;
 mod sim;
+mod stability;

@@ -155,6 +155,11 @@ impl ShapeAcceleratedSystem<2, 6, 8> for BallbotArms {
             },
         ]
     }
+    /// Both arms' four joints: they track their plans by computed torque and share the
+    /// compensation through the slower arm loop (docs/simulation.md), as on the CMU ballbot.
+    fn arm_shapes(&self) -> &'static [usize] {
+        &[0, 1, 2, 3]
+    }
     fn params(&self) -> &Params {
         &self.params
     }
