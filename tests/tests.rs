@@ -14,6 +14,7 @@ mod montecarlo;
 mod plot;
 mod replan;
 mod settings;
+mod stability;
 mod sweep;
 mod tidy;
 mod tutorial;

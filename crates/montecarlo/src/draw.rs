@@ -113,13 +113,13 @@ mod tests {
 
     #[test]
     fn a_draw_depends_on_the_seed_and_index_only_and_stays_in_range() {
-        let study = Study::new(Problem::default(), 100, 7);
+        let study = Study::new(Problem::default(), 100, 7).unwrap();
         let a = Draw::new(&study, 42, 2, 5.0);
         assert_eq!(a, Draw::new(&study, 42, 2, 5.0));
         assert_ne!(a, Draw::new(&study, 43, 2, 5.0));
         assert_ne!(
             a,
-            Draw::new(&Study::new(Problem::default(), 100, 8), 42, 2, 5.0)
+            Draw::new(&Study::new(Problem::default(), 100, 8).unwrap(), 42, 2, 5.0)
         );
         let r = &study.ranges;
         for i in 0..500 {

@@ -28,7 +28,7 @@
 //! let mut problem = Problem::default();
 //! problem.trajectory = TrajectorySpec::Line { from: None, to: vec![0.5, 0.0], duration: 2.0, offset: None };
 //! problem.simulation.settings.tail = 0.5;
-//! let mut study = Study::new(problem, 2, 1);
+//! let mut study = Study::new(problem, 2, 1).unwrap();
 //! study.ranges.push_max = 10.0;
 //! let trials = study.run(Shard::WHOLE.range(2), &|| {}).unwrap();
 //! assert_eq!(trials.rows.len(), 2 * Architecture::ALL.len());
@@ -58,5 +58,8 @@ pub use options::{DEFAULT_SEED, DEFAULT_TRIALS};
 pub use outcome::{Outcome, Row, Timing};
 pub use run::Trials;
 pub use shard::Shard;
-pub use study::{Architecture, Ranges, Study};
+pub use study::{
+    Architecture, NOISE_ANGLE_DEG, NOISE_RATE_PER_PENDULUM_RATE, OFFSET_HEIGHT_FRACTION,
+    PUSH_WEIGHT_FRACTION, Ranges, Study,
+};
 pub use summary::{Quantiles, Summary};

@@ -2,10 +2,11 @@
 //! are drawn from.
 
 use crate::error::StudyError;
-use shapeplan_problem::Problem;
+use shapeplan_problem::{Problem, ProblemError, Scale, SystemChoice};
 
-/// The ranges trial disturbances are drawn from (uniformly unless said otherwise). Plain struct
-/// with documented defaults (the issue's study: ±20 %, 50 N for 0.5 s, noise, friction).
+/// The ranges trial disturbances are drawn from (uniformly unless said otherwise). Plain struct;
+/// its defaults scale with the robot ([`Ranges::scaled`], docs/montecarlo.md, "Defaults that
+/// scale with the robot").
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ranges {
     /// Relative plant mismatch bound `P`: body mass, CoM height and body inertia are each
@@ -13,13 +14,15 @@ pub struct Ranges {
     pub mismatch: f64,
     /// Largest push magnitude `F`, N: each trial is pushed with a magnitude uniform in
     /// `[0, F]`, in a uniform direction, at a uniform time within the desired motion. Default
-    /// 50; 0 for no push.
+    /// [`PUSH_WEIGHT_FRACTION`] of the robot's weight; 0 for no push.
     pub push_max: f64,
     /// Push duration `D`, s. Default 0.5; > 0.
     pub push_duration: f64,
-    /// Sensor noise standard deviation on every angle, degrees (0: none). Default 0.05.
+    /// Sensor noise standard deviation on every angle, degrees (0: none). Default
+    /// [`NOISE_ANGLE_DEG`].
     pub noise_angle_deg: f64,
-    /// Sensor noise standard deviation on every rate, degrees/s (0: none). Default 0.5.
+    /// Sensor noise standard deviation on every rate, degrees/s (0: none). Default
+    /// [`NOISE_RATE_PER_PENDULUM_RATE`] × the robot's pendulum rate × the angle noise.
     pub noise_rate_deg_s: f64,
     /// Friction on every trial: the system's own
     /// ([`ShapeAcceleratedSystem::friction`](shapeplan_core::ShapeAcceleratedSystem::friction):
@@ -27,22 +30,65 @@ pub struct Ranges {
     /// Default true.
     pub friction: bool,
     /// Largest initial position offset per world coordinate, m (uniform in `[−o, o]`).
-    /// Default 0.02.
+    /// Default [`OFFSET_HEIGHT_FRACTION`] of the robot's centre-of-mass height.
     pub offset: f64,
 }
 
-impl Default for Ranges {
-    fn default() -> Self {
+/// The default largest push as a fraction of the robot's weight `m g` (all its bodies): a push
+/// long against the robot's time constant leans it by about `F / (m g)` rad whatever its size,
+/// so a fraction of the weight is the same push to every robot. 0.1 (the ballbot's 53 N; the
+/// two-wheeled robot's 0.65 N).
+pub const PUSH_WEIGHT_FRACTION: f64 = 0.1;
+
+/// The default largest initial offset as a fraction of the robot's centre-of-mass height above
+/// its pivot ([`Scale::com_height_m`]): recovering from an offset `o` in the robot's own time
+/// `√(h/g)` asks a lean of about `o / h`, the same on every robot. 0.03 (the ballbot's 2.0 cm).
+pub const OFFSET_HEIGHT_FRACTION: f64 = 0.03;
+
+/// The default sensor noise on every angle, degrees: an angle is dimensionless, so the same on
+/// every robot. 0.05.
+pub const NOISE_ANGLE_DEG: f64 = 0.05;
+
+/// The default rate noise in units of the angle noise per the robot's pendulum time
+/// ([`Scale::pendulum_rate`], `√(g/h)`): the same noise relative to the robot's own motions,
+/// which are faster the smaller it is. 2.5 (the ballbot's 0.48 °/s).
+pub const NOISE_RATE_PER_PENDULUM_RATE: f64 = 2.5;
+
+impl Ranges {
+    /// The default ranges for a robot of scale `scale`: ±20 % mismatch, pushes up to
+    /// [`PUSH_WEIGHT_FRACTION`] of its weight for 0.5 s, [`NOISE_ANGLE_DEG`] of angle noise
+    /// and [`NOISE_RATE_PER_PENDULUM_RATE`] pendulum rates of it on the rates, its own
+    /// friction, and offsets up to [`OFFSET_HEIGHT_FRACTION`] of its centre-of-mass height.
+    /// Each value is rounded to 3 significant digits, so the manifests and `--help` read plainly.
+    pub fn scaled(scale: &Scale) -> Self {
         Self {
             mismatch: 0.2,
-            push_max: 50.0,
+            push_max: round3(PUSH_WEIGHT_FRACTION * scale.weight_n()),
             push_duration: 0.5,
-            noise_angle_deg: 0.05,
-            noise_rate_deg_s: 0.5,
+            noise_angle_deg: NOISE_ANGLE_DEG,
+            noise_rate_deg_s: round3(
+                NOISE_RATE_PER_PENDULUM_RATE * scale.pendulum_rate() * NOISE_ANGLE_DEG,
+            ),
             friction: true,
-            offset: 0.02,
+            offset: round3(OFFSET_HEIGHT_FRACTION * scale.com_height_m.max(0.0)),
         }
     }
+
+    /// The default ranges of the system `choice` names ([`Ranges::scaled`] of its scale).
+    pub fn for_system(choice: &SystemChoice) -> Result<Self, StudyError> {
+        let scale = choice.scale().map_err(ProblemError::from)?;
+        Ok(Self::scaled(&scale))
+    }
+}
+
+/// `v` rounded to 3 significant digits (0 and non-finite values as they are).
+fn round3(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let digits = 2 - v.abs().log10().floor() as i32;
+    let p = 10f64.powi(digits);
+    (v * p).round() / p
 }
 
 /// One Monte Carlo study: `trials` runs of `problem` (planned once on its nominal model), each
@@ -64,15 +110,17 @@ pub struct Study {
 }
 
 impl Study {
-    /// A study of `problem` with the default ranges, 50 Hz replanning.
-    pub fn new(problem: Problem, trials: usize, seed: u64) -> Self {
-        Self {
+    /// A study of `problem` with the default ranges of its system ([`Ranges::for_system`]),
+    /// 50 Hz replanning; fails as building the problem's system does.
+    pub fn new(problem: Problem, trials: usize, seed: u64) -> Result<Self, StudyError> {
+        let ranges = Ranges::for_system(&problem.system)?;
+        Ok(Self {
             problem,
             trials,
             seed,
-            ranges: Ranges::default(),
+            ranges,
             replan_hz: 50.0,
-        }
+        })
     }
 
     /// Checks the study's own fields (the scenario is checked when it is planned).

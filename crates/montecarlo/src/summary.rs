@@ -119,7 +119,7 @@ mod tests {
     fn degraded_trials_survive_but_are_no_success() {
         use crate::draw::Draw;
         use crate::outcome::{DEGRADED, Row};
-        let study = crate::Study::new(shapeplan_problem::Problem::default(), 2, 1);
+        let study = crate::Study::new(shapeplan_problem::Problem::default(), 2, 1).unwrap();
         let row = |i, status| Row {
             draw: Draw::new(&study, i, 2, 5.0),
             architecture: Architecture::Replan,

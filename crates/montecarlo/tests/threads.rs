@@ -17,7 +17,7 @@ fn study() -> Study {
         ..Problem::default()
     };
     problem.simulation.settings.tail = 0.5;
-    let mut s = Study::new(problem, 6, 11);
+    let mut s = Study::new(problem, 6, 11).unwrap();
     s.ranges.push_max = 30.0;
     s
 }

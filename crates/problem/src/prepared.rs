@@ -105,19 +105,20 @@ impl SystemVisitor for SimulateOn<'_> {
 /// The designed loops of `settings` checked on `choice`'s nominal model at its control rate
 /// (`shapeplan_sim::stability::require_stable`, with the default contributions): what a front
 /// end asks before any work when the user gave the rate, so the refusal names the setting as
-/// the user wrote it. The run checks again with the plan's contributions.
+/// the user wrote it. The run checks again with the plan's contributions. The closed loop's
+/// spectral radius when stable (< 1).
 pub fn check_control_rate(
     choice: &SystemChoice,
     settings: &shapeplan_sim::Settings,
-) -> Result<(), ProblemError> {
+) -> Result<f64, ProblemError> {
     struct Check<'a>(&'a shapeplan_sim::Settings);
     impl SystemVisitor for Check<'_> {
-        type Output = Result<(), shapeplan_sim::SimError>;
+        type Output = Result<f64, shapeplan_sim::SimError>;
         fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
         where
             S: ShapeAcceleratedSystem<NX, NS, N>,
         {
-            shapeplan_sim::stability::require_stable(sys, self.0).map(|_| ())
+            shapeplan_sim::stability::require_stable(sys, self.0)
         }
     }
     choice.visit(Check(settings))?.map_err(ProblemError::Sim)

@@ -77,7 +77,7 @@ impl Scenario {
                 self.error_at_path("simulation.control_hz", "simulation.control_hz", reason)
             };
             match shapeplan_problem::prepared::check_control_rate(&system, &simulation.settings) {
-                Ok(()) => {}
+                Ok(_) => {}
                 Err(shapeplan_problem::ProblemError::Sim(e @ SimError::Unstable { .. })) => {
                     return Err(why(e.to_string().replacen("setting `control_hz`: ", "", 1)));
                 }

@@ -455,7 +455,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.push_max", Grammar::Number, &[Montecarlo])
         .flag("push-max")
         .py("push_max")
-        .default("50.0", "50")
+        .none("10 % of the robot's weight m·g (the ballbot's 53.1 N)")
         .unit("N")
         .doc("Largest push: magnitude uniform in [0, F], random direction (±x on a planar system) and time"),
     row("montecarlo.push_duration", Grammar::Number, &[Montecarlo])
@@ -467,7 +467,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.noise", Grammar::Noise, &[Montecarlo])
         .flag("noise")
         .py("noise")
-        .default("{ angle_deg = 0.05, rate_deg_s = 0.5 }", "0.05,0.5")
+        .none("0.05° and 2.5 √(g/h) × 0.05°/s, h the robot's centre-of-mass height (the ballbot's 0.05,0.482)")
         .unit("°, °/s")
         .doc("Sensor noise on every trial, as simulate's (`ANGLE_DEG,RATE_DEG_S` or `off`), seeded per trial"),
     row("montecarlo.friction", Grammar::Friction, &[Montecarlo])
@@ -478,7 +478,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.offset_max", Grammar::Number, &[Montecarlo])
         .flag("offset-max")
         .py("offset_max")
-        .default("0.02", "0.02")
+        .none("3 % of the robot's centre-of-mass height (the ballbot's 0.0198)")
         .unit("m")
         .doc("Largest initial position offset per coordinate (uniform in ±o)"),
     // The sweep.

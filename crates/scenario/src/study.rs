@@ -84,7 +84,9 @@ impl Scenario {
             None => DEFAULT_TRIALS,
         };
         let seed = m.seed.map_or(DEFAULT_SEED, |s| s.0);
-        let mut study = Study::new(problem, trials, seed);
+        // The ranges' defaults scale with the robot (docs/montecarlo.md); the system was
+        // built by `problem()` already, so this cannot fail on a system error.
+        let mut study = Study::new(problem, trials, seed).map_err(at)?;
         let r = &mut study.ranges;
         if let Some(v) = m.mismatch_max {
             r.mismatch = v;
