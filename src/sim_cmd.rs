@@ -156,13 +156,14 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
         }
     )?;
     if let Some(r) = &o.rate {
+        let hz = shapeplan_sim::rate_text;
         outln!(
             "  control rate {} Hz, chosen from the model: the default {} Hz is unstable (closed-loop spectral radius {:.4}; {:.6} at {} Hz)",
-            r.control_hz,
-            r.default_hz,
+            hz(r.control_hz),
+            hz(r.default_hz),
             r.default_radius,
             r.radius,
-            r.control_hz
+            hz(r.control_hz)
         )?;
     }
     if let SimStatus::Fell { t, lean_deg } = &o.status {

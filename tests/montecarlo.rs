@@ -193,3 +193,81 @@ fn a_prepared_problem_simulates_as_the_problem_does() {
     assert_eq!(again.metrics, direct.metrics);
     assert_eq!(prepared.plan().rmse_world, direct.plan.rmse);
 }
+
+/// `montecarlo --system S` at its defaults is a meaningful study on every registered system
+/// (issue 23, item 5; docs/montecarlo.md, "Defaults that scale with the robot"): the ranges the
+/// manifest records are the rule's for the robot's scale (a push of a tenth of its weight, an
+/// offset of 3 % of its centre-of-mass height, rate noise of 2.5 pendulum rates of the angle
+/// noise), Fig. 4 survives at least 95 % of the trials, and the disturbances matter: without
+/// the outer loop the robot ends at least 5 times farther from the goal than with it. A few
+/// trials each, seeded, so the test is quick; docs/montecarlo.md has 100 trials of each.
+#[test]
+fn every_system_s_default_study_is_meaningful() {
+    use shapeplan_montecarlo::{
+        NOISE_ANGLE_DEG, NOISE_RATE_PER_PENDULUM_RATE, OFFSET_HEIGHT_FRACTION,
+        PUSH_WEIGHT_FRACTION,
+    };
+    use shapeplan_problem::{SystemChoice, registry};
+    let dir = scratch("montecarlo", "systems");
+    for entry in registry::SYSTEMS {
+        let scale = SystemChoice::new(entry).scale().unwrap();
+        let out = dir.join(entry.name);
+        let v = crate::cli::json(&[
+            "montecarlo",
+            "--system",
+            entry.name,
+            "--trials",
+            "4",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let manifest: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                .unwrap();
+        let r = &manifest["ranges"];
+        let near = |key: &str, want: f64| {
+            let got = r[key].as_f64().unwrap();
+            // Rounded to 3 significant digits.
+            assert!(
+                (got - want).abs() <= 5e-3 * want,
+                "{}: {key} {got}, the rule gives {want}",
+                entry.name
+            );
+        };
+        near("push_max_n", PUSH_WEIGHT_FRACTION * scale.weight_n());
+        near("offset_m", OFFSET_HEIGHT_FRACTION * scale.com_height_m);
+        near(
+            "noise_rate_deg_s",
+            NOISE_RATE_PER_PENDULUM_RATE * scale.pendulum_rate() * NOISE_ANGLE_DEG,
+        );
+        assert_eq!(r["noise_angle_deg"].as_f64(), Some(NOISE_ANGLE_DEG));
+        let arch = |name: &str| {
+            v["architectures"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|a| a["architecture"] == name)
+                .unwrap()
+                .clone()
+        };
+        let (fig4, open) = (arch("fig4"), arch("open-loop"));
+        let final_error = |a: &serde_json::Value| a["metrics"]["final_error_m"]["median"].as_f64();
+        eprintln!(
+            "{}: push up to {} N, offset {} m; fig4 success {}, final error {:?} m; open loop {:?} m",
+            entry.name,
+            r["push_max_n"],
+            r["offset_m"],
+            fig4["success_rate"],
+            final_error(&fig4),
+            final_error(&open)
+        );
+        assert!(
+            fig4["success_rate"].as_f64().unwrap() >= 0.95,
+            "{}: {fig4}",
+            entry.name
+        );
+        let (f, o) = (final_error(&fig4).unwrap(), final_error(&open).unwrap());
+        assert!(o >= 5.0 * f, "{}: open loop {o} m, fig4 {f} m", entry.name);
+    }
+}

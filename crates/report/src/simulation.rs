@@ -259,6 +259,16 @@ pub fn summary(s: &Simulated, name: &str, paper: &Reference) -> Value {
             "time_max_s": r.time_quantile(1.0),
         });
     }
+    // A rate chosen from the model because the default one is unstable (docs/simulation.md,
+    // "Checked before they run"); runs at their own rate carry no section.
+    if let Some(r) = &s.rate {
+        doc["control_rate"] = json!({
+            "control_hz": r.control_hz,
+            "default_hz": r.default_hz,
+            "default_radius": r.default_radius,
+            "radius": r.radius,
+        });
+    }
     doc
 }
 

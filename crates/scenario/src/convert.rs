@@ -69,10 +69,10 @@ impl Scenario {
         }
         let (collocation, init) = self.collocation()?;
         let simulation = self.simulation(&info)?;
-        // A rate the user gave is checked here, before any work, so that a refusal names the
-        // setting as written (`--control-hz` or `simulation.control_hz`); the default rate is
-        // the run's to replace (docs/simulation.md, "Checked before they run").
-        if simulation.settings.control.control_hz_given {
+        // A rate other than the default is checked here, before any work, so that a refusal
+        // names the setting as written (`--control-hz` or `simulation.control_hz`); the default
+        // rate is the run's to replace (docs/simulation.md, "Checked before they run").
+        if simulation.settings.control.control_hz != shapeplan_sim::control::DEFAULT_CONTROL_HZ {
             let why = |reason: String| {
                 self.error_at_path("simulation.control_hz", "simulation.control_hz", reason)
             };
@@ -302,7 +302,6 @@ impl Scenario {
         o.settings.control.outer_loop = f.open_loop != Some(true);
         if let Some(hz) = f.control_hz {
             o.settings.control.control_hz = hz;
-            o.settings.control.control_hz_given = true;
         }
         if let Some(hz) = f.integration_hz {
             o.settings.integration_hz = hz;

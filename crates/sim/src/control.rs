@@ -84,16 +84,19 @@ impl Default for CompensationLimits {
     }
 }
 
+/// The default control rate, Hz: 500. Where the designed loops are unstable at it, a run takes
+/// the lowest stable rate instead ([`crate::stability::resolve_rate`]).
+pub const DEFAULT_CONTROL_HZ: f64 = 500.0;
+
 /// Controller settings. Plain struct with documented defaults; [`ControlSettings::validate`]
 /// runs before a simulation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControlSettings {
-    /// Control rate, Hz. Default 500.
+    /// Control rate, Hz. Default [`DEFAULT_CONTROL_HZ`]. A rate other than the default at
+    /// which the designed loops are unstable is refused ([`SimError::Unstable`]); the default
+    /// is replaced by the lowest stable rate the model needs
+    /// ([`crate::stability::resolve_rate`]).
     pub control_hz: f64,
-    /// Whether `control_hz` is the user's: a user's rate at which the designed loops are
-    /// unstable is refused ([`SimError::Unstable`]); the default is replaced by the lowest
-    /// stable rate the model needs ([`crate::stability::resolve_rate`]). Default false.
-    pub control_hz_given: bool,
     /// LQR weights of the balancing/outer-loop design.
     pub weights: LqrWeights,
     /// Arm error-dynamics bandwidth `ω_a`, rad/s. Default 20.
@@ -122,8 +125,7 @@ pub struct ControlSettings {
 impl Default for ControlSettings {
     fn default() -> Self {
         Self {
-            control_hz: 500.0,
-            control_hz_given: false,
+            control_hz: DEFAULT_CONTROL_HZ,
             weights: LqrWeights::default(),
             arm_bandwidth: 20.0,
             arm_outer_bandwidth: 1.0,

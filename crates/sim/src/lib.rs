@@ -88,7 +88,7 @@ pub enum SimError {
         at: Vec<f64>,
     },
     /// The designed loops are unstable at the control rate on the nominal linear model.
-    #[error("setting `control_hz`: the controllers designed at {control_hz} Hz are unstable on the nominal linearised model (discrete closed-loop spectral radius {radius:.4} >= 1); {}", needed_text(*needed, *integration_hz))]
+    #[error("setting `control_hz`: the controllers designed at {} Hz are unstable on the nominal linearised model (discrete closed-loop spectral radius {radius:.4} >= 1); {}", rate_text(*control_hz), needed_text(*needed, *integration_hz))]
     Unstable {
         /// The rate, Hz.
         control_hz: f64,
@@ -116,17 +116,27 @@ pub enum SimError {
     Trajectory(#[from] TrajectoryError),
 }
 
-fn needed_text(needed: Option<f64>, integration_hz: f64) -> String {
+/// A rate as messages write it: at most 3 decimals, no trailing zeros (`666.667`, `500`).
+pub fn rate_text(hz: f64) -> String {
+    let s = format!("{hz:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+fn needed_text(needed: Option<f64>, fast: f64) -> String {
+    let integration_hz = rate_text(fast);
     match needed {
-        Some(hz) if hz <= integration_hz => format!(
-            "{hz} Hz is stable (the lowest rate above it that integration_hz, {integration_hz} Hz, is a whole multiple of)"
+        Some(hz) if hz <= fast => format!(
+            "{} Hz is stable (the lowest rate above it that integration_hz, {integration_hz} Hz, is a whole multiple of)",
+            rate_text(hz)
         ),
         Some(hz) => format!(
-            "no rate up to integration_hz ({integration_hz} Hz) is stable: it needs {hz} Hz, with integration_hz raised to a whole multiple of it"
+            "no rate up to integration_hz ({integration_hz} Hz) is stable: it needs {0} Hz, with integration_hz raised to {0} Hz",
+            rate_text(hz)
         ),
         None => format!(
             "no rate up to {} Hz is stable",
-            integration_hz * stability::MAX_RATE_FACTOR as f64
+            rate_text(fast * stability::MAX_RATE_FACTOR as f64)
         ),
     }
 }

@@ -148,10 +148,18 @@ fn at_rate(settings: &Settings, hz: f64) -> Option<Settings> {
     s.validate().ok().map(|_| s)
 }
 
+/// Whether `hz` is written exactly with 3 decimals (as a user can give it back as
+/// `control_hz`, which must divide the integration rate to 1e-9): 1000 and 31.25, not 2000/3.
+fn typeable(hz: f64) -> bool {
+    let written = (hz * 1000.0).round() / 1000.0;
+    (written - hz).abs() <= 1e-12 * hz
+}
+
 /// The lowest control rate above `settings`' at which the designed loops are stable, with its
 /// spectral radius: first the rates the integration rate is a whole multiple of (and the
 /// replanning rate divides), then whole multiples of the integration rate up to
-/// [`MAX_RATE_FACTOR`] times it (which need `integration_hz` raised too). `None` if there is
+/// [`MAX_RATE_FACTOR`] times it (which need `integration_hz` raised too); only rates written
+/// exactly with 3 decimals, so that the rate reported can be given back. `None` if there is
 /// none.
 pub fn needed_rate<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
@@ -167,7 +175,7 @@ where
     let above = (2..=MAX_RATE_FACTOR).map(|k| fast * k as f64);
     below
         .chain(above)
-        .filter(|&hz| hz > from)
+        .filter(|&hz| hz > from && typeable(hz))
         .filter_map(|hz| at_rate(settings, hz))
         .find_map(|s| {
             let r = closed_loop_radius::<Sys, NX, NS, N>(model, &s.control).ok()?;
@@ -197,7 +205,8 @@ where
 }
 
 /// The settings to run: `settings` when its loops are stable; when they are not and the rate
-/// is the default (not the user's: [`ControlSettings::control_hz_given`]), the same at the
+/// is the default ([`DEFAULT_CONTROL_HZ`](crate::control::DEFAULT_CONTROL_HZ), written or
+/// not: another rate is the user's choice, and refused), the same at the
 /// lowest stable rate the integration rate allows ([`needed_rate`]), with what was chosen.
 /// Otherwise [`SimError::Unstable`], naming the rate needed.
 pub fn resolve_rate<Sys, const NX: usize, const NS: usize, const N: usize>(
@@ -220,7 +229,8 @@ where
     else {
         return Err(err);
     };
-    if settings.control.control_hz_given || hz > settings.integration_hz {
+    let default = settings.control.control_hz == crate::control::DEFAULT_CONTROL_HZ;
+    if !default || hz > settings.integration_hz {
         return Err(err);
     }
     let mut s = settings.clone();

@@ -219,13 +219,30 @@ fn heavy_torso_the_check_catches_the_500_hz_failure() {
     )
     .unwrap();
     assert_eq!(run.status.as_str(), "completed", "{:?}", run.status);
-    // A user's 500 Hz is not replaced: refused.
+    // A rate other than the default is the user's: not replaced, refused.
     let mut given = settings.clone();
-    given.control.control_hz_given = true;
+    given.control.control_hz = 400.0;
     assert!(matches!(
         resolve_rate::<_, 1, 2, 3>(&locked, &given),
-        Err(SimError::Unstable { .. })
+        Err(SimError::Unstable { control_hz: 400.0, needed: Some(hz), .. }) if hz == needed.0
     ));
+    // No stable rate up to the integration rate: the default is refused too, naming the rate
+    // needed and asking for integration_hz with it.
+    let mut slow = settings.clone();
+    slow.integration_hz = 500.0;
+    let e = resolve_rate::<_, 1, 2, 3>(&locked, &slow).unwrap_err();
+    let text = e.to_string();
+    eprintln!("{text}");
+    match e {
+        SimError::Unstable {
+            needed: Some(hz), ..
+        } => assert!(hz > 500.0, "{hz}"),
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        text.starts_with("setting `control_hz`") && text.contains("no rate up to integration_hz (500 Hz) is stable"),
+        "{text}"
+    );
 
     // The hip in the balancing design: stable at 500 Hz, undisturbed and pushed.
     let sys = HeavyTorso::new(false);
@@ -262,7 +279,6 @@ fn a_rate_too_low_is_refused() {
     let settings = Settings {
         control: ControlSettings {
             control_hz: 25.0,
-            control_hz_given: true,
             ..ControlSettings::default()
         },
         ..Settings::default()
