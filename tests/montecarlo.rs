@@ -204,8 +204,7 @@ fn a_prepared_problem_simulates_as_the_problem_does() {
 #[test]
 fn every_system_s_default_study_is_meaningful() {
     use shapeplan_montecarlo::{
-        NOISE_ANGLE_DEG, NOISE_RATE_PER_PENDULUM_RATE, OFFSET_HEIGHT_FRACTION,
-        PUSH_WEIGHT_FRACTION,
+        NOISE_ANGLE_DEG, NOISE_RATE_PER_PENDULUM_RATE, OFFSET_HEIGHT_FRACTION, PUSH_WEIGHT_FRACTION,
     };
     use shapeplan_problem::{SystemChoice, registry};
     let dir = scratch("montecarlo", "systems");
@@ -254,10 +253,13 @@ fn every_system_s_default_study_is_meaningful() {
         let (fig4, open) = (arch("fig4"), arch("open-loop"));
         let final_error = |a: &serde_json::Value| a["metrics"]["final_error_m"]["median"].as_f64();
         eprintln!(
-            "{}: push up to {} N, offset {} m; fig4 success {}, final error {:?} m; open loop {:?} m",
+            "{}: m {:.4} kg, h {:.4} m; push up to {} N, offset {} m, rate noise {} °/s; fig4 success {}, final error {:?} m; open loop {:?} m",
             entry.name,
+            scale.mass_kg,
+            scale.com_height_m,
             r["push_max_n"],
             r["offset_m"],
+            r["noise_rate_deg_s"],
             fig4["success_rate"],
             final_error(&fig4),
             final_error(&open)

@@ -12,7 +12,9 @@
 //! - [`Problem`]: system choice, desired trajectory ([`TrajectorySpec`]), constrained shapes
 //!   ([`ConstraintSpec`]), the planner's request (contributions included), the collocation
 //!   baseline's settings and initial guess, the simulation set-up, outputs; with
-//!   [`Problem::plan`], [`Problem::collocate`] and [`Problem::simulate`].
+//!   [`Problem::plan`], [`Problem::collocate`] and [`Problem::simulate`];
+//! - [`Scale`]: a system's mass, centre-of-mass height and pendulum rate from its body
+//!   description ([`SystemChoice::scale`]), what a Monte Carlo study's defaults scale with.
 //!
 //! With the `serde` feature the problem's own types (and the planner's and collocation's
 //! enums) deserialize, which is how scenario files (`shapeplan-scenario`) are read.

@@ -240,7 +240,8 @@ fn heavy_torso_the_check_catches_the_500_hz_failure() {
         other => panic!("{other:?}"),
     }
     assert!(
-        text.starts_with("setting `control_hz`") && text.contains("no rate up to integration_hz (500 Hz) is stable"),
+        text.starts_with("setting `control_hz`")
+            && text.contains("no rate up to integration_hz (500 Hz) is stable"),
         "{text}"
     );
 
