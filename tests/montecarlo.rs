@@ -273,3 +273,23 @@ fn every_system_s_default_study_is_meaningful() {
         assert!(o >= 5.0 * f, "{}: open loop {o} m, fig4 {f} m", entry.name);
     }
 }
+
+/// A system's scale is read from its bodies: the cart-pole's mass is its cart's and pole's, its
+/// centre-of-mass height the pole's share of it (the cart is at the pivot), from the parameter
+/// values the system reports.
+#[test]
+fn the_scale_is_the_bodies_mass_and_centre_of_mass() {
+    use shapeplan_problem::{SystemChoice, registry};
+    let choice = SystemChoice::new(registry::CART_POLE);
+    let p: std::collections::HashMap<_, _> =
+        choice.info().unwrap().parameters.into_iter().collect();
+    let s = choice.scale().unwrap();
+    let m = p["m_c"] + p["m_p"];
+    assert!((s.mass_kg - m).abs() < 1e-12, "{s:?}");
+    assert!(
+        (s.com_height_m - p["m_p"] * p["l_p"] / m).abs() < 1e-12,
+        "{s:?}"
+    );
+    assert!((s.weight_n() - m * p["g"]).abs() < 1e-9, "{s:?}");
+    assert!((s.pendulum_rate() - (p["g"] / s.com_height_m).sqrt()).abs() < 1e-12);
+}
