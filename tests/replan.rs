@@ -220,7 +220,17 @@ fn replans_keep_the_constrained_shapes_on_their_profiles() {
                 let (fig4, replanned) = (dir.join("fig4"), dir.join("replanned"));
                 let go = |out: &std::path::Path, extra: &[&str]| {
                     let out = out.to_string_lossy().into_owned();
-                    let mut args = vec!["simulate", "--scenario", scenario, "--out", &out];
+                    // The ideal plant: with the ballbot's ball friction (simulate's default)
+                    // the arms lag 1–2.8° behind (docs/replanning.md), a tracking matter.
+                    let mut args = vec![
+                        "simulate",
+                        "--scenario",
+                        scenario,
+                        "--friction",
+                        "off",
+                        "--out",
+                        &out,
+                    ];
                     args.extend(extra);
                     let o = run(&args);
                     assert!(

@@ -15,6 +15,7 @@ mod navigation;
 mod plot;
 mod replan;
 mod settings;
+mod stability;
 mod sweep;
 mod tidy;
 mod tutorial;

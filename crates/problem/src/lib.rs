@@ -12,7 +12,9 @@
 //! - [`Problem`]: system choice, desired trajectory ([`TrajectorySpec`]), constrained shapes
 //!   ([`ConstraintSpec`]), the planner's request (contributions included), the collocation
 //!   baseline's settings and initial guess, the simulation set-up, outputs; with
-//!   [`Problem::plan`], [`Problem::collocate`] and [`Problem::simulate`].
+//!   [`Problem::plan`], [`Problem::collocate`] and [`Problem::simulate`];
+//! - [`Scale`]: a system's mass, centre-of-mass height and pendulum rate from its body
+//!   description ([`SystemChoice::scale`]), what a Monte Carlo study's defaults scale with.
 //!
 //! With the `serde` feature the problem's own types (and the planner's and collocation's
 //! enums) deserialize, which is how scenario files (`shapeplan-scenario`) are read.
@@ -53,6 +55,7 @@ pub mod problem;
 pub mod profile;
 pub mod registry;
 pub mod run;
+pub mod scale;
 pub mod seed;
 pub mod simulation;
 pub mod trajectory;
@@ -67,6 +70,7 @@ pub use problem::{Init, Output, Problem};
 pub use profile::{ConstraintSpec, ShapeProfile};
 pub use registry::{Dims, Entry};
 pub use run::{Collocated, Planned};
+pub use scale::Scale;
 pub use simulation::{PlanSummary, Signals, Simulated};
 pub use trajectory::{SegmentSpec, TrajectorySpec};
 pub use visitor::SystemVisitor;

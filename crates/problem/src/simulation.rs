@@ -118,6 +118,9 @@ pub struct Simulated {
     /// The simulated world position against the first plan, where the run replanned (the
     /// metrics' RMSE is against the newest plan at each tick, which the controllers tracked).
     pub vs_first_plan: Option<Tracking>,
+    /// The control rate chosen from the model when the default one is unstable
+    /// (`shapeplan_sim::stability::resolve_rate`); `None`: the settings' rate ran.
+    pub rate: Option<shapeplan_sim::stability::RateChoice>,
 }
 
 impl Simulated {
@@ -175,6 +178,7 @@ impl Simulated {
             mean_lean_deg: (N - NX..N).map(mean).collect(),
             vs_desired,
             vs_first_plan,
+            rate: None,
         }
     }
 

@@ -15,6 +15,8 @@
 //! - [`closed_loop`]: the loop itself ([`simulate`]), with logs and metrics.
 //! - [`replan`]: the planner in the loop, from the measured state ([`simulate_replanning`],
 //!   docs/replanning.md).
+//! - [`stability`]: the designed loops checked for discrete-time stability at the control
+//!   rate before a run, a stable rate chosen for the default one where it is not.
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
 //!   plant options and settings ([`Setup`]).
 //!
@@ -49,6 +51,7 @@ pub mod integrator;
 pub mod plant;
 pub mod replan;
 pub mod setup;
+pub mod stability;
 
 pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimStatus, simulate};
 pub use control::{
@@ -84,6 +87,18 @@ pub enum SimError {
         /// The configuration.
         at: Vec<f64>,
     },
+    /// The designed loops are unstable at the control rate on the nominal linear model.
+    #[error("setting `control_hz`: the controllers designed at {} Hz are unstable on the nominal linearised model (discrete closed-loop spectral radius {radius:.4} >= 1); {}", rate_text(*control_hz), needed_text(*needed, *integration_hz))]
+    Unstable {
+        /// The rate, Hz.
+        control_hz: f64,
+        /// The integration rate, Hz.
+        integration_hz: f64,
+        /// The closed loop's spectral radius.
+        radius: f64,
+        /// The lowest stable rate found ([`stability::needed_rate`]), Hz.
+        needed: Option<f64>,
+    },
     /// The controller design failed.
     #[error("controller design: {reason}")]
     Design {
@@ -99,4 +114,29 @@ pub enum SimError {
     /// A scenario trajectory is invalid.
     #[error("trajectory: {0}")]
     Trajectory(#[from] TrajectoryError),
+}
+
+/// A rate as messages write it: at most 3 decimals, no trailing zeros (`666.667`, `500`).
+pub fn rate_text(hz: f64) -> String {
+    let s = format!("{hz:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+fn needed_text(needed: Option<f64>, fast: f64) -> String {
+    let integration_hz = rate_text(fast);
+    match needed {
+        Some(hz) if hz <= fast => format!(
+            "{} Hz is stable (the lowest rate above it that integration_hz, {integration_hz} Hz, is a whole multiple of)",
+            rate_text(hz)
+        ),
+        Some(hz) => format!(
+            "no rate up to integration_hz ({integration_hz} Hz) is stable: it needs {0} Hz, with integration_hz raised to {0} Hz",
+            rate_text(hz)
+        ),
+        None => format!(
+            "no rate up to {} Hz is stable",
+            rate_text(fast * stability::MAX_RATE_FACTOR as f64)
+        ),
+    }
 }
