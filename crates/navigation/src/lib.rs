@@ -6,6 +6,28 @@
 //! map ([`mod@navigate`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
+//!
+//! A wall across a 6 m × 4 m room: the straight line from the start to the goal crosses it,
+//! the route goes around it and keeps its clearance (here 0.3 m) on every leg.
+//!
+//! ```
+//! use shapeplan_navigation::{Map, file, search};
+//! let text = r#"
+//! [map]
+//! bounds = [[0.0, 0.0], [6.0, 4.0]]
+//! resolution = 0.05
+//! boxes = [{ min = [2.8, 0.0], max = [3.2, 3.0] }]
+//! [navigation]
+//! start = [1.0, 1.0]
+//! goal = [5.0, 1.0]
+//! "#;
+//! let nav = file::parse(text, "room.toml")?;
+//! let map = Map::new(nav.map.build("room.toml", std::path::Path::new("."))?, "room.toml")?;
+//! let route = search(&map, nav.navigation.start, nav.navigation.goal, 0.3, "room.toml")?;
+//! assert!(route.points.len() > 2, "around the wall, not through it");
+//! assert!(route.clearance(&map) >= 0.3);
+//! # Ok::<(), shapeplan_navigation::MapError>(())
+//! ```
 
 pub mod error;
 pub mod field;

@@ -178,17 +178,7 @@ pub fn navigate(
         )
         .into());
     }
-    match problem
-        .system
-        .visit(NavigateOn {
-            problem,
-            map,
-            nav,
-            file,
-            scale: None,
-        })
-        .map_err(ProblemError::from)??
-    {
+    match visit(problem, map, nav, file, None)? {
         Out::Done(n) => Ok(*n),
         Out::Tried(_) => unreachable!("a search returns its navigation"),
     }
@@ -203,20 +193,31 @@ pub fn try_timing(
     file: &str,
     scale: f64,
 ) -> Result<Try, NavError> {
-    match problem
+    match visit(problem, map, nav, file, Some(scale))? {
+        Out::Tried(t) => Ok(t),
+        Out::Done(_) => unreachable!("one timing returns its try"),
+    }
+}
+
+/// [`NavigateOn`] on the problem's system: the search and every timing (`scale: None`), or the
+/// one timing `scale`.
+fn visit(
+    problem: &Problem,
+    map: &Map,
+    nav: &Navigation,
+    file: &str,
+    scale: Option<f64>,
+) -> Result<Out, NavError> {
+    problem
         .system
         .visit(NavigateOn {
             problem,
             map,
             nav,
             file,
-            scale: Some(scale),
+            scale,
         })
-        .map_err(ProblemError::from)??
-    {
-        Out::Tried(t) => Ok(t),
-        Out::Done(_) => unreachable!("one timing returns its try"),
-    }
+        .map_err(ProblemError::from)?
 }
 
 /// What the visitor returns: a navigation, or the one timing it was asked to try.
