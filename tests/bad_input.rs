@@ -1110,6 +1110,16 @@ fn issue_22_fifos_devices_and_tampered_shards_are_refused_at_once_naming_the_fil
         args.push(&f);
         check(&args, "f.toml: a FIFO (named pipe), not a regular file");
     }
+    // navigate (issue 25): its file, and its output checked before the search and the plans.
+    check(
+        &["navigate", &d("f.toml")],
+        "f.toml: (file): a FIFO (named pipe), not a regular file",
+    );
+    let room = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/maps/room.toml");
+    check(
+        &["navigate", room, "--out", "/dev/full/x"],
+        "error: /dev/full: is a character device, not a folder",
+    );
     fifo(&dir.join("plan.json"));
     check(
         &["animate", &d("plan.json")],

@@ -603,7 +603,7 @@ case(K, "--out a file says so", ["plan", "--out", "{D}/f"], "is a file, not a fo
      setup=lambda d: write(d / "f", "x"))
 case(K, "control rate 0.001 Hz names control_hz", ["simulate", "--scenario", "body-line",
                                                   "--control-hz", "0.001",
-                                                  "--integration-hz", "2"], "control_hz")
+                                                  "--integration-hz", "2"], "--control-hz")
 case(K, "a ramp with rise = 0 names the rise", ["plan", "--system", "ballbot-arms",
                                                 "--constrain", "alpha_ly=ramp:10:0:0"],
      "rise = 0 s")
@@ -614,6 +614,89 @@ case(K, "a newline in a system name stays one line", ["plan", "--system", "a\nb"
 case(K, "a 1e-300 blend is printed readably", ["simulate", "--scenario", "body-line",
                                                "--replan", "50", "--replan-horizon", "2",
                                                "--replan-blend", "1e-300"], "1e-300 s")
+
+
+# 9. Navigation (issue 25): the navigation file, its map (shapes and a ROS map_server map) and
+# its outputs, as hostile as the rest.
+K = "navigate"
+ROOM = (REPO / "examples/maps/room.toml").read_text()
+
+
+def nav_file(text, name="n.toml"):
+    return lambda d: write(d / name, text)
+
+
+def ros_map(yaml, pgm: bytes | None = None):
+    def setup(d):
+        write(d / "m.yaml", yaml)
+        if pgm is not None:
+            (d / "m.pgm").write_bytes(pgm)
+        write(d / "n.toml", '[map]\nfile = "m.yaml"\n[navigation]\nstart = [0.5, 0.5]\n'
+                            'goal = [1.5, 1.5]\n')
+    return setup
+
+
+PGM_20 = b"P5\n40 40\n255\n" + bytes([254]) * 1600
+YAML_OK = "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\n" \
+          "free_thresh: 0.196\nnegate: 0\n"
+NAV = ["navigate", "{D}/n.toml", "--out", "{D}/o"]
+case(K, "the example room", ["navigate", str(REPO / "examples/maps/room.toml"), "--out",
+                             "{D}/o"], ok=True,
+     check=lambda d: None if (d / "o/route.csv").is_file() else "route.csv not written")
+case(K, "a FIFO as the navigation file", NAV, "n.toml", setup=lambda d: fifo(d / "n.toml"))
+case(K, "a folder as the navigation file", NAV, "n.toml", setup=lambda d: (d / "n.toml").mkdir())
+case(K, "/dev/zero as the navigation file", ["navigate", "/dev/zero"], "/dev/zero")
+case(K, "a FIFO as the ROS map", NAV, "m.yaml",
+     setup=lambda d: (ros_map(YAML_OK, PGM_20)(d), (d / "m.yaml").unlink(), fifo(d / "m.yaml")))
+case(K, "a FIFO as the map's image", NAV, "m.pgm",
+     setup=lambda d: (ros_map(YAML_OK)(d), fifo(d / "m.pgm")))
+case(K, "a 1 GB map image", NAV, "m.pgm",
+     setup=lambda d: (ros_map(YAML_OK)(d), big(d / "m.pgm", 1 << 30, b"P5\n40000 25000\n255\n")))
+case(K, "a PGM header claiming 10^10 pixels", NAV, "",
+     setup=ros_map(YAML_OK, b"P5\n100000 100000\n255\n" + bytes(100)))
+case(K, "a PGM shorter than its header", NAV, "", setup=ros_map(YAML_OK, b"P5\n40 40\n255\n" +
+                                                              bytes(10)))
+case(K, "a missing image", NAV, "m.pgm", setup=ros_map(YAML_OK))
+case(K, "resolution 0", NAV, "resolution", setup=ros_map(YAML_OK.replace("0.05", "0"), PGM_20))
+case(K, "resolution NaN", NAV, "resolution", setup=ros_map(YAML_OK.replace("0.05", ".nan"), PGM_20))
+case(K, "resolution -1", NAV, "resolution", setup=ros_map(YAML_OK.replace("0.05", "-1"), PGM_20))
+case(K, "free above occupied", NAV, "thresh",
+     setup=ros_map(YAML_OK.replace("0.196", "0.9"), PGM_20))
+case(K, "negate 7", NAV, "negate", setup=ros_map(YAML_OK.replace("negate: 0", "negate: 7"), PGM_20))
+case(K, "a YAML of 10^5 nested lists", NAV, "", setup=ros_map("image: " + "[" * 100_000, PGM_20))
+case(K, "an image path to /dev/zero", NAV, "/dev/zero",
+     setup=ros_map(YAML_OK.replace("m.pgm", "/dev/zero"), PGM_20))
+case(K, "a shapes map of 10^18 cells", NAV, "",
+     setup=nav_file("[map]\nbounds = [[0.0, 0.0], [1000000.0, 1000000.0]]\nresolution = 0.001\n"
+                    "[navigation]\nstart = [1.0, 1.0]\ngoal = [2.0, 2.0]\n"))
+case(K, "bounds NaN", NAV, "", setup=nav_file(ROOM.replace("[8.0, 6.0]", "[nan, 6.0]")))
+case(K, "bounds inverted", NAV, "", setup=nav_file(ROOM.replace("[[0.0, 0.0], [8.0, 6.0]]",
+                                                               "[[8.0, 6.0], [0.0, 0.0]]")))
+case(K, "a circle of radius -1", NAV, "radius", setup=nav_file(ROOM.replace("radius = 0.3",
+                                                                           "radius = -1.0")))
+case(K, "a polygon of two points", NAV, "", setup=nav_file(
+    ROOM.replace("[[5.2, 5.2], [7.6, 5.2], [7.6, 6.0], [5.2, 6.0]]", "[[5.2, 5.2], [7.6, 5.2]]")))
+case(K, "a polygon of 10^6 points", NAV, "", setup=nav_file(ROOM.replace(
+    "[[5.2, 5.2], [7.6, 5.2], [7.6, 6.0], [5.2, 6.0]]",
+    "[" + ", ".join(f"[{5.2 + (i % 7) * 0.1}, 5.5]" for i in range(1_000_000)) + "]")))
+case(K, "a start inside the pillar", NAV, "start",
+     setup=nav_file(ROOM.replace("start = [1.0, 1.0]", "start = [1.8, 3.4]")))
+case(K, "a goal off the map", NAV, "goal",
+     setup=nav_file(ROOM.replace("goal = [7.0, 1.0]", "goal = [70.0, 1.0]")))
+case(K, "a goal walled in", NAV, "goal", setup=nav_file(
+    ROOM.replace("circles = [", "circles = [{ center = [7.0, 1.0], radius = 2.0 }, ")))
+case(K, "a goal behind a closed partition", NAV, "cannot be reached", setup=nav_file(
+    ROOM.replace("max = [3.2, 4.2]", "max = [3.2, 6.0]")))
+case(K, "margin -1", NAV, "margin", setup=nav_file(ROOM.replace("margin = 0.05", "margin = -1.0")))
+case(K, "margin 1e300", NAV, "needs 1e300 m", setup=nav_file(ROOM.replace("margin = 0.05", "margin = 1e300")))
+case(K, "an unknown key", NAV, "sneaky", setup=nav_file(ROOM + "sneaky = 1\n"))
+case(K, "a planar system", NAV, "planar-ballbot",
+     setup=nav_file('system = "planar-ballbot"\n' + ROOM))
+case(K, "an unknown system", NAV, "", setup=nav_file('system = "hovercraft"\n' + ROOM))
+case(K, "--out /dev/full/x", ["navigate", str(REPO / "examples/maps/room.toml"), "--out",
+                              "/dev/full/x"], "/dev/full")
+case(K, "--out a file", ["navigate", str(REPO / "examples/maps/room.toml"), "--out", "{D}/f"],
+     "is a file", setup=lambda d: write(d / "f", "x"))
 
 
 def main():

@@ -143,6 +143,7 @@ impl Grid {
     /// Checks that point `p` (the value of `field`, from `file`) is on the map and not inside
     /// an obstacle.
     pub fn check_point(&self, file: &str, field: &str, p: [f64; 2]) -> Result<(), MapError> {
+        use shapeplan_core::error::number as n;
         let [lo, hi] = [self.origin, self.upper()];
         let Some((i, j)) = self.cell_of(p) else {
             return Err(MapError::new(
@@ -151,7 +152,12 @@ impl Grid {
                 field,
                 format!(
                     "({}, {}) is off the map, which spans x in [{}, {}], y in [{}, {}] m",
-                    p[0], p[1], lo[0], hi[0], lo[1], hi[1]
+                    n(p[0]),
+                    n(p[1]),
+                    n(lo[0]),
+                    n(hi[0]),
+                    n(lo[1]),
+                    n(hi[1])
                 ),
             ));
         };
@@ -160,7 +166,11 @@ impl Grid {
                 ErrorKind::Blocked,
                 file,
                 field,
-                format!("({}, {}) is inside an obstacle (cell {i}, {j})", p[0], p[1]),
+                format!(
+                    "({}, {}) is inside an obstacle (cell {i}, {j})",
+                    n(p[0]),
+                    n(p[1])
+                ),
             ));
         }
         Ok(())

@@ -12,6 +12,7 @@
 use crate::error::{ErrorKind, MapError};
 use crate::field::Field;
 use crate::map::Map;
+use shapeplan_core::error::number as num;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -116,9 +117,12 @@ pub fn search(
                 file,
                 name,
                 format!(
-                    "({}, {}) is {c:.3} m from an obstacle or the map's edge; the footprint \
-                     needs {inflation:.3} m (its radius at rest, the margin and the map's slack)",
-                    p[0], p[1]
+                    "({}, {}) is {} m from an obstacle or the map's edge; the footprint \
+                     needs {} m (its radius at rest, the margin and the map's slack)",
+                    num(p[0]),
+                    num(p[1]),
+                    length(c),
+                    length(inflation)
                 ),
             ));
         }
@@ -222,9 +226,13 @@ pub fn search(
             file,
             "navigation.goal",
             format!(
-                "({}, {}) cannot be reached from ({}, {}) with {inflation:.3} m of clearance \
+                "({}, {}) cannot be reached from ({}, {}) with {} m of clearance \
                  (the footprint's radius at rest, the margin and the map's slack; {expanded} cells searched)",
-                goal[0], goal[1], start[0], start[1]
+                num(goal[0]),
+                num(goal[1]),
+                num(start[0]),
+                num(start[1]),
+                length(inflation)
             ),
         ));
     }
@@ -250,4 +258,14 @@ pub fn search(
         i = j;
     }
     Ok(route(points, expanded))
+}
+
+/// A length as an error prints it: millimetres where that reads well, else
+/// [`shapeplan_core::error::number`] (`1e300`, not 301 digits).
+fn length(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e6 {
+        format!("{x:.3}")
+    } else {
+        num(x)
+    }
 }
