@@ -1,6 +1,6 @@
 //! The designed loops checked before they run (issue 23, item 4): at the chosen control rate
 //! the balancing controller, the outer loop and the arms' controllers, as
-//! [`Controller`](crate::Controller) computes them, are put in closed loop with the nominal
+//! [`Controller`] computes them, are put in closed loop with the nominal
 //! model linearised at the upright rest state and discretised at the control period by zero-order
 //! hold; the run goes ahead only when every closed-loop eigenvalue is inside the unit circle.
 //!
