@@ -83,10 +83,14 @@ def test_the_default_settings_are_the_cli_defaults(tmp_path):
     usage = run_cli("montecarlo", "--help").replace("\n", " ")
     doc = shapeplan.montecarlo.__doc__.replace("\n", " ")
     for name, flag in [("trials", "--trials"), ("seed", "--seed"),
-                       ("mismatch_max", "--mismatch-max"), ("push_max", "--push-max"),
-                       ("push_duration", "--push-duration"), ("offset_max", "--offset-max")]:
+                       ("mismatch_max", "--mismatch-max"), ("push_duration", "--push-duration")]:
         default = re.search(rf"{flag} <\w+>.*?Default: ([0-9]+(?:\.[0-9]+)?)", usage).group(1)
         assert re.search(rf"`{name}` \([^)]*?{re.escape(default)}\)", doc), name
+    # Defaults that scale with the robot (docs/montecarlo.md): the same rule in both.
+    for name, flag, rule in [("push_max", "--push-max", "10 % of the robot's weight"),
+                             ("offset_max", "--offset-max", "3 % of")]:
+        assert re.search(rf"{flag} <\w+>.*?Default: {re.escape(rule)}", usage), flag
+        assert re.search(rf"`{name}` \([^)]*?{re.escape(rule)}", doc), name
 
 
 def test_columns_are_the_rows_of_trials_csv(tmp_path):
