@@ -19,6 +19,7 @@ use crate::navigate::Navigation;
 use crate::shapes::MapSpec;
 use serde::Deserialize;
 use shapeplan_problem::input::{self, Kind};
+use shapeplan_problem::{Problem, SystemChoice, registry};
 use std::path::Path;
 
 /// A navigation file's tables.
@@ -44,6 +45,21 @@ pub fn load(path: &Path) -> Result<(NavFile, Map), MapError> {
     let grid = nav.map.build(&name, base)?;
     let map = Map::new(grid, &name)?;
     Ok((nav, map))
+}
+
+/// The problem a navigation file's run starts from: its system (the registry's default when it
+/// names none), every other setting the default. An unknown system is a [`MapError`] of
+/// `file`'s field `system`.
+pub fn problem(nav: &NavFile, file: &str) -> Result<Problem, MapError> {
+    let system = match nav.system.as_deref() {
+        Some(s) => registry::find(s)
+            .map_err(|e| MapError::new(ErrorKind::Invalid, file, "system", e.to_string()))?,
+        None => registry::DEFAULT,
+    };
+    Ok(Problem {
+        system: SystemChoice::new(system),
+        ..Problem::default()
+    })
 }
 
 /// A navigation file's text parsed; `file` names it in errors.

@@ -3,7 +3,7 @@
 //! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
 //! footprint from its body description ([`mod@footprint`]); the route ([`mod@search`]), the desired
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
-//! map ([`mod@navigate`]).
+//! map ([`mod@navigate`]); its output files ([`files`]) for every front end.
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
@@ -32,6 +32,7 @@
 pub mod error;
 pub mod field;
 pub mod file;
+pub mod files;
 pub mod footprint;
 pub mod grid;
 pub mod map;
@@ -43,7 +44,7 @@ pub mod smooth;
 
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
-pub use file::{NavFile, load};
+pub use file::{NavFile, load, problem};
 pub use footprint::{Capsule, footprint, footprint_into};
 pub use grid::{FULL_HEIGHT, Grid};
 pub use map::Map;

@@ -30,6 +30,7 @@
 mod convert;
 mod error;
 mod montecarlo;
+mod navigate;
 mod problem;
 mod results;
 mod solve;
@@ -49,6 +50,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::PySimulation>()?;
     m.add_class::<montecarlo::PyMonteCarlo>()?;
     m.add_class::<sweep::PySweep>()?;
+    m.add_class::<navigate::PyNavigation>()?;
     m.add_function(wrap_pyfunction!(system::systems, m)?)?;
     m.add_function(wrap_pyfunction!(solve::plan, m)?)?;
     m.add_function(wrap_pyfunction!(solve::collocate, m)?)?;
@@ -57,6 +59,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(montecarlo::montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo::montecarlo_merge, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(navigate::navigate, m)?)?;
     m.add_function(wrap_pyfunction!(solve::time_rust_plan, m)?)?;
     Ok(())
 }

@@ -1,0 +1,74 @@
+//! A navigation's output files, for every front end (`shapeplan navigate --out`,
+//! `shapeplan.navigate(..., out=)`): the plan's files ([`shapeplan_report::plan`]), the route
+//! ([`ROUTE`]), the planned footprint's clearance along time ([`CLEARANCE`]) and the summary
+//! ([`SUMMARY`], [`summary`], which is also what `--json` prints and Python's `to_dict()`
+//! gives). Written only through [`shapeplan_report::write_files`].
+
+use crate::navigate::Navigated;
+use serde_json::{Value, json};
+use shapeplan_report::csv::Writer;
+use shapeplan_report::{File, ReportError, plan as report};
+
+/// The route's vertices.
+pub const ROUTE: &str = "route.csv";
+/// The planned footprint's clearance at every plan sample.
+pub const CLEARANCE: &str = "clearance.csv";
+/// The summary: route, timing, every timing tried.
+pub const SUMMARY: &str = "navigation.json";
+
+/// Every name a navigation may write, for [`shapeplan_report::atomic::check_output`] before
+/// the work.
+pub fn names() -> Vec<&'static str> {
+    let mut names = report::NAMES.to_vec();
+    names.extend([ROUTE, CLEARANCE, SUMMARY]);
+    names
+}
+
+/// The summary document (navigation.json): the system, the route, the clearance kept and its
+/// parts, the timing found, the least clearance and every timing tried with its verdict.
+pub fn summary(n: &Navigated) -> Value {
+    let tries: Vec<_> = n
+        .tries
+        .iter()
+        .map(|t| {
+            json!({
+                "scale": t.scale,
+                "duration_s": t.duration,
+                "holds": t.verdict.holds(),
+                "verdict": t.verdict.to_string(),
+            })
+        })
+        .collect();
+    json!({
+        "system": n.planned.system.name,
+        "route": n.route.points,
+        "route_length_m": n.route.length(),
+        "inflation_m": n.route.inflation,
+        "footprint_radius_m": n.radius,
+        "margin_m": n.margin,
+        "acceleration_bound_m_s2": n.acceleration,
+        "scale": n.scale,
+        "duration_s": n.planned.desired.duration(),
+        "min_clearance_m": n.min_clearance(),
+        "tries": tries,
+    })
+}
+
+/// The files of a navigation: the plan's (no figures), the route, the clearance along time,
+/// the summary (last).
+pub fn files(n: &Navigated) -> Result<Vec<File>, ReportError> {
+    let mut out = report::files(&n.planned, false)?;
+    let mut route = Writer::new(["x_m", "y_m"]);
+    for p in &n.route.points {
+        route.row(p);
+    }
+    out.push(File::new(ROUTE, route.finish()));
+    let plan = &n.planned.plan;
+    let mut clear = Writer::new(["t_s", "x_m", "y_m", "clearance_m"]).reserve(plan.t.len(), 40);
+    for (k, c) in n.clearance.iter().enumerate() {
+        clear.row([plan.t[k], plan.world[(k, 0)], plan.world[(k, 1)], *c]);
+    }
+    out.push(File::new(CLEARANCE, clear.finish()));
+    out.push(File::json(SUMMARY, &summary(n))?);
+    Ok(out)
+}
