@@ -34,6 +34,12 @@ A sweep (docs/sweeps.md), as ``shapeplan sweep``::
 
     sw = shapeplan.sweep(p, vary=["duration=4:8:5"], out="out/sweep")
     sw.columns()["rmse_world_m"]               # numpy, one entry per grid point
+
+A navigation on a map (docs/navigation.md), as ``shapeplan navigate``::
+
+    nav = shapeplan.navigate("examples/maps/room.toml", out="out/room")
+    nav.route, nav.t, nav.clearance            # numpy: vertices, sample times, clearance
+    nav.scale, nav.min_clearance, nav.duration
 """
 
 from __future__ import annotations
@@ -45,6 +51,7 @@ from ._core import (
     Collocation,
     Error,
     MonteCarlo,
+    Navigation,
     Plan,
     Problem,
     Simulation,
@@ -53,6 +60,7 @@ from ._core import (
     collocate,
     montecarlo,
     montecarlo_merge,
+    navigate,
     plan,
     plan_many,
     simulate,
@@ -69,6 +77,7 @@ __all__ = [
     "Collocation",
     "Error",
     "MonteCarlo",
+    "Navigation",
     "Plan",
     "Problem",
     "Simulation",
@@ -83,6 +92,7 @@ __all__ = [
     "line",
     "montecarlo",
     "montecarlo_merge",
+    "navigate",
     "plan",
     "plan_many",
     "pulse",

@@ -204,3 +204,38 @@ def sweep(problem: Union[Problem, Spec, str, "PathLike[str]", None] = None, *,
           out: Union[str, "PathLike[str]", None] = None) -> Sweep:
     """A sweep, as ``shapeplan sweep``; ``vary`` is the document's ``sweep.vary`` (one or two
     ``"SETTING=A:B:N"`` or ``"SETTING=v1,v2,.."``), ``out`` is ``output.dir``."""
+
+class Navigation:
+    """A navigation (docs/navigation.md): the route, the fastest timing that holds, its plan
+    and the planned footprint's clearance along time."""
+
+    system: str
+    route: FloatArray
+    """The route's vertices, world x, y, m, (vertices, 2): the start first, the goal last."""
+    route_length: float
+    inflation: float
+    """The clearance the route was searched for (footprint + margin + the map's slack), m."""
+    footprint_radius: float
+    margin: float
+    acceleration_bound: float
+    scale: float
+    """The timing found, a factor on the durations at ``acceleration_bound``."""
+    duration: float
+    """The motion's duration, s."""
+    t: FloatArray
+    """The plan's sample times, s."""
+    clearance: FloatArray
+    """The planned footprint's clearance at each sample of ``t``, m."""
+    min_clearance: float
+    plan: Plan
+    tries: List[Dict[str, Any]]
+    def to_dict(self) -> Dict[str, Any]:
+        """navigation.json, as ``shapeplan navigate --json`` prints it."""
+    def write(self, out: Union[str, "PathLike[str]"]) -> None:
+        """Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv,
+        navigation.json) into folder ``out`` (one atomic set)."""
+
+def navigate(path: Union[str, "PathLike[str]"], *,
+             out: Union[str, "PathLike[str]", None] = None) -> Navigation:
+    """A navigation file navigated, as ``shapeplan navigate FILE [--out DIR]``; a bad map, an
+    unreachable goal or a planar system raise ``Error`` naming the field."""

@@ -1,0 +1,120 @@
+"""`shapeplan.navigate` is the CLI's `shapeplan navigate` (docs/navigation.md): the same
+summary, the same files, the same errors with the field they name."""
+
+import csv
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import shapeplan
+from conftest import REPO, _cli, assert_close, assert_python_runs_during
+
+ROOM = str(REPO / "examples" / "maps" / "room.toml")
+
+# A 6 m × 4 m room with a wall at x = 3 (docs/navigation.md's navigation file).
+WALL = """[map]
+bounds = [[0.0, 0.0], [6.0, 4.0]]
+resolution = 0.05
+boxes = [{{ min = [2.8, 0.0], max = [3.2, {top}] }}]
+[navigation]
+start = [1.0, 1.0]
+goal = [5.0, 1.0]
+"""
+
+
+def cli_error(*args):
+    """The CLI's one error line, without `error: `."""
+    out = subprocess.run([str(_cli()), *args], capture_output=True, text=True)
+    assert out.returncode != 0, out.stdout
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), out.stderr
+    return lines[0][len("error: "):]
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def test_room_is_the_clis(cli, tmp_path):
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    nav = shapeplan.navigate(ROOM, out=str(py_out))
+    want = cli("navigate", ROOM, "--json", "--out", str(cli_out))
+    assert_close(nav.to_dict(), want)
+    # The same files; plan.json differs only by the measured wall time.
+    names = sorted(p.name for p in cli_out.iterdir())
+    assert names == sorted(p.name for p in py_out.iterdir())
+    assert {"plan.csv", "plan.json", "route.csv", "clearance.csv", "navigation.json"} <= set(names)
+    for name in names:
+        if name == "plan.json":
+            assert_close(json.loads((py_out / name).read_text()),
+                         json.loads((cli_out / name).read_text()))
+        else:
+            assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    # The getters hold the files' numbers.
+    np.testing.assert_array_equal(nav.route, np.array(want["route"]))
+    assert nav.route.shape == (len(want["route"]), 2) and len(want["route"]) > 2
+    head, clear = read_csv(cli_out / "clearance.csv")
+    assert head == ["t_s", "x_m", "y_m", "clearance_m"]
+    np.testing.assert_allclose(nav.t, clear[:, 0], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(nav.clearance, clear[:, 3], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(nav.plan.world[:, :2], clear[:, 1:3], rtol=1e-15, atol=0)
+    assert nav.min_clearance == want["min_clearance_m"] == nav.clearance.min()
+    assert nav.min_clearance >= nav.margin == want["margin_m"]
+    assert nav.scale == want["scale"] and nav.duration == want["duration_s"]
+    assert nav.system == want["system"] == "ballbot"
+    assert nav.tries == want["tries"] and any(not t["holds"] for t in nav.tries)
+    assert nav.plan.feasible and nav.t[-1] == pytest.approx(nav.duration)
+
+
+def test_navigate_releases_the_gil():
+    assert_python_runs_during(lambda: shapeplan.navigate(ROOM))
+
+
+def test_a_planar_system_is_refused(tmp_path):
+    path = tmp_path / "planar.toml"
+    path.write_text('system = "planar-ballbot"\n' + WALL.format(top=3.0))
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(path))
+    assert e.value.field == "map"
+    assert "a 2D map needs a system with x and y" in str(e.value)
+    assert str(e.value) == cli_error("navigate", str(path))
+
+
+def test_an_unreachable_goal_names_the_field(tmp_path):
+    path = tmp_path / "closed.toml"
+    path.write_text(WALL.format(top=4.0))  # the wall closes the room
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(path)  # a PathLike too
+    assert e.value.field == "navigation.goal"
+    assert "(5, 1) cannot be reached" in str(e.value) and "\n" not in str(e.value)
+    assert str(e.value) == cli_error("navigate", str(path))
+
+
+def test_bad_files_name_the_file_and_the_field(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(WALL.format(top=3.0).replace("max = [3.2", "max = [2.0"))
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(path))
+    assert e.value.field == "map.boxes[0].max"
+    assert str(e.value) == cli_error("navigate", str(path))
+    path.write_text('system = "no-such"\n' + WALL.format(top=3.0))
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(path))
+    assert e.value.field == "system"
+    assert str(e.value) == cli_error("navigate", str(path))
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(tmp_path / "missing.toml"))
+    assert e.value.field is None and "missing.toml" in str(e.value)
+
+
+def test_out_is_checked_before_the_work(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    with pytest.raises(shapeplan.Error) as e:
+        # The file would not even parse: the output is refused first, as the CLI's.
+        shapeplan.navigate(str(tmp_path / "missing.toml"), out=str(blocker / "x"))
+    assert e.value.field == "out"
