@@ -61,7 +61,7 @@ impl PyNavigation {
     /// The system's registry name.
     #[getter]
     fn system(&self) -> &str {
-        &self.nav.planned.system.name
+        self.nav.planned.system.name
     }
     /// The route's vertices, world x, y, m, (vertices, 2): the start first, the goal last.
     #[getter]
