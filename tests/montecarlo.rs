@@ -293,6 +293,17 @@ fn every_system_s_default_study_is_meaningful() {
         );
         let (f, o) = (final_error(&fig4).unwrap(), final_error(&open).unwrap());
         assert!(o >= 5.0 * f, "{}: open loop {o} m, fig4 {f} m", entry.name);
+        // Every shape against its own bound (issue 23, item 3): at the study's defaults, Fig. 4
+        // keeps every shape of every robot (arms and hips as well as the body) inside its
+        // linear region, and the share is a real figure (a lean is always drawn).
+        let share = fig4["metrics"]["shape_bound_share"]["max"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            share > 0.0 && share < 1.0,
+            "{}: fig4's largest shape / bound {share}",
+            entry.name
+        );
     }
 }
 

@@ -150,7 +150,7 @@ def edit_manifest(shard, fn, rehash=False):
 def col(name):
     header = "trial,architecture,mass,com_height,inertia,push_n,push_dir_deg,push_start_s," \
              "offset_x_m,offset_y_m,noise_seed,status,rmse_desired_m,rmse_plan_m," \
-             "final_error_m,max_deviation_m,peak_lean_deg,peak_torque_nm,saturated,replans," \
+             "final_error_m,max_deviation_m,peak_lean_deg,shape_bound_share,peak_torque_nm,saturated,replans," \
              "replan_failures".split(",")
     return header.index(name)
 

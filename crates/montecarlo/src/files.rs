@@ -518,13 +518,13 @@ pub fn summary_md(manifest: &Manifest, summaries: &[Summary]) -> String {
         "# Monte Carlo study: {} ({} trials, seed {}, settings {})\n\n\
          Quantiles (median / p95 / max) over the trials that did not fall; a fall is a body \
          lean beyond 30°.\n\n\
-         | architecture | success | falls | final error (cm) | RMSE to desired (cm) | RMSE to plan (cm) | max deviation (cm) | peak lean (°) | peak torque (N·m) | saturated ticks (%) |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
+         | architecture | success | falls | final error (cm) | RMSE to desired (cm) | RMSE to plan (cm) | max deviation (cm) | peak lean (°) | largest shape / its bound (%) | peak torque (N·m) | saturated ticks (%) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
         manifest.system, manifest.trials, manifest.seed, manifest.settings_hash
     );
     for x in summaries {
         s.push_str(&format!(
-            "| {} | {:.1} % | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {:.1} % | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             x.architecture.as_str(),
             100.0 * x.success_rate(),
             x.falls,
@@ -533,6 +533,7 @@ pub fn summary_md(manifest: &Manifest, summaries: &[Summary]) -> String {
             fmt(x.metric("rmse_plan_m"), 100.0),
             fmt(x.metric("max_deviation_m"), 100.0),
             fmt(x.metric("peak_lean_deg"), 1.0),
+            fmt(x.metric("shape_bound_share"), 100.0),
             fmt(x.metric("peak_torque_nm"), 1.0),
             fmt(x.metric("saturated"), 100.0),
         ));

@@ -24,6 +24,10 @@ pub struct Outcome {
     pub max_deviation: f64,
     /// Largest body lean.
     pub peak_lean_deg: f64,
+    /// Every bounded shape's peak against its own bound (the plan's `shape_bound_deg`: the
+    /// linear region of its set, Sec. IV-E), the largest share: above 1, some shape left its
+    /// linear region (0 when no shape is bounded: every shape constrained).
+    pub shape_bound_share: f64,
     /// Largest input magnitude over the actuated coordinates, N·m.
     pub peak_torque: f64,
     /// Share of control ticks with a clipped compensation.
@@ -84,6 +88,7 @@ impl Outcome {
             final_error: last,
             max_deviation: max_dev,
             peak_lean_deg: m.max_lean_deg,
+            shape_bound_share: shape_bound_share(&run.peak_shape_deg(), &run.plan.bound_deg),
             peak_torque: m.peak_torque.iter().fold(0.0, |a: f64, b| a.max(*b)),
             saturated: m.saturated_ticks as f64 / m.ticks.max(1) as f64,
             replans: replan.map_or(0, |r| r.replans),
@@ -102,6 +107,15 @@ impl Outcome {
     pub fn survived(&self) -> bool {
         self.status == SimStatus::Completed.as_str() || self.status == DEGRADED
     }
+}
+
+/// The largest `peak / bound` over the shapes with a bound (0 if none has one).
+fn shape_bound_share(peak_deg: &[f64], bound_deg: &[Option<f64>]) -> f64 {
+    peak_deg
+        .iter()
+        .zip(bound_deg)
+        .filter_map(|(p, b)| b.filter(|b| *b > 0.0).map(|b| p / b))
+        .fold(0.0, f64::max)
 }
 
 /// One row of `trials.csv`: a trial's draw, an architecture and its outcome.
@@ -128,7 +142,7 @@ pub enum Column {
 
 /// The columns of `trials.csv`, in order: the one list the CSV writer, its header and the
 /// Python package's per-column arrays are made from.
-pub const COLUMNS: [(&str, Column); 21] = [
+pub const COLUMNS: [(&str, Column); 22] = [
     ("trial", Column::Whole(|r| r.draw.trial as u64)),
     ("architecture", Column::Text(|r| r.architecture.as_str())),
     ("mass", Column::Number(|r| r.draw.mismatch.mass)),
@@ -149,6 +163,10 @@ pub const COLUMNS: [(&str, Column); 21] = [
         Column::Number(|r| r.outcome.max_deviation),
     ),
     ("peak_lean_deg", Column::Number(|r| r.outcome.peak_lean_deg)),
+    (
+        "shape_bound_share",
+        Column::Number(|r| r.outcome.shape_bound_share),
+    ),
     ("peak_torque_nm", Column::Number(|r| r.outcome.peak_torque)),
     ("saturated", Column::Number(|r| r.outcome.saturated)),
     ("replans", Column::Whole(|r| r.outcome.replans as u64)),
@@ -166,7 +184,7 @@ pub fn header() -> String {
 impl Row {
     /// The row's fields as text, in [`COLUMNS`] order. Numbers in Rust's shortest round-trip
     /// form, so a row read back ([`Row::parse`]) is the same row, bit for bit.
-    pub fn fields(&self) -> [String; 21] {
+    pub fn fields(&self) -> [String; 22] {
         COLUMNS.map(|(_, column)| match column {
             Column::Whole(f) => f(self).to_string(),
             Column::Number(f) => f(self).to_string(),
@@ -247,8 +265,8 @@ impl Row {
             )
         })?;
         let inf = f64::INFINITY;
-        let replans = whole(19)? as usize;
-        let replan_failures = whole(20)? as usize;
+        let replans = whole(20)? as usize;
+        let replan_failures = whole(21)? as usize;
         if replan_failures > replans {
             return Err(StudyError::field(
                 format!("{at}: replan_failures"),
@@ -283,11 +301,30 @@ impl Row {
                 final_error: ranged(14, 0.0, inf)?,
                 max_deviation: ranged(15, 0.0, inf)?,
                 peak_lean_deg: ranged(16, 0.0, 180.0)?,
-                peak_torque: ranged(17, 0.0, inf)?,
-                saturated: ranged(18, 0.0, 1.0)?,
+                shape_bound_share: ranged(17, 0.0, inf)?,
+                peak_torque: ranged(18, 0.0, inf)?,
+                saturated: ranged(19, 0.0, 1.0)?,
                 replans,
                 replan_failures,
             },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shape_bound_share;
+
+    #[test]
+    fn the_share_is_the_worst_bounded_shape_s() {
+        // An arm at 40° of its 55° outweighs a body at 3° of 10°; a constrained shape (no
+        // bound) is left out however far it goes.
+        let s = shape_bound_share(&[3.0, 40.0, 500.0], &[Some(10.0), Some(55.0), None]);
+        assert_eq!(s, 40.0 / 55.0);
+        assert_eq!(shape_bound_share(&[3.0], &[None]), 0.0);
+        assert_eq!(
+            shape_bound_share(&[12.0, 1.0], &[Some(10.0), Some(55.0)]),
+            1.2
+        );
     }
 }

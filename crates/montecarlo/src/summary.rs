@@ -8,12 +8,13 @@ use crate::study::Architecture;
 pub type Metric = fn(&Outcome) -> f64;
 
 /// The metrics summarised, with their names in files.
-pub const METRICS: [(&str, Metric); 7] = [
+pub const METRICS: [(&str, Metric); 8] = [
     ("rmse_desired_m", |o| o.rmse_desired),
     ("rmse_plan_m", |o| o.rmse_plan),
     ("final_error_m", |o| o.final_error),
     ("max_deviation_m", |o| o.max_deviation),
     ("peak_lean_deg", |o| o.peak_lean_deg),
+    ("shape_bound_share", |o| o.shape_bound_share),
     ("peak_torque_nm", |o| o.peak_torque),
     ("saturated", |o| o.saturated),
 ];
@@ -130,6 +131,7 @@ mod tests {
                 final_error: 0.1,
                 max_deviation: 0.1,
                 peak_lean_deg: 3.0,
+                shape_bound_share: 0.3,
                 peak_torque: 10.0,
                 saturated: 0.0,
                 replans: 100,

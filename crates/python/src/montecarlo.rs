@@ -129,7 +129,8 @@ impl PyMonteCarlo {
     /// `architecture`, the draw (`mass`, `com_height`, `inertia` relative errors, `push_n`,
     /// `push_dir_deg`, `push_start_s`, `offset_x_m`, `offset_y_m`, `noise_seed`), and the
     /// outcome (`status`: `completed`, `fell` or `failed`; `rmse_desired_m`, `rmse_plan_m`,
-    /// `final_error_m`, `max_deviation_m`, `peak_lean_deg`, `peak_torque_nm`, `saturated`,
+    /// `final_error_m`, `max_deviation_m`, `peak_lean_deg`, `shape_bound_share` (the largest
+    /// shape peak over its bound), `peak_torque_nm`, `saturated`,
     /// `replans`, `replan_failures`). Numbers are float64, counts uint64, names str arrays.
     /// `architecture="fig4"` keeps that architecture's rows only (`open-loop`, `fig4`,
     /// `replan`, `replan-open-loop`).
