@@ -5,10 +5,12 @@
 //! `Ballbot::for_each_body` (Lagrange's equations of the ball + body), and the whole file is
 //! written by `tools/derive_gamma.py` (`python3 tools/derive_gamma.py`). It is not edited by
 //! hand. The conformance kit (`gamma_equals_the_derived_one`) checks this Γ against the one the
-//! core derives by AD, in value and in its derivatives.
+//! core derives by AD, in value and in its derivatives, and (`gamma_jacobian_equals_ad`)
+//! `gamma_jacobian`, Γ's closed-form Jacobian for the planner's Jacobian pass, against AD of
+//! the derived Γ.
 
-use nalgebra::{SVector, Vector2};
-use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+use nalgebra::{SMatrix, SVector, Vector2};
+use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [φx, φy]`.
 #[allow(clippy::too_many_arguments, unused_variables)]
@@ -58,4 +60,150 @@ pub(crate) fn gamma<S: Scalar>(
     let [x0, x1] = engine::solve2([[m_sux00, m_sux01], [m_sux10, m_sux11]], [b0, b1])
         .ok_or_else(|| singular(qs))?;
     Ok(Vector2::new(x0, x1))
+}
+
+/// Γ and its Jacobian (Eq. 9 differentiated) on `f64`, in closed form: the rows' coefficients
+/// and their partial derivatives generated together (shared subexpressions).
+#[allow(clippy::all, unused_variables)]
+pub(crate) fn gamma_jacobian(
+    p: &crate::Params,
+    qs: &SVector<f64, 2>,
+    qsd: &SVector<f64, 2>,
+    qsdd: &SVector<f64, 2>,
+) -> Result<GammaJacobian<2, 2>, ModelError> {
+    let k = |x: f64| lit::<f64>(x);
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
+    let (sx, cx) = qs[0].sin_cos();
+    let (sy, cy) = qs[1].sin_cos();
+    let (dpx, dpy) = (qsd[0], qsd[1]);
+    // Generated: the coefficients as in `gamma`; dx_*, dy_* their partials with respect to φx,
+    // φy; d?_hd{r} = ∂h{r}/∂φ̇.
+    let x0 = l_b * m_b;
+    let x1 = r_w * x0;
+    let x2 = sx * x1;
+    let x3 = -sy * x2;
+    let x4 = cx * x1;
+    let x5 = (r_w).powi(2);
+    let x6 = i_w + m_b * x5 + m_w * x5;
+    let x7 = (l_b).powi(2) * m_b;
+    let x8 = k(2.0) * cx;
+    let x9 = x1 * x8;
+    let x10 = g * x0;
+    let x11 = r_w * (dpx).powi(2);
+    let x12 = (dpy).powi(2);
+    let x13 = iyy - izz + x7;
+    let x14 = cx * x12 * x13 - cy * x10 - x0 * x11;
+    let x15 = dpx * dpy;
+    let x16 = k(2.0) * x2;
+    let x17 = cy * x16;
+    let x18 = -x13;
+    let x19 = x0 * (g + x11 + r_w * x12);
+    let x20 = sy * x19;
+    let x21 = -sy * x4;
+    let x22 = -cy * x2;
+    let x23 = k(2.0) * cy * x1;
+    let x24 = x13 * x8;
+    let x25 = x15 * x18;
+    let x26 = dpx * x16;
+    let x27 = sy * x9;
+    let m_sux00 = x3;
+    let m_sux01 = -x4 - x6;
+    let m_sus00 = ixx + x6 + x7 + x9;
+    let m_sus01 = x3;
+    let h0 = sx * x14;
+    let m_sux10 = cy * x4 + x6;
+    let m_sux11 = k(0.0);
+    let m_sus10 = x3;
+    let m_sus11 = izz + x6 + (cx).powi(2) * x13 + cy * x9;
+    let h1 = k(2.0) * cx * dpx * dpy * sx * x18 - cx * x20 - x15 * x17;
+    let dx_m_sux00 = x21;
+    let dx_m_sux01 = x2;
+    let dx_m_sus00 = -x16;
+    let dx_m_sus01 = x21;
+    let dx_h0 = cx * x14 - (sx).powi(2) * x12 * x13;
+    let dx_m_sux10 = x22;
+    let dx_m_sux11 = k(0.0);
+    let dx_m_sus10 = x21;
+    let dx_m_sus11 = -sx * (x23 + x24);
+    let dx_h1 = cx * (-x15 * x23 + x25 * x8) - sx * (k(2.0) * sx * x25 - x20);
+    let dx_hd0 = -x26;
+    let dx_hd1 = k(2.0) * cx * dpy * sx * x18 - dpx * x27 - dpy * x17;
+    let dy_m_sux00 = x22;
+    let dy_m_sux01 = k(0.0);
+    let dy_m_sus00 = k(0.0);
+    let dy_m_sus01 = x22;
+    let dy_h0 = sx * sy * x10;
+    let dy_m_sux10 = x21;
+    let dy_m_sux11 = k(0.0);
+    let dy_m_sus10 = x22;
+    let dy_m_sus11 = -x27;
+    let dy_h1 = -cx * cy * x19 + k(2.0) * dpx * dpy * l_b * m_b * r_w * sx * sy;
+    let dy_hd0 = dpy * sx * x24;
+    let dy_hd1 = k(2.0) * cx * dpx * sx * x18 - cy * x26 - dpy * x27;
+    columns(
+        qs,
+        qsdd,
+        [
+            [m_sux00, m_sux01, m_sus00, m_sus01, h0],
+            [m_sux10, m_sux11, m_sus10, m_sus11, h1],
+        ],
+        [
+            [
+                [dx_m_sux00, dx_m_sux01, dx_m_sus00, dx_m_sus01, dx_h0],
+                [dx_m_sux10, dx_m_sux11, dx_m_sus10, dx_m_sus11, dx_h1],
+            ],
+            [
+                [dy_m_sux00, dy_m_sux01, dy_m_sus00, dy_m_sus01, dy_h0],
+                [dy_m_sux10, dy_m_sux11, dy_m_sus10, dy_m_sus11, dy_h1],
+            ],
+        ],
+        [[dx_hd0, dx_hd1], [dy_hd0, dy_hd1]],
+    )
+}
+
+/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (of `θ̈x, θ̈y, φ̈x, φ̈y`, then
+/// the rest h), and its Jacobian from their partials (`dm[j][r]` with respect to `q_s[j]`,
+/// `dh[j][r]` of h with respect to `q̇_s[j]`). Differentiating the unactuated rows
+/// `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6 with `q̈_x = Γ`):
+/// `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus` (Γ is linear
+/// in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
+#[inline(always)]
+fn columns(
+    qs: &SVector<f64, 2>,
+    qsdd: &SVector<f64, 2>,
+    m: [[f64; 5]; 2],
+    dm: [[[f64; 5]; 2]; 2],
+    dh: [[f64; 2]; 2],
+) -> Result<GammaJacobian<2, 2>, ModelError> {
+    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
+    // As `gamma` forms it.
+    let b = m.map(|r| -(r[2] * qsdd[0] + r[3] * qsdd[1] + r[4]));
+    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
+    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
+    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
+    let solve = |b: [f64; 2]| {
+        [
+            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+        ]
+    };
+    let mut jac = GammaJacobian {
+        value: Vector2::new(g0, g1),
+        d_qs: SMatrix::zeros(),
+        d_qsd: SMatrix::zeros(),
+        d_qsdd: SMatrix::zeros(),
+    };
+    for j in 0..2 {
+        let r = dm[j].map(|d| -(d[0] * g0 + d[1] * g1 + d[2] * qsdd[0] + d[3] * qsdd[1] + d[4]));
+        let cq = solve(r);
+        let cqd = solve([-dh[j][0], -dh[j][1]]);
+        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
+        for r in 0..2 {
+            jac.d_qs[(r, j)] = cq[r];
+            jac.d_qsd[(r, j)] = cqd[r];
+            jac.d_qsdd[(r, j)] = cqdd[r];
+        }
+    }
+    Ok(jac)
 }

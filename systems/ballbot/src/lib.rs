@@ -178,6 +178,20 @@ impl ShapeAcceleratedSystem<2, 2, 4> for Ballbot {
     ) -> Result<SVector<S, 2>, ModelError> {
         fast::gamma(&self.params, qs, qsd, qsdd)
     }
+
+    /// Γ's closed-form Jacobian, generated with Γ (`src/fast.rs`), once per call, then applied
+    /// to each direction: the planner's Jacobian pass without one dual pass per direction
+    /// (docs/benchmarks.md, "The Γ-Jacobian pass"), as the ballbot with arms does. Checked
+    /// against AD by the conformance kit.
+    fn gamma_directional(
+        &self,
+        x: &[SVector<f64, 2>; 3],
+        directions: &[[SVector<f64, 2>; 3]],
+        out: &mut [SVector<f64, 2>],
+    ) -> Result<SVector<f64, 2>, ModelError> {
+        let jac = fast::gamma_jacobian(&self.params, &x[0], &x[1], &x[2])?;
+        Ok(jac.along_each(directions, out))
+    }
 }
 
 /// `(η1, η2, η3)` of Eqs. 21–23: `η1 = I_w + (m_b + m_w) r_w²`, `η2 = m_b ℓ_b r_w`,

@@ -1,6 +1,7 @@
 # Derives (reducing modulo sin² + cos² = 1) the unactuated rows of the 3D ballbot (Lagrange, from
 # the same body description as systems/ballbot) and writes the whole of src/fast.rs: Rust for
-# M_sux, M_sus and h_su (velocity + gravity terms) inside the wrapper below.
+# M_sux, M_sus and h_su (velocity + gravity terms) inside the wrapper below, and for Γ's
+# closed-form Jacobian (`gamma_jacobian`, the planner's Jacobian pass) from their partials.
 #
 #     python3 tools/derive_gamma.py [OUT]      (default OUT: src/fast.rs; needs rustfmt)
 #
@@ -55,6 +56,24 @@ for e in rows:
     out.append((m_tx, m_ty, m_px, m_py, h))
 names = ['m_sux00','m_sux01','m_sus00','m_sus01','h0','m_sux10','m_sux11','m_sus10','m_sus11','h1']
 exprs = [x for row in out for x in row]
+# Γ's Jacobian (gamma_jacobian below), as for the ballbot with arms: the partials of the rows'
+# coefficients with respect to φx and φy (d/dφ = cos·d/dsin − sin·d/dcos on the reduced form)
+# and of h with respect to the rates, not expanded, printed with the coefficients in one
+# common-subexpression pass so that the partials reuse the coefficients' subexpressions.
+def partials(s_, c_, rate, tag):
+    dq = [x.diff(s_)*c_ - x.diff(c_)*s_ for x in exprs]
+    dh = [row[-1].diff(rate) for row in out]
+    return dq + dh, [f"{tag}_{n}" for n in names] + [f"{tag}_hd0", f"{tag}_hd1"]
+jac_exprs, jac_names = list(exprs), list(names)
+for args in ((sx, cx, dpx, 'dx'), (sy, cy, dpy, 'dy')):
+    e, n = partials(*args)
+    jac_exprs += e; jac_names += n
+def rows(tag):
+    pre = f"{tag}_" if tag else ""
+    return "[" + ", ".join("[" + ", ".join(pre + n for n in names[5*r:5*r+5]) + "]" for r in (0, 1)) + "]"
+jac_body = rustgen.statements(jac_exprs, jac_names) + (
+    f"\ncolumns(qs, qsdd, {rows('')}, [{rows('dx')}, {rows('dy')}], "
+    "[[dx_hd0, dx_hd1], [dy_hd0, dy_hd1]])")
 
 TEMPLATE = """//! Closed-form Γ for the 3D ballbot: a fast path for the planner's hot loop.
 //!
@@ -62,10 +81,12 @@ TEMPLATE = """//! Closed-form Γ for the 3D ballbot: a fast path for the planner
 //! `Ballbot::for_each_body` (Lagrange's equations of the ball + body), and the whole file is
 //! written by `tools/derive_gamma.py` (`python3 tools/derive_gamma.py`). It is not edited by
 //! hand. The conformance kit (`gamma_equals_the_derived_one`) checks this Γ against the one the
-//! core derives by AD, in value and in its derivatives.
+//! core derives by AD, in value and in its derivatives, and (`gamma_jacobian_equals_ad`)
+//! `gamma_jacobian`, Γ's closed-form Jacobian for the planner's Jacobian pass, against AD of
+//! the derived Γ.
 
-use nalgebra::{SVector, Vector2};
-use shapeplan_core::{ModelError, Scalar, engine, lit, singular};
+use nalgebra::{SMatrix, SVector, Vector2};
+use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [φx, φy]`.
 #[allow(clippy::too_many_arguments, unused_variables)]
@@ -93,6 +114,72 @@ pub(crate) fn gamma<S: Scalar>(
         .ok_or_else(|| singular(qs))?;
     Ok(Vector2::new(x0, x1))
 }
+
+/// Γ and its Jacobian (Eq. 9 differentiated) on `f64`, in closed form: the rows' coefficients
+/// and their partial derivatives generated together (shared subexpressions).
+#[allow(clippy::all, unused_variables)]
+pub(crate) fn gamma_jacobian(
+    p: &crate::Params,
+    qs: &SVector<f64, 2>,
+    qsd: &SVector<f64, 2>,
+    qsdd: &SVector<f64, 2>,
+) -> Result<GammaJacobian<2, 2>, ModelError> {
+    let k = |x: f64| lit::<f64>(x);
+    let (r_w, m_w, i_w, m_b, l_b) = (k(p.r_w), k(p.m_w), k(p.I_w), k(p.m_b), k(p.l_b));
+    let (ixx, iyy, izz, g) = (k(p.Ixx_b), k(p.Iyy_b), k(p.Izz_b), k(p.g));
+    let (sx, cx) = qs[0].sin_cos();
+    let (sy, cy) = qs[1].sin_cos();
+    let (dpx, dpy) = (qsd[0], qsd[1]);
+    // Generated: the coefficients as in `gamma`; dx_*, dy_* their partials with respect to φx,
+    // φy; d?_hd{r} = ∂h{r}/∂φ̇.
+@JAC@
+}
+
+/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (of `θ̈x, θ̈y, φ̈x, φ̈y`, then
+/// the rest h), and its Jacobian from their partials (`dm[j][r]` with respect to `q_s[j]`,
+/// `dh[j][r]` of h with respect to `q̇_s[j]`). Differentiating the unactuated rows
+/// `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6 with `q̈_x = Γ`):
+/// `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus` (Γ is linear
+/// in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
+#[inline(always)]
+fn columns(
+    qs: &SVector<f64, 2>,
+    qsdd: &SVector<f64, 2>,
+    m: [[f64; 5]; 2],
+    dm: [[[f64; 5]; 2]; 2],
+    dh: [[f64; 2]; 2],
+) -> Result<GammaJacobian<2, 2>, ModelError> {
+    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
+    // As `gamma` forms it.
+    let b = m.map(|r| -(r[2] * qsdd[0] + r[3] * qsdd[1] + r[4]));
+    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
+    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
+    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
+    let solve = |b: [f64; 2]| {
+        [
+            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+        ]
+    };
+    let mut jac = GammaJacobian {
+        value: Vector2::new(g0, g1),
+        d_qs: SMatrix::zeros(),
+        d_qsd: SMatrix::zeros(),
+        d_qsdd: SMatrix::zeros(),
+    };
+    for j in 0..2 {
+        let r = dm[j].map(|d| -(d[0] * g0 + d[1] * g1 + d[2] * qsdd[0] + d[3] * qsdd[1] + d[4]));
+        let cq = solve(r);
+        let cqd = solve([-dh[j][0], -dh[j][1]]);
+        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
+        for r in 0..2 {
+            jac.d_qs[(r, j)] = cq[r];
+            jac.d_qsd[(r, j)] = cqd[r];
+            jac.d_qsdd[(r, j)] = cqdd[r];
+        }
+    }
+    Ok(jac)
+}
 """
 
-rustgen.write_file(__file__, TEMPLATE, rustgen.statements(exprs, names))
+rustgen.write_file(__file__, TEMPLATE.replace("@JAC@", jac_body), rustgen.statements(exprs, names))
