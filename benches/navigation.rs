@@ -24,7 +24,11 @@ fn room() -> Map {
         polygons = [{ points = [[15.0, 15.0], [19.0, 15.0], [19.0, 16.0], [15.0, 16.0]], height = 0.45 }]\n";
     let spec: MapSpec = toml::from_str(text).expect("the bench's map");
     let grid = spec
-        .build("bench", Path::new("."))
+        .build(
+            "bench",
+            Path::new("."),
+            &shapeplan_problem::Limits::default(),
+        )
         .expect("the bench's map");
     Map::new(grid, "bench").expect("the bench's map")
 }

@@ -5,6 +5,7 @@
 
 use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches, Command};
+use shapeplan_problem::Limits;
 use shapeplan_scenario::settings::{self, Cmd, Setting};
 use shapeplan_scenario::{Document, Grammar, Scenario, check_uses};
 
@@ -99,9 +100,10 @@ pub fn command() -> Command {
 /// The document the flags of `cmd` describe: the `--scenario` document (a file or a built-in
 /// scenario) if given, with every flag given laid over it at its key.
 pub fn document(cmd: Cmd, m: &ArgMatches) -> Result<Document> {
+    let limits = limits(m)?;
     let mut doc = match scenario_flag(m) {
-        Some(text) => Document::scenario_named(text)?,
-        None => Document::new(),
+        Some(text) => Document::scenario_named(text, &limits)?,
+        None => Document::new().with_limits(limits),
     };
     lay_flags(cmd, m, &mut doc)?;
     Ok(doc)
@@ -148,10 +150,12 @@ pub fn json(m: &ArgMatches) -> bool {
         .unwrap_or(false)
 }
 
-/// Applies `--limit NAME=N` flags to the process's resource caps
-/// ([`shapeplan_problem::limits`]); a name given twice is refused.
-pub fn set_limits(m: &ArgMatches) -> Result<()> {
-    let mut limits = shapeplan_problem::limits::current();
+/// The resource caps of this run ([`shapeplan_problem::limits`]): the defaults with each
+/// `--limit NAME=N` flag of `m` laid on; a name given twice is refused. A value passed down
+/// with the run (the document, its problem, study and sweep, and each reader), not a process
+/// global.
+pub fn limits(m: &ArgMatches) -> Result<Limits> {
+    let mut limits = Limits::default();
     let mut seen: Vec<String> = Vec::new();
     for f in m.get_many::<String>("limit").into_iter().flatten() {
         let (name, value) = f
@@ -167,6 +171,5 @@ pub fn set_limits(m: &ArgMatches) -> Result<()> {
         })?;
         limits.set(name, value)?;
     }
-    shapeplan_problem::limits::set(limits);
-    Ok(())
+    Ok(limits)
 }

@@ -43,12 +43,16 @@ use clap::ArgMatches;
 
 fn run(m: &ArgMatches) -> Result<()> {
     let (name, sub) = m.subcommand().expect("a subcommand is required");
-    cli::set_limits(sub)?;
+    // `--limit` checked before any work; each command reads it again where it needs it.
+    cli::limits(sub)?;
     match name {
         "systems" => info_cmd::systems(cli::json(sub)),
         "inspect" => info_cmd::inspect(sub),
         "plan" => plan_cmd::run(sub),
-        "validate" => plan_cmd::validate(sub.get_one::<String>("file").expect("required")),
+        "validate" => plan_cmd::validate(
+            sub.get_one::<String>("file").expect("required"),
+            &cli::limits(sub)?,
+        ),
         "collocate" => collocate_cmd::run(sub),
         "simulate" => sim_cmd::simulate(sub),
         "experiments" => sim_cmd::experiments(sub),

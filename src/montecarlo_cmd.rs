@@ -23,8 +23,9 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         let out = PathBuf::from(sub.get_one::<String>("out").expect("required"));
         // The output checked first: a folder, writable, none of the inputs.
         shapeplan_montecarlo::merge::check_output(&dirs, &out)?;
-        let (manifest, trials) = merge(&dirs)?;
-        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials)?;
+        let limits = cli::limits(sub)?;
+        let (manifest, trials) = merge(&dirs, &limits)?;
+        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
         return finish(&manifest, &trials, &out, cli::json(sub));
     }
     let json = cli::json(m);
@@ -42,8 +43,11 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let progress = Progress::new(format!("montecarlo {shard}"), "trials", range.len(), json);
     let trials = study.run(range, &|| progress.tick(false, None))?;
     progress.finish();
-    let manifest =
-        shapeplan_montecarlo::files::hashed(&Manifest::of(study, shard, &trials), &trials)?;
+    let manifest = shapeplan_montecarlo::files::hashed(
+        &Manifest::of(study, shard, &trials),
+        &trials,
+        &study.problem.limits,
+    )?;
     finish(&manifest, &trials, &out, json)
 }
 

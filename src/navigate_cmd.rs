@@ -15,9 +15,15 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     if let Some(dir) = &out {
         shapeplan_report::atomic::check_output(dir, &names())?;
     }
-    let (nav, map) = load(path)?;
+    let limits = crate::cli::limits(m)?;
+    let (nav, map) = load(path, &limits)?;
     let name = path.display().to_string();
-    let n = navigate(&problem(&nav, &name)?, &map, &nav.navigation, &name)?;
+    let n = navigate(
+        &problem(&nav, &name, &limits)?,
+        &map,
+        &nav.navigation,
+        &name,
+    )?;
     if let Some(dir) = &out {
         write_files(dir, &files(&n)?)?;
     }

@@ -29,8 +29,8 @@ pub fn title(s: &Scenario) -> String {
 /// only); a document with a command's own table (`[collocation]`, `[simulation]`,
 /// `[montecarlo]`, `[sweep]`, `[table2]`) is also checked as that command checks it, what it
 /// does not use of the document included.
-pub fn validate(text: &str) -> Result<()> {
-    let s = Document::scenario_named(text)?.scenario()?;
+pub fn validate(text: &str, limits: &shapeplan_problem::Limits) -> Result<()> {
+    let s = Document::scenario_named(text, limits)?.scenario()?;
     check_uses(&s, Cmd::Plan)?;
     let has = |table: &str| s.document().has(table);
     for (table, cmd) in [

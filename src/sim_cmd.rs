@@ -47,7 +47,7 @@ fn phased(
     m: &ArgMatches,
     checked: &dyn Fn(&Output) -> Result<()>,
 ) -> Result<(Simulated, String, Reference, Output)> {
-    let mut doc = Document::new();
+    let mut doc = Document::new().with_limits(cli::limits(m)?);
     cli::lay_flags(Cmd::Simulate, m, &mut doc)?;
     let s = doc.scenario()?;
     check_uses(&s, Cmd::Simulate)?;
@@ -61,7 +61,7 @@ fn phased(
     checked(&problem.output)?;
     let e = Experiment::parse(named::PHASED)?;
     Ok((
-        e.run(&problem.simulation)?,
+        e.run(&problem.simulation, &problem.limits)?,
         e.name().to_string(),
         e.paper(),
         problem.output,
@@ -129,13 +129,18 @@ pub fn experiments(m: &ArgMatches) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("docs/results"));
     shapeplan_report::atomic::check_output(&out, &["experiments.md"])?;
     let mut progress: Option<crate::progress::Progress> = None;
-    let files = shapeplan_paper::report::all(&out.display().to_string(), &mut |_, total, what| {
-        progress
-            .get_or_insert_with(|| {
-                crate::progress::Progress::new("experiments", "runs", total, false)
-            })
-            .tick(false, Some(what));
-    })?;
+    let limits = *s.document().limits();
+    let files = shapeplan_paper::report::all(
+        &out.display().to_string(),
+        &limits,
+        &mut |_, total, what| {
+            progress
+                .get_or_insert_with(|| {
+                    crate::progress::Progress::new("experiments", "runs", total, false)
+                })
+                .tick(false, Some(what));
+        },
+    )?;
     if let Some(p) = &progress {
         p.finish();
     }

@@ -252,7 +252,8 @@ fn builtin_scenarios_are_the_experiments() {
     use shapeplan_sim::PlantFriction;
     for (name, _) in named::NAMED {
         for (friction, plant) in [("\"off\"", PlantFriction::Off), ("", PlantFriction::Own)] {
-            let mut doc = Document::scenario_named(name).unwrap();
+            let mut doc =
+                Document::scenario_named(name, &shapeplan_problem::Limits::default()).unwrap();
             if !friction.is_empty() {
                 doc.set(
                     "simulation.friction",
@@ -265,7 +266,10 @@ fn builtin_scenarios_are_the_experiments() {
             let ours = problem.simulate().unwrap();
             let mut setup = shapeplan_sim::Setup::default();
             setup.plant.friction = plant;
-            let theirs = Experiment::parse(name).unwrap().run(&setup).unwrap();
+            let theirs = Experiment::parse(name)
+                .unwrap()
+                .run(&setup, &problem.limits)
+                .unwrap();
             assert_eq!(ours.system.name, theirs.system.name, "{name}");
             assert!(
                 ours.signals == theirs.signals,

@@ -152,6 +152,46 @@ fn library_crates_do_no_io_of_their_own() {
     );
 }
 
+/// No library crate holds process-wide mutable state: the caps of `--limit` are a value passed
+/// down (`shapeplan_problem::Limits`, issue 21 item 7), not a global a front end sets, so two
+/// runs in one process (Python, a test harness) never see each other's settings. The one
+/// exception is the signal deferral of the atomic writer, process-wide by nature (a signal
+/// handler has no other way to reach the writer).
+#[test]
+fn library_crates_hold_no_process_wide_state() {
+    const KINDS: &[&str] = &[
+        "RwLock", "Mutex", "OnceLock", "OnceCell", "LazyLock", "RefCell", "Atomic",
+    ];
+    const SIGNALS: &str = "crates/report/src/atomic.rs";
+    let mut found = Vec::new();
+    for dir in ["crates", "systems"] {
+        for krate in std::fs::read_dir(root().join(dir)).unwrap().flatten() {
+            if krate.file_name() == "python" {
+                continue;
+            }
+            for f in rust_files(&krate.path().join("src")) {
+                let rel = f
+                    .strip_prefix(root())
+                    .unwrap()
+                    .to_string_lossy()
+                    .into_owned();
+                for (line, text) in code_lines(&f) {
+                    let t = text.trim_start();
+                    let is_static = t.starts_with("static ") || t.starts_with("pub static ");
+                    if is_static && KINDS.iter().any(|k| t.contains(k)) && rel != SIGNALS {
+                        found.push(format!("{rel}:{line}: {t}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "process-wide state in a library crate (pass a value down instead):\n{}",
+        found.join("\n")
+    );
+}
+
 /// The simulator's engine is generic: `shapeplan-sim` depends on the core, the planner and the
 /// trajectory crates only (systems are dev-dependencies of its tests).
 #[test]

@@ -16,15 +16,15 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let mut doc = Document::new();
+    let mut limits = shapeplan_problem::Limits::default();
     for line in text.lines() {
         let (flag, value) = line.split_once(' ').unwrap_or((line, ""));
         if flag == "limit" {
             if let Some((name, n)) = value.split_once('=')
                 && let Ok(n) = n.trim().parse::<u64>()
             {
-                let mut limits = shapeplan_problem::limits::current();
                 let _ = limits.set(name.trim(), n);
-                shapeplan_problem::limits::set(limits);
+                doc = doc.with_limits(limits);
             }
             continue;
         }
@@ -47,7 +47,7 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(p) = s.problem() {
         // What the flags built is a problem the run accepts the sizes of.
         let t = p.desired().expect("problem() built the trajectory once already");
-        let _ = shapeplan_problem::limits::check_samples(t.duration(), p.planner.dt());
+        let _ = p.limits.check_samples(t.duration(), p.planner.dt());
     }
     let _ = s.study();
     let _ = s.sweep();

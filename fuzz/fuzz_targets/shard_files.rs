@@ -19,7 +19,13 @@ fuzz_target!(|data: &[u8]| {
     let trials = parts.next().unwrap_or_default();
     let timing = parts.next();
     let names = ["s/manifest.json", "s/trials.csv", "s/timing.csv"];
-    if let Err(e) = check_shard(names, manifest, trials, timing) {
+    if let Err(e) = check_shard(
+        names,
+        manifest,
+        trials,
+        timing,
+        &shapeplan_problem::Limits::default(),
+    ) {
         let e = e.to_string();
         assert!(e.starts_with("s/"), "{e}");
     }

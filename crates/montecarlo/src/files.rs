@@ -11,7 +11,7 @@ use crate::summary::{METRICS, Quantiles, Summary};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use shapeplan_plot::{Chart, Series};
-use shapeplan_problem::{fmt, limits};
+use shapeplan_problem::{Limits, fmt};
 use shapeplan_report::File;
 use shapeplan_report::csv::Writer;
 use std::collections::BTreeMap;
@@ -198,7 +198,7 @@ impl Manifest {
 
     /// From the typed document, every field checked (ranges as a study's, the settings
     /// against their hash, the range against the shard's); `at` names the file in errors.
-    pub fn from_doc(d: ManifestDoc, at: &str) -> Result<Self, StudyError> {
+    pub fn from_doc(d: ManifestDoc, at: &str, limits: &Limits) -> Result<Self, StudyError> {
         let bad = |k: &str, reason: String| StudyError::field(format!("{at}: {k}"), reason);
         let seed = d.seed.parse().map_err(|_| {
             bad(
@@ -223,7 +223,9 @@ impl Manifest {
         if d.trials == 0 {
             return Err(bad("trials", "must be at least 1, got 0".into()));
         }
-        limits::check_merged_trials(d.trials).map_err(|e| bad("trials", e.to_string()))?;
+        limits
+            .check_merged_trials(d.trials)
+            .map_err(|e| bad("trials", e.to_string()))?;
         if !(1..=2).contains(&d.positions) {
             return Err(bad(
                 "positions",
@@ -328,12 +330,16 @@ pub fn timing_csv(rows: &[Row], timing: &[Timing]) -> String {
 
 /// `manifest` with the content hash of each file the folder of `trials` holds
 /// ([`HASHED`]): the manifest as `manifest.json` records it, for front ends that show it
-/// (`montecarlo --json` of a shard, Python's `MonteCarlo.manifest`).
-pub fn hashed(manifest: &Manifest, trials: &Trials) -> Result<Manifest, StudyError> {
+/// (`montecarlo --json` of a shard, Python's `MonteCarlo.manifest`), read back under `limits`.
+pub fn hashed(
+    manifest: &Manifest,
+    trials: &Trials,
+    limits: &Limits,
+) -> Result<Manifest, StudyError> {
     let files = files(manifest, trials)?;
     let doc: ManifestDoc = serde_json::from_str(&files[0].contents)
         .map_err(|e| StudyError::field("manifest.json", format!("cannot be read back: {e}")))?;
-    Manifest::from_doc(doc, "manifest.json")
+    Manifest::from_doc(doc, "manifest.json", limits)
 }
 
 /// The files of a folder: the manifest, `trials.csv`, `timing.csv`, and for a whole study

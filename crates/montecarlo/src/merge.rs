@@ -26,7 +26,7 @@ use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::Architecture;
 use shapeplan_problem::input::{self, Kind};
-use shapeplan_problem::{fmt, limits};
+use shapeplan_problem::{Limits, fmt};
 use shapeplan_report::csv::Table;
 use std::path::Path;
 
@@ -35,9 +35,15 @@ use std::path::Path;
 /// before it is parsed.
 const MAX_ROW_BYTES: u64 = 600;
 
-fn read(dir: &Path, name: &str, kind: Kind, cap: Option<u64>) -> Result<String, StudyError> {
+fn read(
+    dir: &Path,
+    name: &str,
+    kind: Kind,
+    cap: Option<u64>,
+    limits: &Limits,
+) -> Result<String, StudyError> {
     let path = dir.join(name);
-    let (limit, limit_name) = kind.cap(&limits::current());
+    let (limit, limit_name) = kind.cap(limits);
     let cap = cap.map_or(limit, |c| c.min(limit));
     input::read_capped(&path, cap, limit_name).map_err(|e| {
         let reason = if e.reason == input::NOT_FOUND {
@@ -70,9 +76,9 @@ fn settle(dir: &Path) -> Result<(), StudyError> {
 }
 
 /// One shard folder, read and checked against its own manifest.
-fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
+fn read_shard(dir: &Path, limits: &Limits) -> Result<(Manifest, Trials), StudyError> {
     settle(dir)?;
-    let manifest_text = read(dir, "manifest.json", Kind::Manifest, None)?;
+    let manifest_text = read(dir, "manifest.json", Kind::Manifest, None, limits)?;
     let rows = |m: &str| -> Option<u64> {
         let d: ManifestDoc = serde_json::from_str(m).ok()?;
         Some((d.range[1].saturating_sub(d.range[0]) as u64).saturating_mul(4))
@@ -86,11 +92,11 @@ fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
     ];
     let Some(cap) = rows(&manifest_text).map(|r| (r + 1).saturating_mul(MAX_ROW_BYTES)) else {
         // Not a manifest: its own error, before any table is read.
-        return check_shard(names.map(String::as_str), &manifest_text, "", None);
+        return check_shard(names.map(String::as_str), &manifest_text, "", None, limits);
     };
-    let trials = read(dir, "trials.csv", Kind::Trials, Some(cap))?;
+    let trials = read(dir, "trials.csv", Kind::Trials, Some(cap), limits)?;
     let timing = if dir.join("timing.csv").exists() {
-        Some(read(dir, "timing.csv", Kind::Trials, Some(cap))?)
+        Some(read(dir, "timing.csv", Kind::Trials, Some(cap), limits)?)
     } else {
         None
     };
@@ -99,21 +105,23 @@ fn read_shard(dir: &Path) -> Result<(Manifest, Trials), StudyError> {
         &manifest_text,
         &trials,
         timing.as_deref(),
+        limits,
     )
 }
 
 /// A shard from the texts of its files (named `names`: manifest, trials, timing), checked
-/// as the module says (no I/O: the fuzz target's entry).
+/// as the module says (no I/O: the fuzz target's entry), the trial count under `limits`.
 pub fn check_shard(
     names: [&str; 3],
     manifest: &str,
     text: &str,
     timing: Option<&str>,
+    limits: &Limits,
 ) -> Result<(Manifest, Trials), StudyError> {
     let at = names[0].to_string();
     let doc: ManifestDoc = serde_json::from_str(manifest)
         .map_err(|e| StudyError::field(&at, format!("not a shard's manifest: {e}")))?;
-    let manifest = Manifest::from_doc(doc, &at)?;
+    let manifest = Manifest::from_doc(doc, &at, limits)?;
     let a = Architecture::ALL.len();
     let expected = manifest.range.len() * a;
     let csv_at = names[1].to_string();
@@ -274,14 +282,14 @@ pub fn check_output(dirs: &[impl AsRef<Path>], out: &Path) -> Result<(), StudyEr
 
 /// Reads and checks the shard folders `dirs` and combines them into the whole study: its
 /// manifest (as a single run's, shard `1/1`) and trials. Nothing is written here; an error
-/// names the folder and field.
-pub fn merge(dirs: &[impl AsRef<Path>]) -> Result<(Manifest, Trials), StudyError> {
+/// names the folder and field. Files are read, and the merged trials counted, under `limits`.
+pub fn merge(dirs: &[impl AsRef<Path>], limits: &Limits) -> Result<(Manifest, Trials), StudyError> {
     if dirs.is_empty() {
         return Err(StudyError::field("merge", "give at least one shard folder"));
     }
     let mut shards = dirs
         .iter()
-        .map(|d| read_shard(d.as_ref()).map(|s| (d.as_ref().display().to_string(), s)))
+        .map(|d| read_shard(d.as_ref(), limits).map(|s| (d.as_ref().display().to_string(), s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_dir, (first, _)) = &shards[0];
     for (dir, (m, _)) in &shards[1..] {
@@ -307,7 +315,7 @@ pub fn merge(dirs: &[impl AsRef<Path>]) -> Result<(Manifest, Trials), StudyError
         }
     }
     let n = first.shard.n;
-    limits::check_merged_trials(first.trials)?;
+    limits.check_merged_trials(first.trials)?;
     shards.sort_by_key(|(_, (m, _))| m.shard.k);
     for k in 1..=n {
         let count = shards.iter().filter(|(_, (m, _))| m.shard.k == k).count();

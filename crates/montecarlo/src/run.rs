@@ -6,7 +6,6 @@ use crate::error::StudyError;
 use crate::outcome::{Outcome, Row, Timing};
 use crate::study::{Architecture, Study};
 use rayon::prelude::*;
-use shapeplan_problem::limits;
 use shapeplan_sim::{Replan, Settings, Setup};
 use std::ops::Range;
 
@@ -98,7 +97,9 @@ impl Study {
             })
             .collect::<Result<_, StudyError>>()?;
         for s in &settings {
-            limits::check_simulation(s, desired.duration(), prepared.request().dt())?;
+            prepared
+                .limits()
+                .check_simulation(s, desired.duration(), prepared.request().dt())?;
         }
         // Trials in parallel; `collect` keeps index order, and each trial depends on its
         // index only, so the rows are the same whatever the thread count.

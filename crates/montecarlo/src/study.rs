@@ -128,7 +128,7 @@ impl Study {
         if self.trials == 0 {
             return Err(StudyError::field("trials", "must be at least 1, got 0"));
         }
-        shapeplan_problem::limits::check_monte_carlo_trials(self.trials)?;
+        self.problem.limits.check_monte_carlo_trials(self.trials)?;
         self.ranges.validate()?;
         positive_finite("replan_hz", self.replan_hz)
     }

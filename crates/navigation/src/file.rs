@@ -19,7 +19,7 @@ use crate::navigate::Navigation;
 use crate::shapes::MapSpec;
 use serde::Deserialize;
 use shapeplan_problem::input::{self, Kind};
-use shapeplan_problem::{Problem, SystemChoice, registry};
+use shapeplan_problem::{Limits, Problem, SystemChoice, registry};
 use std::path::Path;
 
 /// A navigation file's tables.
@@ -35,22 +35,23 @@ pub struct NavFile {
 }
 
 /// A navigation file read and its map built: the tables and the map. A ROS map it names
-/// (`map.file`) is read relative to its folder.
-pub fn load(path: &Path) -> Result<(NavFile, Map), MapError> {
+/// (`map.file`) is read relative to its folder. Both files are read under `limits`' input
+/// caps.
+pub fn load(path: &Path, limits: &Limits) -> Result<(NavFile, Map), MapError> {
     let name = path.display().to_string();
-    let text = input::read(path, Kind::Scenario)
+    let text = input::read(path, Kind::Scenario, limits)
         .map_err(|e| MapError::new(ErrorKind::Read, &name, "(file)", e.reason))?;
     let nav = parse(&text, &name)?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let grid = nav.map.build(&name, base)?;
+    let grid = nav.map.build(&name, base, limits)?;
     let map = Map::new(grid, &name)?;
     Ok((nav, map))
 }
 
 /// The problem a navigation file's run starts from: its system (the registry's default when it
-/// names none), every other setting the default. An unknown system is a [`MapError`] of
-/// `file`'s field `system`.
-pub fn problem(nav: &NavFile, file: &str) -> Result<Problem, MapError> {
+/// names none), its run under `limits`, every other setting the default. An unknown system is
+/// a [`MapError`] of `file`'s field `system`.
+pub fn problem(nav: &NavFile, file: &str, limits: &Limits) -> Result<Problem, MapError> {
     let system = match nav.system.as_deref() {
         Some(s) => registry::find(s)
             .map_err(|e| MapError::new(ErrorKind::Invalid, file, "system", e.to_string()))?,
@@ -58,6 +59,7 @@ pub fn problem(nav: &NavFile, file: &str) -> Result<Problem, MapError> {
     };
     Ok(Problem {
         system: SystemChoice::new(system),
+        limits: *limits,
         ..Problem::default()
     })
 }

@@ -22,7 +22,11 @@
 //! goal = [5.0, 1.0]
 //! "#;
 //! let nav = file::parse(text, "room.toml")?;
-//! let map = Map::new(nav.map.build("room.toml", std::path::Path::new("."))?, "room.toml")?;
+//! let map = Map::new(nav.map.build(
+//!     "room.toml",
+//!     std::path::Path::new("."),
+//!     &shapeplan_problem::Limits::default(),
+//! )?, "room.toml")?;
 //! let route = search(&map, nav.navigation.start, nav.navigation.goal, 0.3, "room.toml")?;
 //! assert!(route.points.len() > 2, "around the wall, not through it");
 //! assert!(route.clearance(&map) >= 0.3);

@@ -297,9 +297,13 @@ impl SystemVisitor for NavigateOn<'_> {
         // Plans one timing: its verdict, and the plan and clearance when it was made.
         let mut attempt = |scale: f64| -> Result<(bool, Made), NavError> {
             let spec = desired(&route, accel, scale, dt);
-            let traj = spec.build().map_err(ProblemError::from)?;
+            let traj = spec
+                .build(&self.problem.limits)
+                .map_err(ProblemError::from)?;
             let request = self.problem.request_for(&shapes, traj.duration())?;
-            shapeplan_problem::limits::check_samples(traj.duration(), request.dt())
+            self.problem
+                .limits
+                .check_samples(traj.duration(), request.dt())
                 .map_err(ProblemError::from)?;
             let duration = traj.duration();
             let (verdict, made) =

@@ -18,6 +18,7 @@
 
 use crate::error::{ErrorKind, MapError};
 use crate::grid::{FULL_HEIGHT, Grid, MAX_CELLS};
+use shapeplan_problem::Limits;
 use shapeplan_problem::input::{self, Kind};
 use std::path::{Path, PathBuf};
 use yaml_rust2::{Yaml, YamlLoader};
@@ -390,14 +391,14 @@ pub fn image_path(yaml: &Path, image: &str) -> PathBuf {
 
 /// Reads a ROS map: the YAML file at `yaml` and the image it names, through
 /// [`shapeplan_problem::input`].
-pub fn load(yaml: &Path) -> Result<Grid, MapError> {
+pub fn load(yaml: &Path, limits: &Limits) -> Result<Grid, MapError> {
     let file = yaml.display().to_string();
     let read_error =
         |e: input::InputError, field: &str| MapError::new(ErrorKind::Read, e.path, field, e.reason);
-    let text = input::read(yaml, Kind::Map).map_err(|e| read_error(e, "(file)"))?;
+    let text = input::read(yaml, Kind::Map, limits).map_err(|e| read_error(e, "(file)"))?;
     let meta = parse_meta(&text, &file)?;
     let path = image_path(yaml, &meta.image);
-    let bytes = input::read_binary(&path, Kind::Map).map_err(|e| {
+    let bytes = input::read_binary(&path, Kind::Map, limits).map_err(|e| {
         MapError::new(
             ErrorKind::Read,
             file.clone(),

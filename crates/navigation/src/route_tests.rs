@@ -1,7 +1,7 @@
 //! The route search, the smoothing and the timing against hand-made maps.
 
 use crate::*;
-use shapeplan_problem::Problem;
+use shapeplan_problem::{Limits, Problem};
 use std::path::Path;
 
 fn map_of(toml_text: &str) -> Map {
@@ -10,7 +10,13 @@ fn map_of(toml_text: &str) -> Map {
         map: MapSpec,
     }
     let d: Doc = toml::from_str(toml_text).unwrap();
-    Map::new(d.map.build("s.toml", Path::new(".")).unwrap(), "s.toml").unwrap()
+    Map::new(
+        d.map
+            .build("s.toml", Path::new("."), &Limits::DEFAULT)
+            .unwrap(),
+        "s.toml",
+    )
+    .unwrap()
 }
 
 /// A 6 m × 4 m room with a wall across it from the floor's lower edge to y = `top`, at
@@ -136,7 +142,7 @@ fn the_desired_trajectory_follows_the_route_within_the_acceleration_bound() {
     for scale in [1.0, 1.7] {
         let spec = smooth::desired(&route, accel, scale, 0.01);
         // A checked C⁴ sequence.
-        let traj = spec.build().unwrap();
+        let traj = spec.build(&Limits::DEFAULT).unwrap();
         let s = traj.sample(0.001).unwrap();
         let peak = s.jets.iter().map(|j| j.d[2].norm()).fold(0.0, f64::max);
         let bound = accel / (scale * scale);
@@ -324,5 +330,7 @@ fn map_of_spec(toml_text: &str) -> Grid {
         map: MapSpec,
     }
     let d: Doc = toml::from_str(toml_text).unwrap();
-    d.map.build("s.toml", Path::new(".")).unwrap()
+    d.map
+        .build("s.toml", Path::new("."), &Limits::DEFAULT)
+        .unwrap()
 }

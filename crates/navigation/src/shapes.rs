@@ -19,6 +19,7 @@
 use crate::error::{ErrorKind, MapError};
 use crate::grid::{FULL_HEIGHT, Grid};
 use serde::Deserialize;
+use shapeplan_problem::Limits;
 use std::path::Path;
 
 /// A disc obstacle.
@@ -106,8 +107,8 @@ pub fn inside_polygon(v: &[[f64; 2]], p: [f64; 2]) -> bool {
 
 impl MapSpec {
     /// The grid of this table; `file` names the scenario file in errors and `base` is its
-    /// folder (for `file = ...`).
-    pub fn build(&self, file: &str, base: &Path) -> Result<Grid, MapError> {
+    /// folder (for `file = ...`, a ROS map read under `limits`' input caps).
+    pub fn build(&self, file: &str, base: &Path, limits: &Limits) -> Result<Grid, MapError> {
         let bad = |kind, field: String, reason: String| MapError::new(kind, file, field, reason);
         let finite = |field: String, v: &[f64]| -> Result<(), MapError> {
             if v.iter().all(|x| x.is_finite()) {
@@ -117,7 +118,7 @@ impl MapSpec {
             }
         };
         let mut grid = match (&self.file, self.bounds, self.resolution) {
-            (Some(yaml), None, None) => crate::ros::load(&base.join(yaml))?,
+            (Some(yaml), None, None) => crate::ros::load(&base.join(yaml), limits)?,
             (Some(_), b, r) => {
                 let field = if b.is_some() {
                     "map.bounds"

@@ -1,6 +1,7 @@
 //! The map readers against hand-made maps, and every bad-map class.
 
 use super::*;
+use shapeplan_problem::Limits;
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
@@ -78,11 +79,11 @@ fn a_ros_map_loads_from_files_with_the_image_beside_it() {
     let d = tmp("load");
     std::fs::write(d.join("room.yaml"), YAML).unwrap();
     std::fs::write(d.join("room.pgm"), pgm_p2()).unwrap();
-    let g = ros::load(&d.join("room.yaml")).unwrap();
+    let g = ros::load(&d.join("room.yaml"), &Limits::DEFAULT).unwrap();
     assert_eq!(g.at(0, 2), FULL_HEIGHT);
     // A missing image names the YAML file, the field and the path looked for.
     std::fs::remove_file(d.join("room.pgm")).unwrap();
-    let e = ros::load(&d.join("room.yaml")).unwrap_err();
+    let e = ros::load(&d.join("room.yaml"), &Limits::DEFAULT).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Read);
     assert_eq!(e.field, "image");
     assert!(
@@ -198,7 +199,7 @@ fn shapes_mark_every_cell_they_touch_and_heights_are_kept() {
          boxes = [{ min = [2.0, 0.52], max = [2.02, 1.5], height = 0.75 }]\n\
          polygons = [{ points = [[3.0, 0.2], [3.8, 0.2], [3.4, 1.8]] }]\n",
     );
-    let g = m.build("s.toml", Path::new(".")).unwrap();
+    let g = m.build("s.toml", Path::new("."), &Limits::DEFAULT).unwrap();
     assert_eq!((g.width(), g.height()), (40, 20));
     // Every point of every shape is in an obstacle cell; cells far from all are free.
     let mut inside = 0;
@@ -266,7 +267,7 @@ fn bad_shapes_name_their_field() {
     ];
     for &(line, field, kind) in cases {
         let e = spec(&format!("{base}{line}\n"))
-            .build("s.toml", Path::new("."))
+            .build("s.toml", Path::new("."), &Limits::DEFAULT)
             .unwrap_err();
         assert_eq!((e.field.as_str(), e.kind), (field, kind), "{line}: {e}");
         assert!(
@@ -275,25 +276,25 @@ fn bad_shapes_name_their_field() {
         );
     }
     let e = spec("[map]\nresolution = 0.1\n")
-        .build("s.toml", Path::new("."))
+        .build("s.toml", Path::new("."), &Limits::DEFAULT)
         .unwrap_err();
     assert_eq!(
         (e.field.as_str(), e.kind),
         ("map.bounds", ErrorKind::Missing)
     );
     let e = spec("[map]\nbounds = [[0.0, 0.0], [0.0, 2.0]]\nresolution = 0.1\n")
-        .build("s.toml", Path::new("."))
+        .build("s.toml", Path::new("."), &Limits::DEFAULT)
         .unwrap_err();
     assert_eq!(
         (e.field.as_str(), e.kind),
         ("map.bounds", ErrorKind::Inconsistent)
     );
     let e = spec("[map]\nbounds = [[0.0, 0.0], [1e6, 1e6]]\nresolution = 0.01\n")
-        .build("s.toml", Path::new("."))
+        .build("s.toml", Path::new("."), &Limits::DEFAULT)
         .unwrap_err();
     assert!(e.reason.contains("exceeds the cap"), "{e}");
     let e = spec("[map]\nfile = \"room.yaml\"\nresolution = 0.1\n")
-        .build("s.toml", Path::new("."))
+        .build("s.toml", Path::new("."), &Limits::DEFAULT)
         .unwrap_err();
     assert_eq!(
         (e.field.as_str(), e.kind),
@@ -317,7 +318,7 @@ fn shapes_lay_onto_a_ros_map() {
     let m = spec(
         "[map]\nfile = \"room.yaml\"\ncircles = [{ center = [0.75, 2.25], radius = 0.1, height = 0.5 }]\n",
     );
-    let g = m.build("s.toml", &d).unwrap();
+    let g = m.build("s.toml", &d, &Limits::DEFAULT).unwrap();
     assert_eq!(g.at(3, 0), 0.5);
     assert_eq!(g.at(0, 2), FULL_HEIGHT);
     std::fs::remove_dir_all(&d).unwrap();
@@ -389,7 +390,11 @@ mod footprints {
             "[map]\nbounds = [[-2.0, -2.0], [2.0, 2.0]]\nresolution = 0.02\n\
              boxes = [{{ min = [0.5, -2.0], max = [0.7, 2.0]{h} }}]\n"
         ));
-        Map::new(m.build("s.toml", Path::new(".")).unwrap(), "s.toml").unwrap()
+        Map::new(
+            m.build("s.toml", Path::new("."), &Limits::DEFAULT).unwrap(),
+            "s.toml",
+        )
+        .unwrap()
     }
 
     #[test]

@@ -7,7 +7,7 @@ use nalgebra::Vector2;
 use shapeplan_core::Contributions;
 use shapeplan_planner::{Request, ShapeConstraint};
 use shapeplan_problem::run::{simulate_phases, simulate_plan};
-use shapeplan_problem::{Simulated, SystemChoice, registry};
+use shapeplan_problem::{Limits, Simulated, SystemChoice, registry};
 use shapeplan_report::simulation::Reference;
 use shapeplan_sim::Setup;
 use shapeplan_trajectory::{Segment, Trajectory};
@@ -275,8 +275,9 @@ impl Experiment {
     }
 
     /// Plans and simulates the experiment with `setup` (mismatch, plant options, settings;
-    /// the controllers share the compensation by the experiment's contributions).
-    pub fn run(self, setup: &Setup) -> Result<Simulated, PaperError> {
+    /// the controllers share the compensation by the experiment's contributions), its sizes
+    /// checked against `limits`.
+    pub fn run(self, setup: &Setup, limits: &Limits) -> Result<Simulated, PaperError> {
         setup.mismatch.validate()?;
         let (desired, request) = problem(self)?;
         let system = self.system();
@@ -287,9 +288,9 @@ impl Experiment {
             let [first, second] = lateral_phases()?;
             let arm = |a: &str| Request::default().with_contributions(contributions(&[(a, 1.0)]));
             let phases = [(first, arm("right-arm")), (second, arm("left-arm"))];
-            simulate_phases(&system, &desired, &phases, &request, setup)?
+            simulate_phases(&system, &desired, &phases, &request, setup, limits)?
         } else {
-            simulate_plan(&system, &desired, &request, setup)?
+            simulate_plan(&system, &desired, &request, setup, limits)?
         })
     }
 }

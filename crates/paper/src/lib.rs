@@ -11,7 +11,7 @@
 //!
 //! // Sec. V-A, Fig. 6: the ballbot's 1.414 m diagonal, on the ideal plant.
 //! let e = Experiment::parse("body-line").unwrap();
-//! let run = e.run(&Setup::default()).unwrap();
+//! let run = e.run(&Setup::default(), &shapeplan_problem::Limits::default()).unwrap();
 //! assert_eq!(run.status.as_str(), "completed");
 //! assert!(run.metrics.rmse_world < 1e-3);            // the paper: 0.018 m on hardware
 //! assert_eq!(e.paper().rmse_m, Some(0.018));

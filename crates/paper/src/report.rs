@@ -3,7 +3,7 @@
 
 use crate::PaperError;
 use crate::experiments::{ALL, Experiment};
-use shapeplan_problem::Simulated;
+use shapeplan_problem::{Limits, Simulated};
 use shapeplan_report::{File, under};
 use shapeplan_sim::{Mismatch, Noise, PlantFriction, PlantOptions, Push, Setup};
 use std::fmt::Write as _;
@@ -62,6 +62,7 @@ pub const ANIMATION_HZ: f64 = 100.0;
 /// `(done, total, what)`.
 pub fn all(
     out: &str,
+    limits: &Limits,
     progress: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<Vec<File>, PaperError> {
     let total = ALL.len() * 2 + 4;
@@ -96,9 +97,9 @@ pub fn all(
     let mut real = Vec::new();
     for &s in ALL {
         step(&format!("{} (ideal plant)", s.name()));
-        ideal.push((s, s.run(&Setup::default())?));
+        ideal.push((s, s.run(&Setup::default(), limits)?));
         step(&format!("{} (mismatch + noise)", s.name()));
-        let o = s.run(&realistic())?;
+        let o = s.run(&realistic(), limits)?;
         let charts = write(s.name(), s, &o)?;
         real.push((s, o, charts));
     }
@@ -109,7 +110,7 @@ pub fn all(
             10.0 * sign,
             if outer { "closed loop" } else { "open loop" }
         ));
-        let o = Experiment::BodyLine.run(&robust(sign, outer))?;
+        let o = Experiment::BodyLine.run(&robust(sign, outer), limits)?;
         if sign > 0.0 {
             let name = if outer {
                 "robust-closed"

@@ -2,6 +2,7 @@
 //! plant, the arms' feedback, the lateral move's two phases, and Table II's rows.
 
 use shapeplan_paper::experiments::{self, ALL, Experiment};
+use shapeplan_problem::Limits;
 use shapeplan_sim::{Mismatch, PlantFriction, PlantOptions, Push, Settings, Setup, SimStatus};
 
 /// The robustness requirement: ±10 % body mass and CoM height, 5 cm initial offset, a 20 N push
@@ -29,9 +30,9 @@ fn feedback_is_what_makes_it_robust() {
             plant,
             settings: Settings::default(),
         };
-        let closed = Experiment::BodyLine.run(&opts).unwrap();
+        let closed = Experiment::BodyLine.run(&opts, &Limits::DEFAULT).unwrap();
         opts.settings.control.outer_loop = false;
-        let open = Experiment::BodyLine.run(&opts).unwrap();
+        let open = Experiment::BodyLine.run(&opts, &Limits::DEFAULT).unwrap();
         let (c, o) = (&closed.metrics, &open.metrics);
         eprintln!(
             "mismatch {:+.0} %: closed {} rmse {:.4} final {:.4} max {:.4} lean {:.2}° comp {:.2}°; open {} rmse {:.4} final {:.4}",
@@ -63,7 +64,9 @@ fn feedback_is_what_makes_it_robust() {
 /// Carry (Sec. V-D): with both arms held forward the body leans back (φy < 0) over the move.
 #[test]
 fn carry_leans_back() {
-    let o = Experiment::Carry.run(&Setup::default()).unwrap();
+    let o = Experiment::Carry
+        .run(&Setup::default(), &Limits::DEFAULT)
+        .unwrap();
     assert_eq!(o.status, SimStatus::Completed);
     assert!(o.mean_lean_deg[1] < -0.5, "{:?}", o.mean_lean_deg);
     assert!(o.metrics.final_error < 0.01, "{:?}", o.metrics);
@@ -75,7 +78,7 @@ fn carry_leans_back() {
 #[test]
 fn ideal_plant_follows_the_plan() {
     for s in [Experiment::BodyLine, Experiment::ArmsForward] {
-        let o = s.run(&Setup::default()).unwrap();
+        let o = s.run(&Setup::default(), &Limits::DEFAULT).unwrap();
         eprintln!("{}: ideal RMSE {:.3e} m", s.name(), o.metrics.rmse_world);
         assert!(o.metrics.rmse_world < 1e-4, "{}: {:?}", s.name(), o.metrics);
         assert_eq!(o.metrics.saturated_ticks, 0);
@@ -88,9 +91,13 @@ fn ideal_plant_follows_the_plan() {
 fn arms_feedback_removes_an_offset() {
     let mut opts = Setup::default();
     opts.plant.initial_offset = [0.05, 0.0];
-    let closed = Experiment::ArmsForward.run(&opts).unwrap();
+    let closed = Experiment::ArmsForward
+        .run(&opts, &Limits::DEFAULT)
+        .unwrap();
     opts.settings.control.outer_loop = false;
-    let open = Experiment::ArmsForward.run(&opts).unwrap();
+    let open = Experiment::ArmsForward
+        .run(&opts, &Limits::DEFAULT)
+        .unwrap();
     eprintln!(
         "arms-forward, 5 cm offset: closed final {:.4} m (peak arm comp {:.2}°, body {:.3}°), open final {:.4} m",
         closed.metrics.final_error,
@@ -107,7 +114,9 @@ fn arms_feedback_removes_an_offset() {
 /// the robot ends 1 m to its right.
 #[test]
 fn arms_lateral_uses_one_arm_per_phase() {
-    let o = Experiment::ArmsLateral.run(&Setup::default()).unwrap();
+    let o = Experiment::ArmsLateral
+        .run(&Setup::default(), &Limits::DEFAULT)
+        .unwrap();
     let columns = shapeplan_report::simulation::columns(&o);
     let rows = shapeplan_report::simulation::signals(&o);
     let col = |n: &str| columns.iter().position(|c| c == n).unwrap();
@@ -150,7 +159,7 @@ fn the_catalogue_names_every_experiment() {
     };
     assert!(
         Experiment::BodyLine
-            .run(&bad)
+            .run(&bad, &Limits::DEFAULT)
             .unwrap_err()
             .to_string()
             .contains("mismatch.mass")

@@ -12,14 +12,15 @@
 //!
 //! ```
 //! use shapeplan_problem::input::{self, Kind};
+//! use shapeplan_problem::limits::Limits;
 //!
-//! let e = input::read(std::path::Path::new("/dev/zero"), Kind::Scenario).unwrap_err();
+//! let e = input::read(std::path::Path::new("/dev/zero"), Kind::Scenario, &Limits::default()).unwrap_err();
 //! assert_eq!(e.to_string(), "/dev/zero: a character device, not a regular file");
-//! let e = input::read(std::path::Path::new("/"), Kind::Scenario).unwrap_err();
+//! let e = input::read(std::path::Path::new("/"), Kind::Scenario, &Limits::default()).unwrap_err();
 //! assert!(e.to_string().starts_with("/: a folder, not a file"), "{e}");
 //! ```
 
-use crate::limits::{self, Limits};
+use crate::limits::Limits;
 use std::io::Read as _;
 use std::path::Path;
 use thiserror::Error;
@@ -131,10 +132,10 @@ fn open_regular(path: &Path) -> Result<std::fs::File, InputError> {
     Ok(file)
 }
 
-/// Reads the regular file `path` as UTF-8 text of at most `kind`'s cap ([`Kind::cap`] of
-/// [`limits::current`]). FIFOs, devices, sockets and folders are refused without blocking.
-pub fn read(path: &Path, kind: Kind) -> Result<String, InputError> {
-    let (cap, name) = kind.cap(&limits::current());
+/// Reads the regular file `path` as UTF-8 text of at most `kind`'s cap in `limits`
+/// ([`Kind::cap`]). FIFOs, devices, sockets and folders are refused without blocking.
+pub fn read(path: &Path, kind: Kind, limits: &Limits) -> Result<String, InputError> {
+    let (cap, name) = kind.cap(limits);
     read_capped(path, cap, name)
 }
 
@@ -146,8 +147,8 @@ pub fn read_capped(path: &Path, cap: u64, name: &str) -> Result<String, InputErr
 
 /// Reads the regular file `path` as bytes (an image) of at most `kind`'s cap, refusing what
 /// [`read`] refuses.
-pub fn read_binary(path: &Path, kind: Kind) -> Result<Vec<u8>, InputError> {
-    let (cap, name) = kind.cap(&limits::current());
+pub fn read_binary(path: &Path, kind: Kind, limits: &Limits) -> Result<Vec<u8>, InputError> {
+    let (cap, name) = kind.cap(limits);
     read_bytes_capped(path, cap, name)
 }
 
@@ -176,6 +177,8 @@ pub fn is_regular(path: &Path) -> bool {
 mod tests {
     use super::*;
 
+    const L: Limits = Limits::DEFAULT;
+
     fn tmp(name: &str) -> std::path::PathBuf {
         let d = std::env::temp_dir().join(format!("shapeplan-input-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
@@ -188,14 +191,17 @@ mod tests {
         let d = tmp("ok");
         let f = d.join("a.toml");
         std::fs::write(&f, "system = \"ballbot\"\n").unwrap();
-        assert_eq!(read(&f, Kind::Scenario).unwrap(), "system = \"ballbot\"\n");
+        assert_eq!(
+            read(&f, Kind::Scenario, &L).unwrap(),
+            "system = \"ballbot\"\n"
+        );
         let e = read_capped(&f, 5, "input-bytes").unwrap_err();
         assert_eq!(
             e.reason,
             "larger than the input cap of 5 bytes; raise it with `--limit input-bytes=N`"
         );
         std::fs::write(&f, [0xff, 0xfe]).unwrap();
-        assert_eq!(read_binary(&f, Kind::Map).unwrap(), [0xff, 0xfe]);
+        assert_eq!(read_binary(&f, Kind::Map, &L).unwrap(), [0xff, 0xfe]);
         assert!(
             read_bytes_capped(&f, 1, "read-bytes")
                 .unwrap_err()
@@ -203,13 +209,13 @@ mod tests {
                 .starts_with("larger than the input cap of 1 bytes")
         );
         assert!(
-            read(&f, Kind::Scenario)
+            read(&f, Kind::Scenario, &L)
                 .unwrap_err()
                 .reason
                 .starts_with("not UTF-8")
         );
         assert_eq!(
-            read(&d.join("missing"), Kind::Plan).unwrap_err().reason,
+            read(&d.join("missing"), Kind::Plan, &L).unwrap_err().reason,
             NOT_FOUND
         );
         std::fs::remove_dir_all(&d).unwrap();
@@ -224,15 +230,17 @@ mod tests {
         // SAFETY: a valid NUL-terminated path; mkfifo only creates a file.
         assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
         let t = std::time::Instant::now();
-        let e = read(&fifo, Kind::Plan).unwrap_err();
+        let e = read(&fifo, Kind::Plan, &L).unwrap_err();
         assert!(t.elapsed().as_secs() < 5);
         assert_eq!(e.reason, "a FIFO (named pipe), not a regular file");
         assert_eq!(
-            read(Path::new("/dev/null"), Kind::Plan).unwrap_err().reason,
+            read(Path::new("/dev/null"), Kind::Plan, &L)
+                .unwrap_err()
+                .reason,
             "a character device, not a regular file"
         );
         assert!(
-            read(&d, Kind::Trials)
+            read(&d, Kind::Trials, &L)
                 .unwrap_err()
                 .reason
                 .starts_with("a folder")

@@ -3,25 +3,32 @@
 //! A request that is valid but would run for minutes or take gigabytes (`plan --dt 1e-6`:
 //! 5 000 001 samples, 5.7 GB; `collocate --points 18446744073709551615`: a capacity overflow)
 //! is refused *before* anything is allocated, with a [`LimitError`] naming the field, the value,
-//! the cap and how to raise it. The caps are the `MAX_*` constants; a front end may raise them
-//! for the process with [`set`] (the CLI's `--limit NAME=VALUE`), and every check reads
-//! [`current`].
+//! the cap and how to raise it. The caps are a value, [`Limits`] (the `MAX_*` constants by
+//! default), passed down with the run rather than held by the process: a front end raises them
+//! on the value it gives (the CLI's `--limit NAME=VALUE` onto the scenario document, which
+//! hands them to its [`Problem`](crate::Problem), study and sweep), and every check is a method
+//! of the value in force, so two runs in one process (Python, a test harness) never see each
+//! other's caps.
 //!
 //! The big allocations (plan samples, collocation points) are also checked against a memory
 //! estimate ([`Limits::memory_bytes`]), so raising a count cap alone cannot ask for more memory
 //! than the memory cap allows.
 //!
 //! ```
-//! use shapeplan_problem::limits::{self, Limits};
+//! use shapeplan_problem::limits::Limits;
 //!
-//! assert_eq!(limits::current(), Limits::default()); // no front end raised a cap
-//! assert!(limits::check_samples(5.0, 0.01).is_ok()); // Table II: 501 samples
-//! let e = limits::check_samples(5.0, 1e-6).unwrap_err();
+//! let limits = Limits::default(); // no front end raised a cap
+//! assert!(limits.check_samples(5.0, 0.01).is_ok()); // Table II: 501 samples
+//! let e = limits.check_samples(5.0, 1e-6).unwrap_err();
 //! assert!(e.to_string().starts_with("planner.samples: 5000001 exceeds the cap of"), "{e}");
 //! assert!(e.to_string().contains("--limit samples="), "{e}");
+//! let mut raised = limits;
+//! raised.set("samples", 5_000_001).unwrap();
+//! assert!(raised.check_samples(5.0, 1e-6).is_err()); // the memory estimate still caps it
+//! raised.set("memory-bytes", 8 << 30).unwrap();
+//! assert!(raised.check_samples(5.0, 1e-6).is_ok());
 //! ```
 
-use std::sync::RwLock;
 use thiserror::Error;
 
 /// Plan samples, `round(duration / dt) + 1` (Table II: 501). On the ballbot 500 001 samples
@@ -83,19 +90,24 @@ pub struct Limits {
     pub memory_bytes: u64,
 }
 
+impl Limits {
+    /// The `MAX_*` constants: [`Limits::default`], usable in constant contexts.
+    pub const DEFAULT: Limits = Limits {
+        samples: MAX_SAMPLES,
+        collocation_points: MAX_COLLOCATION_POINTS,
+        bezier_points: MAX_BEZIER_POINTS,
+        simulation_steps: MAX_SIMULATION_STEPS,
+        sweep_points: MAX_SWEEP_POINTS,
+        monte_carlo_trials: MAX_MONTE_CARLO_TRIALS,
+        input_bytes: MAX_INPUT_BYTES,
+        read_bytes: MAX_READ_BYTES,
+        memory_bytes: MAX_MEMORY_BYTES,
+    };
+}
+
 impl Default for Limits {
     fn default() -> Self {
-        Self {
-            samples: MAX_SAMPLES,
-            collocation_points: MAX_COLLOCATION_POINTS,
-            bezier_points: MAX_BEZIER_POINTS,
-            simulation_steps: MAX_SIMULATION_STEPS,
-            sweep_points: MAX_SWEEP_POINTS,
-            monte_carlo_trials: MAX_MONTE_CARLO_TRIALS,
-            input_bytes: MAX_INPUT_BYTES,
-            read_bytes: MAX_READ_BYTES,
-            memory_bytes: MAX_MEMORY_BYTES,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -191,24 +203,6 @@ pub enum LimitError {
     },
 }
 
-static CURRENT: RwLock<Option<Limits>> = RwLock::new(None);
-
-/// The caps in force in this process: [`Limits::default`] unless a front end called [`set`].
-pub fn current() -> Limits {
-    CURRENT
-        .read()
-        .map_or_else(|e| *e.into_inner(), |g| *g)
-        .unwrap_or_default()
-}
-
-/// Replaces the caps for this process (the CLI does so once, from `--limit`).
-pub fn set(limits: Limits) {
-    match CURRENT.write() {
-        Ok(mut g) => *g = Some(limits),
-        Err(e) => *e.into_inner() = Some(limits),
-    }
-}
-
 /// An error when `value` is beyond `cap`, for the cap called `name` in `--limit`.
 pub fn check_named(
     field: &str,
@@ -222,21 +216,6 @@ pub fn check_named(
             value,
             cap,
             name,
-        });
-    }
-    Ok(())
-}
-
-/// An error when `value` units of `bytes_each` would exceed the memory cap.
-pub fn check_memory(field: &str, value: u64, bytes_each: u64) -> Result<(), LimitError> {
-    let cap = current().memory_bytes;
-    let estimate = value.saturating_mul(bytes_each);
-    if estimate > cap {
-        return Err(LimitError::Memory {
-            field: field.to_string(),
-            value,
-            estimate_mb: estimate / 1_000_000,
-            cap_mb: cap / 1_000_000,
         });
     }
     Ok(())
@@ -258,70 +237,6 @@ pub fn sample_count(duration: f64, dt: f64) -> u64 {
     }
 }
 
-/// Checks a plan of `duration` s sampled every `dt` s: the sample cap, then the memory
-/// estimate.
-pub fn check_samples(duration: f64, dt: f64) -> Result<(), LimitError> {
-    let n = sample_count(duration, dt);
-    if n < MIN_SAMPLES {
-        return Err(LimitError::TooFew {
-            field: "planner.samples".into(),
-            value: n,
-            min: MIN_SAMPLES,
-        });
-    }
-    check_named("planner.samples", n, current().samples as u64, "samples")?;
-    check_memory("planner.samples", n, PLAN_BYTES_PER_SAMPLE)
-}
-
-/// Checks a collocation of `points` points: the cap, then the memory estimate.
-pub fn check_collocation_points(points: usize) -> Result<(), LimitError> {
-    let n = points as u64;
-    check_named(
-        "collocation.points",
-        n,
-        current().collocation_points as u64,
-        "collocation-points",
-    )?;
-    check_memory("collocation.points", n, COLLOCATION_BYTES_PER_POINT)
-}
-
-/// Checks a Bézier curve of `points` control points.
-pub fn check_bezier_points(field: &str, points: usize) -> Result<(), LimitError> {
-    check_named(
-        field,
-        points as u64,
-        current().bezier_points as u64,
-        "bezier-points",
-    )
-}
-
-/// Checks a simulation of `seconds` s integrated at `hz`.
-pub fn check_simulation_steps(seconds: f64, hz: f64) -> Result<(), LimitError> {
-    let steps = sample_count(seconds * hz, 1.0);
-    check_named(
-        "simulation.steps",
-        steps,
-        current().simulation_steps,
-        "simulation-steps",
-    )
-}
-
-/// Checks a Monte Carlo study of `trials` trials.
-pub fn check_monte_carlo_trials(trials: usize) -> Result<(), LimitError> {
-    check_named(
-        "monte-carlo.trials",
-        trials as u64,
-        current().monte_carlo_trials as u64,
-        "monte-carlo-trials",
-    )
-}
-
-/// Checks a Monte Carlo study's merged trial count (every shard's rows together) against the
-/// trial cap: `montecarlo merge` honours `--limit monte-carlo-trials` as a run does.
-pub fn check_merged_trials(trials: usize) -> Result<(), LimitError> {
-    check_monte_carlo_trials(trials)
-}
-
 /// The longest planning window a replan can ask for, s: its fixed `horizon`, or (without
 /// one) the rest of the reference, at most `duration`, and after the reference's end the
 /// blend time (docs/replanning.md).
@@ -335,121 +250,210 @@ pub fn replan_horizon_min(replan: &shapeplan_sim::Replan) -> f64 {
     replan.horizon.unwrap_or(replan.blend)
 }
 
-/// Every size and count a simulation of a `duration` s reference derives from the user's
-/// settings, checked before anything is allocated (docs/reliability.md, "Limits"): the
-/// integration steps, and with replanning the samples of each replan (its horizon over the
-/// planner's `dt`; at least [`MIN_SAMPLES`], at most the sample cap and memory estimate),
-/// the blend times against one planner step, and a replan period that fits in the run (else
-/// the run would be reported as replanning with no replan at all). Errors name the key
-/// (`simulation.replan.horizon`, …).
-pub fn check_simulation(
-    settings: &shapeplan_sim::Settings,
-    duration: f64,
-    dt: f64,
-) -> Result<(), crate::ProblemError> {
-    check_simulation_steps(duration + settings.tail, settings.integration_hz)?;
-    let Some(r) = &settings.replan else {
-        return Ok(());
-    };
-    let spec = |field: &str, reason: String| {
-        crate::ProblemError::Spec(crate::SpecError::new(
-            format!("simulation.replan.{field}"),
-            reason,
-        ))
-    };
-    let field = if r.horizon.is_some() {
-        "horizon"
-    } else {
-        "blend"
-    };
-    let most = sample_count(replan_horizon_max(r, duration), dt);
-    let key = format!("simulation.replan.{field}");
-    check_named(&key, most, current().samples as u64, "samples")?;
-    check_memory(&key, most, PLAN_BYTES_PER_SAMPLE)?;
-    let least = sample_count(replan_horizon_min(r), dt);
-    if least < MIN_SAMPLES {
-        return Err(spec(
+/// The checks, each against the caps of this value.
+impl Limits {
+    /// An error when `value` units of `bytes_each` would exceed the memory cap.
+    pub fn check_memory(&self, field: &str, value: u64, bytes_each: u64) -> Result<(), LimitError> {
+        let cap = self.memory_bytes;
+        let estimate = value.saturating_mul(bytes_each);
+        if estimate > cap {
+            return Err(LimitError::Memory {
+                field: field.to_string(),
+                value,
+                estimate_mb: estimate / 1_000_000,
+                cap_mb: cap / 1_000_000,
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks a plan of `duration` s sampled every `dt` s: the sample cap, then the memory
+    /// estimate.
+    pub fn check_samples(&self, duration: f64, dt: f64) -> Result<(), LimitError> {
+        let n = sample_count(duration, dt);
+        if n < MIN_SAMPLES {
+            return Err(LimitError::TooFew {
+                field: "planner.samples".into(),
+                value: n,
+                min: MIN_SAMPLES,
+            });
+        }
+        check_named("planner.samples", n, self.samples as u64, "samples")?;
+        self.check_memory("planner.samples", n, PLAN_BYTES_PER_SAMPLE)
+    }
+
+    /// Checks a collocation of `points` points: the cap, then the memory estimate.
+    pub fn check_collocation_points(&self, points: usize) -> Result<(), LimitError> {
+        let n = points as u64;
+        check_named(
+            "collocation.points",
+            n,
+            self.collocation_points as u64,
+            "collocation-points",
+        )?;
+        self.check_memory("collocation.points", n, COLLOCATION_BYTES_PER_POINT)
+    }
+
+    /// Checks a Bézier curve of `points` control points.
+    pub fn check_bezier_points(&self, field: &str, points: usize) -> Result<(), LimitError> {
+        check_named(
             field,
-            format!(
-                "a window of {} s is {least} plan samples at dt = {} s; a replan needs at least \
-                 {MIN_SAMPLES} (a window of at least {} s)",
-                crate::fmt::number(replan_horizon_min(r)),
-                crate::fmt::number(dt),
-                crate::fmt::number((MIN_SAMPLES - 1) as f64 * dt)
-            ),
-        ));
+            points as u64,
+            self.bezier_points as u64,
+            "bezier-points",
+        )
     }
-    if r.blend < dt {
-        return Err(spec(
-            "blend",
-            format!(
-                "{} s is shorter than one plan step (dt = {} s)",
-                crate::fmt::number(r.blend),
-                crate::fmt::number(dt)
-            ),
-        ));
+
+    /// Checks a simulation of `seconds` s integrated at `hz`.
+    pub fn check_simulation_steps(&self, seconds: f64, hz: f64) -> Result<(), LimitError> {
+        let steps = sample_count(seconds * hz, 1.0);
+        check_named(
+            "simulation.steps",
+            steps,
+            self.simulation_steps,
+            "simulation-steps",
+        )
     }
-    if let shapeplan_planner::BlendKind::Responsive { shape_blend } = r.kind
-        && shape_blend < dt
-    {
-        return Err(spec(
-            "shape_blend",
-            format!(
-                "{} s is shorter than one plan step (dt = {} s)",
-                crate::fmt::number(shape_blend),
-                crate::fmt::number(dt)
-            ),
-        ));
+
+    /// Checks a Monte Carlo study of `trials` trials.
+    pub fn check_monte_carlo_trials(&self, trials: usize) -> Result<(), LimitError> {
+        check_named(
+            "monte-carlo.trials",
+            trials as u64,
+            self.monte_carlo_trials as u64,
+            "monte-carlo-trials",
+        )
     }
-    let run = duration + settings.tail;
-    if r.hz.is_finite() && r.hz > 0.0 && 1.0 / r.hz >= run {
-        return Err(spec(
-            "hz",
-            format!(
-                "a replan period of {} s is not shorter than the run ({} s): no replan would happen",
-                crate::fmt::number(1.0 / r.hz),
-                crate::fmt::number(run)
-            ),
-        ));
+
+    /// Checks a Monte Carlo study's merged trial count (every shard's rows together) against the
+    /// trial cap: `montecarlo merge` honours `--limit monte-carlo-trials` as a run does.
+    pub fn check_merged_trials(&self, trials: usize) -> Result<(), LimitError> {
+        self.check_monte_carlo_trials(trials)
     }
-    Ok(())
+
+    /// Every size and count a simulation of a `duration` s reference derives from the user's
+    /// settings, checked before anything is allocated (docs/reliability.md, "Limits"): the
+    /// integration steps, and with replanning the samples of each replan (its horizon over the
+    /// planner's `dt`; at least [`MIN_SAMPLES`], at most the sample cap and memory estimate),
+    /// the blend times against one planner step, and a replan period that fits in the run (else
+    /// the run would be reported as replanning with no replan at all). Errors name the key
+    /// (`simulation.replan.horizon`, …).
+    pub fn check_simulation(
+        &self,
+        settings: &shapeplan_sim::Settings,
+        duration: f64,
+        dt: f64,
+    ) -> Result<(), crate::ProblemError> {
+        self.check_simulation_steps(duration + settings.tail, settings.integration_hz)?;
+        let Some(r) = &settings.replan else {
+            return Ok(());
+        };
+        let spec = |field: &str, reason: String| {
+            crate::ProblemError::Spec(crate::SpecError::new(
+                format!("simulation.replan.{field}"),
+                reason,
+            ))
+        };
+        let field = if r.horizon.is_some() {
+            "horizon"
+        } else {
+            "blend"
+        };
+        let most = sample_count(replan_horizon_max(r, duration), dt);
+        let key = format!("simulation.replan.{field}");
+        check_named(&key, most, self.samples as u64, "samples")?;
+        self.check_memory(&key, most, PLAN_BYTES_PER_SAMPLE)?;
+        let least = sample_count(replan_horizon_min(r), dt);
+        if least < MIN_SAMPLES {
+            return Err(spec(
+                field,
+                format!(
+                    "a window of {} s is {least} plan samples at dt = {} s; a replan needs at least \
+                     {MIN_SAMPLES} (a window of at least {} s)",
+                    crate::fmt::number(replan_horizon_min(r)),
+                    crate::fmt::number(dt),
+                    crate::fmt::number((MIN_SAMPLES - 1) as f64 * dt)
+                ),
+            ));
+        }
+        if r.blend < dt {
+            return Err(spec(
+                "blend",
+                format!(
+                    "{} s is shorter than one plan step (dt = {} s)",
+                    crate::fmt::number(r.blend),
+                    crate::fmt::number(dt)
+                ),
+            ));
+        }
+        if let shapeplan_planner::BlendKind::Responsive { shape_blend } = r.kind
+            && shape_blend < dt
+        {
+            return Err(spec(
+                "shape_blend",
+                format!(
+                    "{} s is shorter than one plan step (dt = {} s)",
+                    crate::fmt::number(shape_blend),
+                    crate::fmt::number(dt)
+                ),
+            ));
+        }
+        let run = duration + settings.tail;
+        if r.hz.is_finite() && r.hz > 0.0 && 1.0 / r.hz >= run {
+            return Err(spec(
+                "hz",
+                format!(
+                    "a replan period of {} s is not shorter than the run ({} s): no replan would happen",
+                    crate::fmt::number(1.0 / r.hz),
+                    crate::fmt::number(run)
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
-/// Every cap a run of `problem` is checked against, without running it (`validate`): the
+/// Every cap a run of `problem` is checked against (its [`Problem::limits`](crate::Problem::limits)), without running it (`validate`): the
 /// plan's samples, the collocation's points, the simulation's steps and replans
-/// ([`check_simulation`]).
+/// ([`Limits::check_simulation`]).
 pub fn check_problem(problem: &crate::Problem) -> Result<(), crate::ProblemError> {
+    let limits = &problem.limits;
     let duration = problem.desired()?.duration();
     let dt = problem.planner.dt();
-    check_samples(duration, dt)?;
-    check_collocation_points(problem.collocation.points())?;
-    check_simulation(&problem.simulation.settings, duration, dt)
+    limits.check_samples(duration, dt)?;
+    limits.check_collocation_points(problem.collocation.points())?;
+    limits.check_simulation(&problem.simulation.settings, duration, dt)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    const L: Limits = Limits::DEFAULT;
+
     #[test]
     fn counts_beyond_a_cap_are_refused_with_field_value_cap_and_remedy() {
-        let e = check_samples(5.0, 1e-9).unwrap_err();
+        let e = L.check_samples(5.0, 1e-9).unwrap_err();
         assert_eq!(
             e.to_string(),
             "planner.samples: 5000000001 exceeds the cap of 200000; raise it with `--limit samples=N`"
         );
-        assert!(check_samples(5.0, 0.01).is_ok());
-        let e = check_collocation_points(usize::MAX).unwrap_err();
+        assert!(L.check_samples(5.0, 0.01).is_ok());
+        let e = L.check_collocation_points(usize::MAX).unwrap_err();
         assert!(
             e.to_string()
                 .starts_with("collocation.points: 18446744073709551615 exceeds the cap of 2000"),
             "{e}"
         );
-        assert!(check_bezier_points("trajectory.points", 201).is_err());
-        assert!(check_bezier_points("trajectory.points", 44).is_ok());
-        assert!(check_simulation_steps(10.0, 1e9).is_err());
-        assert!(check_simulation_steps(15.0, 2000.0).is_ok());
-        assert!(check_monte_carlo_trials(MAX_MONTE_CARLO_TRIALS + 1).is_err());
-        assert!(check_merged_trials(MAX_MONTE_CARLO_TRIALS + 1).is_err());
+        assert!(L.check_bezier_points("trajectory.points", 201).is_err());
+        assert!(L.check_bezier_points("trajectory.points", 44).is_ok());
+        assert!(L.check_simulation_steps(10.0, 1e9).is_err());
+        assert!(L.check_simulation_steps(15.0, 2000.0).is_ok());
+        assert!(
+            L.check_monte_carlo_trials(MAX_MONTE_CARLO_TRIALS + 1)
+                .is_err()
+        );
+        assert!(L.check_merged_trials(MAX_MONTE_CARLO_TRIALS + 1).is_err());
     }
 
     #[test]
@@ -459,12 +463,16 @@ mod tests {
             replan: Some(r),
             ..Settings::default()
         };
-        assert!(check_simulation(&with(Replan::at(50.0)), 5.0, 0.01).is_ok());
+        assert!(
+            L.check_simulation(&with(Replan::at(50.0)), 5.0, 0.01)
+                .is_ok()
+        );
         let huge = Replan {
             horizon: Some(1e12),
             ..Replan::at(50.0)
         };
-        let e = check_simulation(&with(huge), 5.0, 0.01)
+        let e = L
+            .check_simulation(&with(huge), 5.0, 0.01)
             .unwrap_err()
             .to_string();
         assert!(
@@ -475,7 +483,8 @@ mod tests {
             blend: 1e15,
             ..Replan::at(50.0)
         };
-        let e = check_simulation(&with(blend), 5.0, 0.01)
+        let e = L
+            .check_simulation(&with(blend), 5.0, 0.01)
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("simulation.replan.blend: "), "{e}");
@@ -483,7 +492,8 @@ mod tests {
             horizon: Some(0.001),
             ..Replan::at(50.0)
         };
-        let e = check_simulation(&with(short), 5.0, 0.01)
+        let e = L
+            .check_simulation(&with(short), 5.0, 0.01)
             .unwrap_err()
             .to_string();
         assert!(e.contains("a replan needs at least 11"), "{e}");
@@ -492,7 +502,8 @@ mod tests {
             horizon: Some(2.0),
             ..Replan::at(50.0)
         };
-        let e = check_simulation(&with(tiny), 5.0, 0.01)
+        let e = L
+            .check_simulation(&with(tiny), 5.0, 0.01)
             .unwrap_err()
             .to_string();
         assert_eq!(
@@ -500,7 +511,8 @@ mod tests {
             "simulation.replan.blend: 1e-300 s is shorter than one plan step (dt = 0.01 s)"
         );
         let slow = Replan::at(0.1);
-        let e = check_simulation(&with(slow), 5.0, 0.01)
+        let e = L
+            .check_simulation(&with(slow), 5.0, 0.01)
             .unwrap_err()
             .to_string();
         assert!(
@@ -522,8 +534,11 @@ mod tests {
     #[test]
     fn setting_a_cap_checks_name_and_value() {
         let mut l = Limits::default();
-        l.set("samples", 10).unwrap();
-        assert_eq!(l.samples, 10);
+        l.set("samples", 20).unwrap();
+        assert_eq!(l.samples, 20);
+        // The value is the cap in force: 51 samples pass the defaults, not this one.
+        assert!(l.check_samples(5.0, 0.1).is_err());
+        assert!(Limits::default().check_samples(5.0, 0.1).is_ok());
         assert!(l.set("samples", 0).is_err());
         let e = l.set("sample", 3).unwrap_err().to_string();
         assert!(
@@ -534,7 +549,9 @@ mod tests {
 
     #[test]
     fn the_memory_estimate_binds_when_a_count_cap_is_raised() {
-        let e = check_memory("planner.samples", 5_000_001, PLAN_BYTES_PER_SAMPLE).unwrap_err();
+        let e = L
+            .check_memory("planner.samples", 5_000_001, PLAN_BYTES_PER_SAMPLE)
+            .unwrap_err();
         assert!(e.to_string().contains("would need about 6000 MB"), "{e}");
     }
 }

@@ -8,6 +8,7 @@
 
 use crate::choice::{SystemChoice, SystemInfo};
 use crate::error::ProblemError;
+use crate::limits::Limits;
 use crate::problem::Problem;
 use crate::run::{feasible, simulate_reference};
 use crate::simulation::{PlanSummary, Simulated};
@@ -25,6 +26,7 @@ pub struct Prepared {
     desired: Trajectory,
     request: Request,
     plan: Plan,
+    limits: Limits,
 }
 
 impl Problem {
@@ -39,6 +41,7 @@ impl Problem {
             desired: planned.desired,
             request: planned.request,
             plan: feasible(planned.plan)?,
+            limits: self.limits,
         })
     }
 }
@@ -62,6 +65,11 @@ impl Prepared {
     /// The plan.
     pub fn plan(&self) -> &Plan {
         &self.plan
+    }
+
+    /// The caps its simulations are checked against (the problem's).
+    pub fn limits(&self) -> &Limits {
+        &self.limits
     }
 
     /// Simulates the plan closed loop on the plant `setup`'s mismatch makes of the nominal
@@ -98,6 +106,7 @@ impl SystemVisitor for SimulateOn<'_> {
             summary,
             &p.request,
             self.setup,
+            &p.limits,
         )
     }
 }

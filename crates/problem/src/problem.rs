@@ -4,6 +4,7 @@
 
 use crate::choice::SystemChoice;
 use crate::error::{ProblemError, SpecError};
+use crate::limits::Limits;
 use crate::profile::ConstraintSpec;
 use crate::trajectory::TrajectorySpec;
 use shapeplan_planner::Request;
@@ -71,12 +72,15 @@ pub struct Problem {
     pub simulation: shapeplan_sim::Setup,
     /// Outputs.
     pub output: Output,
+    /// The caps every run of this problem is checked against before it allocates
+    /// ([`Limits::default`] unless a front end raised one: the CLI's `--limit`).
+    pub limits: Limits,
 }
 
 impl Problem {
     /// The desired trajectory, built.
     pub fn desired(&self) -> Result<Trajectory, SpecError> {
-        self.trajectory.build()
+        self.trajectory.build(&self.limits)
     }
 
     /// The planner request for a system whose shape coordinates are `shapes` (in `q_s`

@@ -3,7 +3,7 @@
 
 use crate::choice::{SystemChoice, SystemInfo, info_of};
 use crate::error::ProblemError;
-use crate::limits;
+use crate::limits::Limits;
 use crate::problem::{Init, Problem};
 use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
@@ -103,11 +103,12 @@ fn plan_checked<S, const NX: usize, const NS: usize, const N: usize>(
     sys: &S,
     desired: &Trajectory,
     request: &Request,
+    limits: &Limits,
 ) -> Result<Plan, ProblemError>
 where
     S: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    limits::check_samples(desired.duration(), request.dt())?;
+    limits.check_samples(desired.duration(), request.dt())?;
     Ok(shapeplan_planner::plan(sys, desired, request)?)
 }
 
@@ -123,7 +124,7 @@ impl SystemVisitor for PlanOn<'_> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let (system, request) = prepare(self.problem, sys, &self.desired)?;
-        let plan = plan_checked(sys, &self.desired, &request)?;
+        let plan = plan_checked(sys, &self.desired, &request, &self.problem.limits)?;
         Ok(Planned {
             system,
             request,
@@ -146,11 +147,18 @@ impl SystemVisitor for CollocateOn<'_> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let (system, request) = prepare(self.problem, sys, &self.desired)?;
-        limits::check_collocation_points(self.problem.collocation.points())?;
+        self.problem
+            .limits
+            .check_collocation_points(self.problem.collocation.points())?;
         let init = self.problem.init;
         let guess = match init {
             Init::Zeros => InitialGuess::Zero,
-            Init::Plan => seed::from_plan(&plan_checked(sys, &self.desired, &request)?),
+            Init::Plan => seed::from_plan(&plan_checked(
+                sys,
+                &self.desired,
+                &request,
+                &self.problem.limits,
+            )?),
         };
         // The actuated shapes are bounded by the linear region the planner checks them
         // against (the request's limits), so a collocation cannot swing an arm or a torso
@@ -195,6 +203,7 @@ impl SystemVisitor for SimulateOn<'_> {
             &self.desired,
             &request,
             &self.problem.simulation,
+            &self.problem.limits,
         )
     }
 }
@@ -207,15 +216,18 @@ pub fn plan_and_simulate<S, const NX: usize, const NS: usize, const N: usize>(
     desired: &Trajectory,
     request: &Request,
     setup: &shapeplan_sim::Setup,
+    limits: &Limits,
 ) -> Result<Simulated, ProblemError>
 where
     S: ShapeAcceleratedSystem<NX, NS, N>,
 {
     setup.mismatch.validate()?;
-    let plan = feasible(plan_checked(model, desired, request)?)?;
+    let plan = feasible(plan_checked(model, desired, request, limits)?)?;
     let reference = PlanReference::<NX, NS, N>::from_plan(&plan)?;
     let summary = PlanSummary::of(&plan, desired.duration());
-    simulate_reference(system, model, desired, &reference, summary, request, setup)
+    simulate_reference(
+        system, model, desired, &reference, summary, request, setup, limits,
+    )
 }
 
 /// [`plan_and_simulate`] on the system of `choice`, for callers that build the desired
@@ -225,12 +237,14 @@ pub fn simulate_plan(
     desired: &Trajectory,
     request: &Request,
     setup: &shapeplan_sim::Setup,
+    limits: &Limits,
 ) -> Result<Simulated, ProblemError> {
     struct On<'a> {
         preset: String,
         desired: &'a Trajectory,
         request: &'a Request,
         setup: &'a shapeplan_sim::Setup,
+        limits: &'a Limits,
     }
     impl SystemVisitor for On<'_> {
         type Output = Result<Simulated, ProblemError>;
@@ -239,7 +253,14 @@ pub fn simulate_plan(
             S: ShapeAcceleratedSystem<NX, NS, N>,
         {
             let info = info_of(sys, self.preset);
-            plan_and_simulate(info, sys, self.desired, self.request, self.setup)
+            plan_and_simulate(
+                info,
+                sys,
+                self.desired,
+                self.request,
+                self.setup,
+                self.limits,
+            )
         }
     }
     choice.visit(On {
@@ -247,6 +268,7 @@ pub fn simulate_plan(
         desired,
         request,
         setup,
+        limits,
     })?
 }
 
@@ -264,6 +286,9 @@ pub fn feasible(plan: Plan) -> Result<Plan, ProblemError> {
 /// Simulates `reference` (planned on `model` with `request`) closed loop on the plant that
 /// `setup`'s mismatch makes of `model`, and logs it for front ends. The controllers share the
 /// compensation by the request's contribution ratios.
+// The run's parts as the callers hold them (the phased run builds its reference and summary
+// itself); a struct of them would be built once at each of three call sites and read here.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_reference<S, const NX: usize, const NS: usize, const N: usize>(
     system: SystemInfo,
     model: &S,
@@ -272,6 +297,7 @@ pub fn simulate_reference<S, const NX: usize, const NS: usize, const N: usize>(
     plan: PlanSummary,
     request: &Request,
     setup: &shapeplan_sim::Setup,
+    limits: &Limits,
 ) -> Result<Simulated, ProblemError>
 where
     S: ShapeAcceleratedSystem<NX, NS, N>,
@@ -282,7 +308,7 @@ where
     // The settings' own errors first (a negative rate is that, not a cap), then the cap on
     // integration steps, before the simulator allocates its log.
     settings.validate()?;
-    limits::check_simulation(&settings, reference.duration(), request.dt())?;
+    limits.check_simulation(&settings, reference.duration(), request.dt())?;
     // The designed loops checked at the rate (the default one replaced by a stable rate the
     // model needs; docs/simulation.md, "Checked before they run").
     let resolved = shapeplan_sim::stability::resolve_rate(model, &settings);
@@ -290,7 +316,7 @@ where
         Ok(r) => r,
         Err(e) => return Err(control_rate_error(e, &settings)),
     };
-    limits::check_simulation(&settings, reference.duration(), request.dt())?;
+    limits.check_simulation(&settings, reference.duration(), request.dt())?;
     // With replanning, the planner runs in the loop on `model` from the measured state.
     let run = shapeplan_sim::simulate_replanning(
         &plant,
@@ -355,6 +381,7 @@ pub fn simulate_phases(
     phases: &[(Segment, Request)],
     request: &Request,
     setup: &shapeplan_sim::Setup,
+    limits: &Limits,
 ) -> Result<Simulated, ProblemError> {
     struct On<'a> {
         preset: String,
@@ -362,6 +389,7 @@ pub fn simulate_phases(
         phases: &'a [(Segment, Request)],
         request: &'a Request,
         setup: &'a shapeplan_sim::Setup,
+        limits: &'a Limits,
     }
     impl SystemVisitor for On<'_> {
         type Output = Result<Simulated, ProblemError>;
@@ -382,6 +410,7 @@ pub fn simulate_phases(
                     &Trajectory::sequence(vec![seg.clone()])
                         .map_err(|e| crate::SpecError::new("phases", e))?,
                     r,
+                    self.limits,
                 )?)?;
                 reference = Some(match reference {
                     None => PlanReference::from_plan(&plan)?,
@@ -428,6 +457,7 @@ pub fn simulate_phases(
                 summary,
                 self.request,
                 self.setup,
+                self.limits,
             )
         }
     }
@@ -437,5 +467,6 @@ pub fn simulate_phases(
         phases,
         request,
         setup,
+        limits,
     })?
 }

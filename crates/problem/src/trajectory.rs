@@ -158,19 +158,21 @@ impl TrajectorySpec {
         }
     }
 
-    /// Builds the trajectory. Errors name the field (`trajectory.to`, `trajectory.segments[1]`,
-    /// …) and say what is allowed.
-    pub fn build(&self) -> Result<Trajectory, SpecError> {
+    /// Builds the trajectory, a Bézier curve's points within `limits`. Errors name the field
+    /// (`trajectory.to`, `trajectory.segments[1]`, …) and say what is allowed.
+    pub fn build(&self, limits: &crate::limits::Limits) -> Result<Trajectory, SpecError> {
         let at = |e: shapeplan_trajectory::TrajectoryError| SpecError::new("trajectory", e);
         let point = |field: &str, v: &[f64]| point_xy(&format!("trajectory.{field}"), v);
         let points = |v: &[Vec<f64>]| -> Result<Vec<Vector2<f64>>, SpecError> {
             // The cap first: a curve's cost grows with the square of its points.
-            crate::limits::check_bezier_points("trajectory.points", v.len()).map_err(|e| {
-                SpecError::new(
-                    "trajectory.points",
-                    e.to_string().replacen("trajectory.points: ", "", 1),
-                )
-            })?;
+            limits
+                .check_bezier_points("trajectory.points", v.len())
+                .map_err(|e| {
+                    SpecError::new(
+                        "trajectory.points",
+                        e.to_string().replacen("trajectory.points: ", "", 1),
+                    )
+                })?;
             v.iter()
                 .enumerate()
                 .map(|(i, p)| point(&format!("points[{i}]"), p))

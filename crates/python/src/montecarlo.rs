@@ -259,8 +259,11 @@ pub(crate) fn document_of(v: Option<&Bound<'_, PyAny>>) -> PyResult<Document> {
     };
     if v.is_instance_of::<PyString>() || v.hasattr("__fspath__").unwrap_or(false) {
         let path: PathBuf = v.extract()?;
-        return Document::scenario_named(&path.to_string_lossy())
-            .map_err(|e| Failure::from_scenario(&e, true).into());
+        return Document::scenario_named(
+            &path.to_string_lossy(),
+            &shapeplan_problem::Limits::default(),
+        )
+        .map_err(|e| Failure::from_scenario(&e, true).into());
     }
     Ok(PyProblem::coerce(Some(v), None)?.doc)
 }
@@ -369,8 +372,11 @@ pub fn montecarlo(
     let result = off_gil(py, move |cancel| {
         let range = shard.range(study.trials);
         let trials = study.run_until(range, &|| {}, &|| cancel.load(Ordering::Relaxed))?;
-        let manifest =
-            shapeplan_montecarlo::files::hashed(&Manifest::of(&study, shard, &trials), &trials)?;
+        let manifest = shapeplan_montecarlo::files::hashed(
+            &Manifest::of(&study, shard, &trials),
+            &trials,
+            &study.problem.limits,
+        )?;
         if let Some(out) = &out {
             PyMonteCarlo::write_to(&manifest, &trials, out)?;
         }
@@ -419,8 +425,10 @@ pub fn montecarlo_merge(
         if let Some(out) = &out {
             shapeplan_montecarlo::merge::check_output(&dirs, out)?;
         }
-        let (manifest, trials) = shapeplan_montecarlo::merge(&dirs)?;
-        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials)?;
+        // Python has no `--limit`: its runs and reads are under the default caps.
+        let limits = shapeplan_problem::Limits::default();
+        let (manifest, trials) = shapeplan_montecarlo::merge(&dirs, &limits)?;
+        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
         if let Some(out) = &out {
             PyMonteCarlo::write_to(&manifest, &trials, out)?;
         }

@@ -174,8 +174,10 @@ pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
     off_gil(py, move |_| {
         let name = path.display().to_string();
         let fail = |e: NavError| Failure::from(&e);
-        let (nav, map) = load(&path).map_err(|e| fail(e.into()))?;
-        let problem = problem(&nav, &name).map_err(|e| fail(e.into()))?;
+        // Python has no `--limit`: the default caps.
+        let limits = shapeplan_problem::Limits::default();
+        let (nav, map) = load(&path, &limits).map_err(|e| fail(e.into()))?;
+        let problem = problem(&nav, &name, &limits).map_err(|e| fail(e.into()))?;
         let n = run(&problem, &map, &nav.navigation, &name).map_err(fail)?;
         if let Some(dir) = &out {
             write(&n, dir)?;

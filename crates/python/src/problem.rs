@@ -101,8 +101,11 @@ impl PyProblem {
             && (v.is_instance_of::<pyo3::types::PyString>() || v.hasattr("__fspath__")?)
         {
             let path: std::path::PathBuf = v.extract()?;
-            let mut doc = Document::scenario_named(&path.to_string_lossy())
-                .map_err(|e| Failure::from_scenario(&e, true))?;
+            let mut doc = Document::scenario_named(
+                &path.to_string_lossy(),
+                &shapeplan_problem::Limits::default(),
+            )
+            .map_err(|e| Failure::from_scenario(&e, true))?;
             for (k, x) in kwargs.into_iter().flat_map(|k| k.iter()) {
                 let key: String = k.extract()?;
                 let value = crate::convert::to_toml(&x, &key, 0)?;
@@ -171,8 +174,11 @@ impl PyProblem {
     /// and field.
     #[staticmethod]
     fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
-        let doc = Document::scenario_named(&path.to_string_lossy())
-            .map_err(|e| Failure::from_scenario(&e, true))?;
+        let doc = Document::scenario_named(
+            &path.to_string_lossy(),
+            &shapeplan_problem::Limits::default(),
+        )
+        .map_err(|e| Failure::from_scenario(&e, true))?;
         Ok(from_document(doc, true)?)
     }
 

@@ -27,7 +27,7 @@ impl Scenario {
             None => TrajectorySpec::default(),
         };
         let total = trajectory
-            .build()
+            .build(self.doc.limits())
             .map_err(|e| {
                 // At the offending key (`to = [1, 2, 3]`) when the document has it, else at
                 // the trajectory.
@@ -117,6 +117,7 @@ impl Scenario {
                 plot: self.spec.output.plot.unwrap_or(false),
                 animate: self.spec.output.animate.unwrap_or(false),
             },
+            limits: *self.doc.limits(),
         })
     }
 

@@ -11,6 +11,7 @@
 
 use crate::ScenarioError;
 use crate::spans::{key_on_line, line_column};
+use shapeplan_problem::limits::Limits;
 use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
@@ -66,6 +67,9 @@ pub struct Document {
     /// Top-level keys of the file that given values replace as a whole (the trajectory, when
     /// a trajectory flag describes it).
     cleared: Vec<String>,
+    /// The caps in force for the run this document describes: handed to its problem, study
+    /// and sweep ([`Limits::default`] unless a front end raised one, the CLI's `--limit`).
+    limits: Limits,
 }
 
 impl Document {
@@ -74,18 +78,30 @@ impl Document {
         Self::default()
     }
 
-    /// Reads a regular file of at most the input cap
-    /// ([`shapeplan_problem::limits::Limits::input_bytes`], 1 MiB by default), through
+    /// Reads a regular file of at most the input cap of `limits`
+    /// ([`Limits::input_bytes`], 1 MiB by default), through
     /// [`shapeplan_problem::input::read`]: at most cap + 1 bytes are read, so a huge file is an
     /// error, not a memory exhaustion, and a FIFO or a device (`/dev/zero`) is refused without
-    /// blocking.
-    pub fn read(path: &Path) -> Result<Self, ScenarioError> {
-        let text = shapeplan_problem::input::read(path, shapeplan_problem::input::Kind::Scenario)
-            .map_err(|e| ScenarioError::File {
-            file: e.path,
-            reason: e.reason,
-        })?;
-        Self::parse(&path.display().to_string(), &text)
+    /// blocking. The document keeps `limits` for its run ([`Document::limits`]).
+    pub fn read(path: &Path, limits: &Limits) -> Result<Self, ScenarioError> {
+        let text =
+            shapeplan_problem::input::read(path, shapeplan_problem::input::Kind::Scenario, limits)
+                .map_err(|e| ScenarioError::File {
+                    file: e.path,
+                    reason: e.reason,
+                })?;
+        Ok(Self::parse(&path.display().to_string(), &text)?.with_limits(*limits))
+    }
+
+    /// The document with `limits` as the caps of its run.
+    pub fn with_limits(mut self, limits: Limits) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    /// The caps of the run this document describes.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
     }
 
     /// The document of `text` (named `file` in errors); its TOML syntax is checked here.

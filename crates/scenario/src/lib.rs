@@ -86,6 +86,7 @@ pub use spans::line_column;
 pub use study::{StudySettings, Table2Settings};
 
 use serde::Deserialize as _;
+use shapeplan_problem::limits::Limits;
 use std::path::Path;
 
 /// A parsed scenario document: its [`Spec`], and the document, so that later (semantic)
@@ -98,9 +99,10 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Reads and parses a file ([`Document::read`]: at most the input cap).
-    pub fn read(path: &Path) -> Result<Self, ScenarioError> {
-        Document::read(path)?.scenario()
+    /// Reads and parses a file ([`Document::read`]: at most the input cap of `limits`, which
+    /// the scenario's problem keeps).
+    pub fn read(path: &Path, limits: &Limits) -> Result<Self, ScenarioError> {
+        Document::read(path, limits)?.scenario()
     }
 
     /// Parses `text` (named `file` in errors). Syntax, unknown fields, wrong types and numbers
@@ -123,14 +125,14 @@ impl Scenario {
 
 impl Document {
     /// The document `--scenario text` names: a file (read, [`Document::read`]) or a built-in
-    /// scenario ([`named`]). The phased scenario (`arms-lateral`) and unknown names are
-    /// errors naming what is allowed.
-    pub fn scenario_named(text: &str) -> Result<Self, ScenarioError> {
+    /// scenario ([`named`]), its run under `limits`. The phased scenario (`arms-lateral`) and
+    /// unknown names are errors naming what is allowed.
+    pub fn scenario_named(text: &str, limits: &Limits) -> Result<Self, ScenarioError> {
         if named::is_file(text) {
-            return Self::read(Path::new(text));
+            return Self::read(Path::new(text), limits);
         }
         match named::named(text) {
-            Some(doc) => Self::parse(text, doc),
+            Some(doc) => Ok(Self::parse(text, doc)?.with_limits(*limits)),
             None if text == named::PHASED => Err(ScenarioError::File {
                 file: text.to_string(),
                 reason: "is planned in two phases, one per arm (Sec. V-B), which no scenario document describes: only `shapeplan simulate` and `shapeplan experiments` run it".into(),

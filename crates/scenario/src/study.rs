@@ -6,7 +6,6 @@
 use crate::schema::{FrictionSetting, NoiseSetting, ReplanTiming};
 use crate::{Scenario, ScenarioError};
 use shapeplan_montecarlo::{DEFAULT_SEED, DEFAULT_TRIALS, Shard, Study, StudyError};
-use shapeplan_problem::limits;
 use std::path::PathBuf;
 
 /// A study as a document describes it: the study, and the part of it to run.
@@ -155,15 +154,17 @@ impl Scenario {
             .desired()
             .map_err(|e| self.error_at_path("trajectory", &e.field, e.reason))?
             .duration();
-        limits::check_simulation_steps(duration + settings.tail, settings.integration_hz).map_err(
-            |e| {
+        study
+            .problem
+            .limits
+            .check_simulation_steps(duration + settings.tail, settings.integration_hz)
+            .map_err(|e| {
                 self.error_at_path(
                     "simulation.integration_hz",
                     "simulation.integration_hz",
                     e.to_string(),
                 )
-            },
-        )?;
+            })?;
         Ok(StudySettings { study, shard, out })
     }
 

@@ -1,7 +1,7 @@
 //! A varied setting and its grid: `SETTING=A:B:N` (N values from A to B) or
 //! `SETTING=v1,v2,..`, the grammar the command line and scenario files share.
 
-use shapeplan_problem::{Entry, limits, registry};
+use shapeplan_problem::{Entry, Limits, limits, registry};
 
 /// What a varied setting changes.
 #[derive(Clone, Debug, PartialEq)]
@@ -113,9 +113,9 @@ fn numbers(text: &str) -> Result<Vec<f64>, String> {
 
 impl Axis {
     /// Parses `SETTING=GRID`; `systems` are the systems the sweep plans on (a parameter must
-    /// be every one's). The grid's size is checked against the sweep-points cap before it is
-    /// made.
-    pub fn parse(text: &str, systems: &[&'static Entry]) -> Result<Self, String> {
+    /// be every one's). The grid's size is checked against the sweep-points cap of `limits`
+    /// before it is made.
+    pub fn parse(text: &str, systems: &[&'static Entry], limits: &Limits) -> Result<Self, String> {
         let (name, grid) = text
             .split_once('=')
             .ok_or("expected SETTING=A:B:N or SETTING=v1,v2,..")?;
@@ -157,7 +157,7 @@ impl Axis {
                 .parse()
                 .map_err(|_| format!("`{n}` is not a count of grid points"))?;
             // The cap before the grid is allocated (`A:B:18446744073709551615` would overflow).
-            let cap = limits::current().sweep_points;
+            let cap = limits.sweep_points;
             limits::check_named("points", n as u64, cap as u64, "sweep-points")
                 .map_err(|e| e.to_string().replacen("points: ", "", 1))?;
             match n {

@@ -48,7 +48,7 @@ impl Sweep {
         let axes = vary
             .iter()
             .enumerate()
-            .map(|(i, v)| Axis::parse(v, &systems).map_err(|e| axis(i, e)))
+            .map(|(i, v)| Axis::parse(v, &systems, &base.limits).map_err(|e| axis(i, e)))
             .collect::<Result<Vec<_>, _>>()?;
         // Duration and distance change the line (duration also a hold); any other trajectory
         // would ignore them and the sweep would repeat one plan.
@@ -81,7 +81,7 @@ impl Sweep {
             ));
         }
         let points = axes.iter().map(|a| a.values.len() as u64).product::<u64>();
-        let cap = limits::current().sweep_points as u64;
+        let cap = base.limits.sweep_points as u64;
         limits::check_named("points", points, cap, "sweep-points").map_err(|e| {
             SweepError::Spec {
                 reason: e.to_string().replacen("points: ", "the grid's ", 1),

@@ -8,7 +8,7 @@ use crate::motion::{Kind, Motion, choice_of};
 use nalgebra::DMatrix;
 use shapeplan_planner::LinearLimits;
 use shapeplan_problem::input::{self, Kind as Input};
-use shapeplan_problem::{SystemChoice, SystemInfo, registry};
+use shapeplan_problem::{Limits, SystemChoice, SystemInfo, registry};
 use shapeplan_report::csv::{CsvError, Table};
 use shapeplan_report::doc::{PlanDoc, SimulationSummary};
 use std::path::{Path, PathBuf};
@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 const AXES: [&str; 2] = ["x", "y"];
 
 /// A file's text: a regular file only, under its kind's cap ([`shapeplan_problem::input`]).
-fn read(path: &Path, kind: Input) -> Result<String, ViewError> {
-    input::read(path, kind).map_err(|e| ViewError::input(&e.path, "file", e.reason))
+fn read(path: &Path, kind: Input, limits: &Limits) -> Result<String, ViewError> {
+    input::read(path, kind, limits).map_err(|e| ViewError::input(&e.path, "file", e.reason))
 }
 
 fn csv_error(e: CsvError) -> ViewError {
@@ -25,9 +25,13 @@ fn csv_error(e: CsvError) -> ViewError {
 }
 
 /// A JSON document of type `T`, errors naming the file (serde's message has line and column).
-fn json<T: serde::de::DeserializeOwned>(path: &Path, kind: Input) -> Result<T, ViewError> {
+fn json<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    kind: Input,
+    limits: &Limits,
+) -> Result<T, ViewError> {
     let file = path.display().to_string();
-    serde_json::from_str(&read(path, kind)?).map_err(|e| {
+    serde_json::from_str(&read(path, kind, limits)?).map_err(|e| {
         ViewError::input(
             &file,
             "JSON",
@@ -123,8 +127,12 @@ fn matrix(
 }
 
 /// A plan from `plan.json`.
-pub fn plan_json(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewError> {
-    let text = read(path, Input::Plan)?;
+pub fn plan_json(
+    path: &Path,
+    asked: Option<&SystemChoice>,
+    limits: &Limits,
+) -> Result<Motion, ViewError> {
+    let text = read(path, Input::Plan, limits)?;
     plan_json_text(&path.display().to_string(), &text, asked, title_of(path))
 }
 
@@ -216,16 +224,20 @@ fn title_of(path: &Path) -> String {
 
 /// The system named by a JSON file beside `path` (`plan.json` beside `plan.csv`,
 /// `summary.json` beside `signals.csv`), if there is one.
-fn sibling_system(path: &Path, name: &str) -> Result<Option<(String, Option<String>)>, ViewError> {
+fn sibling_system(
+    path: &Path,
+    name: &str,
+    limits: &Limits,
+) -> Result<Option<(String, Option<String>)>, ViewError> {
     let side = path.with_file_name(name);
     if !side.exists() {
         return Ok(None);
     }
     Ok(Some(if name == "plan.json" {
-        let doc: PlanDoc = json(&side, Input::Plan)?;
+        let doc: PlanDoc = json(&side, Input::Plan, limits)?;
         (doc.system, doc.preset)
     } else {
-        let doc: SimulationSummary = json(&side, Input::Manifest)?;
+        let doc: SimulationSummary = json(&side, Input::Manifest, limits)?;
         (doc.system, doc.preset)
     }))
 }
@@ -234,9 +246,10 @@ fn with_sibling(
     path: &Path,
     sibling: &str,
     asked: Option<&SystemChoice>,
+    limits: &Limits,
 ) -> Result<SystemChoice, ViewError> {
     let file = path.display().to_string();
-    match sibling_system(path, sibling)? {
+    match sibling_system(path, sibling, limits)? {
         Some((name, preset)) => resolve(
             &path.with_file_name(sibling).display().to_string(),
             Some(&name),
@@ -248,9 +261,13 @@ fn with_sibling(
 }
 
 /// A plan from `plan.csv` (the system from `plan.json` beside it, or `asked`).
-pub fn plan_csv(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewError> {
-    let choice = with_sibling(path, "plan.json", asked)?;
-    let text = read(path, Input::Plan)?;
+pub fn plan_csv(
+    path: &Path,
+    asked: Option<&SystemChoice>,
+    limits: &Limits,
+) -> Result<Motion, ViewError> {
+    let choice = with_sibling(path, "plan.json", asked, limits)?;
+    let text = read(path, Input::Plan, limits)?;
     plan_csv_text(&path.display().to_string(), &text, choice, title_of(path))
 }
 
@@ -292,9 +309,13 @@ pub fn plan_csv_text(
 }
 
 /// A simulation from `signals.csv` (the system from `summary.json` beside it, or `asked`).
-pub fn signals_csv(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewError> {
-    let choice = with_sibling(path, "summary.json", asked)?;
-    let text = read(path, Input::Signals)?;
+pub fn signals_csv(
+    path: &Path,
+    asked: Option<&SystemChoice>,
+    limits: &Limits,
+) -> Result<Motion, ViewError> {
+    let choice = with_sibling(path, "summary.json", asked, limits)?;
+    let text = read(path, Input::Signals, limits)?;
     signals_csv_text(&path.display().to_string(), &text, choice, title_of(path))
 }
 
@@ -338,7 +359,11 @@ pub fn signals_csv_text(
 
 /// A motion from `path`: a folder holding `plan.json`, `plan.csv` or `signals.csv` (in that
 /// order of preference), or one of those files. `asked` is the system the user named, if any.
-pub fn motion(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewError> {
+pub fn motion(
+    path: &Path,
+    asked: Option<&SystemChoice>,
+    limits: &Limits,
+) -> Result<Motion, ViewError> {
     if !path.exists() {
         return Err(ViewError::input(
             &path.display().to_string(),
@@ -374,11 +399,11 @@ pub fn motion(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewE
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     if name.ends_with(".json") {
-        plan_json(&file, asked)
+        plan_json(&file, asked, limits)
     } else if name == "signals.csv" {
-        signals_csv(&file, asked)
+        signals_csv(&file, asked, limits)
     } else if name.ends_with(".csv") {
-        plan_csv(&file, asked)
+        plan_csv(&file, asked, limits)
     } else {
         Err(ViewError::input(
             &file.display().to_string(),
