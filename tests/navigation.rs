@@ -172,6 +172,25 @@ fn bad_maps_and_requests_name_the_file_and_the_field() {
             )],
             "a 2D map needs a system with x and y",
         ),
+        (
+            "line-map-on-ballbot",
+            vec![(
+                "n.toml",
+                "[map]\nline = { bounds = [0.0, 6.0] }\n[navigation]\nstart = 1.0\ngoal = 5.0\n"
+                    .into(),
+            )],
+            "n.toml: map.line: ballbot moves in x and y (n_x = 2); a line map is for a system",
+        ),
+        (
+            "line-wall-between",
+            vec![(
+                "n.toml",
+                "system = \"cart-pole\"\n[map]\nline = { bounds = [0.0, 6.0], walls = [[3.0, 3.2]] }\n\
+                 [navigation]\nstart = 1.0\ngoal = 5.0\n"
+                    .into(),
+            )],
+            "n.toml: navigation.goal: x = 5 cannot be reached from x = 1: the wall [3, 3.2] is between them",
+        ),
     ];
     for (test, files, expected) in cases {
         let files: Vec<(&str, &str)> = files.iter().map(|(n, t)| (*n, t.as_str())).collect();

@@ -42,8 +42,7 @@ pub fn load(path: &Path) -> Result<(NavFile, Map), MapError> {
         .map_err(|e| MapError::new(ErrorKind::Read, &name, "(file)", e.reason))?;
     let nav = parse(&text, &name)?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let grid = nav.map.build(&name, base)?;
-    let map = Map::new(grid, &name)?;
+    let map = nav.map.map(&name, base)?;
     Ok((nav, map))
 }
 
@@ -62,8 +61,17 @@ pub fn problem(nav: &NavFile, file: &str) -> Result<Problem, MapError> {
     })
 }
 
-/// A navigation file's text parsed; `file` names it in errors.
+/// A navigation file's text parsed; `file` names it in errors. Its points are written as its
+/// map takes them ([`crate::line::check_points`]).
 pub fn parse(text: &str, file: &str) -> Result<NavFile, MapError> {
+    let nav: NavFile = parse_tables(text, file)?;
+    if let Ok(doc) = text.parse::<toml::Table>() {
+        crate::line::check_points(&doc, nav.map.line.is_some(), file)?;
+    }
+    Ok(nav)
+}
+
+fn parse_tables(text: &str, file: &str) -> Result<NavFile, MapError> {
     toml::from_str(text).map_err(|e| {
         let reason = e.message().trim().to_string();
         let (field, kind) = match (reason.strip_prefix("missing field `"), e.span()) {

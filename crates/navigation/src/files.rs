@@ -66,7 +66,13 @@ pub fn files(n: &Navigated) -> Result<Vec<File>, ReportError> {
     let plan = &n.planned.plan;
     let mut clear = Writer::new(["t_s", "x_m", "y_m", "clearance_m"]).reserve(plan.t.len(), 40);
     for (k, c) in n.clearance.iter().enumerate() {
-        clear.row([plan.t[k], plan.world[(k, 0)], plan.world[(k, 1)], *c]);
+        // A system along a line (n_x = 1) is at y = 0.
+        let y = if plan.world.ncols() > 1 {
+            plan.world[(k, 1)]
+        } else {
+            0.0
+        };
+        clear.row([plan.t[k], plan.world[(k, 0)], y, *c]);
     }
     out.push(File::new(CLEARANCE, clear.finish()));
     out.push(File::json(SUMMARY, &summary(n))?);

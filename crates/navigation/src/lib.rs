@@ -35,23 +35,28 @@ pub mod file;
 pub mod files;
 pub mod footprint;
 pub mod grid;
+pub mod line;
 pub mod map;
 pub mod navigate;
 pub mod ros;
 pub mod search;
 pub mod shapes;
 pub mod smooth;
+pub mod task;
 
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
 pub use file::{NavFile, load, problem};
 pub use footprint::{Capsule, footprint, footprint_into};
 pub use grid::{FULL_HEIGHT, Grid};
+pub use line::LineSpec;
 pub use map::Map;
 pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
 pub use search::{Route, search};
 pub use shapes::MapSpec;
 
+#[cfg(test)]
+mod line_tests;
 #[cfg(test)]
 mod route_tests;
 #[cfg(test)]

@@ -5,6 +5,7 @@ use crate::error::{ErrorKind, MapError};
 use crate::field::Field;
 use crate::footprint::Capsule;
 use crate::grid::Grid;
+use crate::line::LineSpec;
 
 /// Distinct obstacle heights of one map at most (each is one distance field).
 pub const MAX_HEIGHT_LEVELS: usize = 16;
@@ -21,6 +22,8 @@ pub struct Map {
     heights: Vec<f64>,
     /// `fields[0]`: every obstacle; `fields[k]`: those taller than `heights[k − 1]`.
     fields: Vec<Field>,
+    /// The line of a line map (crate::line), none on a 2D map.
+    line: Option<LineSpec>,
 }
 
 impl Map {
@@ -64,7 +67,19 @@ impl Map {
             grid,
             heights,
             fields,
+            line: None,
         })
+    }
+
+    /// This map as the grid of a line map's corridor (`line`; none: a 2D map).
+    pub fn on_line(mut self, line: Option<LineSpec>) -> Self {
+        self.line = line;
+        self
+    }
+
+    /// The line, on a line map (crate::line).
+    pub fn line(&self) -> Option<&LineSpec> {
+        self.line.as_ref()
     }
 
     /// The grid.

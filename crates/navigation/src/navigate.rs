@@ -13,8 +13,8 @@
 use crate::error::{ErrorKind, MapError};
 use crate::footprint::{Capsule, footprint_into, radius_at_rest};
 use crate::map::Map;
-use crate::search::{Route, search};
-use crate::smooth::{acceleration_bound, desired};
+use crate::search::Route;
+use crate::smooth::{acceleration_bound, desired_in};
 use nalgebra::SVector;
 use serde::Deserialize;
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -37,9 +37,12 @@ pub const DEFAULT_MARGIN: f64 = 0.05;
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Navigation {
-    /// Start, world x, y (m); the robot is at rest there.
+    /// Start, world x, y (m); the robot is at rest there. On a line map one number, x
+    /// (read as `[x, 0]`, crate::line).
+    #[serde(deserialize_with = "crate::line::point")]
     pub start: [f64; 2],
-    /// Goal, world x, y (m).
+    /// Goal, world x, y (m); on a line map one number, x.
+    #[serde(deserialize_with = "crate::line::point")]
     pub goal: [f64; 2],
     /// Clearance every part of the robot keeps from the obstacles, m. Default
     /// [`DEFAULT_MARGIN`].
@@ -63,9 +66,19 @@ pub enum NavError {
     /// A system whose position is one coordinate on a 2D map.
     #[error(
         "{file}: map: {system} moves along a line (n_x = 1); a 2D map needs a system with x and y \
-         (a planar system navigates a line map, which is not read yet)"
+         (a planar system navigates a line map: [map] line = {{ bounds = [x0, x1], walls = [[a, b]] }})"
     )]
     Planar {
+        /// The scenario or map file.
+        file: String,
+        /// The system's name.
+        system: String,
+    },
+    /// A system that moves in x and y on a line map.
+    #[error(
+        "{file}: map.line: {system} moves in x and y (n_x = 2); a line map is for a system          that moves along a line (n_x = 1): give it a 2D map ([map] bounds, resolution, shapes)"
+    )]
+    LineMap {
         /// The scenario or map file.
         file: String,
         /// The system's name.
@@ -272,23 +285,27 @@ impl SystemVisitor for NavigateOn<'_> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let file = self.file;
-        if NX != 2 {
-            return Err(NavError::Planar {
-                file: file.into(),
-                system: sys.name().into(),
-            });
+        match (NX, self.map.line().is_some()) {
+            (1, false) => {
+                return Err(NavError::Planar {
+                    file: file.into(),
+                    system: sys.name().into(),
+                });
+            }
+            (2, true) => {
+                return Err(NavError::LineMap {
+                    file: file.into(),
+                    system: sys.name().into(),
+                });
+            }
+            _ => {}
         }
         let radius = radius_at_rest(sys);
         let margin = self.nav.margin;
         // The route keeps the footprint at rest clear by the margin as measured (the map's
         // slack over the true distance).
-        let route = search(
-            self.map,
-            self.nav.start,
-            self.nav.goal,
-            radius + margin + self.map.slack(),
-            file,
-        )?;
+        let route =
+            crate::task::route(self.map, self.nav, radius + margin + self.map.slack(), file)?;
         let accel = acceleration_bound(self.problem.planner.limits().body_deg);
         let dt = self.problem.planner.dt();
         let info = info_of(sys, self.problem.system.preset_name().to_string());
@@ -296,7 +313,7 @@ impl SystemVisitor for NavigateOn<'_> {
         let mut tries = Vec::new();
         // Plans one timing: its verdict, and the plan and clearance when it was made.
         let mut attempt = |scale: f64| -> Result<(bool, Made), NavError> {
-            let spec = desired(&route, accel, scale, dt);
+            let spec = desired_in(&route, accel, scale, dt, NX);
             let traj = spec.build().map_err(ProblemError::from)?;
             let request = self.problem.request_for(&shapes, traj.duration())?;
             shapeplan_problem::limits::check_samples(traj.duration(), request.dt())
@@ -343,7 +360,7 @@ impl SystemVisitor for NavigateOn<'_> {
         let done = |scale: f64, made: Made, tries: Vec<Try>| {
             let (planned, clearance) = made.expect("a plan was made at a timing that holds");
             Navigated {
-                trajectory: desired(&route, accel, scale, dt),
+                trajectory: desired_in(&route, accel, scale, dt, NX),
                 route: route.clone(),
                 radius,
                 margin,

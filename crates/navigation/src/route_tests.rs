@@ -245,35 +245,7 @@ mod timing {
         );
     }
 
-    #[test]
-    fn every_registered_system_navigates_or_is_refused_as_planar() {
-        let map = walled(3.0);
-        let nav = Navigation {
-            start: [1.0, 1.0],
-            goal: [5.0, 1.0],
-            margin: 0.05,
-        };
-        let mut navigated = 0;
-        for &entry in shapeplan_problem::registry::SYSTEMS {
-            let problem = Problem {
-                system: shapeplan_problem::SystemChoice::new(entry),
-                ..Problem::default()
-            };
-            match navigate(&problem, &map, &nav, "s.toml") {
-                Ok(n) => {
-                    assert_eq!(entry.dims.nx, 2, "{}", entry.name);
-                    assert!(n.min_clearance() >= nav.margin, "{}", entry.name);
-                    assert!(n.planned.plan.feasible, "{}", entry.name);
-                    navigated += 1;
-                }
-                Err(NavError::Planar { system, .. }) => {
-                    assert_eq!((entry.dims.nx, system.as_str()), (1, entry.name));
-                }
-                Err(e) => panic!("{}: {e}", entry.name),
-            }
-        }
-        assert!(navigated >= 2, "the ballbot and the ballbot with arms");
-    }
+    // Every registered system navigating its kind of map: crate::line_tests.
 
     /// The ballbot's ball radius: the footprint at rest is at least the ball.
     fn problem_radius_floor() -> f64 {

@@ -18,6 +18,8 @@
 
 use crate::error::{ErrorKind, MapError};
 use crate::grid::{FULL_HEIGHT, Grid};
+use crate::line::LineSpec;
+use crate::map::Map;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -74,6 +76,9 @@ pub struct MapSpec {
     /// Polygon obstacles.
     #[serde(default)]
     pub polygons: Vec<Polygon>,
+    /// A line map, for a system that moves along a line ([`crate::line`]): walls along x,
+    /// with no other field but `resolution`.
+    pub line: Option<LineSpec>,
 }
 
 /// Distance from `p` to the segment `a b`.
@@ -105,6 +110,13 @@ pub fn inside_polygon(v: &[[f64; 2]], p: [f64; 2]) -> bool {
 }
 
 impl MapSpec {
+    /// The map of this table ([`MapSpec::build`] and [`Map::new`]; a line map knows its
+    /// line, [`Map::line`]).
+    pub fn map(&self, file: &str, base: &Path) -> Result<Map, MapError> {
+        let map = Map::new(self.build(file, base)?, file)?;
+        Ok(map.on_line(self.line.clone()))
+    }
+
     /// The grid of this table; `file` names the scenario file in errors and `base` is its
     /// folder (for `file = ...`).
     pub fn build(&self, file: &str, base: &Path) -> Result<Grid, MapError> {
@@ -116,6 +128,23 @@ impl MapSpec {
                 Err(bad(ErrorKind::Invalid, field, "must be finite".into()))
             }
         };
+        if let Some(line) = &self.line {
+            let other = [
+                (self.file.is_some(), "map.file"),
+                (self.bounds.is_some(), "map.bounds"),
+                (!self.circles.is_empty(), "map.circles"),
+                (!self.boxes.is_empty(), "map.boxes"),
+                (!self.polygons.is_empty(), "map.polygons"),
+            ];
+            if let Some((_, field)) = other.iter().find(|(given, _)| *given) {
+                return Err(bad(
+                    ErrorKind::Inconsistent,
+                    (*field).into(),
+                    "is a 2D map's; a line map (map.line) has only walls along x".into(),
+                ));
+            }
+            return line.build(self.resolution, file);
+        }
         let mut grid = match (&self.file, self.bounds, self.resolution) {
             (Some(yaml), None, None) => crate::ros::load(&base.join(yaml))?,
             (Some(_), b, r) => {

@@ -37,14 +37,21 @@ pub fn leg_duration(length: f64, accel: f64, scale: f64, dt: f64) -> f64 {
 /// [`leg_duration`] for the acceleration bound `accel` (m/s², > 0) scaled by `scale`, on the
 /// planner's sample period `dt` (s).
 pub fn desired(route: &Route, accel: f64, scale: f64, dt: f64) -> TrajectorySpec {
+    desired_in(route, accel, scale, dt, 2)
+}
+
+/// [`desired`] for a system of `nx` position coordinates: the route's first `nx` (1: x, on a
+/// line map; 2: x, y) are the trajectory's.
+pub fn desired_in(route: &Route, accel: f64, scale: f64, dt: f64, nx: usize) -> TrajectorySpec {
+    let nx = nx.clamp(1, 2);
     let segments = route
         .points
         .windows(2)
         .map(|w| {
             let length = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
             SegmentSpec::Line {
-                from: Some(w[0].to_vec()),
-                to: w[1].to_vec(),
+                from: Some(w[0][..nx].to_vec()),
+                to: w[1][..nx].to_vec(),
                 duration: leg_duration(length, accel, scale, dt),
             }
         })

@@ -29,6 +29,7 @@ impl From<&NavError> for Failure {
             NavError::Map(m) => map_field(m),
             NavError::Problem(p) => Failure::from(p).field,
             NavError::Planar { .. } => Some("map".into()),
+            NavError::LineMap { .. } => Some("map.line".into()),
             NavError::NoTiming { .. } => Some("navigation".into()),
         };
         Self {
