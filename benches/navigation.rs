@@ -32,11 +32,7 @@ fn room() -> Map {
 fn main() {
     let mut c = Criterion::default().configure_from_args();
     let map = room();
-    let nav = Navigation {
-        start: [5.0, 2.0],
-        goal: [14.0, 2.0],
-        margin: 0.05,
-    };
+    let nav = Navigation::new([5.0, 2.0], [14.0, 2.0]);
     let problem = Problem::default();
     let n = navigate(&problem, &map, &nav, "bench").expect("the bench navigates");
     eprintln!(

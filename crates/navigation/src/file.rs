@@ -64,10 +64,11 @@ pub fn problem(nav: &NavFile, file: &str) -> Result<Problem, MapError> {
 /// A navigation file's text parsed; `file` names it in errors. Its points are written as its
 /// map takes them ([`crate::line::check_points`]).
 pub fn parse(text: &str, file: &str) -> Result<NavFile, MapError> {
-    let nav: NavFile = parse_tables(text, file)?;
+    let mut nav: NavFile = parse_tables(text, file)?;
     if let Ok(doc) = text.parse::<toml::Table>() {
         crate::line::check_points(&doc, nav.map.line.is_some(), file)?;
     }
+    crate::task::resolve(&mut nav.navigation, file)?;
     Ok(nav)
 }
 

@@ -54,10 +54,13 @@ pub use map::Map;
 pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
 pub use search::{Route, search};
 pub use shapes::MapSpec;
+pub use task::Task;
 
 #[cfg(test)]
 mod line_tests;
 #[cfg(test)]
 mod route_tests;
+#[cfg(test)]
+mod task_tests;
 #[cfg(test)]
 mod tests;

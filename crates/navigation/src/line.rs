@@ -229,6 +229,22 @@ pub fn point<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
     }
 }
 
+/// Reads a list of points of the `[navigation]` table, each as [`point`] reads one.
+pub fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    match Vec::<Written>::deserialize(d) {
+        Ok(list) => Ok(list
+            .into_iter()
+            .map(|w| match w {
+                Written::Line(x) => [x, 0.0],
+                Written::Plane(p) => p,
+            })
+            .collect()),
+        Err(_) => Err(serde::de::Error::custom(
+            "a list of points, each [x, y] (m), or each one number x on a line map",
+        )),
+    }
+}
+
 /// Checks that the points of a navigation file's `[navigation]` table (`doc`, the whole
 /// file) are written as its map takes them: one number on a line map (`line`), `[x, y]` on
 /// a 2D map. Every point is checked, the field named as written (`navigation.start`,

@@ -41,13 +41,44 @@ pub struct Navigation {
     /// (read as `[x, 0]`, crate::line).
     #[serde(deserialize_with = "crate::line::point")]
     pub start: [f64; 2],
-    /// Goal, world x, y (m); on a line map one number, x.
-    #[serde(deserialize_with = "crate::line::point")]
+    /// Goal, world x, y (m); on a line map one number, x. A surveillance loop
+    /// ([`Task::Surveillance`]) ends at its start, which a file without a goal takes as it.
+    #[serde(
+        default = "crate::task::unset",
+        deserialize_with = "crate::line::point"
+    )]
     pub goal: [f64; 2],
     /// Clearance every part of the robot keeps from the obstacles, m. Default
     /// [`DEFAULT_MARGIN`].
     #[serde(default = "default_margin")]
     pub margin: f64,
+    /// Points visited in order, each at rest, between the start and the goal, or round the
+    /// surveillance loop (crate::task). Default none.
+    #[serde(default, deserialize_with = "crate::line::points")]
+    pub waypoints: Vec<[f64; 2]>,
+    /// The task: to the goal ([`Task::Goto`], the default) or a surveillance loop.
+    #[serde(default)]
+    pub task: Task,
+    /// How many times a surveillance loop goes round (default 1, at most
+    /// [`crate::task::MAX_LOOPS`]).
+    #[serde(default = "crate::task::one_loop")]
+    pub loops: usize,
+}
+
+pub use crate::task::Task;
+
+impl Navigation {
+    /// From `start` to `goal`, the default margin, no waypoints.
+    pub fn new(start: [f64; 2], goal: [f64; 2]) -> Self {
+        Self {
+            start,
+            goal,
+            margin: DEFAULT_MARGIN,
+            waypoints: Vec::new(),
+            task: Task::Goto,
+            loops: 1,
+        }
+    }
 }
 
 fn default_margin() -> f64 {

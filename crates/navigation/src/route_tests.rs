@@ -175,11 +175,7 @@ mod timing {
     #[test]
     fn the_fastest_timing_clears_the_map_and_five_percent_faster_does_not_hold() {
         let map = walled(3.0);
-        let nav = Navigation {
-            start: [1.0, 1.0],
-            goal: [5.0, 1.0],
-            margin: 0.05,
-        };
+        let nav = Navigation::new([1.0, 1.0], [5.0, 1.0]);
         let problem = ballbot();
         let n = navigate(&problem, &map, &nav, "s.toml").unwrap();
         assert!(n.planned.plan.feasible, "{:?}", n.planned.plan.warnings);
@@ -220,11 +216,7 @@ mod timing {
         // the body can lean into it): the faster the start, the farther back. A wall behind
         // the start that the desired path (and the footprint at rest) clears by the margin
         // is touched by the fastest plan of the open room, so the navigation goes slower.
-        let nav = Navigation {
-            start: [1.0, 2.0],
-            goal: [2.0, 2.0],
-            margin: 0.05,
-        };
+        let nav = Navigation::new([1.0, 2.0], [2.0, 2.0]);
         let problem = ballbot();
         let open = navigate(&problem, &behind(None), &nav, "s.toml").unwrap();
         let walled = behind(Some(0.23));
@@ -256,11 +248,7 @@ mod timing {
     #[test]
     fn a_planar_system_is_refused_on_a_2d_map() {
         let map = walled(3.0);
-        let nav = Navigation {
-            start: [1.0, 1.0],
-            goal: [5.0, 1.0],
-            margin: 0.05,
-        };
+        let nav = Navigation::new([1.0, 1.0], [5.0, 1.0]);
         let mut problem = ballbot();
         problem.system =
             shapeplan_problem::SystemChoice::new(shapeplan_problem::registry::PLANAR_BALLBOT);
