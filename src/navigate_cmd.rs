@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 use clap::ArgMatches;
-use shapeplan_navigation::files::{files, names};
+use shapeplan_navigation::files::{names, with_map};
 use shapeplan_navigation::{load, navigate, problem};
 use shapeplan_report::write_files;
 use std::path::{Path, PathBuf};
@@ -19,7 +19,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let name = path.display().to_string();
     let n = navigate(&problem(&nav, &name)?, &map, &nav.navigation, &name)?;
     if let Some(dir) = &out {
-        write_files(dir, &files(&n)?)?;
+        write_files(dir, &with_map(&n, &map)?)?;
     }
     if crate::cli::json(m) {
         outln!(

@@ -5,7 +5,8 @@
 //! columns) are compared, bit for bit, with the files under `tests/golden/`, once the fields
 //! that measure time are removed. `experiments` is compared with what is committed under
 //! `docs/results/` (every CSV and SVG, and experiments.md but for the line that names the
-//! output folder), which also keeps those figures reproducible.
+//! output folder), which also keeps those figures reproducible; and `navigate`'s map.svg of
+//! examples/maps/room.toml with docs/figures/navigation-room.svg.
 //!
 //! After an intended change, regenerate with `SHAPEPLAN_BLESS=1 cargo test --release --test
 //! tests golden` and review the diff (`git diff --stat tests/golden docs/results`). A new
@@ -232,6 +233,43 @@ fn golden_experiments_match_docs_results() {
                 f.display()
             );
         }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// docs/figures/navigation-room.svg (the README's navigation figure) is what
+/// `shapeplan navigate examples/maps/room.toml --out DIR` writes as `DIR/map.svg`.
+#[test]
+fn golden_navigation_figure_matches_docs_figures() {
+    let dir = scratch("golden", "navigation-room");
+    let out = run(&[
+        "navigate",
+        "examples/maps/room.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let got = std::fs::read_to_string(dir.join("map.svg")).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures/navigation-room.svg");
+    if writes(&path) {
+        std::fs::write(&path, &got).unwrap();
+    } else {
+        let want = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{}: {e} (`navigate --out` writes it)", path.display()));
+        let line = got
+            .lines()
+            .zip(want.lines())
+            .position(|(a, b)| a != b)
+            .map_or("(length)".to_string(), |i| format!("line {}", i + 1));
+        assert!(
+            got == want,
+            "map.svg differs from {} at {line}",
+            path.display()
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -58,6 +58,14 @@ fn the_planned_footprint_clears_every_example_map_by_the_margin() {
                 && !t["holds"].as_bool().unwrap()),
             "{name}: {tries:?}"
         );
+        // The figure and the obstacles the animated view draws.
+        let svg = read("map.svg");
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<polyline"),
+            "{name}"
+        );
+        let drawn: serde_json::Value = serde_json::from_str(&read("map.json")).unwrap();
+        assert!(!drawn["obstacles"].as_array().unwrap().is_empty(), "{name}");
         let plan: serde_json::Value = serde_json::from_str(&read("plan.json")).unwrap();
         assert_eq!(plan["feasible"], true, "{name}");
         let x = column(&read("route.csv"), "x_m");

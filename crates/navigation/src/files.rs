@@ -21,7 +21,21 @@ pub const SUMMARY: &str = "navigation.json";
 pub fn names() -> Vec<&'static str> {
     let mut names = report::NAMES.to_vec();
     names.extend([ROUTE, CLEARANCE, SUMMARY]);
+    names.extend([crate::figure::FIGURE, crate::figure::MAP]);
     names
+}
+
+/// [`files`] and the map's: the figure ([`crate::figure::FIGURE`], `map.svg`) and the
+/// obstacles for the animated view ([`crate::figure::MAP`], `map.json`), before the summary.
+pub fn with_map(
+    n: &Navigated,
+    map: &crate::map::Map,
+) -> Result<Vec<File>, crate::figure::FigureError> {
+    let mut out = files(n)?;
+    let summary = out.pop();
+    out.extend(crate::figure::files(n, map)?);
+    out.extend(summary);
+    Ok(out)
 }
 
 /// The summary document (navigation.json): the system, the route, the clearance kept and its

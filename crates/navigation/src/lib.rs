@@ -31,6 +31,7 @@
 
 pub mod error;
 pub mod field;
+pub mod figure;
 pub mod file;
 pub mod files;
 pub mod footprint;
@@ -56,6 +57,8 @@ pub use search::{Route, search};
 pub use shapes::MapSpec;
 pub use task::Task;
 
+#[cfg(test)]
+mod figure_tests;
 #[cfg(test)]
 mod line_tests;
 #[cfg(test)]

@@ -11,8 +11,8 @@ use crate::solve::off_gil;
 use nalgebra::DMatrix;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use shapeplan_navigation::files::{files, names, summary};
-use shapeplan_navigation::{MapError, NavError, Navigated, load, navigate as run, problem};
+use shapeplan_navigation::files::{names, summary, with_map};
+use shapeplan_navigation::{Map, MapError, NavError, Navigated, load, navigate as run, problem};
 use shapeplan_report::ReportError;
 use std::path::{Path, PathBuf};
 
@@ -43,9 +43,10 @@ fn report_failure(e: ReportError) -> Failure {
     Failure::at("out", e)
 }
 
-/// Writes the navigation's files into `out` as one atomic set.
-fn write(n: &Navigated, out: &Path) -> Result<(), Failure> {
-    let files = files(n).map_err(report_failure)?;
+/// Writes the navigation's files (the map's figure and obstacles too) into `out` as one
+/// atomic set.
+fn write(n: &Navigated, map: &Map, out: &Path) -> Result<(), Failure> {
+    let files = with_map(n, map).map_err(|e| Failure::at("out", e))?;
     shapeplan_report::write_files(out, &files).map_err(report_failure)?;
     Ok(())
 }
@@ -179,7 +180,7 @@ pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
         let problem = problem(&nav, &name).map_err(|e| fail(e.into()))?;
         let n = run(&problem, &map, &nav.navigation, &name).map_err(fail)?;
         if let Some(dir) = &out {
-            write(&n, dir)?;
+            write(&n, &map, dir)?;
         }
         Ok::<_, Failure>(PyNavigation { nav: n })
     })?

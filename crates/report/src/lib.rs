@@ -29,6 +29,7 @@ mod figure;
 pub mod inspect;
 pub mod plan;
 pub mod simulation;
+pub mod svg;
 mod table;
 
 use std::path::{Path, PathBuf};
