@@ -79,6 +79,17 @@ fn find_or_install_chromium() -> Result<PathBuf, String> {
 /// Runs Chromium headless on `page` at `#t=time` with `what` (`--dump-dom`, and or
 /// `--screenshot=FILE`), in a fresh profile, with the flags that keep it off the network.
 fn browse(page: &Path, time: f64, what: &[&str], scratch_dir: &Path) -> String {
+    browse_in((W, H), page, time, what, scratch_dir)
+}
+
+/// [`browse`] in a window of `size` px.
+fn browse_in(
+    size: (u32, u32),
+    page: &Path,
+    time: f64,
+    what: &[&str],
+    scratch_dir: &Path,
+) -> String {
     // A fresh profile per launch: the tests launch several browsers at once.
     static LAUNCHES: AtomicUsize = AtomicUsize::new(0);
     let profile = scratch_dir.join(format!(
@@ -101,7 +112,7 @@ fn browse(page: &Path, time: f64, what: &[&str], scratch_dir: &Path) -> String {
             "--force-device-scale-factor=1",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--window-size={W},{H}"))
+        .arg(format!("--window-size={},{}", size.0, size.1))
         .args(what)
         .arg(&url)
         .output()
@@ -352,6 +363,97 @@ fn every_system_is_drawn_without_script_errors() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A navigation opened with `shapeplan animate`: the page draws every obstacle of the
+/// map.json beside the plan where the map has it. Each drawn rectangle, read back from the
+/// page (`data-obstacles`, page pixels), is the map's rectangle through the top view's map
+/// (`data-top`: px = ox + s·x, py = oy − s·y), and the screenshot's pixel at its centre has
+/// the obstacle's grey, on a 2D map (the furnished room) and a line map (the door).
+#[test]
+fn a_navigation_page_draws_the_obstacles_where_the_map_has_them() {
+    let dir = scratch("animation", "navigation");
+    par_map(&["room", "door"], |name| {
+        let out_dir = dir.join(name);
+        let map = format!("examples/maps/{name}.toml");
+        let out = run(&["navigate", &map, "--out", out_dir.to_str().unwrap()]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let out = run(&["animate", out_dir.to_str().unwrap()]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let doc: Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("map.json")).unwrap())
+                .unwrap();
+        let want = doc["obstacles"].as_array().unwrap();
+        assert!(!want.is_empty(), "{name}");
+        let page = out_dir.join("animation.html");
+        let file = out_dir.join("shot.png");
+        let shot_arg = format!("--screenshot={}", file.display());
+        // A window tall enough that the top view's layout follows its width alone, so the
+        // DOM's (dumped in a shorter viewport) and the screenshot's agree.
+        let dom = browse_in(
+            (1200, 1100),
+            &page,
+            1.0,
+            &["--dump-dom", &shot_arg],
+            &out_dir,
+        );
+        let (w, _, px) = read_png(&file);
+        assert_eq!(
+            attribute(&dom, "data-status"),
+            "ok",
+            "{name}: a script error"
+        );
+        let top = numbers(&attribute(&dom, "data-top"));
+        let (s, ox, oy) = (top[0], top[1], top[2]);
+        assert!(s > 10.0, "{name}: {s} px per m");
+        let drawn: Vec<Vec<f64>> = attribute(&dom, "data-obstacles")
+            .split(';')
+            .map(numbers)
+            .collect();
+        assert_eq!(drawn.len(), want.len(), "{name}: every obstacle drawn once");
+        let mut sampled = 0;
+        for (k, (o, r)) in want.iter().zip(&drawn).enumerate() {
+            let at = |c: &str, a: usize| o[c][a].as_f64().unwrap();
+            let expect = [
+                ox + s * at("min", 0),
+                oy - s * at("max", 1),
+                ox + s * at("max", 0),
+                oy - s * at("min", 1),
+            ];
+            for a in 0..4 {
+                assert!(
+                    (r[a] - expect[a]).abs() <= 0.02,
+                    "{name}: obstacle {k} drawn at {r:?} px, the map has it at {expect:?} px"
+                );
+            }
+            // Its pixels: the centre of a rectangle of a few pixels is grey (the obstacles'
+            // shades, from 0x4d to 0xc8), not the page's white or a path's colour.
+            if r[2] - r[0] >= 4.0 && r[3] - r[1] >= 4.0 {
+                let (x, y) = (((r[0] + r[2]) / 2.0) as u32, ((r[1] + r[3]) / 2.0) as u32);
+                let i = 3 * (y * w + x) as usize;
+                let c = [px[i], px[i + 1], px[i + 2]];
+                let grey = c[0].abs_diff(c[1]) <= 3 && c[1].abs_diff(c[2]) <= 3;
+                assert!(
+                    grey && (0x40..=0xd0).contains(&c[0]),
+                    "{name}: obstacle {k}'s centre ({x}, {y}) px is {c:?}"
+                );
+                sampled += 1;
+            }
+        }
+        assert!(
+            sampled >= want.len().min(2),
+            "{name}: {sampled} obstacles sampled"
+        );
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_script_error_is_seen_by_the_test() {
     // The check above can fail: a page whose data is cut off reports the error in its DOM.
@@ -396,6 +498,57 @@ fn refuses(args: &[&str], dir: &Path, says: &[&str]) {
         !dir.join("animation.html").exists(),
         "{args:?}: HTML written"
     );
+}
+
+/// A navigation's map.json that is not one, or whose obstacle is malformed, is one error line
+/// naming the file and the field, and no page.
+#[test]
+fn a_bad_map_beside_a_plan_is_one_line_error_and_no_html() {
+    let dir = scratch("animation", "bad-map");
+    let good = dir.join("good");
+    let out = run(&[
+        "navigate",
+        "examples/maps/door.toml",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let plan = std::fs::read_to_string(good.join("plan.json")).unwrap();
+    let map = std::fs::read_to_string(good.join("map.json")).unwrap();
+    let cases = [
+        (
+            "truncated",
+            map[..map.len() / 2].to_string(),
+            vec!["map.json: JSON: "],
+        ),
+        (
+            "reversed",
+            map.replacen("\"min\"", "\"tmp\"", 1)
+                .replacen("\"max\"", "\"min\"", 1)
+                .replacen("\"tmp\"", "\"max\"", 1),
+            vec![
+                "map.json: obstacles[0].max: ",
+                "must be above and right of min",
+            ],
+        ),
+        (
+            "height",
+            map.replacen("\"height\": null", "\"height\": -1.0", 1),
+            vec!["map.json: obstacles[0].height: -1 must be a finite height"],
+        ),
+    ];
+    for (name, text, says) in cases {
+        let case = dir.join(name);
+        std::fs::create_dir_all(&case).unwrap();
+        std::fs::write(case.join("plan.json"), &plan).unwrap();
+        std::fs::write(case.join("map.json"), text).unwrap();
+        refuses(&["animate", case.to_str().unwrap()], &case, &says);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

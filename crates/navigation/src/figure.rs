@@ -10,10 +10,11 @@ use crate::grid::Grid;
 use crate::map::Map;
 use crate::navigate::Navigated;
 use nalgebra::SVector;
-use serde_json::{Value, json};
+use serde_json::Value;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_core::error::ModelError;
 use shapeplan_problem::{Planned, SystemChoice, SystemVisitor, registry};
+use shapeplan_report::doc::{MapDoc, ObstacleDoc};
 use shapeplan_report::svg::{Stroke, Svg};
 use shapeplan_report::{File, ReportError};
 use std::collections::HashMap;
@@ -108,25 +109,27 @@ pub fn blocks(grid: &Grid) -> Vec<Block> {
 }
 
 /// `map.json`: the map's bounds, resolution, whether it is a line map, and its obstacles as
-/// rectangles (`height`: m, `null` for full height).
-pub fn map_json(map: &Map) -> Value {
+/// the rectangles of [`blocks`] (`height`: m, `null` for full height).
+pub fn map_doc(map: &Map) -> MapDoc {
     let g = map.grid();
-    let obstacles: Vec<Value> = blocks(g)
-        .iter()
-        .map(|b| {
-            json!({
-                "min": b.min,
-                "max": b.max,
-                "height": b.height.is_finite().then_some(f64::from(b.height)),
+    MapDoc {
+        bounds: [g.origin(), g.upper()],
+        line: map.line().is_some(),
+        obstacles: blocks(g)
+            .iter()
+            .map(|b| ObstacleDoc {
+                height: b.height.is_finite().then_some(f64::from(b.height)),
+                max: b.max,
+                min: b.min,
             })
-        })
-        .collect();
-    json!({
-        "bounds": [g.origin(), g.upper()],
-        "resolution": g.resolution(),
-        "line": map.line().is_some(),
-        "obstacles": obstacles,
-    })
+            .collect(),
+        resolution: g.resolution(),
+    }
+}
+
+/// [`map_doc`] as a JSON value.
+pub fn map_json(map: &Map) -> Value {
+    serde_json::to_value(map_doc(map)).unwrap_or(Value::Null)
 }
 
 /// The choice that rebuilds the planned system exactly (its preset and every parameter).
@@ -305,6 +308,6 @@ pub fn svg(n: &Navigated, map: &Map) -> Result<String, FigureError> {
 pub fn files(n: &Navigated, map: &Map) -> Result<Vec<File>, FigureError> {
     Ok(vec![
         File::new(FIGURE, svg(n, map)?),
-        File::json(MAP, &map_json(map))?,
+        File::json(MAP, &map_doc(map))?,
     ])
 }

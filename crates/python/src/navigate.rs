@@ -56,6 +56,8 @@ fn write(n: &Navigated, map: &Map, out: &Path) -> Result<(), Failure> {
 #[pyclass(module = "shapeplan", name = "Navigation", frozen)]
 pub struct PyNavigation {
     nav: Navigated,
+    /// The map navigated, for the files that draw it (map.svg, map.json).
+    map: Map,
 }
 
 #[pymethods]
@@ -143,10 +145,11 @@ impl PyNavigation {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &summary(&self.nav))
     }
-    /// Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv,
-    /// navigation.json) into folder `out`, as one atomic set.
+    /// Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv, map.svg,
+    /// map.json, navigation.json) into folder `out`, as one atomic set.
     fn write(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
-        py.detach(|| write(&self.nav, &out)).map_err(PyErr::from)
+        py.detach(|| write(&self.nav, &self.map, &out))
+            .map_err(PyErr::from)
     }
 
     fn __repr__(&self) -> String {
@@ -182,7 +185,7 @@ pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
         if let Some(dir) = &out {
             write(&n, &map, dir)?;
         }
-        Ok::<_, Failure>(PyNavigation { nav: n })
+        Ok::<_, Failure>(PyNavigation { nav: n, map })
     })?
     .map_err(PyErr::from)
 }

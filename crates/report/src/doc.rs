@@ -1,6 +1,7 @@
 //! The JSON documents shapeplan writes and reads back, as serde types shared by the writer
 //! (this crate) and the readers (`animate`'s `shapeplan_view::read`): `plan.json`
-//! ([`PlanDoc`]) and a simulation's `summary.json` ([`SimulationSummary`]). A field the
+//! ([`PlanDoc`]), a simulation's `summary.json` ([`SimulationSummary`]) and a navigation's
+//! `map.json` ([`MapDoc`]). A field the
 //! writer adds is a field the reader knows by the same name; the fields are declared in
 //! alphabetical order, the order `serde_json` writes a map's keys in, so the documents are
 //! byte for byte what they were when they were built as untyped maps.
@@ -182,4 +183,31 @@ pub struct SimulationSummary {
     /// Control ticks run.
     #[serde(default)]
     pub ticks: u64,
+}
+
+/// `map.json`, written by `navigate --out` beside the plan: the map's bounds and its
+/// obstacles as rectangles, which the animated view draws (`shapeplan_view::read`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapDoc {
+    /// Lower-left and upper-right corners of the map, m.
+    pub bounds: [[f64; 2]; 2],
+    /// Whether the map is a line map (the corridor of a system that moves along x).
+    #[serde(default)]
+    pub line: bool,
+    /// The obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleDoc>,
+    /// The grid's cell side, m.
+    pub resolution: f64,
+}
+
+/// One obstacle rectangle of a [`MapDoc`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleDoc {
+    /// Its height, m; `null`: full height (every part of the robot meets it).
+    pub height: Option<f64>,
+    /// Upper-right corner, m.
+    pub max: [f64; 2],
+    /// Lower-left corner, m.
+    pub min: [f64; 2],
 }

@@ -120,6 +120,13 @@ pub fn check(m: &Motion) -> Result<(), ViewError> {
     if let Some(x) = &m.torque {
         within("torque", x, TORQUE, "N·m")?;
     }
+    let doc = shapeplan_report::doc::MapDoc {
+        bounds: [[0.0; 2]; 2],
+        line: false,
+        obstacles: m.obstacles.clone(),
+        resolution: 1.0,
+    };
+    crate::read::obstacles_of("(motion)", doc)?;
     Ok(())
 }
 
@@ -226,6 +233,7 @@ pub fn data(m: &Motion, scene: &Scene) -> Value {
         "coords": coords,
         "comp": m.compensation.as_ref().map(|c| named(shape_names.clone(), c, ANGLE)),
         "torque": m.torque.as_ref().map(|u| named(scene.inputs.clone(), u, TORQUE)),
+        "obstacles": m.obstacles.iter().map(|o| json!({"min": o.min, "max": o.max, "height": o.height})).collect::<Vec<_>>(),
     })
 }
 

@@ -4,6 +4,7 @@ use crate::error::ViewError;
 use nalgebra::DMatrix;
 use shapeplan_planner::LinearLimits;
 use shapeplan_problem::{Collocated, Planned, Simulated, SystemChoice, SystemInfo, registry};
+use shapeplan_report::doc::ObstacleDoc;
 
 /// Whether the motion was planned or simulated (a simulation has an actual path, compensation
 /// shapes and torques).
@@ -42,6 +43,9 @@ pub struct Motion {
     pub torque: Option<DMatrix<f64>>,
     /// The linear-region and floor-contact bounds shown beside the angles (Sec. IV-E).
     pub limits: LinearLimits,
+    /// The map's obstacles the motion moves among (a navigation's `map.json`), drawn in the
+    /// top view and, by height, in the side view; none for other motions.
+    pub obstacles: Vec<ObstacleDoc>,
 }
 
 /// The choice that rebuilds a system exactly as `info` describes it: its registry entry, its
@@ -82,6 +86,7 @@ impl Motion {
             compensation: None,
             torque: None,
             limits: planned.request.limits(),
+            obstacles: Vec::new(),
         })
     }
 
@@ -101,6 +106,7 @@ impl Motion {
             compensation: Some(g.qs_c.clone()),
             torque: Some(g.tau.clone()),
             limits: LinearLimits::default(),
+            obstacles: Vec::new(),
         })
     }
 
@@ -120,6 +126,7 @@ impl Motion {
             compensation: None,
             torque: Some(s.tau.clone()),
             limits: LinearLimits::default(),
+            obstacles: Vec::new(),
         })
     }
 
@@ -144,6 +151,7 @@ impl Motion {
             compensation: self.compensation.as_ref().map(pick),
             torque: self.torque.as_ref().map(pick),
             limits: self.limits,
+            obstacles: self.obstacles.clone(),
         }
     }
 }

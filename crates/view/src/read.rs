@@ -10,7 +10,7 @@ use shapeplan_planner::LinearLimits;
 use shapeplan_problem::input::{self, Kind as Input};
 use shapeplan_problem::{SystemChoice, SystemInfo, registry};
 use shapeplan_report::csv::{CsvError, Table};
-use shapeplan_report::doc::{PlanDoc, SimulationSummary};
+use shapeplan_report::doc::{MapDoc, ObstacleDoc, PlanDoc, SimulationSummary};
 use std::path::{Path, PathBuf};
 
 const AXES: [&str; 2] = ["x", "y"];
@@ -166,6 +166,7 @@ pub fn plan_json_text(
         compensation: None,
         torque: None,
         limits: LinearLimits::default(),
+        obstacles: Vec::new(),
     })
 }
 
@@ -287,6 +288,7 @@ pub fn plan_csv_text(
         compensation: None,
         torque: None,
         limits: LinearLimits::default(),
+        obstacles: Vec::new(),
         system: choice,
     })
 }
@@ -332,6 +334,7 @@ pub fn signals_csv_text(
         compensation: Some(cols(&table, &pick(&mut (0..ns).map(|i| c0 + 3 * i + 1)))?),
         torque: Some(cols(&table, &pick(&mut (0..nu).map(|i| u0 + i)))?),
         limits: LinearLimits::default(),
+        obstacles: Vec::new(),
         system: choice,
     })
 }
@@ -373,7 +376,7 @@ pub fn motion(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewE
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    if name.ends_with(".json") {
+    let mut m = if name.ends_with(".json") {
         plan_json(&file, asked)
     } else if name == "signals.csv" {
         signals_csv(&file, asked)
@@ -385,5 +388,68 @@ pub fn motion(path: &Path, asked: Option<&SystemChoice>) -> Result<Motion, ViewE
             "file",
             "not a plan.json, plan.csv or signals.csv",
         ))
+    }?;
+    let map = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+        .join(MAP_FILE);
+    if map.exists() {
+        m.obstacles = obstacles(&map)?;
     }
+    Ok(m)
+}
+
+/// The map file a navigation writes beside its plan (`navigate --out`), whose obstacles a
+/// motion read from that folder is drawn among.
+pub const MAP_FILE: &str = "map.json";
+
+/// Obstacles of one page at most.
+pub const MAX_OBSTACLES: usize = 100_000;
+
+/// The obstacles of a navigation's `map.json` ([`MapDoc`]), each checked: corners finite and
+/// in order, a height finite and > 0 where given, at most [`MAX_OBSTACLES`]; errors name the
+/// file and the field (`obstacles[2].max`).
+pub fn obstacles(path: &Path) -> Result<Vec<ObstacleDoc>, ViewError> {
+    let doc: MapDoc = json(path, Input::Map)?;
+    obstacles_of(&path.display().to_string(), doc)
+}
+
+/// The obstacles of a [`MapDoc`] read from `file`, checked as [`obstacles`] does.
+pub fn obstacles_of(file: &str, doc: MapDoc) -> Result<Vec<ObstacleDoc>, ViewError> {
+    if doc.obstacles.len() > MAX_OBSTACLES {
+        return Err(ViewError::input(
+            file,
+            "obstacles",
+            format!(
+                "{} obstacles exceeds the page's cap of {MAX_OBSTACLES}",
+                doc.obstacles.len()
+            ),
+        ));
+    }
+    for (k, o) in doc.obstacles.iter().enumerate() {
+        let at = |f: &str| format!("obstacles[{k}].{f}");
+        for (f, p) in [("min", o.min), ("max", o.max)] {
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err(ViewError::input(file, at(f), "must be finite"));
+            }
+        }
+        if !(o.max[0] > o.min[0] && o.max[1] > o.min[1]) {
+            return Err(ViewError::input(
+                file,
+                at("max"),
+                format!("{:?} must be above and right of min {:?}", o.max, o.min),
+            ));
+        }
+        if let Some(h) = o.height
+            && !(h.is_finite() && h > 0.0)
+        {
+            return Err(ViewError::input(
+                file,
+                at("height"),
+                format!("{h} must be a finite height > 0 (m), or null"),
+            ));
+        }
+    }
+    Ok(doc.obstacles)
 }

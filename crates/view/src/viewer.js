@@ -38,6 +38,18 @@
       lo[a] = Math.min(lo[a], c[a][k]); hi[a] = Math.max(hi[a], c[a][k]);
     }
   });
+  // The map's obstacles (a navigation's map.json): rectangles in (x, y), of a height or of full
+  // height (null), inside the extent; finite heights shaded lighter the lower they are.
+  var obstacles = D.obstacles || [];
+  var heights = obstacles.map(function (o) { return o.height; }).filter(function (h) { return h !== null; });
+  var hmin = Math.min.apply(null, heights.concat([Infinity])), hmax = Math.max.apply(null, heights.concat([-Infinity]));
+  obstacles.forEach(function (o) {
+    lo[0] = Math.min(lo[0], o.min[0]); hi[0] = Math.max(hi[0], o.max[0]);
+    lo[1] = Math.min(lo[1], o.min[1]); hi[1] = Math.max(hi[1], o.max[1]);
+    if (o.height !== null) hi[2] = Math.max(hi[2], D.floor + o.height);
+    var g = o.height === null ? 0x4d : Math.round(0xc8 - (hmax > hmin ? (o.height - hmin) / (hmax - hmin) : 1) * (0xc8 - 0x8c));
+    o.fill = 'rgb(' + g + ',' + g + ',' + g + ')';
+  });
   if (D.nx < 2) { lo[1] = Math.min(lo[1], -0.5); hi[1] = Math.max(hi[1], 0.5); }
   for (var a = 0; a < 3; a++) { if (!(hi[a] > lo[a])) { lo[a] = -0.5; hi[a] = 0.5; } }
 
@@ -60,11 +72,19 @@
     // serves windows of one width whatever their height (headless runs differ in height).
     var hs = Math.min(Math.round(H * 0.6), Math.round(W * 0.4));
     side = fit(0, 0, W, hs, lo[0], hi[0], lo[2], hi[2]);
-    top = fit(0, hs, W, H - hs, lo[0], hi[0], lo[1], hi[1]);
+    // The top view's height likewise follows the width unless the window is short.
+    top = fit(0, hs, W, Math.min(H - hs, Math.round(W * 0.5)), lo[0], hi[0], lo[1], hi[1]);
     // The side view's map, for tests and tools: page pixels of world (x, z).
     var r = canvas.getBoundingClientRect();
     document.body.setAttribute('data-side', [side.s, side.ox + r.left, side.oy + r.top].join(','));
     document.body.setAttribute('data-side-rect', [r.left, r.top, W, hs].join(','));
+    // The top view's map and each obstacle's rectangle as drawn, page pixels (left, top, right,
+    // bottom), for tests and tools.
+    document.body.setAttribute('data-top', [top.s, top.ox + r.left, top.oy + r.top].join(','));
+    document.body.setAttribute('data-obstacles', obstacles.map(function (o) {
+      return [X(top, o.min[0]) + r.left, Y(top, o.max[1]) + r.top, X(top, o.max[0]) + r.left, Y(top, o.min[1]) + r.top]
+        .map(function (x) { return x.toFixed(2); }).join(',');
+    }).join(';'));
     document.body.setAttribute('data-extent', lo.concat(hi).map(function (x) { return x.toFixed(3); }).join(','));
     background = document.createElement('canvas');
     background.width = canvas.width; background.height = canvas.height;
@@ -98,6 +118,16 @@
     for (var gx = Math.floor(lo[0]); gx <= hi[0] + 1; gx++) {
       g.beginPath(); g.moveTo(X(top, gx), top.y0); g.lineTo(X(top, gx), top.y0 + top.h); g.stroke();
     }
+    // The obstacles: in the top view as they are; in the side view (every y at once, faint)
+    // from the floor to their height, a full-height one to the view's top.
+    obstacles.forEach(function (o) {
+      g.fillStyle = o.fill;
+      g.fillRect(X(top, o.min[0]), Y(top, o.max[1]), top.s * (o.max[0] - o.min[0]), top.s * (o.max[1] - o.min[1]));
+      var yt = o.height === null ? side.y0 : Y(side, D.floor + o.height);
+      g.globalAlpha = 0.25;
+      g.fillRect(X(side, o.min[0]), yt, side.s * (o.max[0] - o.min[0]), Y(side, D.floor) - yt);
+      g.globalAlpha = 1;
+    });
     ['desired', 'planned', 'actual'].forEach(function (w) {
       var c = paths[w]; if (!c || n === 0) return;
       g.strokeStyle = colours[w]; g.globalAlpha = 0.3; g.lineWidth = 1.5;

@@ -232,8 +232,8 @@ class Navigation:
     def to_dict(self) -> Dict[str, Any]:
         """navigation.json, as ``shapeplan navigate --json`` prints it."""
     def write(self, out: Union[str, "PathLike[str]"]) -> None:
-        """Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv,
-        navigation.json) into folder ``out`` (one atomic set)."""
+        """Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv, map.svg,
+        map.json, navigation.json) into folder ``out`` (one atomic set)."""
 
 def navigate(path: Union[str, "PathLike[str]"], *,
              out: Union[str, "PathLike[str]", None] = None) -> Navigation:
