@@ -118,3 +118,47 @@ def test_out_is_checked_before_the_work(tmp_path):
         # The file would not even parse: the output is refused first, as the CLI's.
         shapeplan.navigate(str(tmp_path / "missing.toml"), out=str(blocker / "x"))
     assert e.value.field == "out"
+
+
+DOOR = str(REPO / "examples" / "maps" / "door.toml")
+SURVEILLANCE = str(REPO / "examples" / "maps" / "surveillance.toml")
+
+
+def test_a_line_map_and_a_surveillance_loop_are_the_clis(cli, tmp_path):
+    # The planar ballbot on the door's line map, the ballbot round the surveillance loop:
+    # the same summary and the same files (map.svg, map.json among them) as the CLI's.
+    for name, path in [("door", DOOR), ("surveillance", SURVEILLANCE)]:
+        py_out, cli_out = tmp_path / name / "py", tmp_path / name / "cli"
+        nav = shapeplan.navigate(path, out=str(py_out))
+        want = cli("navigate", path, "--json", "--out", str(cli_out))
+        assert_close(nav.to_dict(), want)
+        names = sorted(p.name for p in cli_out.iterdir())
+        assert names == sorted(p.name for p in py_out.iterdir())
+        assert {"map.svg", "map.json"} <= set(names)
+        for f in ["map.svg", "map.json", "route.csv", "clearance.csv"]:
+            assert (py_out / f).read_bytes() == (cli_out / f).read_bytes(), (name, f)
+        assert nav.min_clearance >= nav.margin
+    door = shapeplan.navigate(DOOR)
+    assert door.system == "planar-ballbot"
+    # A line map's route: the straight leg along x, at y = 0.
+    assert door.route.shape == (2, 2) and np.all(door.route[:, 1] == 0.0)
+    loop = shapeplan.navigate(SURVEILLANCE)
+    # Round and back to the start, twice.
+    assert np.array_equal(loop.route[0], loop.route[-1])
+    half = (len(loop.route) - 1) // 2
+    np.testing.assert_array_equal(loop.route[: half + 1], loop.route[half:])
+
+
+def test_a_line_map_on_a_3d_system_and_a_bad_waypoint_name_their_field(tmp_path):
+    path = tmp_path / "line.toml"
+    path.write_text("[map]\nline = { bounds = [0.0, 6.0] }\n[navigation]\nstart = 1.0\ngoal = 5.0\n")
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(path))
+    assert e.value.field == "map.line"
+    assert str(e.value) == cli_error("navigate", str(path))
+    path.write_text(WALL.format(top=3.0).replace("goal =", "waypoints = [[3.0, 1.0]]\ngoal ="))
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.navigate(str(path))
+    assert e.value.field == "navigation.waypoints[0]"
+    assert "inside an obstacle" in str(e.value)
+    assert str(e.value) == cli_error("navigate", str(path))
