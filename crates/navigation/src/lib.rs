@@ -3,7 +3,10 @@
 //! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
 //! footprint from its body description ([`mod@footprint`]); the route ([`mod@search`]), the desired
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
-//! map ([`mod@navigate`]); its output files ([`files`]) for every front end.
+//! map ([`mod@navigate`]); its output files ([`files`]) for every front end, the figure and the
+//! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
+//! a line map ([`line`]); a task visits waypoints or goes round a surveillance loop
+//! ([`task`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!

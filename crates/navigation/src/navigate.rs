@@ -107,7 +107,8 @@ pub enum NavError {
     },
     /// A system that moves in x and y on a line map.
     #[error(
-        "{file}: map.line: {system} moves in x and y (n_x = 2); a line map is for a system          that moves along a line (n_x = 1): give it a 2D map ([map] bounds, resolution, shapes)"
+        "{file}: map.line: {system} moves in x and y (n_x = 2); a line map is for a system \
+         that moves along a line (n_x = 1): give it a 2D map ([map] bounds, resolution, shapes)"
     )]
     LineMap {
         /// The scenario or map file.
