@@ -58,6 +58,14 @@ fn the_planned_footprint_clears_every_example_map_by_the_margin() {
                 && !t["holds"].as_bool().unwrap()),
             "{name}: {tries:?}"
         );
+        // The figure and the obstacles the animated view draws.
+        let svg = read("map.svg");
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<polyline"),
+            "{name}"
+        );
+        let drawn: serde_json::Value = serde_json::from_str(&read("map.json")).unwrap();
+        assert!(!drawn["obstacles"].as_array().unwrap().is_empty(), "{name}");
         let plan: serde_json::Value = serde_json::from_str(&read("plan.json")).unwrap();
         assert_eq!(plan["feasible"], true, "{name}");
         let x = column(&read("route.csv"), "x_m");
@@ -171,6 +179,25 @@ fn bad_maps_and_requests_name_the_file_and_the_field() {
                 ),
             )],
             "a 2D map needs a system with x and y",
+        ),
+        (
+            "line-map-on-ballbot",
+            vec![(
+                "n.toml",
+                "[map]\nline = { bounds = [0.0, 6.0] }\n[navigation]\nstart = 1.0\ngoal = 5.0\n"
+                    .into(),
+            )],
+            "n.toml: map.line: ballbot moves in x and y (n_x = 2); a line map is for a system",
+        ),
+        (
+            "line-wall-between",
+            vec![(
+                "n.toml",
+                "system = \"cart-pole\"\n[map]\nline = { bounds = [0.0, 6.0], walls = [[3.0, 3.2]] }\n\
+                 [navigation]\nstart = 1.0\ngoal = 5.0\n"
+                    .into(),
+            )],
+            "n.toml: navigation.goal: x = 5 cannot be reached from x = 1: the wall [3, 3.2] is between them",
         ),
     ];
     for (test, files, expected) in cases {

@@ -43,8 +43,7 @@ pub fn load(path: &Path, limits: &Limits) -> Result<(NavFile, Map), MapError> {
         .map_err(|e| MapError::new(ErrorKind::Read, &name, "(file)", e.reason))?;
     let nav = parse(&text, &name)?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let grid = nav.map.build(&name, base, limits)?;
-    let map = Map::new(grid, &name)?;
+    let map = nav.map.map(&name, base, limits)?;
     Ok((nav, map))
 }
 
@@ -64,8 +63,18 @@ pub fn problem(nav: &NavFile, file: &str, limits: &Limits) -> Result<Problem, Ma
     })
 }
 
-/// A navigation file's text parsed; `file` names it in errors.
+/// A navigation file's text parsed; `file` names it in errors. Its points are written as its
+/// map takes them ([`crate::line::check_points`]).
 pub fn parse(text: &str, file: &str) -> Result<NavFile, MapError> {
+    let mut nav: NavFile = parse_tables(text, file)?;
+    if let Ok(doc) = text.parse::<toml::Table>() {
+        crate::line::check_points(&doc, nav.map.line.is_some(), file)?;
+    }
+    crate::task::resolve(&mut nav.navigation, file)?;
+    Ok(nav)
+}
+
+fn parse_tables(text: &str, file: &str) -> Result<NavFile, MapError> {
     toml::from_str(text).map_err(|e| {
         let reason = e.message().trim().to_string();
         let (field, kind) = match (reason.strip_prefix("missing field `"), e.span()) {

@@ -21,7 +21,21 @@ pub const SUMMARY: &str = "navigation.json";
 pub fn names() -> Vec<&'static str> {
     let mut names = report::NAMES.to_vec();
     names.extend([ROUTE, CLEARANCE, SUMMARY]);
+    names.extend([crate::figure::FIGURE, crate::figure::MAP]);
     names
+}
+
+/// [`files`] and the map's: the figure ([`crate::figure::FIGURE`], `map.svg`) and the
+/// obstacles for the animated view ([`crate::figure::MAP`], `map.json`), before the summary.
+pub fn with_map(
+    n: &Navigated,
+    map: &crate::map::Map,
+) -> Result<Vec<File>, crate::figure::FigureError> {
+    let mut out = files(n)?;
+    let summary = out.pop();
+    out.extend(crate::figure::files(n, map)?);
+    out.extend(summary);
+    Ok(out)
 }
 
 /// The summary document (navigation.json): the system, the route, the clearance kept and its
@@ -66,7 +80,13 @@ pub fn files(n: &Navigated) -> Result<Vec<File>, ReportError> {
     let plan = &n.planned.plan;
     let mut clear = Writer::new(["t_s", "x_m", "y_m", "clearance_m"]).reserve(plan.t.len(), 40);
     for (k, c) in n.clearance.iter().enumerate() {
-        clear.row([plan.t[k], plan.world[(k, 0)], plan.world[(k, 1)], *c]);
+        // A system along a line (n_x = 1) is at y = 0.
+        let y = if plan.world.ncols() > 1 {
+            plan.world[(k, 1)]
+        } else {
+            0.0
+        };
+        clear.row([plan.t[k], plan.world[(k, 0)], y, *c]);
     }
     out.push(File::new(CLEARANCE, clear.finish()));
     out.push(File::json(SUMMARY, &summary(n))?);

@@ -3,7 +3,10 @@
 //! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
 //! footprint from its body description ([`mod@footprint`]); the route ([`mod@search`]), the desired
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
-//! map ([`mod@navigate`]); its output files ([`files`]) for every front end.
+//! map ([`mod@navigate`]); its output files ([`files`]) for every front end, the figure and the
+//! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
+//! a line map ([`line`]); a task visits waypoints or goes round a surveillance loop
+//! ([`task`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
@@ -35,28 +38,39 @@
 
 pub mod error;
 pub mod field;
+pub mod figure;
 pub mod file;
 pub mod files;
 pub mod footprint;
 pub mod grid;
+pub mod line;
 pub mod map;
 pub mod navigate;
 pub mod ros;
 pub mod search;
 pub mod shapes;
 pub mod smooth;
+pub mod task;
 
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
 pub use file::{NavFile, load, problem};
 pub use footprint::{Capsule, footprint, footprint_into};
 pub use grid::{FULL_HEIGHT, Grid};
+pub use line::LineSpec;
 pub use map::Map;
 pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
 pub use search::{Route, search};
 pub use shapes::MapSpec;
+pub use task::Task;
 
 #[cfg(test)]
+mod figure_tests;
+#[cfg(test)]
+mod line_tests;
+#[cfg(test)]
 mod route_tests;
+#[cfg(test)]
+mod task_tests;
 #[cfg(test)]
 mod tests;

@@ -11,8 +11,8 @@ use crate::solve::off_gil;
 use nalgebra::DMatrix;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use shapeplan_navigation::files::{files, names, summary};
-use shapeplan_navigation::{MapError, NavError, Navigated, load, navigate as run, problem};
+use shapeplan_navigation::files::{names, summary, with_map};
+use shapeplan_navigation::{Map, MapError, NavError, Navigated, load, navigate as run, problem};
 use shapeplan_report::ReportError;
 use std::path::{Path, PathBuf};
 
@@ -29,6 +29,7 @@ impl From<&NavError> for Failure {
             NavError::Map(m) => map_field(m),
             NavError::Problem(p) => Failure::from(p).field,
             NavError::Planar { .. } => Some("map".into()),
+            NavError::LineMap { .. } => Some("map.line".into()),
             NavError::NoTiming { .. } => Some("navigation".into()),
         };
         Self {
@@ -42,9 +43,10 @@ fn report_failure(e: ReportError) -> Failure {
     Failure::at("out", e)
 }
 
-/// Writes the navigation's files into `out` as one atomic set.
-fn write(n: &Navigated, out: &Path) -> Result<(), Failure> {
-    let files = files(n).map_err(report_failure)?;
+/// Writes the navigation's files (the map's figure and obstacles too) into `out` as one
+/// atomic set.
+fn write(n: &Navigated, map: &Map, out: &Path) -> Result<(), Failure> {
+    let files = with_map(n, map).map_err(|e| Failure::at("out", e))?;
     shapeplan_report::write_files(out, &files).map_err(report_failure)?;
     Ok(())
 }
@@ -54,6 +56,8 @@ fn write(n: &Navigated, out: &Path) -> Result<(), Failure> {
 #[pyclass(module = "shapeplan", name = "Navigation", frozen)]
 pub struct PyNavigation {
     nav: Navigated,
+    /// The map navigated, for the files that draw it (map.svg, map.json).
+    map: Map,
 }
 
 #[pymethods]
@@ -141,10 +145,11 @@ impl PyNavigation {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &summary(&self.nav))
     }
-    /// Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv,
-    /// navigation.json) into folder `out`, as one atomic set.
+    /// Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv, map.svg,
+    /// map.json, navigation.json) into folder `out`, as one atomic set.
     fn write(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
-        py.detach(|| write(&self.nav, &out)).map_err(PyErr::from)
+        py.detach(|| write(&self.nav, &self.map, &out))
+            .map_err(PyErr::from)
     }
 
     fn __repr__(&self) -> String {
@@ -180,9 +185,9 @@ pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
         let problem = problem(&nav, &name, &limits).map_err(|e| fail(e.into()))?;
         let n = run(&problem, &map, &nav.navigation, &name).map_err(fail)?;
         if let Some(dir) = &out {
-            write(&n, dir)?;
+            write(&n, &map, dir)?;
         }
-        Ok::<_, Failure>(PyNavigation { nav: n })
+        Ok::<_, Failure>(PyNavigation { nav: n, map })
     })?
     .map_err(PyErr::from)
 }
