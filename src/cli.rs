@@ -81,6 +81,7 @@ pub fn command() -> Command {
                 .about("Navigate a map (docs/navigation.md): a route that keeps the footprint clear, the desired trajectory along it, and the fastest timing whose planned footprint (leaning body and arms included) clears the map by the margin")
                 .arg(Arg::new("file").required(true).value_name("FILE").help("A navigation file: [map] (a ROS map_server YAML file and/or circles, boxes, polygons), [navigation] (start, goal, margin) and optionally system = NAME"))
                 .arg(Arg::new("out").long("out").value_name("DIR").help("Write plan.csv, plan.json, route.csv, clearance.csv and navigation.json here"))
+                .args(crate::drive_cmd::args())
                 .arg(json()),
         )
         .subcommand(

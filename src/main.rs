@@ -18,7 +18,7 @@
 //! shapeplan table2 [--runs R] [--points N] [--transcription T] [--out FILE.md] [--no-write]
 //! shapeplan experiments [--out docs/results]
 //! shapeplan animate PATH [--system NAME] [--preset P] [--set ..] [--out FILE.html]
-//! shapeplan navigate FILE [--out DIR] [--json]
+//! shapeplan navigate FILE [--out DIR] [--json] [--simulate [--no-replan] | --crossings N [--seed S]]
 //! ```
 
 // First, so that its macros (`outln!`, `out!`, `note!`) are in scope in every module.
@@ -28,6 +28,7 @@ mod output;
 mod animate_cmd;
 mod cli;
 mod collocate_cmd;
+mod drive_cmd;
 mod info_cmd;
 mod montecarlo_cmd;
 mod navigate_cmd;

@@ -10,6 +10,9 @@ use std::path::{Path, PathBuf};
 
 /// Runs `shapeplan navigate`.
 pub fn run(m: &ArgMatches) -> Result<()> {
+    if crate::drive_cmd::wanted(m) {
+        return crate::drive_cmd::run(m);
+    }
     let path = Path::new(m.get_one::<String>("file").expect("required"));
     let out = m.get_one::<String>("out").map(PathBuf::from);
     if let Some(dir) = &out {

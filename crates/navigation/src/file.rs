@@ -13,8 +13,10 @@
 //! margin = 0.05
 //! ```
 
+use crate::drive::Avoidance;
 use crate::error::{ErrorKind, MapError};
 use crate::map::Map;
+use crate::movers::MoverSpec;
 use crate::navigate::Navigation;
 use crate::shapes::MapSpec;
 use serde::Deserialize;
@@ -32,6 +34,12 @@ pub struct NavFile {
     pub map: MapSpec,
     /// Where from, where to, the margin.
     pub navigation: Navigation,
+    /// Moving obstacles (`[[movers]]`, [`crate::movers`]).
+    #[serde(default)]
+    pub movers: Vec<MoverSpec>,
+    /// The closed loop's checks and replans (`[avoidance]`, [`crate::drive`]).
+    #[serde(default)]
+    pub avoidance: Avoidance,
 }
 
 /// A navigation file read and its map built: the tables and the map. A ROS map it names

@@ -3,7 +3,8 @@
 //! occupancy [`Grid`] of obstacle heights, and its clearance ([`field`], [`Map`]); the robot's
 //! footprint from its body description ([`mod@footprint`]); the route ([`mod@search`]), the desired
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
-//! map ([`mod@navigate`]); its output files ([`files`]) for every front end.
+//! map ([`mod@navigate`]); its output files ([`files`]) for every front end; moving obstacles
+//! ([`mod@movers`]) and the closed-loop run among them, replanning ([`mod@drive`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
@@ -29,6 +30,8 @@
 //! # Ok::<(), shapeplan_navigation::MapError>(())
 //! ```
 
+pub mod drive;
+pub mod drive_files;
 pub mod error;
 pub mod field;
 pub mod file;
@@ -36,18 +39,21 @@ pub mod files;
 pub mod footprint;
 pub mod grid;
 pub mod map;
+pub mod movers;
 pub mod navigate;
 pub mod ros;
 pub mod search;
 pub mod shapes;
 pub mod smooth;
 
+pub use drive::{Avoidance, Driven, drive, drive_navigated};
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
 pub use file::{NavFile, load, problem};
 pub use footprint::{Capsule, footprint, footprint_into};
 pub use grid::{FULL_HEIGHT, Grid};
 pub use map::Map;
+pub use movers::{Mover, MoverSpec, movers};
 pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
 pub use search::{Route, search};
 pub use shapes::MapSpec;

@@ -13,6 +13,8 @@
 //!   PD (compensation shapes, Eq. 36, saturated) and balancing controller; computed-torque +
 //!   PID arm controllers.
 //! - [`closed_loop`]: the loop itself ([`simulate`]), with logs and metrics.
+//! - [`driven`]: a loop whose reference the caller gives at every tick ([`simulate_driven`]),
+//!   for loops whose desired trajectory changes (closed-loop navigation).
 //! - [`replan`]: the planner in the loop, from the measured state ([`simulate_replanning`],
 //!   docs/replanning.md).
 //! - [`stability`]: the designed loops checked for discrete-time stability at the control
@@ -46,6 +48,7 @@
 
 pub mod closed_loop;
 pub mod control;
+pub mod driven;
 pub mod dynamics;
 pub mod integrator;
 pub mod plant;
@@ -57,6 +60,7 @@ pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimSt
 pub use control::{
     BalanceGains, Command, CompensationLimits, ControlSettings, Controller, LqrWeights, RefState,
 };
+pub use driven::simulate_driven;
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantFriction, PlantOptions, Push, Rng};
 pub use replan::{

@@ -1,0 +1,649 @@
+//! Closed-loop navigation among moving obstacles (issue 25 item 5; docs/navigation.md,
+//! "Moving obstacles and the closed loop"): the navigation's plan ([`mod@crate::navigate`]) is
+//! simulated on the full model with Fig. 4's controllers ([`shapeplan_sim::simulate_driven`]),
+//! and at [`Avoidance::check_hz`] the remaining *planned* footprint is checked against the
+//! static map and each mover's predicted position over [`Avoidance::horizon`]. When the
+//! predicted clearance falls below the margin, the robot replans from the measured state:
+//! it stops on its route and waits ([`WAITS`]), the least wait whose motion is predicted
+//! clear, planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
+//! and handed over to the loop one check period later (planned for that instant from the
+//! measured state moved on by the current plan, as `simulate_replanning`'s budget timing).
+//!
+//! Movers are predicted at constant velocity from where they are and how fast they move at
+//! the check (what a robot can measure), not along their scripted future.
+
+use crate::footprint::{Capsule, footprint_into};
+use crate::map::Map;
+use crate::movers::{Mover, clearance_at, clearance_to};
+use crate::navigate::{NavError, Navigated, Navigation, navigate};
+use crate::smooth::leg_duration;
+use nalgebra::{SVector, Vector2};
+use serde::Deserialize;
+use shapeplan_core::ShapeAcceleratedSystem;
+use shapeplan_planner::{BlendKind, Start};
+use shapeplan_problem::{PlanSummary, Problem, ProblemError, Simulated, SystemVisitor, info_of};
+use shapeplan_sim::PlanReference;
+use shapeplan_trajectory::{Jet, Segment, Trajectory};
+use std::time::Instant;
+
+/// The waits tried at a replan, s, least first: the robot stops on its route, stands this
+/// long and goes on.
+pub const WAITS: [f64; 14] = [
+    0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0,
+];
+/// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
+/// path, each verified on its planned footprint).
+pub const MAX_PLANS: usize = 3;
+/// The step at which a motion's predicted clearance is sampled, s.
+pub const PREDICTION_STEP: f64 = 0.05;
+/// The blend time of a replan's position errors, s (docs/replanning.md's default).
+pub const BLEND: f64 = shapeplan_sim::BLEND;
+/// The blend time of a replan's shapes, s (docs/replanning.md's default).
+pub const SHAPE_BLEND: f64 = shapeplan_sim::SHAPE_BLEND;
+
+/// The `[avoidance]` table: the closed loop's checks and replans.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Avoidance {
+    /// How often the predicted clearance is checked (and a replan may start), Hz; the control
+    /// rate must be a whole multiple of it. Default 20.
+    pub check_hz: f64,
+    /// The prediction window, s. Default 5.
+    pub horizon: f64,
+    /// Replan when the predicted clearance falls below the margin. Default `true`; `false`
+    /// tracks the plan made before the run (the control case).
+    pub replan: bool,
+    /// Time the run may take beyond the plan's duration, s. Default 20.
+    pub max_delay: f64,
+    /// The goal is reached within this distance, m. Default 0.1.
+    pub goal_tolerance: f64,
+}
+
+impl Default for Avoidance {
+    fn default() -> Self {
+        Self {
+            check_hz: 20.0,
+            horizon: 5.0,
+            replan: true,
+            max_delay: 20.0,
+            goal_tolerance: 0.1,
+        }
+    }
+}
+
+impl Avoidance {
+    /// Checks the settings; errors name `avoidance.<field>` of `file`.
+    pub fn validate(&self, file: &str) -> Result<(), NavError> {
+        let bad = |f: &str, v: f64, what: &str| {
+            crate::MapError::new(
+                crate::ErrorKind::Invalid,
+                file,
+                format!("avoidance.{f}"),
+                format!("{} must be {what}", shapeplan_core::error::number(v)),
+            )
+        };
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        if !pos(self.check_hz) || self.check_hz > 1000.0 {
+            return Err(bad("check_hz", self.check_hz, "in (0, 1000] Hz").into());
+        }
+        if !pos(self.horizon) || self.horizon > 60.0 {
+            return Err(bad("horizon", self.horizon, "in (0, 60] s").into());
+        }
+        if !(self.max_delay.is_finite() && (0.0..=600.0).contains(&self.max_delay)) {
+            return Err(bad("max_delay", self.max_delay, "in [0, 600] s").into());
+        }
+        if !pos(self.goal_tolerance) {
+            return Err(bad("goal_tolerance", self.goal_tolerance, "a finite length > 0").into());
+        }
+        Ok(())
+    }
+}
+
+/// One replan of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Replan {
+    /// When the check that started it ran, s.
+    pub t: f64,
+    /// The predicted clearance that started it, m.
+    pub predicted: f64,
+    /// The wait chosen, s (`None`: no candidate was accepted; the plan was kept).
+    pub wait: Option<f64>,
+    /// The accepted motion's predicted clearance, m.
+    pub clearance: Option<f64>,
+    /// Shape plans made.
+    pub plans: usize,
+    /// Wall time of the replan, s.
+    pub time_s: f64,
+}
+
+/// A simulated navigation.
+#[derive(Clone, Debug)]
+pub struct Driven {
+    /// The navigation planned before the run (on the static map).
+    pub navigated: Navigated,
+    /// The run, as `simulate` logs it (the signals' desired path is the first plan's).
+    pub simulated: Simulated,
+    /// The simulated footprint's clearance to the static map at each tick, m.
+    pub static_clearance: Vec<f64>,
+    /// The simulated footprint's clearance to the movers (where they are) at each tick, m.
+    pub mover_clearance: Vec<f64>,
+    /// Every replan.
+    pub replans: Vec<Replan>,
+    /// The first time the robot is within the goal tolerance, s.
+    pub time_to_goal: Option<f64>,
+    /// The margin kept, m.
+    pub margin: f64,
+}
+
+impl Driven {
+    /// The least clearance of the simulated footprint to anything, m.
+    pub fn min_clearance(&self) -> f64 {
+        self.static_clearance
+            .iter()
+            .chain(&self.mover_clearance)
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The least clearance to the static map, m.
+    pub fn min_static_clearance(&self) -> f64 {
+        self.static_clearance
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The least clearance to the movers, m (infinite without movers).
+    pub fn min_mover_clearance(&self) -> f64 {
+        self.mover_clearance
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether the simulated footprint touched an obstacle or a mover (clearance < 0; the
+    /// static map's clearance is a lower bound, so this errs on the side of a collision).
+    pub fn collided(&self) -> bool {
+        self.min_clearance() < 0.0
+    }
+
+    /// Whether the run reached the goal, did not collide and did not fall.
+    pub fn succeeded(&self) -> bool {
+        self.time_to_goal.is_some()
+            && !self.collided()
+            && self.simulated.status == shapeplan_sim::SimStatus::Completed
+    }
+
+    /// Replans that found no candidate.
+    pub fn failed_replans(&self) -> usize {
+        self.replans.iter().filter(|r| r.wait.is_none()).count()
+    }
+}
+
+/// Navigates `nav` on `map` ([`navigate`]) and simulates the run closed loop among `movers`,
+/// replanning as `avoid` says. `file` names the navigation file in errors.
+pub fn drive(
+    problem: &Problem,
+    map: &Map,
+    nav: &Navigation,
+    movers: &[Mover],
+    avoid: &Avoidance,
+    file: &str,
+) -> Result<Driven, NavError> {
+    avoid.validate(file)?;
+    let navigated = navigate(problem, map, nav, file)?;
+    drive_navigated(problem, map, navigated, movers, avoid, file)
+}
+
+/// [`drive`] from a navigation already planned (a Monte Carlo plans it once).
+pub fn drive_navigated(
+    problem: &Problem,
+    map: &Map,
+    navigated: Navigated,
+    movers: &[Mover],
+    avoid: &Avoidance,
+    file: &str,
+) -> Result<Driven, NavError> {
+    avoid.validate(file)?;
+    problem
+        .system
+        .visit(DriveOn {
+            problem,
+            map,
+            navigated,
+            movers,
+            avoid,
+            file,
+        })
+        .map_err(ProblemError::from)?
+}
+
+struct DriveOn<'a> {
+    problem: &'a Problem,
+    map: &'a Map,
+    navigated: Navigated,
+    movers: &'a [Mover],
+    avoid: &'a Avoidance,
+    file: &'a str,
+}
+
+/// The world position at rest of `qx` (the desired motion's coordinates: the planner maps the
+/// desired path to `q_x` by `position_at_rest`, whose inverse this is).
+fn world_of<S, const NX: usize, const NS: usize, const N: usize>(
+    sys: &S,
+    v: &SVector<f64, N>,
+) -> [f64; 2]
+where
+    S: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let qx = SVector::<f64, NX>::from_fn(|i, _| v[i]);
+    let w = sys.world_position(&qx, &SVector::zeros());
+    [w[0], w[1.min(NX - 1)]]
+}
+
+/// A replan's plan, waiting for its hand-over: the reference, the desired motion it tracks and
+/// when that starts, s.
+struct Next<const NX: usize, const NS: usize, const N: usize> {
+    reference: PlanReference<NX, NS, N>,
+    desired: Trajectory,
+    start: f64,
+}
+
+/// Everything a replan needs that does not change over a run.
+struct Replanner<'a, S> {
+    sys: &'a S,
+    look: shapeplan_core::visual::Appearance,
+    map: &'a Map,
+    movers: &'a [Mover],
+    route: &'a [[f64; 2]],
+    margin: f64,
+    horizon: f64,
+    /// The acceleration bound at the navigation's timing, m/s².
+    accel: f64,
+    accel0: f64,
+    scale: f64,
+    dt: f64,
+    /// The planned footprint's reach from the desired position, m (the screen's disc).
+    reach: f64,
+    request: shapeplan_planner::Request,
+}
+
+impl<S> Replanner<'_, S> {
+    /// The least predicted clearance over the window from `now` of a reference, m: its
+    /// footprint against the static map and against the movers predicted from `now`.
+    fn predict<const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        reference: &PlanReference<NX, NS, N>,
+        now: f64,
+        from: f64,
+        caps: &mut Vec<Capsule>,
+    ) -> f64
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let steps = (self.horizon / PREDICTION_STEP).ceil() as usize;
+        let mut worst = f64::INFINITY;
+        for j in 0..=steps {
+            let t = from + j as f64 * PREDICTION_STEP;
+            let q = reference.at(t).q;
+            footprint_into(self.sys, &self.look, &q, caps);
+            worst = worst.min(self.map.footprint_clearance(caps));
+            for m in self.movers {
+                worst = worst.min(clearance_to(caps, m.predicted(now, t), m.radius));
+            }
+        }
+        worst
+    }
+
+    /// The desired motion of a replan that takes over from the current desired motion at
+    /// its jet `jet` (position and derivatives 1–4, so the new desired motion is C⁴ with the
+    /// old one and the measured errors stay tracking errors): a stop (a Bézier of degree 11
+    /// whose first five control points continue the jet and whose last seven are the stop,
+    /// lengthened until its acceleration keeps the timing's bound), a wait of `wait` s, and
+    /// the rest of the route from the stop, rest to rest, at the navigation's timing.
+    fn candidate(&self, jet: &Jet, wait: f64) -> Option<Trajectory> {
+        let mut segs = Vec::new();
+        let moving = jet.d[1].norm() > 1e-3 || jet.d[2].norm() > 1e-3;
+        let stop = if moving {
+            let (seg, stop) = stop_segment(jet, self.accel, self.dt)?;
+            segs.push(seg);
+            stop
+        } else {
+            jet.d[0]
+        };
+        if wait > 0.0 {
+            segs.push(Segment::hold(stop, wait).ok()?);
+        }
+        // The rest of the route: from the leg the robot is on (the nearest leg to the stop).
+        let k = nearest_leg(self.route, [stop[0], stop[1]]);
+        let mut from = stop;
+        for q in &self.route[k + 1..] {
+            let to = Vector2::new(q[0], q[1]);
+            let len = (to - from).norm();
+            if len < 1e-3 {
+                continue;
+            }
+            let dur = leg_duration(len, self.accel0, self.scale, self.dt);
+            segs.push(Segment::nonic(from, to, dur).ok()?);
+            from = to;
+        }
+        if segs.is_empty() {
+            segs.push(Segment::hold(stop, 1.0).ok()?);
+        }
+        Trajectory::sequence(segs).ok()
+    }
+
+    /// Whether the desired path of `traj` (from `from` s of the run), as a disc of the
+    /// planned footprint's reach, keeps the margin from the movers predicted at `now`.
+    fn screen(&self, traj: &Trajectory, now: f64, from: f64) -> bool {
+        let steps = (self.horizon.min(traj.duration()) / PREDICTION_STEP).ceil() as usize;
+        (0..=steps).all(|j| {
+            let tau = j as f64 * PREDICTION_STEP;
+            let d = traj.eval(tau).d[0];
+            self.movers.iter().all(|m| {
+                let c = m.predicted(now, from + tau);
+                (d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius >= self.margin
+            })
+        })
+    }
+}
+
+/// Degree of the stop's Bézier.
+const STOP_DEGREE: usize = 11;
+
+/// The stop from `jet`: a Bézier of degree [`STOP_DEGREE`] whose first five control points
+/// give the jet's position and derivatives 1–4 at its start and whose last seven are the stop
+/// (at rest there, derivatives 1–4 zero), the stop `|v| T / n` past the fifth point along the
+/// velocity; its duration (a multiple of `dt`, at least 0.5 s) grows by 20 % until its
+/// sampled acceleration keeps `accel` (at most 12 times). The segment and the stop.
+fn stop_segment(jet: &Jet, accel: f64, dt: f64) -> Option<(Segment, Vector2<f64>)> {
+    let n = STOP_DEGREE as f64;
+    let speed = jet.d[1].norm();
+    let mut t = (2.602 * speed / accel).max(0.5);
+    let mut last = None;
+    for _ in 0..12 {
+        let tt = (t / dt - 1e-9).ceil() * dt;
+        let p0 = jet.d[0];
+        let p1 = p0 + jet.d[1] * (tt / n);
+        let p2 = p1 * 2.0 - p0 + jet.d[2] * (tt * tt / (n * (n - 1.0)));
+        let p3 = p2 * 3.0 - p1 * 3.0 + p0 + jet.d[3] * (tt.powi(3) / (n * (n - 1.0) * (n - 2.0)));
+        let p4 = p3 * 4.0 - p2 * 6.0 + p1 * 4.0 - p0
+            + jet.d[4] * (tt.powi(4) / (n * (n - 1.0) * (n - 2.0) * (n - 3.0)));
+        let dir = if speed > 1e-9 {
+            jet.d[1] / speed
+        } else {
+            Vector2::zeros()
+        };
+        // Past the fifth point by one more step at the start's speed, along the velocity.
+        let along = (p4 - p0).dot(&dir).max(0.0) + speed * tt / n;
+        let stop = p0 + dir * along;
+        let mut pts = vec![p0, p1, p2, p3, p4];
+        pts.extend(std::iter::repeat_n(stop, STOP_DEGREE - 4));
+        let seg = Segment::bezier(pts, tt).ok()?;
+        let peak = (0..=50)
+            .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
+            .fold(0.0, f64::max);
+        last = Some((seg, stop));
+        if peak <= accel * 1.05 {
+            break;
+        }
+        t = tt * 1.2;
+    }
+    last
+}
+
+/// The index of the route's leg nearest to `p`.
+fn nearest_leg(route: &[[f64; 2]], p: [f64; 2]) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    for (k, w) in route.windows(2).enumerate() {
+        let d = crate::movers::segment_distance(w[0], w[1], p);
+        if d < best.0 - 1e-9 {
+            best = (d, k);
+        }
+    }
+    best.1
+}
+
+impl SystemVisitor for DriveOn<'_> {
+    type Output = Result<Driven, NavError>;
+    fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let file = self.file;
+        if NX != 2 {
+            return Err(NavError::Planar {
+                file: file.into(),
+                system: sys.name().into(),
+            });
+        }
+        let n = &self.navigated;
+        let planned = &n.planned;
+        let plan = &planned.plan;
+        let desired = &planned.desired;
+        let first = PlanReference::<NX, NS, N>::from_plan(plan).map_err(ProblemError::from)?;
+        let setup = &self.problem.simulation;
+        setup.mismatch.validate().map_err(ProblemError::from)?;
+        let plant = setup.mismatch.plant(sys).map_err(ProblemError::from)?;
+        let mut settings = setup.settings.clone();
+        settings.replan = None;
+        settings.control.contributions = planned.request.contributions().clone();
+        settings.validate().map_err(ProblemError::from)?;
+        let duration = desired.duration() + self.avoid.max_delay;
+        let dt = planned.request.dt();
+        shapeplan_problem::limits::check_simulation(&settings, duration, dt)?;
+        let (settings, rate) = shapeplan_sim::stability::resolve_rate(sys, &settings)
+            .map_err(|e| shapeplan_problem::run::control_rate_error(e, &settings))?;
+        let control_hz = settings.control.control_hz;
+        let ratio = control_hz / self.avoid.check_hz;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+            return Err(crate::MapError::new(
+                crate::ErrorKind::Invalid,
+                file,
+                "avoidance.check_hz",
+                format!(
+                    "the control rate ({control_hz} Hz) must be a whole multiple of it, got {}",
+                    self.avoid.check_hz
+                ),
+            )
+            .into());
+        }
+        let every = ratio.round() as usize;
+        let period = every as f64 / control_hz;
+        let look = sys.appearance();
+        // The planned footprint's reach from the desired position, over the first plan.
+        let mut caps = Vec::new();
+        let mut reach = 0.0_f64;
+        for k in 0..plan.t.len() {
+            let q = first.at(plan.t[k]).q;
+            footprint_into(sys, &look, &q, &mut caps);
+            let d = desired.eval(plan.t[k]).d[0];
+            for c in &caps {
+                reach = reach.max(c.reach_from([d[0], d[1]]));
+            }
+        }
+        let rp = Replanner {
+            sys,
+            look: look.clone(),
+            map: self.map,
+            movers: self.movers,
+            route: &n.route.points,
+            margin: n.margin,
+            horizon: self.avoid.horizon,
+            accel: n.acceleration / (n.scale * n.scale),
+            accel0: n.acceleration,
+            scale: n.scale,
+            dt,
+            reach,
+            request: planned.request.clone().with_allow_nonlinear(true),
+        };
+        let mut current = first.clone();
+        // The desired motion the current plan tracks and when it started, s.
+        let mut current_desired = (desired.clone(), 0.0_f64);
+        let mut pending: Option<(usize, Next<NX, NS, N>)> = None;
+        let mut replans = Vec::new();
+        let mut error: Option<NavError> = None;
+        let goal = *n.route.points.last().expect("a route has a goal");
+        let tolerance = self.avoid.goal_tolerance;
+        let run = shapeplan_sim::simulate_driven(
+            &plant,
+            sys,
+            duration,
+            &first.at(0.0),
+            &setup.plant,
+            &settings,
+            |k, t, qm, qdm| {
+                if let Some((from, _)) = &pending
+                    && k >= *from
+                    && let Some((_, next)) = pending.take()
+                {
+                    current = next.reference;
+                    current_desired = (next.desired, next.start);
+                }
+                if !(self.avoid.replan && k % every == 0 && pending.is_none() && error.is_none()) {
+                    return current.at(t);
+                }
+                let worst = rp.predict(&current, t, t, &mut caps);
+                // A motion that ended short of the goal (a plan from a moving start that did
+                // not converge onto its end) is replanned from where the robot stands.
+                let here = world_of(sys, qm);
+                let end = current_desired.1 + current_desired.0.duration();
+                let short =
+                    t > end + 1.0 && (here[0] - goal[0]).hypot(here[1] - goal[1]) > tolerance;
+                if worst >= rp.margin && !short {
+                    return current.at(t);
+                }
+                let clock = Instant::now();
+                // Planned for the hand-over, one check period on, from the measured state
+                // moved on by the current plan meanwhile.
+                let tp = t + period;
+                let (then, now) = (current.at(tp), current.at(t));
+                let q0 = qm + (then.q - now.q);
+                let qd0 = qdm + (then.qd - now.qd);
+                let jet = if short {
+                    Jet::at_rest(Vector2::new(here[0], here[1]))
+                } else {
+                    current_desired.0.eval(tp - current_desired.1)
+                };
+                let mut plans = 0;
+                let mut best: Option<(f64, f64, Next<NX, NS, N>)> = None;
+                for &wait in &WAITS {
+                    if plans >= MAX_PLANS {
+                        break;
+                    }
+                    let Some(traj) = rp.candidate(&jet, wait) else {
+                        continue;
+                    };
+                    if !rp.screen(&traj, t, tp) {
+                        continue;
+                    }
+                    plans += 1;
+                    let made = Start::new(
+                        0.0,
+                        traj.duration(),
+                        q0.as_slice().to_vec(),
+                        qd0.as_slice().to_vec(),
+                    )
+                    .and_then(|s| s.with_blend(BLEND))
+                    .and_then(|s| {
+                        s.with_kind(BlendKind::Responsive {
+                            shape_blend: SHAPE_BLEND,
+                        })
+                    })
+                    .and_then(|s| {
+                        shapeplan_planner::plan(sys, &traj, &rp.request.clone().with_start(Some(s)))
+                    });
+                    let Ok(p) = made else { continue };
+                    if !p.feasible {
+                        continue;
+                    }
+                    let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
+                    let r = match PlanReference::from_plan_moving(&p, &v0x) {
+                        Ok(r) => r.starting_at(tp),
+                        Err(e) => {
+                            error = Some(ProblemError::from(e).into());
+                            break;
+                        }
+                    };
+                    let c = rp.predict(&r, t, tp, &mut caps);
+                    let good = c >= rp.margin;
+                    if best.as_ref().is_none_or(|b| c > b.1) {
+                        best = Some((
+                            wait,
+                            c,
+                            Next {
+                                reference: r,
+                                desired: traj,
+                                start: tp,
+                            },
+                        ));
+                    }
+                    if good {
+                        break;
+                    }
+                }
+                let took = clock.elapsed().as_secs_f64();
+                // A candidate is used when it keeps the margin, or at least does better than
+                // the plan it replaces (or the plan ended short).
+                let accepted = best.filter(|b| b.1 >= rp.margin || b.1 > worst || short);
+                replans.push(Replan {
+                    t,
+                    predicted: worst,
+                    wait: accepted.as_ref().map(|b| b.0),
+                    clearance: accepted.as_ref().map(|b| b.1),
+                    plans,
+                    time_s: took,
+                });
+                if let Some((_, _, next)) = accepted {
+                    pending = Some((k + every, next));
+                }
+                current.at(t)
+            },
+        )
+        .map_err(|e| shapeplan_problem::run::control_rate_error(e, &settings))?;
+        if let Some(e) = error {
+            return Err(e);
+        }
+        let mut static_clearance = Vec::with_capacity(run.samples.len());
+        let mut mover_clearance = Vec::with_capacity(run.samples.len());
+        let mut time_to_goal = None;
+        for s in &run.samples {
+            footprint_into(&plant, &look, &s.q, &mut caps);
+            static_clearance.push(self.map.footprint_clearance(&caps));
+            mover_clearance.push(clearance_at(&caps, self.movers, s.t));
+            if time_to_goal.is_none()
+                && (s.world[0] - goal[0]).hypot(s.world[1.min(NX - 1)] - goal[1])
+                    <= self.avoid.goal_tolerance
+            {
+                time_to_goal = Some(s.t);
+            }
+        }
+        let world_first = |t: f64| {
+            let q = first.at(t).q;
+            let (px, ps) = (
+                SVector::<f64, NX>::from_fn(|i, _| q[i]),
+                SVector::<f64, NS>::from_fn(|i, _| q[NX + i]),
+            );
+            sys.world_position(&px, &ps)
+        };
+        let info = info_of(sys, self.problem.system.preset_name().to_string());
+        let mut simulated = Simulated::from_run(
+            info,
+            desired,
+            PlanSummary::of(plan, desired.duration()),
+            &run,
+            Some(&world_first),
+        );
+        simulated.rate = rate;
+        let margin = n.margin;
+        Ok(Driven {
+            navigated: self.navigated,
+            simulated,
+            static_clearance,
+            mover_clearance,
+            replans,
+            time_to_goal,
+            margin,
+        })
+    }
+}

@@ -1,0 +1,37 @@
+//! A closed loop whose reference the caller drives: the hook for loops whose *desired
+//! trajectory itself* changes during the run (closed-loop navigation among moving obstacles,
+//! `shapeplan_navigation::drive`), where [`simulate_replanning`](crate::simulate_replanning)
+//! replans one fixed desired motion. The simulator stays generic: it knows nothing of maps or
+//! obstacles, the caller returns the reference to track at every control tick.
+
+use crate::SimError;
+use crate::closed_loop::{Settings, SimResult, run_loop};
+use crate::control::RefState;
+use crate::plant::PlantOptions;
+use nalgebra::SVector;
+use shapeplan_core::ShapeAcceleratedSystem;
+
+/// Simulates the closed loop of Fig. 4 for `duration` s (plus the settings' tail), starting at
+/// `r0` (plus the initial offset), tracking the reference `reference(tick, t, q_measured,
+/// q̇_measured)` returns at each control tick (from the measured, noisy state: what a
+/// replanning caller plans from). `settings.replan` is not used (the caller replans).
+pub fn simulate_driven<Sys, const NX: usize, const NS: usize, const N: usize>(
+    plant: &Sys,
+    model: &Sys,
+    duration: f64,
+    r0: &RefState<N>,
+    options: &PlantOptions,
+    settings: &Settings,
+    reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
+) -> Result<SimResult<NX, NS, N>, SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(SimError::Setting {
+            field: "duration",
+            reason: format!("{duration} s must be finite and >= 0"),
+        });
+    }
+    run_loop(plant, model, duration, r0, options, settings, reference)
+}
