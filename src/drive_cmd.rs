@@ -4,7 +4,10 @@
 
 use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches};
-use shapeplan_navigation::drive_files::{files, names, summary};
+use shapeplan_navigation::crossings::Crossings;
+use shapeplan_navigation::drive_files::{
+    CROSSINGS_CSV, CROSSINGS_JSON, crossings_files, crossings_summary, files, names, summary,
+};
 use shapeplan_navigation::{drive, load, movers, problem};
 use shapeplan_report::write_files;
 use std::path::{Path, PathBuf};
@@ -19,14 +22,25 @@ pub fn args() -> Vec<Arg> {
         Arg::new("no-replan")
             .long("no-replan")
             .action(ArgAction::SetTrue)
-            .requires("simulate")
-            .help("With --simulate: track the plan made before the run, without replanning (avoidance.replan = false)"),
+            .help("With --simulate or --crossings: track the plan made before the run, without replanning (avoidance.replan = false)"),
+        Arg::new("crossings")
+            .long("crossings")
+            .value_name("N")
+            .value_parser(clap::value_parser!(usize))
+            .conflicts_with("simulate")
+            .help("A Monte Carlo of N random crossings: a person crosses the route at a drawn point, speed, angle and time; each trial simulated closed loop; with --out writes crossings.csv and crossings.json"),
+        Arg::new("seed")
+            .long("seed")
+            .value_name("S")
+            .value_parser(clap::value_parser!(u64))
+            .requires("crossings")
+            .help("The seed of --crossings' draws (default 1)"),
     ]
 }
 
 /// Whether the closed loop was asked for.
 pub fn wanted(m: &ArgMatches) -> bool {
-    m.get_flag("simulate")
+    m.get_flag("simulate") || m.contains_id("crossings") || m.get_flag("no-replan")
 }
 
 /// Runs `shapeplan navigate FILE --simulate`.
@@ -34,7 +48,9 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let path = Path::new(m.get_one::<String>("file").expect("required"));
     let out = m.get_one::<String>("out").map(PathBuf::from);
     if let Some(dir) = &out {
-        shapeplan_report::atomic::check_output(dir, &names())?;
+        let mut all = names();
+        all.extend([CROSSINGS_CSV, CROSSINGS_JSON]);
+        shapeplan_report::atomic::check_output(dir, &all)?;
     }
     let (nav, map) = load(path)?;
     let name = path.display().to_string();
@@ -42,6 +58,13 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let mut avoid = nav.avoidance.clone();
     if m.get_flag("no-replan") {
         avoid.replan = false;
+    }
+    if let Some(&trials) = m.get_one::<usize>("crossings") {
+        let seed = m.get_one::<u64>("seed").copied().unwrap_or(1);
+        return crossings(m, &nav, &map, &avoid, trials, seed, &name, out.as_deref());
+    }
+    if !m.get_flag("simulate") {
+        anyhow::bail!("--no-replan needs --simulate or --crossings");
     }
     let d = drive(
         &problem(&nav, &name)?,
@@ -99,6 +122,75 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         d.failed_replans(),
     )?;
     if let Some(dir) = &out {
+        outln!("wrote {}", dir.display())?;
+    }
+    Ok(())
+}
+
+/// `--crossings N`: the Monte Carlo of random crossings, its summary printed and, with `--out`,
+/// its files written. The file's own movers are not used (each trial has its person).
+#[allow(clippy::too_many_arguments)]
+fn crossings(
+    m: &ArgMatches,
+    nav: &shapeplan_navigation::NavFile,
+    map: &shapeplan_navigation::Map,
+    avoid: &shapeplan_navigation::Avoidance,
+    trials: usize,
+    seed: u64,
+    name: &str,
+    out: Option<&Path>,
+) -> Result<()> {
+    let c = Crossings::new(trials, seed);
+    let s = shapeplan_navigation::crossings::crossings(
+        &problem(nav, name)?,
+        map,
+        &nav.navigation,
+        avoid,
+        &c,
+        name,
+    )?;
+    if let Some(dir) = out {
+        write_files(dir, &crossings_files(&s)?)?;
+    }
+    let sum = crossings_summary(&s);
+    if crate::cli::json(m) {
+        outln!("{}", serde_json::to_string_pretty(&sum)?)?;
+        return Ok(());
+    }
+    let d = |k: &str, f: &str| {
+        let v = &sum[k][f];
+        v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"))
+    };
+    outln!(
+        "{name}: {} random crossings (seed {seed}, {}): {} succeeded ({:.1} %), {} collided, {} not at the goal",
+        s.trials.len(),
+        if s.replan {
+            "replanning"
+        } else {
+            "no replanning"
+        },
+        s.successes(),
+        100.0 * s.successes() as f64 / s.trials.len() as f64,
+        s.collisions(),
+        sum["not_reached"],
+    )?;
+    outln!(
+        "least clearance (m): min {} p5 {} median {} max {}; time to goal (s): min {} median {} p95 {} max {} (planned {:.2}); replans per trial: median {} max {}; replan time (s): median {} max {}",
+        d("min_clearance_m", "min"),
+        d("min_clearance_m", "p5"),
+        d("min_clearance_m", "median"),
+        d("min_clearance_m", "max"),
+        d("time_to_goal_s", "min"),
+        d("time_to_goal_s", "median"),
+        d("time_to_goal_s", "p95"),
+        d("time_to_goal_s", "max"),
+        s.navigated.planned.desired.duration(),
+        d("replans", "median"),
+        d("replans", "max"),
+        d("replan_time_s", "median"),
+        d("replan_time_s", "max"),
+    )?;
+    if let Some(dir) = out {
         outln!("wrote {}", dir.display())?;
     }
     Ok(())

@@ -109,3 +109,86 @@ pub fn files(d: &Driven, name: &str) -> Result<Vec<File>, ReportError> {
     out.push(File::json(SIM_SUMMARY, &summary(d))?);
     Ok(out)
 }
+
+/// A crossings study's per-trial table.
+pub const CROSSINGS_CSV: &str = "crossings.csv";
+/// A crossings study's summary.
+pub const CROSSINGS_JSON: &str = "crossings.json";
+
+/// The summary of a crossings study ([`crate::crossings`]): its settings, success and
+/// collision counts, and the distributions (min, p5, median, p95, max) of the least clearance,
+/// the time to the goal and the replans' wall time.
+pub fn crossings_summary(s: &crate::crossings::Study) -> Value {
+    let dist = |mut v: Vec<f64>| {
+        v.retain(|x| x.is_finite());
+        let q = |p: f64| shapeplan_core::numeric::quantile_of(&v, p);
+        json!({ "n": v.len(), "min": q(0.0), "p5": q(0.05), "median": q(0.5), "p95": q(0.95), "max": q(1.0) })
+    };
+    let c = &s.settings;
+    let n = s.trials.len();
+    json!({
+        "trials": n,
+        "seed": c.seed,
+        "replan": s.replan,
+        "radius_m": c.radius,
+        "speed_m_s": c.speed,
+        "angle_deg": c.angle_deg,
+        "at": c.at,
+        "offset_s": c.offset_s,
+        "planned_duration_s": s.navigated.planned.desired.duration(),
+        "successes": s.successes(),
+        "success_rate": s.successes() as f64 / n.max(1) as f64,
+        "collisions": s.collisions(),
+        "falls": s.trials.iter().filter(|t| t.status != "completed").count(),
+        "not_reached": s.trials.iter().filter(|t| t.time_to_goal.is_none()).count(),
+        "min_clearance_m": dist(s.trials.iter().map(|t| t.min_clearance).collect()),
+        "min_person_clearance_m": dist(s.trials.iter().map(|t| t.min_mover_clearance).collect()),
+        "time_to_goal_s": dist(s.trials.iter().filter_map(|t| t.time_to_goal).collect()),
+        "replans": dist(s.trials.iter().map(|t| t.replans as f64).collect()),
+        "failed_replans": s.trials.iter().map(|t| t.failed_replans).sum::<usize>(),
+        "replan_time_s": dist(s.trials.iter().flat_map(|t| t.replan_times_s.iter().copied()).collect()),
+    })
+}
+
+/// A crossings study's files: the per-trial table and the summary.
+pub fn crossings_files(s: &crate::crossings::Study) -> Result<Vec<File>, ReportError> {
+    let mut csv = Writer::new([
+        "trial",
+        "at",
+        "speed_m_s",
+        "angle_deg",
+        "side",
+        "offset_s",
+        "succeeded",
+        "collided",
+        "min_clearance_m",
+        "min_person_clearance_m",
+        "time_to_goal_s",
+        "replans",
+        "failed_replans",
+        "status",
+    ]);
+    for t in &s.trials {
+        let d = &t.draw;
+        csv.row([
+            t.index.to_string(),
+            d.at.to_string(),
+            d.speed.to_string(),
+            d.angle_deg.to_string(),
+            d.side.to_string(),
+            d.offset_s.to_string(),
+            t.succeeded.to_string(),
+            t.collided.to_string(),
+            t.min_clearance.to_string(),
+            t.min_mover_clearance.to_string(),
+            t.time_to_goal.map_or(String::new(), |x| x.to_string()),
+            t.replans.to_string(),
+            t.failed_replans.to_string(),
+            t.status.clone(),
+        ]);
+    }
+    Ok(vec![
+        File::new(CROSSINGS_CSV, csv.finish()),
+        File::json(CROSSINGS_JSON, &crossings_summary(s))?,
+    ])
+}

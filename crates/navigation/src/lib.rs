@@ -30,6 +30,7 @@
 //! # Ok::<(), shapeplan_navigation::MapError>(())
 //! ```
 
+pub mod crossings;
 pub mod drive;
 pub mod drive_files;
 pub mod error;
