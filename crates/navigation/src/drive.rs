@@ -31,6 +31,10 @@ use std::time::Instant;
 pub const WAITS: [f64; 14] = [
     0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0,
 ];
+/// The sidesteps tried at a replan, m across the route's leg (positive: to its left), none
+/// first: where waiting on the route is not enough (a person walking along it), the robot
+/// steps aside, waits, and comes back.
+pub const DODGES: [f64; 5] = [0.0, 0.6, -0.6, 1.2, -1.2];
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -108,6 +112,8 @@ pub struct Replan {
     pub predicted: f64,
     /// The wait chosen, s (`None`: no candidate was accepted; the plan was kept).
     pub wait: Option<f64>,
+    /// The sidestep chosen, m across the route (0: none; `None` as for `wait`).
+    pub dodge: Option<f64>,
     /// The accepted motion's predicted clearance, m.
     pub clearance: Option<f64>,
     /// Shape plans made.
@@ -301,7 +307,7 @@ impl<S> Replanner<'_, S> {
     /// whose first five control points continue the jet and whose last seven are the stop,
     /// lengthened until its acceleration keeps the timing's bound), a wait of `wait` s, and
     /// the rest of the route from the stop, rest to rest, at the navigation's timing.
-    fn candidate(&self, jet: &Jet, wait: f64) -> Option<Trajectory> {
+    fn candidate(&self, jet: &Jet, wait: f64, dodge: f64) -> Option<Trajectory> {
         let mut segs = Vec::new();
         let moving = jet.d[1].norm() > 1e-3 || jet.d[2].norm() > 1e-3;
         let stop = if moving {
@@ -311,11 +317,26 @@ impl<S> Replanner<'_, S> {
         } else {
             jet.d[0]
         };
-        if wait > 0.0 {
-            segs.push(Segment::hold(stop, wait).ok()?);
-        }
         // The rest of the route: from the leg the robot is on (the nearest leg to the stop).
         let k = nearest_leg(self.route, [stop[0], stop[1]]);
+        if dodge != 0.0 {
+            // Aside, across the leg, and back after the wait.
+            let (a, b) = (self.route[k], self.route[k + 1]);
+            let along = Vector2::new(b[0] - a[0], b[1] - a[1]);
+            let len = along.norm();
+            if len <= 0.0 {
+                return None;
+            }
+            let aside = stop + Vector2::new(-along[1], along[0]) * (dodge / len);
+            let dur = leg_duration(dodge.abs(), self.accel0, self.scale, self.dt);
+            segs.push(Segment::nonic(stop, aside, dur).ok()?);
+            if wait > 0.0 {
+                segs.push(Segment::hold(aside, wait).ok()?);
+            }
+            segs.push(Segment::nonic(aside, stop, dur).ok()?);
+        } else if wait > 0.0 {
+            segs.push(Segment::hold(stop, wait).ok()?);
+        }
         let mut from = stop;
         for q in &self.route[k + 1..] {
             let to = Vector2::new(q[0], q[1]);
@@ -526,12 +547,15 @@ impl SystemVisitor for DriveOn<'_> {
                     current_desired.0.eval(tp - current_desired.1)
                 };
                 let mut plans = 0;
-                let mut best: Option<(f64, f64, Next<NX, NS, N>)> = None;
-                for &wait in &WAITS {
+                let mut best: Option<(f64, f64, f64, Next<NX, NS, N>)> = None;
+                let options = DODGES
+                    .iter()
+                    .flat_map(|&d| WAITS.iter().map(move |&w| (w, d)));
+                for (wait, dodge) in options {
                     if plans >= MAX_PLANS {
                         break;
                     }
-                    let Some(traj) = rp.candidate(&jet, wait) else {
+                    let Some(traj) = rp.candidate(&jet, wait, dodge) else {
                         continue;
                     };
                     if !rp.screen(&traj, t, tp) {
@@ -567,9 +591,10 @@ impl SystemVisitor for DriveOn<'_> {
                     };
                     let c = rp.predict(&r, t, tp, &mut caps);
                     let good = c >= rp.margin;
-                    if best.as_ref().is_none_or(|b| c > b.1) {
+                    if best.as_ref().is_none_or(|b| c > b.2) {
                         best = Some((
                             wait,
+                            dodge,
                             c,
                             Next {
                                 reference: r,
@@ -585,16 +610,17 @@ impl SystemVisitor for DriveOn<'_> {
                 let took = clock.elapsed().as_secs_f64();
                 // A candidate is used when it keeps the margin, or at least does better than
                 // the plan it replaces (or the plan ended short).
-                let accepted = best.filter(|b| b.1 >= rp.margin || b.1 > worst || short);
+                let accepted = best.filter(|b| b.2 >= rp.margin || b.2 > worst || short);
                 replans.push(Replan {
                     t,
                     predicted: worst,
                     wait: accepted.as_ref().map(|b| b.0),
-                    clearance: accepted.as_ref().map(|b| b.1),
+                    dodge: accepted.as_ref().map(|b| b.1),
+                    clearance: accepted.as_ref().map(|b| b.2),
                     plans,
                     time_s: took,
                 });
-                if let Some((_, _, next)) = accepted {
+                if let Some((_, _, _, next)) = accepted {
                     pending = Some((k + every, next));
                 }
                 current.at(t)

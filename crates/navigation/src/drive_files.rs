@@ -43,6 +43,7 @@ pub fn summary(d: &Driven) -> Value {
                 "t_s": r.t,
                 "predicted_clearance_m": r.predicted,
                 "wait_s": r.wait,
+                "dodge_m": r.dodge,
                 "clearance_m": r.clearance,
                 "plans": r.plans,
                 "time_s": r.time_s,
