@@ -60,6 +60,8 @@ pub use search::{Route, search};
 pub use shapes::MapSpec;
 
 #[cfg(test)]
+mod drive_tests;
+#[cfg(test)]
 mod route_tests;
 #[cfg(test)]
 mod tests;

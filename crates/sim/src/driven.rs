@@ -15,6 +15,24 @@ use shapeplan_core::ShapeAcceleratedSystem;
 /// `r0` (plus the initial offset), tracking the reference `reference(tick, t, q_measured,
 /// q̇_measured)` returns at each control tick (from the measured, noisy state: what a
 /// replanning caller plans from). `settings.replan` is not used (the caller replans).
+///
+/// Given a fixed plan's reference, it is [`simulate`](crate::simulate), bit for bit:
+///
+/// ```
+/// use nalgebra::Vector2;
+/// use shapeplan_planar_ballbot::PlanarBallbot;
+/// use shapeplan_planner::{plan, Request};
+/// use shapeplan_sim::{simulate, simulate_driven, PlanReference, PlantOptions, Settings};
+/// use shapeplan_trajectory::Trajectory;
+///
+/// let sys = PlanarBallbot::default();
+/// let line = Trajectory::line(Vector2::zeros(), Vector2::new(0.5, 0.0), 2.5).unwrap();
+/// let r = PlanReference::<1, 1, 2>::from_plan(&plan(&sys, &line, &Request::default()).unwrap()).unwrap();
+/// let (o, s) = (PlantOptions::default(), Settings { tail: 0.5, ..Settings::default() });
+/// let a = simulate(&sys, &sys, &r, &o, &s).unwrap();
+/// let b = simulate_driven(&sys, &sys, r.duration(), &r.at(0.0), &o, &s, |_, t, _, _| r.at(t)).unwrap();
+/// assert_eq!(a.samples, b.samples);
+/// ```
 pub fn simulate_driven<Sys, const NX: usize, const NS: usize, const N: usize>(
     plant: &Sys,
     model: &Sys,

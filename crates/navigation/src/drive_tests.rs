@@ -1,0 +1,244 @@
+//! Moving obstacles and the closed loop among them: every bad mover field's typed error, the
+//! movers' motion, and closed-loop runs that collide without replanning and do not with it.
+
+use super::*;
+use crate::crossings::{Crossings, crossings, draw};
+use crate::drive::Avoidance;
+use std::path::Path;
+
+const MAP: &str = r#"
+[map]
+bounds = [[0.0, 0.0], [12.0, 3.0]]
+resolution = 0.05
+[navigation]
+start = [1.0, 1.5]
+goal = [11.0, 1.5]
+"#;
+
+/// The navigation file of `MAP` with `more` after it, parsed and its movers checked.
+fn movers_of(more: &str) -> Result<Vec<Mover>, MapError> {
+    let nav = file::parse(&format!("{MAP}\n{more}"), "m.toml")?;
+    movers(&nav.movers, "m.toml")
+}
+
+#[test]
+fn bad_mover_fields_give_typed_errors_naming_the_field() {
+    let many: Vec<String> = (0..=movers::MAX_PATH_POINTS)
+        .map(|i| format!("[{i}.0, 0.0, 0.0]"))
+        .collect();
+    let long = format!("[[movers]]\nradius = 0.3\npath = [{}]", many.join(", "));
+    let crowd: String = (0..=movers::MAX_MOVERS)
+        .map(|_| "[[movers]]\nradius = 0.3\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]\n")
+        .collect();
+    let cases: Vec<(String, ErrorKind, &str)> = vec![
+        (
+            "[[movers]]\nradius = -0.1\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]".into(),
+            ErrorKind::Invalid,
+            "movers[0].radius",
+        ),
+        (
+            "[[movers]]\nradius = nan\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]".into(),
+            ErrorKind::Invalid,
+            "movers[0].radius",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\npath = [[0.0, 1.0, 1.0], [2.0, inf, 1.0]]".into(),
+            ErrorKind::Invalid,
+            "movers[0].path[1]",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\npath = [[0.0, 1.0, 1.0], [2.0, 2.0, 1.0], [2.0, 3.0, 1.0]]"
+                .into(),
+            ErrorKind::Inconsistent,
+            "movers[0].path[2]",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\npath = [[3.0, 1.0, 1.0], [2.0, 2.0, 1.0]]".into(),
+            ErrorKind::Inconsistent,
+            "movers[0].path[1]",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\npath = []".into(),
+            ErrorKind::Missing,
+            "movers[0].path",
+        ),
+        (long, ErrorKind::Invalid, "movers[0].path"),
+        (
+            "[[movers]]\nradius = 0.3\nstart = [0.0, 0.0]\nvelocity = [1.0, -inf]".into(),
+            ErrorKind::Invalid,
+            "movers[0].velocity",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\nstart = [0.0, 0.0]".into(),
+            ErrorKind::Missing,
+            "movers[0].velocity",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\nvelocity = [0.0, 0.0]".into(),
+            ErrorKind::Missing,
+            "movers[0].start",
+        ),
+        (
+            "[[movers]]\nradius = 0.3".into(),
+            ErrorKind::Missing,
+            "movers[0].path",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\npath = [[0.0, 1.0, 1.0]]\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]"
+                .into(),
+            ErrorKind::Inconsistent,
+            "movers[0].path",
+        ),
+        (
+            "[[movers]]\nradius = 0.3\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]\n[[movers]]\nradius = 1e9\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]".into(),
+            ErrorKind::Invalid,
+            "movers[1].radius",
+        ),
+        (crowd, ErrorKind::Invalid, "movers"),
+    ];
+    for (text, kind, field) in cases {
+        let e = movers_of(&text).expect_err(&text[..text.len().min(120)]);
+        assert_eq!((e.kind, e.field.as_str()), (kind, field), "{e}");
+        assert!(e.to_string().starts_with("m.toml: "), "{e}");
+    }
+    // A missing radius is the TOML reader's typed error, naming it.
+    let e = movers_of("[[movers]]\nstart = [0.0, 0.0]\nvelocity = [1.0, 0.0]").unwrap_err();
+    assert_eq!((e.kind, e.field.as_str()), (ErrorKind::Missing, "radius"));
+    // A good one reads.
+    let ok = movers_of("[[movers]]\nradius = 0.3\npath = [[0.0, 1.0, 1.0], [2.0, 2.0, 1.0]]");
+    assert_eq!(ok.unwrap().len(), 1);
+}
+
+#[test]
+fn bad_avoidance_settings_give_typed_errors() {
+    for (text, field) in [
+        ("[avoidance]\ncheck_hz = 0", "avoidance.check_hz"),
+        ("[avoidance]\nhorizon = -1", "avoidance.horizon"),
+        ("[avoidance]\nmax_delay = inf", "avoidance.max_delay"),
+        (
+            "[avoidance]\ngoal_tolerance = 0",
+            "avoidance.goal_tolerance",
+        ),
+    ] {
+        let nav = file::parse(&format!("{MAP}\n{text}"), "m.toml").unwrap();
+        match nav.avoidance.validate("m.toml") {
+            Err(NavError::Map(e)) => assert_eq!(e.field, field, "{e}"),
+            other => panic!("{text}: {other:?}"),
+        }
+    }
+    // A check rate the control rate (500 Hz) is not a whole multiple of, refused at the run.
+    let nav = file::parse(&format!("{MAP}\n[avoidance]\ncheck_hz = 7"), "m.toml").unwrap();
+    let map = Map::new(nav.map.build("m.toml", Path::new(".")).unwrap(), "m.toml").unwrap();
+    let p = problem(&nav, "m.toml").unwrap();
+    match drive(&p, &map, &nav.navigation, &[], &nav.avoidance, "m.toml") {
+        Err(NavError::Map(e)) => assert_eq!(e.field, "avoidance.check_hz", "{e}"),
+        other => panic!("{:?}", other.map(|d| d.replans.len())),
+    }
+}
+
+#[test]
+fn movers_move_along_their_paths_and_are_predicted_at_constant_velocity() {
+    let m = &movers_of(
+        "[[movers]]\nradius = 0.3\npath = [[1.0, 0.0, 0.0], [3.0, 2.0, 0.0], [4.0, 2.0, 2.0]]",
+    )
+    .unwrap()[0];
+    assert_eq!(m.position(-5.0), [0.0, 0.0]);
+    assert_eq!(m.position(2.0), [1.0, 0.0]);
+    assert_eq!(m.position(3.5), [2.0, 1.0]);
+    assert_eq!(m.position(10.0), [2.0, 2.0]);
+    assert_eq!(m.velocity(0.0), [0.0, 0.0]);
+    assert_eq!(m.velocity(3.5), [0.0, 2.0]);
+    assert_eq!(m.velocity(4.0), [0.0, 0.0]);
+    // Predicted at 2 s: on along x at 1 m/s, not round the corner it turns at 3 s.
+    assert_eq!(m.predicted(2.0, 3.5), [2.5, 0.0]);
+    let c = Mover::constant("c", 0.2, [1.0, 1.0], [0.5, -1.0]);
+    assert_eq!(c.position(2.0), [2.0, -1.0]);
+    assert_eq!(c.predicted(1.0, 2.0), c.position(2.0));
+    // A capsule from (0, 0) to (2, 0) of radius 0.1 and a disc of 0.2 at (1, 1): 1 − 0.3.
+    let cap = Capsule {
+        a: [0.0, 0.0],
+        b: [2.0, 0.0],
+        radius: 0.1,
+        lowest: 0.0,
+    };
+    assert!((movers::clearance_to(&[cap], [1.0, 1.0], 0.2) - 0.7).abs() < 1e-12);
+    // Beyond the segment's end: the distance to the end.
+    assert!((movers::clearance_to(&[cap], [5.0, 4.0], 0.2) - 4.7).abs() < 1e-12);
+}
+
+fn crossing() -> (NavFile, Map, Vec<Mover>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/crossing.toml");
+    let (nav, map) = load(&path).unwrap();
+    let m = movers(&nav.movers, "crossing.toml").unwrap();
+    (nav, map, m)
+}
+
+#[test]
+fn the_crossing_collides_without_replanning_and_not_with_it() {
+    let (nav, map, m) = crossing();
+    let p = problem(&nav, "crossing.toml").unwrap();
+    let fixed = Avoidance {
+        replan: false,
+        ..nav.avoidance.clone()
+    };
+    let blind = drive(&p, &map, &nav.navigation, &m, &fixed, "crossing.toml").unwrap();
+    assert!(blind.collided(), "{}", blind.min_mover_clearance());
+    assert!(blind.replans.is_empty());
+    let run = drive(
+        &p,
+        &map,
+        &nav.navigation,
+        &m,
+        &nav.avoidance,
+        "crossing.toml",
+    )
+    .unwrap();
+    assert!(!run.collided(), "{}", run.min_clearance());
+    assert!(
+        run.min_mover_clearance() >= run.margin,
+        "{}",
+        run.min_mover_clearance()
+    );
+    assert!(run.succeeded(), "{:?}", run.time_to_goal);
+    assert!(!run.replans.is_empty());
+    // It let the person pass: later at the goal than without replanning.
+    assert!(run.time_to_goal.unwrap() > blind.time_to_goal.unwrap());
+    // One clearance per logged tick.
+    assert_eq!(run.static_clearance.len(), run.simulated.signals.t.len());
+}
+
+#[test]
+fn random_crossings_never_collide_where_the_robot_replans() {
+    let (nav, map, _) = crossing();
+    let p = problem(&nav, "crossing.toml").unwrap();
+    let c = Crossings::new(12, 7);
+    // Draws are a function of (seed, trial) only.
+    assert_eq!(draw(&c, 5), draw(&c, 5));
+    assert_ne!(draw(&c, 5), draw(&Crossings::new(12, 8), 5));
+    let s = crossings(
+        &p,
+        &map,
+        &nav.navigation,
+        &nav.avoidance,
+        &c,
+        "crossing.toml",
+    )
+    .unwrap();
+    for t in &s.trials {
+        assert!(
+            !t.collided,
+            "trial {}: {:?} {}",
+            t.index, t.draw, t.min_clearance
+        );
+        assert!(t.succeeded, "trial {}: {:?}", t.index, t.draw);
+    }
+    // The control: the same people, no replanning; most of them hit the robot.
+    let fixed = Avoidance {
+        replan: false,
+        ..nav.avoidance.clone()
+    };
+    let blind = crossings(&p, &map, &nav.navigation, &fixed, &c, "crossing.toml").unwrap();
+    assert!(blind.collisions() >= 6, "{} of 12", blind.collisions());
+    // The same draws in both.
+    assert_eq!(blind.trials[3].mover, s.trials[3].mover);
+}
