@@ -1,7 +1,10 @@
 //! `navigation/…`: issue 25's speed figure, a 10 m route through a furnished 20 m × 20 m map at
 //! 5 cm (docs/navigation.md, "Speed"): the route search alone, one timing (one shape plan and
 //! the planned footprint's clearance at every sample), and the whole navigation (search and
-//! the timing search, every plan it makes).
+//! the timing search, every plan it makes); and `navigation/replan`: one replan of the closed
+//! loop around a moving obstacle (issue 25 item 7: within a 50 Hz loop's 20 ms), on the
+//! crossing corridor (examples/maps/crossing.toml) at the check where the person's predicted
+//! path first meets the plan.
 //!
 //! Run: `cargo bench --bench navigation`. Prints the route and timings once, then criterion's
 //! report (a bench prints, as `limit` does).
@@ -59,6 +62,44 @@ fn main() {
         b.iter(|| navigate(&problem, &map, black_box(&nav), "bench").unwrap())
     });
     g.bench_function("map", |b| b.iter(room));
+    // One replan around a moving obstacle.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/maps/crossing.toml");
+    let (cross, cmap) = shapeplan_navigation::load(&file).expect("the crossing example");
+    let movers = shapeplan_navigation::movers(&cross.movers, "crossing").expect("its movers");
+    let cp = shapeplan_navigation::problem(&cross, "crossing").expect("its problem");
+    let cn = navigate(&cp, &cmap, &cross.navigation, "crossing").expect("it navigates");
+    // The check at which the crossing run first replans (its first replan's time).
+    let run = shapeplan_navigation::drive_navigated(
+        &cp,
+        &cmap,
+        &cn,
+        &movers,
+        &cross.avoidance,
+        "crossing",
+    )
+    .expect("the crossing runs");
+    let at = run.replans.first().expect("the crossing replans").t;
+    let one =
+        shapeplan_navigation::replan_at(&cp, &cmap, &cn, &movers, &cross.avoidance, at, "crossing")
+            .expect("one replan");
+    eprintln!(
+        "replan bench: at {at:.2} s, predicted {:.3} m, wait {:?} s, dodge {:?} m, {} plans, clearance {:?} m",
+        one.predicted, one.wait, one.dodge, one.plans, one.clearance
+    );
+    g.bench_function("replan", |b| {
+        b.iter(|| {
+            shapeplan_navigation::replan_at(
+                &cp,
+                &cmap,
+                &cn,
+                &movers,
+                &cross.avoidance,
+                black_box(at),
+                "crossing",
+            )
+            .unwrap()
+        })
+    });
     g.finish();
     c.final_summary();
 }

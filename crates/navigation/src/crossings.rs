@@ -227,7 +227,7 @@ pub fn crossings(
         let run: Driven = drive_navigated(
             problem,
             map,
-            navigated.clone(),
+            &navigated,
             std::slice::from_ref(&m),
             avoid,
             file,

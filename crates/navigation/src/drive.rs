@@ -198,18 +198,59 @@ pub fn drive(
 ) -> Result<Driven, NavError> {
     avoid.validate(file)?;
     let navigated = navigate(problem, map, nav, file)?;
-    drive_navigated(problem, map, navigated, movers, avoid, file)
+    drive_navigated(problem, map, &navigated, movers, avoid, file)
 }
 
 /// [`drive`] from a navigation already planned (a Monte Carlo plans it once).
 pub fn drive_navigated(
     problem: &Problem,
     map: &Map,
-    navigated: Navigated,
+    navigated: &Navigated,
     movers: &[Mover],
     avoid: &Avoidance,
     file: &str,
 ) -> Result<Driven, NavError> {
+    match visit(problem, map, &navigated, movers, avoid, file, None)? {
+        Out::Driven(d) => Ok(*d),
+        Out::Replanned(_) => unreachable!("a run returns its run"),
+    }
+}
+
+/// One replan as the closed loop makes it, at the check of `t` s, with the robot exactly on
+/// the plan made before the run (its planned state at `t`, moving): the predicted clearance
+/// of that plan among `movers`, the candidates screened, planned and verified. For the
+/// benchmark of one replan (`benches/navigation.rs`); includes the replanner's set-up (the
+/// screen's reach over the plan's samples).
+pub fn replan_at(
+    problem: &Problem,
+    map: &Map,
+    navigated: &Navigated,
+    movers: &[Mover],
+    avoid: &Avoidance,
+    t: f64,
+    file: &str,
+) -> Result<Replan, NavError> {
+    match visit(problem, map, navigated, movers, avoid, file, Some(t))? {
+        Out::Replanned(r) => Ok(r),
+        Out::Driven(_) => unreachable!("one replan returns its record"),
+    }
+}
+
+/// What the visitor returns: a run, or the one replan it was asked for.
+enum Out {
+    Driven(Box<Driven>),
+    Replanned(Replan),
+}
+
+fn visit(
+    problem: &Problem,
+    map: &Map,
+    navigated: &Navigated,
+    movers: &[Mover],
+    avoid: &Avoidance,
+    file: &str,
+    replan_at: Option<f64>,
+) -> Result<Out, NavError> {
     avoid.validate(file)?;
     problem
         .system
@@ -220,6 +261,7 @@ pub fn drive_navigated(
             movers,
             avoid,
             file,
+            replan_at,
         })
         .map_err(ProblemError::from)?
 }
@@ -227,7 +269,9 @@ pub fn drive_navigated(
 struct DriveOn<'a> {
     problem: &'a Problem,
     map: &'a Map,
-    navigated: Navigated,
+    navigated: &'a Navigated,
+    /// Only one replan, at this time (no run).
+    replan_at: Option<f64>,
     movers: &'a [Mover],
     avoid: &'a Avoidance,
     file: &'a str,
@@ -354,6 +398,114 @@ impl<S> Replanner<'_, S> {
         Trajectory::sequence(segs).ok()
     }
 
+    /// One replan at the check of `t` (s), the measured state `qm`, `qdm`, the current plan
+    /// `current` tracking `desired` (from its start, s) predicted at `worst` (m), or `short` of
+    /// the goal: the candidates ([`WAITS`] × [`DODGES`]) screened on their desired path, the
+    /// first [`MAX_PLANS`] that pass planned from the moving start and verified on their
+    /// planned footprint. The record, and the plan to hand over one period on, if any.
+    #[allow(clippy::too_many_arguments)]
+    fn replan<const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        current: &PlanReference<NX, NS, N>,
+        current_desired: &(Trajectory, f64),
+        t: f64,
+        period: f64,
+        qm: &SVector<f64, N>,
+        qdm: &SVector<f64, N>,
+        worst: f64,
+        short: bool,
+        caps: &mut Vec<Capsule>,
+    ) -> Result<(Replan, Option<Next<NX, NS, N>>), NavError>
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let clock = Instant::now();
+        // Planned for the hand-over, one check period on, from the measured state
+        // moved on by the current plan meanwhile.
+        let tp = t + period;
+        let (then, now) = (current.at(tp), current.at(t));
+        let q0 = qm + (then.q - now.q);
+        let qd0 = qdm + (then.qd - now.qd);
+        let jet = if short {
+            let here = world_of(self.sys, qm);
+            Jet::at_rest(Vector2::new(here[0], here[1]))
+        } else {
+            current_desired.0.eval(tp - current_desired.1)
+        };
+        let mut plans = 0;
+        let mut best: Option<(f64, f64, f64, Next<NX, NS, N>)> = None;
+        let options = DODGES
+            .iter()
+            .flat_map(|&d| WAITS.iter().map(move |&w| (w, d)));
+        for (wait, dodge) in options {
+            if plans >= MAX_PLANS {
+                break;
+            }
+            let Some(traj) = self.candidate(&jet, wait, dodge) else {
+                continue;
+            };
+            if !self.screen(&traj, t, tp) {
+                continue;
+            }
+            plans += 1;
+            let made = Start::new(
+                0.0,
+                traj.duration(),
+                q0.as_slice().to_vec(),
+                qd0.as_slice().to_vec(),
+            )
+            .and_then(|s| s.with_blend(BLEND))
+            .and_then(|s| {
+                s.with_kind(BlendKind::Responsive {
+                    shape_blend: SHAPE_BLEND,
+                })
+            })
+            .and_then(|s| {
+                shapeplan_planner::plan(self.sys, &traj, &self.request.clone().with_start(Some(s)))
+            });
+            let Ok(p) = made else { continue };
+            if !p.feasible {
+                continue;
+            }
+            let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
+            let r = match PlanReference::from_plan_moving(&p, &v0x) {
+                Ok(r) => r.starting_at(tp),
+                Err(e) => return Err(ProblemError::from(e).into()),
+            };
+            let c = self.predict(&r, t, tp, caps);
+            let good = c >= self.margin;
+            if best.as_ref().is_none_or(|b| c > b.2) {
+                best = Some((
+                    wait,
+                    dodge,
+                    c,
+                    Next {
+                        reference: r,
+                        desired: traj,
+                        start: tp,
+                    },
+                ));
+            }
+            if good {
+                break;
+            }
+        }
+        let took = clock.elapsed().as_secs_f64();
+        // A candidate is used when it keeps the margin, or at least does better than
+        // the plan it replaces (or the plan ended short).
+        let accepted = best.filter(|b| b.2 >= self.margin || b.2 > worst || short);
+        let record = Replan {
+            t,
+            predicted: worst,
+            wait: accepted.as_ref().map(|b| b.0),
+            dodge: accepted.as_ref().map(|b| b.1),
+            clearance: accepted.as_ref().map(|b| b.2),
+            plans,
+            time_s: took,
+        };
+        Ok((record, accepted.map(|b| b.3)))
+    }
+
     /// Whether the desired path of `traj` (from `from` s of the run), as a disc of the
     /// planned footprint's reach, keeps the margin from the movers predicted at `now`.
     fn screen(&self, traj: &Trajectory, now: f64, from: f64) -> bool {
@@ -426,7 +578,7 @@ fn nearest_leg(route: &[[f64; 2]], p: [f64; 2]) -> usize {
 }
 
 impl SystemVisitor for DriveOn<'_> {
-    type Output = Result<Driven, NavError>;
+    type Output = Result<Out, NavError>;
     fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
     where
         S: ShapeAcceleratedSystem<NX, NS, N>,
@@ -438,7 +590,7 @@ impl SystemVisitor for DriveOn<'_> {
                 system: sys.name().into(),
             });
         }
-        let n = &self.navigated;
+        let n = self.navigated;
         let planned = &n.planned;
         let plan = &planned.plan;
         let desired = &planned.desired;
@@ -498,6 +650,22 @@ impl SystemVisitor for DriveOn<'_> {
             reach,
             request: planned.request.clone().with_allow_nonlinear(true),
         };
+        if let Some(t) = self.replan_at {
+            let r = first.at(t);
+            let worst = rp.predict(&first, t, t, &mut caps);
+            let (record, _) = rp.replan(
+                &first,
+                &(desired.clone(), 0.0),
+                t,
+                period,
+                &r.q,
+                &r.qd,
+                worst,
+                false,
+                &mut caps,
+            )?;
+            return Ok(Out::Replanned(record));
+        }
         let mut current = first.clone();
         // The desired motion the current plan tracks and when it started, s.
         let mut current_desired = (desired.clone(), 0.0_f64);
@@ -534,93 +702,25 @@ impl SystemVisitor for DriveOn<'_> {
                 if worst >= rp.margin && !short {
                     return current.at(t);
                 }
-                let clock = Instant::now();
-                // Planned for the hand-over, one check period on, from the measured state
-                // moved on by the current plan meanwhile.
-                let tp = t + period;
-                let (then, now) = (current.at(tp), current.at(t));
-                let q0 = qm + (then.q - now.q);
-                let qd0 = qdm + (then.qd - now.qd);
-                let jet = if short {
-                    Jet::at_rest(Vector2::new(here[0], here[1]))
-                } else {
-                    current_desired.0.eval(tp - current_desired.1)
-                };
-                let mut plans = 0;
-                let mut best: Option<(f64, f64, f64, Next<NX, NS, N>)> = None;
-                let options = DODGES
-                    .iter()
-                    .flat_map(|&d| WAITS.iter().map(move |&w| (w, d)));
-                for (wait, dodge) in options {
-                    if plans >= MAX_PLANS {
-                        break;
-                    }
-                    let Some(traj) = rp.candidate(&jet, wait, dodge) else {
-                        continue;
-                    };
-                    if !rp.screen(&traj, t, tp) {
-                        continue;
-                    }
-                    plans += 1;
-                    let made = Start::new(
-                        0.0,
-                        traj.duration(),
-                        q0.as_slice().to_vec(),
-                        qd0.as_slice().to_vec(),
-                    )
-                    .and_then(|s| s.with_blend(BLEND))
-                    .and_then(|s| {
-                        s.with_kind(BlendKind::Responsive {
-                            shape_blend: SHAPE_BLEND,
-                        })
-                    })
-                    .and_then(|s| {
-                        shapeplan_planner::plan(sys, &traj, &rp.request.clone().with_start(Some(s)))
-                    });
-                    let Ok(p) = made else { continue };
-                    if !p.feasible {
-                        continue;
-                    }
-                    let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
-                    let r = match PlanReference::from_plan_moving(&p, &v0x) {
-                        Ok(r) => r.starting_at(tp),
-                        Err(e) => {
-                            error = Some(ProblemError::from(e).into());
-                            break;
-                        }
-                    };
-                    let c = rp.predict(&r, t, tp, &mut caps);
-                    let good = c >= rp.margin;
-                    if best.as_ref().is_none_or(|b| c > b.2) {
-                        best = Some((
-                            wait,
-                            dodge,
-                            c,
-                            Next {
-                                reference: r,
-                                desired: traj,
-                                start: tp,
-                            },
-                        ));
-                    }
-                    if good {
-                        break;
-                    }
-                }
-                let took = clock.elapsed().as_secs_f64();
-                // A candidate is used when it keeps the margin, or at least does better than
-                // the plan it replaces (or the plan ended short).
-                let accepted = best.filter(|b| b.2 >= rp.margin || b.2 > worst || short);
-                replans.push(Replan {
+                let (record, next) = match rp.replan(
+                    &current,
+                    &current_desired,
                     t,
-                    predicted: worst,
-                    wait: accepted.as_ref().map(|b| b.0),
-                    dodge: accepted.as_ref().map(|b| b.1),
-                    clearance: accepted.as_ref().map(|b| b.2),
-                    plans,
-                    time_s: took,
-                });
-                if let Some((_, _, _, next)) = accepted {
+                    period,
+                    qm,
+                    qdm,
+                    worst,
+                    short,
+                    &mut caps,
+                ) {
+                    Ok(x) => x,
+                    Err(e) => {
+                        error = Some(e);
+                        return current.at(t);
+                    }
+                };
+                replans.push(record);
+                if let Some(next) = next {
                     pending = Some((k + every, next));
                 }
                 current.at(t)
@@ -662,14 +762,14 @@ impl SystemVisitor for DriveOn<'_> {
         );
         simulated.rate = rate;
         let margin = n.margin;
-        Ok(Driven {
-            navigated: self.navigated,
+        Ok(Out::Driven(Box::new(Driven {
+            navigated: self.navigated.clone(),
             simulated,
             static_clearance,
             mover_clearance,
             replans,
             time_to_goal,
             margin,
-        })
+        })))
     }
 }

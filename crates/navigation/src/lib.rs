@@ -47,7 +47,7 @@ pub mod search;
 pub mod shapes;
 pub mod smooth;
 
-pub use drive::{Avoidance, Driven, drive, drive_navigated};
+pub use drive::{Avoidance, Driven, drive, drive_navigated, replan_at};
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
 pub use file::{NavFile, load, problem};
