@@ -29,6 +29,11 @@ pub fn args() -> Vec<Arg> {
             .value_parser(clap::value_parser!(usize))
             .conflicts_with("simulate")
             .help("A Monte Carlo of N random crossings: a person crosses the route at a drawn point, speed, angle and time; each trial simulated closed loop; with --out writes crossings.csv and crossings.json"),
+        Arg::new("appear")
+            .long("appear")
+            .action(ArgAction::SetTrue)
+            .requires("crossings")
+            .help("With --crossings: each person stands 1.5 to 3 m from the route until they set off (the robot sees them only then), instead of walking from t = 0"),
         Arg::new("seed")
             .long("seed")
             .value_name("S")
@@ -61,7 +66,11 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     }
     if let Some(&trials) = m.get_one::<usize>("crossings") {
         let seed = m.get_one::<u64>("seed").copied().unwrap_or(1);
-        return crossings(m, &nav, &map, &avoid, trials, seed, &name, out.as_deref());
+        let mut c = Crossings::new(trials, seed);
+        if m.get_flag("appear") {
+            c.appear_m = Some(shapeplan_navigation::crossings::APPEAR_M);
+        }
+        return crossings(m, &nav, &map, &avoid, c, &name, out.as_deref());
     }
     if !m.get_flag("simulate") {
         anyhow::bail!("--no-replan needs --simulate or --crossings");
@@ -129,18 +138,16 @@ pub fn run(m: &ArgMatches) -> Result<()> {
 
 /// `--crossings N`: the Monte Carlo of random crossings, its summary printed and, with `--out`,
 /// its files written. The file's own movers are not used (each trial has its person).
-#[allow(clippy::too_many_arguments)]
 fn crossings(
     m: &ArgMatches,
     nav: &shapeplan_navigation::NavFile,
     map: &shapeplan_navigation::Map,
     avoid: &shapeplan_navigation::Avoidance,
-    trials: usize,
-    seed: u64,
+    c: Crossings,
     name: &str,
     out: Option<&Path>,
 ) -> Result<()> {
-    let c = Crossings::new(trials, seed);
+    let seed = c.seed;
     let s = shapeplan_navigation::crossings::crossings(
         &problem(nav, name)?,
         map,

@@ -19,6 +19,9 @@ use shapeplan_sim::Rng;
 /// Trials of one study at most.
 pub const MAX_TRIALS: usize = 10_000;
 
+/// The range of `appear_m` of `--appear`, m: a person who steps out 1.5 to 3 m from the route.
+pub const APPEAR_M: [f64; 2] = [1.5, 3.0];
+
 /// A study's settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Crossings {
@@ -37,6 +40,11 @@ pub struct Crossings {
     /// The largest offset of the person's arrival at the crossing from the plan's, s.
     /// Default 0.5.
     pub offset_s: f64,
+    /// How far from the crossing point the person stands until they start walking, m (drawn
+    /// in this range; they walk on as far past it). `None`: they walk from `t = 0` on, seen
+    /// from the first check (the default). [`APPEAR_M`]: the robot sees them only when they
+    /// set off (`--appear`).
+    pub appear_m: Option<[f64; 2]>,
 }
 
 impl Crossings {
@@ -50,6 +58,7 @@ impl Crossings {
             angle_deg: 30.0,
             at: [0.3, 0.7],
             offset_s: 0.5,
+            appear_m: None,
         }
     }
 }
@@ -67,6 +76,9 @@ pub struct Draw {
     pub side: f64,
     /// The person's arrival at the crossing point less the plan's, s.
     pub offset_s: f64,
+    /// How far from the crossing point they stand until they set off, m (`None`: walking
+    /// from `t = 0`).
+    pub appear_m: Option<f64>,
 }
 
 /// One trial.
@@ -133,6 +145,7 @@ pub fn draw(c: &Crossings, i: usize) -> Draw {
         angle_deg: u(-c.angle_deg, c.angle_deg),
         side: if u(0.0, 1.0) < 0.5 { 1.0 } else { -1.0 },
         offset_s: u(-c.offset_s, c.offset_s),
+        appear_m: c.appear_m.map(|r| u(r[0], r[1])),
     }
 }
 
@@ -176,8 +189,20 @@ pub fn person(n: &Navigated, d: &Draw, radius: f64) -> Mover {
     // Coming from side `side`, it moves against it.
     let v = [-d.side * across[0] * d.speed, -d.side * across[1] * d.speed];
     let at = tc.1 + d.offset_s;
-    let start = [c[0] - v[0] * at, c[1] - v[1] * at];
-    Mover::constant("person", radius, start, v)
+    match d.appear_m {
+        None => {
+            let start = [c[0] - v[0] * at, c[1] - v[1] * at];
+            Mover::constant("person", radius, start, v)
+        }
+        Some(dist) => {
+            // Standing `dist` before the crossing point until they set off, then on as far.
+            let walk = dist / d.speed;
+            let (ux, uy) = (v[0] / d.speed, v[1] / d.speed);
+            let from = [at - walk, c[0] - ux * dist, c[1] - uy * dist];
+            let to = [at + walk, c[0] + ux * dist, c[1] + uy * dist];
+            Mover::path("person", radius, vec![from, to]).expect("two increasing times")
+        }
+    }
 }
 
 /// Runs the study `c` of the navigation `nav` on `map`: planned once, each trial simulated

@@ -102,6 +102,17 @@ impl Mover {
         }
     }
 
+    /// A mover along timed points `[t, x, y]` (at least one, times increasing), held at the
+    /// ends, of `radius` m; for programs. Not checked: give finite values (`None` without points).
+    pub fn path(name: impl Into<String>, radius: f64, points: Vec<[f64; 3]>) -> Option<Self> {
+        let ok = !points.is_empty() && points.windows(2).all(|w| w[1][0] > w[0][0]);
+        ok.then(|| Self {
+            name: name.into(),
+            radius,
+            motion: Motion::Path(points),
+        })
+    }
+
     /// Where its centre is at time `t` (s), m.
     pub fn position(&self, t: f64) -> [f64; 2] {
         match &self.motion {
