@@ -230,16 +230,21 @@ pub fn crossings(
         ));
     }
     let fin = |x: f64| x.is_finite();
-    if !(fin(c.radius) && c.radius >= 0.0)
-        || !(fin(c.speed[0]) && fin(c.speed[1]) && 0.0 < c.speed[0] && c.speed[0] <= c.speed[1])
-        || !(fin(c.angle_deg) && (0.0..90.0).contains(&c.angle_deg))
-        || !(fin(c.at[0]) && fin(c.at[1]) && 0.0 <= c.at[0] && c.at[0] <= c.at[1] && c.at[1] <= 1.0)
-        || !(fin(c.offset_s) && c.offset_s >= 0.0)
-    {
+    let radius_ok = fin(c.radius) && c.radius >= 0.0;
+    let speed_ok =
+        fin(c.speed[0]) && fin(c.speed[1]) && 0.0 < c.speed[0] && c.speed[0] <= c.speed[1];
+    let angle_ok = fin(c.angle_deg) && (0.0..90.0).contains(&c.angle_deg);
+    let at_ok =
+        fin(c.at[0]) && fin(c.at[1]) && 0.0 <= c.at[0] && c.at[0] <= c.at[1] && c.at[1] <= 1.0;
+    let offset_ok = fin(c.offset_s) && c.offset_s >= 0.0;
+    let appear_ok = c
+        .appear_m
+        .is_none_or(|r| fin(r[0]) && fin(r[1]) && 0.0 <= r[0] && r[0] <= r[1]);
+    if !(radius_ok && speed_ok && angle_ok && at_ok && offset_ok && appear_ok) {
         return Err(bad(
             "crossings",
             format!(
-                "out of range: {c:?} (radius ≥ 0, 0 < speed, angle in [0, 90), at in [0, 1], offset ≥ 0)"
+                "out of range: {c:?} (radius ≥ 0, 0 < speed, angle in [0, 90), at in [0, 1], offset ≥ 0, appear in [0, ∞))"
             ),
         ));
     }

@@ -210,7 +210,7 @@ pub fn drive_navigated(
     avoid: &Avoidance,
     file: &str,
 ) -> Result<Driven, NavError> {
-    match visit(problem, map, &navigated, movers, avoid, file, None)? {
+    match visit(problem, map, navigated, movers, avoid, file, None)? {
         Out::Driven(d) => Ok(*d),
         Out::Replanned(_) => unreachable!("a run returns its run"),
     }
