@@ -70,26 +70,6 @@ const INSTEAD: &[(&str, Option<&str>, &str)] = &[
         "a cluster job's folders",
     ),
     (
-        "shapeplan navigate examples/maps/crossing.toml --crossings 100 --seed 1",
-        Some("shapeplan navigate examples/maps/crossing.toml --crossings 4 --seed 1"),
-        "100 closed-loop trials (docs/results/navigation.md): 4 here",
-    ),
-    (
-        "shapeplan navigate examples/maps/crossing.toml --crossings 100 --seed 1 --no-replan",
-        Some("shapeplan navigate examples/maps/crossing.toml --crossings 4 --seed 1 --no-replan"),
-        "100 closed-loop trials: 4 here",
-    ),
-    (
-        "shapeplan navigate examples/maps/crossing.toml --crossings 100 --seed 1 --appear",
-        Some("shapeplan navigate examples/maps/crossing.toml --crossings 4 --seed 1 --appear"),
-        "100 closed-loop trials: 4 here",
-    ),
-    (
-        "shapeplan navigate examples/maps/room.toml --crossings 100 --seed 1",
-        Some("shapeplan navigate examples/maps/room.toml --crossings 2 --seed 1"),
-        "100 closed-loop trials of a 21 s motion: 2 here",
-    ),
-    (
         "shapeplan plan --scenario my.toml",
         None,
         "my.toml is the reader's own file",
