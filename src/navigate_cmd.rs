@@ -20,6 +20,8 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     }
     let (nav, map) = load(path)?;
     let name = path.display().to_string();
+    // The file's movers are checked though a plan on the static map does not use them.
+    shapeplan_navigation::movers(&nav.movers, &name)?;
     let n = navigate(&problem(&nav, &name)?, &map, &nav.navigation, &name)?;
     if let Some(dir) = &out {
         write_files(dir, &files(&n)?)?;

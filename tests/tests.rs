@@ -11,6 +11,7 @@ mod document;
 mod golden;
 mod interrupt;
 mod montecarlo;
+mod moving;
 mod navigation;
 mod plot;
 mod replan;
