@@ -331,18 +331,34 @@ impl<S> Replanner<'_, S> {
     where
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
+        let (map, movers) = self.predict_parts(reference, now, from, caps);
+        map.min(movers)
+    }
+
+    /// [`Self::predict`]'s two parts: the least predicted clearance to the static map and to
+    /// the movers, m.
+    fn predict_parts<const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        reference: &PlanReference<NX, NS, N>,
+        now: f64,
+        from: f64,
+        caps: &mut Vec<Capsule>,
+    ) -> (f64, f64)
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
         let steps = (self.horizon / PREDICTION_STEP).ceil() as usize;
-        let mut worst = f64::INFINITY;
+        let (mut map, mut movers) = (f64::INFINITY, f64::INFINITY);
         for j in 0..=steps {
             let t = from + j as f64 * PREDICTION_STEP;
             let q = reference.at(t).q;
             footprint_into(self.sys, &self.look, &q, caps);
-            worst = worst.min(self.map.footprint_clearance(caps));
+            map = map.min(self.map.footprint_clearance(caps));
             for m in self.movers {
-                worst = worst.min(clearance_to(caps, m.predicted(now, t), m.radius));
+                movers = movers.min(clearance_to(caps, m.predicted(now, t), m.radius));
             }
         }
-        worst
+        (map, movers)
     }
 
     /// The desired motion of a replan that takes over from the current desired motion at
@@ -420,6 +436,8 @@ impl<S> Replanner<'_, S> {
         S: ShapeAcceleratedSystem<NX, NS, N>,
     {
         let clock = Instant::now();
+        // The current plan's clearance to the map alone: a replan may not come nearer to it.
+        let (current_map, _) = self.predict_parts(current, t, t, caps);
         // Planned for the hand-over, one check period on, from the measured state
         // moved on by the current plan meanwhile.
         let tp = t + period;
@@ -472,9 +490,12 @@ impl<S> Replanner<'_, S> {
                 Ok(r) => r.starting_at(tp),
                 Err(e) => return Err(ProblemError::from(e).into()),
             };
-            let c = self.predict(&r, t, tp, caps);
+            let (cs, cm) = self.predict_parts(&r, t, tp, caps);
+            let c = cs.min(cm);
+            // Not nearer the map than the margin, or than the current plan comes.
+            let map_ok = cs >= self.margin.min(current_map);
             let good = c >= self.margin;
-            if best.as_ref().is_none_or(|b| c > b.2) {
+            if map_ok && best.as_ref().is_none_or(|b| c > b.2) {
                 best = Some((
                     wait,
                     dodge,
