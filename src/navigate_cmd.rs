@@ -10,6 +10,9 @@ use std::path::{Path, PathBuf};
 
 /// Runs `shapeplan navigate`.
 pub fn run(m: &ArgMatches) -> Result<()> {
+    if crate::drive_cmd::wanted(m) {
+        return crate::drive_cmd::run(m);
+    }
     let path = Path::new(m.get_one::<String>("file").expect("required"));
     let out = m.get_one::<String>("out").map(PathBuf::from);
     if let Some(dir) = &out {
@@ -18,6 +21,8 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let limits = crate::cli::limits(m)?;
     let (nav, map) = load(path, &limits)?;
     let name = path.display().to_string();
+    // The file's movers are checked though a plan on the static map does not use them.
+    shapeplan_navigation::movers(&nav.movers, &name)?;
     let n = navigate(
         &problem(&nav, &name, &limits)?,
         &map,

@@ -6,7 +6,8 @@
 //! map ([`mod@navigate`]); its output files ([`files`]) for every front end, the figure and the
 //! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
 //! a line map ([`line`]); a task visits waypoints or goes round a surveillance loop
-//! ([`task`]).
+//! ([`task`]); moving obstacles ([`mod@movers`]) and the closed-loop run among them,
+//! replanning ([`mod@drive`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
@@ -36,6 +37,9 @@
 //! # Ok::<(), shapeplan_navigation::MapError>(())
 //! ```
 
+pub mod crossings;
+pub mod drive;
+pub mod drive_files;
 pub mod error;
 pub mod field;
 pub mod figure;
@@ -45,6 +49,7 @@ pub mod footprint;
 pub mod grid;
 pub mod line;
 pub mod map;
+pub mod movers;
 pub mod navigate;
 pub mod ros;
 pub mod search;
@@ -52,6 +57,7 @@ pub mod shapes;
 pub mod smooth;
 pub mod task;
 
+pub use drive::{Avoidance, Driven, drive, drive_navigated, replan_at};
 pub use error::{ErrorKind, MapError};
 pub use field::Field;
 pub use file::{NavFile, load, problem};
@@ -59,11 +65,14 @@ pub use footprint::{Capsule, footprint, footprint_into};
 pub use grid::{FULL_HEIGHT, Grid};
 pub use line::LineSpec;
 pub use map::Map;
+pub use movers::{Mover, MoverSpec, movers};
 pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
 pub use search::{Route, search};
 pub use shapes::MapSpec;
 pub use task::Task;
 
+#[cfg(test)]
+mod drive_tests;
 #[cfg(test)]
 mod figure_tests;
 #[cfg(test)]
