@@ -177,6 +177,7 @@ fn the_enums_names_in_the_docs_are_the_schemas() {
         "collocation.transcription",
         "collocation.init",
         "simulation.replan.kind",
+        "simulation.replan.anchor",
         "simulation.replan.timing",
     ] {
         let s = settings::by_key(key).unwrap();

@@ -3,7 +3,7 @@
 //! initial gain `K⁰_qx` (Eqs. 19/24), refusing an initial plan outside the linear region.
 
 use crate::limits::excursions;
-use crate::start::{blend_weight, rate_weight, responsive_weights};
+use crate::start::{acceleration_weight, blend_weight, rate_weight, responsive_weights};
 use crate::{BlendKind, NetSign, PlanError, Prepared, Request, Start};
 use nalgebra::{DVector, SMatrix, SVector, Vector2};
 use num_dual::{Dual2, Dual64};
@@ -39,6 +39,14 @@ where
                     format!("{} values given, the system has {N} coordinates", v.len()),
                 ));
             }
+        }
+        if let Some(qdd) = start.shape_acceleration()
+            && qdd.len() != NS
+        {
+            return Err(PlanError::setting(
+                "start.shape_acceleration",
+                format!("{} values given, the system has {NS} shapes", qdd.len()),
+            ));
         }
     }
     if NX == 1 {
@@ -108,6 +116,7 @@ where
         constrained: Vec::with_capacity(m),
         acc_desired: Vec::with_capacity(m),
         pos_desired: Vec::with_capacity(m),
+        pos0: to_qx(&samples.jets[0].d[0]),
         vel0: to_qx(&samples.jets[0].d[1]),
         scale,
         free,
@@ -124,12 +133,32 @@ where
     let tb = req.start().map_or(1.0, |s| s.blend().min(s.horizon()));
     let kind = req.start().map_or(BlendKind::Smooth, Start::kind);
     let t_start = req.start().map_or(0.0, Start::time);
-    let errors = req.start().map(|s| {
-        let (d0, d1) = (to_qx(&samples.jets[0].d[0]), to_qx(&samples.jets[0].d[1]));
-        let e0 = SVector::<f64, NX>::from_fn(|i, _| s.q()[i] - d0[i]);
-        let e1 = SVector::<f64, NX>::from_fn(|i, _| s.qd()[i] - d1[i]);
-        (e0, e1)
-    });
+    let errors = match req.start() {
+        None => None,
+        Some(s) => Some(match s.errors() {
+            // Given errors (a replan continuing the current plan's correction).
+            Some((g0, g1)) => {
+                for v in [g0, g1] {
+                    if v.len() != NX {
+                        return Err(PlanError::setting(
+                            "start.errors",
+                            format!("{} values given, the system has {NX} positions", v.len()),
+                        ));
+                    }
+                }
+                (
+                    SVector::<f64, NX>::from_fn(|i, _| g0[i]),
+                    SVector::<f64, NX>::from_fn(|i, _| g1[i]),
+                )
+            }
+            None => {
+                let (d0, d1) = (to_qx(&samples.jets[0].d[0]), to_qx(&samples.jets[0].d[1]));
+                let e0 = SVector::<f64, NX>::from_fn(|i, _| s.q()[i] - d0[i]);
+                let e1 = SVector::<f64, NX>::from_fn(|i, _| s.qd()[i] - d1[i]);
+                (e0, e1)
+            }
+        }),
+    };
     for (i, &t) in samples.t.iter().enumerate() {
         let jet = &samples.jets[i];
         let mut d: [SVector<f64, NX>; 5] = std::array::from_fn(|k| to_qx(&jet.d[k]));
@@ -185,8 +214,18 @@ where
         prep.acc_desired.push(d[2]);
         prep.pos_desired.push(d[0]);
         if i == 0 {
-            // The measured velocity on a moving start (unchanged at rest).
-            prep.vel0 = d[1];
+            // The measured position and velocity on a moving start (unchanged at rest); with
+            // given errors the blended desired motion need not start there.
+            match req.start() {
+                Some(s) if s.errors().is_some() => {
+                    prep.pos0 = SVector::from_fn(|c, _| s.q()[c]);
+                    prep.vel0 = SVector::from_fn(|c, _| s.qd()[c]);
+                }
+                _ => {
+                    prep.pos0 = d[0];
+                    prep.vel0 = d[1];
+                }
+            }
         }
     }
     if let Some(start) = req.start() {
@@ -258,7 +297,11 @@ fn blend_shapes<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let (c0, c1) = (prep.constrained[0][0], prep.constrained[0][1]);
+    let (c0, c1, c2) = (
+        prep.constrained[0][0],
+        prep.constrained[0][1],
+        prep.constrained[0][2],
+    );
     let d0 = SVector::<f64, NS>::from_fn(|r, _| start.q()[NX + r] - c0[r]);
     let d1 = SVector::<f64, NS>::from_fn(|r, _| start.qd()[NX + r] - c1[r]);
     let (a, c) = linearisation::<Sys, NX, NS, N>(sys)?;
@@ -266,6 +309,24 @@ where
         BlendKind::Smooth => (tb, false),
         BlendKind::Responsive { shape_blend } => (shape_blend.min(tb), true),
     };
+    // With a given initial shape acceleration (a replan continuing the current plan's,
+    // docs/replanning.md, "A hand-over without jumps"): a third weight `c₂ = t²/2 (1 − s)⁵`
+    // (`c₂(0) = ċ₂(0) = 0`, `c̈₂(0) = 1`) carries the difference `δ₂` between that
+    // acceleration and the one the pair alone starts with, and `n` loses `c₂ g̈(0)` so that
+    // `n̈(0) = 0`: the plan's first shape accelerations are the given ones for every `K`.
+    let pair0 = if responsive {
+        responsive_weights(0.0, ts)
+    } else {
+        let w = blend_weight(0.0, tb);
+        (w, rate_weight(0.0, &w))
+    };
+    let d2 = match start.shape_acceleration() {
+        Some(qdd) => SVector::<f64, NS>::from_fn(|r, _| {
+            qdd[r] - c2[r] - pair0.0[2] * d0[r] - pair0.1[2] * d1[r]
+        }),
+        None => SVector::zeros(),
+    };
+    let third = start.shape_acceleration().is_some();
     // Responsive: `C Δ̈` is left in the motion (`c_left`) and only its velocity and position
     // change are cancelled, by the bumps; smooth: it is inverted in `g` (`c_in_g`).
     let (c_in_g, c_left) = if responsive {
@@ -275,7 +336,8 @@ where
     };
     let m = prep.net.len();
     // g = q̈_net − A Δ − C Δ̈ and its first two derivatives, per sample; the weights of the
-    // shape offsets (w, v), of the bumps (the smooth blend over T_b) and the coupling left in.
+    // shape offsets (w, v, c₂), of the bumps (the smooth blend over T_b) and the coupling left
+    // in.
     let mut weights = Vec::with_capacity(m);
     for i in 0..m {
         let t = i as f64 * prep.dt;
@@ -285,14 +347,23 @@ where
         } else {
             (smooth, rate_weight(t, &smooth))
         };
-        let delta: [SVector<f64, NS>; 5] = std::array::from_fn(|k| d0 * w[k] + d1 * v[k]);
+        let x = if third {
+            acceleration_weight(t, ts)
+        } else {
+            [0.0; 5]
+        };
+        // (Without a given acceleration, exactly the pair's sum, as before it existed.)
+        let delta: [SVector<f64, NS>; 5] = std::array::from_fn(|k| {
+            let pair = d0 * w[k] + d1 * v[k];
+            if third { pair + d2 * x[k] } else { pair }
+        });
         for o in 0..3 {
             prep.net[i][o] -= a * delta[o] + c_in_g * delta[o + 2];
             prep.constrained[i][o] += delta[o];
         }
-        weights.push((t, w, v, smooth, c_left * delta[2]));
+        weights.push((t, w, v, x, smooth, c_left * delta[2]));
     }
-    let (g0, g1) = (prep.net[0][0], prep.net[0][1]);
+    let (g0, g1, g2) = (prep.net[0][0], prep.net[0][1], prep.net[0][2]);
     // The leftover's bumps u₁ = w(1 − w), u₂ = t u₁ (zero value and rate at t = 0), from the
     // smooth blend.
     let bumps = |t: f64, w: &[f64; 5]| {
@@ -306,34 +377,40 @@ where
     };
     // ∫ and ∫ t · of the leftover's parts (trapezoid on the samples): the velocity and the
     // position change they cause after the blend.
-    let mut ints = [[0.0_f64; 2]; 4]; // rows: w, v, u₁, u₂; columns: ∫·, ∫t·
+    let mut ints = [[0.0_f64; 2]; 5]; // rows: w, v, c₂, u₁, u₂; columns: ∫·, ∫t·
     let mut left = [SVector::<f64, NX>::zeros(); 2]; // ∫ and ∫ t · of the coupling left in
-    for (i, (t, w, v, smooth, coupling)) in weights.iter().enumerate() {
+    for (i, (t, w, v, x, smooth, coupling)) in weights.iter().enumerate() {
         let h = if i == 0 || i == m - 1 { 0.5 } else { 1.0 } * prep.dt;
         let (u, tu) = bumps(*t, smooth);
-        for (row, f) in [w[0], v[0], u[0], tu[0]].into_iter().enumerate() {
+        for (row, f) in [w[0], v[0], x[0], u[0], tu[0]].into_iter().enumerate() {
             ints[row][0] += h * f;
             ints[row][1] += h * t * f;
         }
         left[0] += coupling * h;
         left[1] += coupling * (h * t);
     }
-    let det = ints[2][0] * ints[3][1] - ints[3][0] * ints[2][1];
+    let det = ints[3][0] * ints[4][1] - ints[4][0] * ints[3][1];
     let (gam1, gam2) = if det.is_finite() && det.abs() > 1e-300 {
-        // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1 − ∫L; ∫t w g0 + ∫t v g1 − ∫t L],
-        // L the coupling left in (zero on the smooth blend).
-        let rhs0 = g0 * ints[0][0] + g1 * ints[1][0] - left[0];
-        let rhs1 = g0 * ints[0][1] + g1 * ints[1][1] - left[1];
-        let gam1 = (rhs0 * ints[3][1] - rhs1 * ints[3][0]) / det;
-        let gam2 = (rhs1 * ints[2][0] - rhs0 * ints[2][1]) / det;
+        // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1 + ∫c₂ g2 − ∫L; the same with
+        // t], L the coupling left in (zero on the smooth blend).
+        let (mut rhs0, mut rhs1) = (g0 * ints[0][0] + g1 * ints[1][0], g0 * ints[0][1] + g1 * ints[1][1]);
+        if third {
+            rhs0 += g2 * ints[2][0];
+            rhs1 += g2 * ints[2][1];
+        }
+        let (rhs0, rhs1) = (rhs0 - left[0], rhs1 - left[1]);
+        let gam1 = (rhs0 * ints[4][1] - rhs1 * ints[4][0]) / det;
+        let gam2 = (rhs1 * ints[3][0] - rhs0 * ints[3][1]) / det;
         (gam1, gam2)
     } else {
         (SVector::zeros(), SVector::zeros())
     };
-    for (i, (t, w, v, smooth, _)) in weights.iter().enumerate() {
+    for (i, (t, w, v, x, smooth, _)) in weights.iter().enumerate() {
         let (u, tu) = bumps(*t, smooth);
         for o in 0..3 {
-            prep.net[i][o] += gam1 * u[o] + gam2 * tu[o] - (g0 * w[o] + g1 * v[o]);
+            let pair = g0 * w[o] + g1 * v[o];
+            let leftover = if third { pair + g2 * x[o] } else { pair };
+            prep.net[i][o] += gam1 * u[o] + gam2 * tu[o] - leftover;
         }
     }
     Ok(())

@@ -73,7 +73,11 @@ pub struct Prepared<const NX: usize, const NS: usize> {
     pub acc_desired: Vec<SVector<f64, NX>>,
     /// Desired `q_x^d` per sample.
     pub pos_desired: Vec<SVector<f64, NX>>,
-    /// Desired `q̇_x^d(0)`.
+    /// The plan's initial position `q_x(0)`: the desired one (from rest, or from a moving
+    /// start that blends its measured deviation out, where the two agree), the measured one
+    /// on a start with given errors ([`Start::with_errors`](crate::Start::with_errors)).
+    pub pos0: SVector<f64, NX>,
+    /// The plan's initial velocity `q̇_x(0)` (as [`Self::pos0`]).
     pub vel0: SVector<f64, NX>,
     /// Metres per unit of each `q_x` (r_w for ballbots, 1 for a cart).
     pub scale: SVector<f64, NX>,
@@ -216,7 +220,7 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
             Objective::Position => {
                 // `integrate`'s recurrence, sample by sample, without storing the positions.
                 let dt = prep.dt;
-                let (mut x, mut v) = (prep.pos_desired[0], prep.vel0);
+                let (mut x, mut v) = (prep.pos0, prep.vel0);
                 for i in 0..m {
                     if i > 0 {
                         step(&mut x, &mut v, acc[i - 1], acc[i], dt);

@@ -157,7 +157,7 @@ impl Plan {
         let (mut ss_world, mut ss_theta) = (0.0_f64, 0.0_f64);
         // `integrate`'s recurrence from the desired initial conditions.
         let dt = prep.dt;
-        let (mut x, mut v) = (prep.pos_desired[0], prep.vel0);
+        let (mut x, mut v) = (prep.pos0, prep.vel0);
         for i in 0..m {
             if i > 0 {
                 step(&mut x, &mut v, acc[i - 1], acc[i], dt);

@@ -48,6 +48,8 @@ pub struct Start {
     qd: Vec<f64>,
     blend: f64,
     kind: BlendKind,
+    errors: Option<(Vec<f64>, Vec<f64>)>,
+    shape_acceleration: Option<Vec<f64>>,
 }
 
 /// How a plan from a moving start blends from the measured state into the desired motion
@@ -102,7 +104,75 @@ impl Start {
             qd,
             blend: 1.0,
             kind: BlendKind::Smooth,
+            errors: None,
+            shape_acceleration: None,
         })
+    }
+
+    /// Blends out these position and velocity errors `e₀`, `e₁` (`q_x` units, one entry per
+    /// position coordinate, every entry finite; the lengths are checked when planning) instead
+    /// of the start's deviation from the desired motion: the plan's desired motion becomes
+    /// `q_x^d(t₀ + t) + e₀ a(t) + e₁ b(t)` (the blend's pair) while the plan still starts at
+    /// the measured state. A replanning loop passes the deviation from the *current plan* plus
+    /// the offset that plan is still blending out ([`Start::offset_at`]), so a replan from the
+    /// state the current plan predicted continues that plan's correction instead of
+    /// correcting the plan's own, feasible deviation from the desired motion
+    /// (docs/replanning.md, "Errors against the current plan").
+    pub fn with_errors(mut self, e0: Vec<f64>, e1: Vec<f64>) -> Result<Self, PlanError> {
+        for (field, v) in [("start.errors", &e0), ("start.errors", &e1)] {
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(PlanError::setting(field, format!("{x} is not finite")));
+            }
+        }
+        self.errors = Some((e0, e1));
+        Ok(self)
+    }
+
+    /// Starts the planned shapes at these accelerations `q̈_s(0)` (one entry per shape, every
+    /// entry finite; the length is checked when planning) as well as at the measured shapes
+    /// and rates, whatever `K`: a replanning loop passes the current plan's commanded shape
+    /// accelerations, so the commanded shapes stay twice continuously differentiable across
+    /// the hand-over and the torque they feed forward does not jump (docs/replanning.md,
+    /// "A hand-over without jumps"). Default: not given (the first accelerations follow from
+    /// the blend).
+    pub fn with_shape_acceleration(mut self, qdd: Vec<f64>) -> Result<Self, PlanError> {
+        if let Some(x) = qdd.iter().find(|x| !x.is_finite()) {
+            return Err(PlanError::setting(
+                "start.shape_acceleration",
+                format!("{x} is not finite"),
+            ));
+        }
+        self.shape_acceleration = Some(qdd);
+        Ok(self)
+    }
+
+    /// The shape accelerations given by [`Start::with_shape_acceleration`], if any.
+    pub fn shape_acceleration(&self) -> Option<&[f64]> {
+        self.shape_acceleration.as_deref()
+    }
+
+    /// The errors given by [`Start::with_errors`], if any.
+    pub fn errors(&self) -> Option<(&[f64], &[f64])> {
+        self.errors.as_ref().map(|(a, b)| (a.as_slice(), b.as_slice()))
+    }
+
+    /// The offset of this plan's desired motion from the user's, `t` s after the plan's start,
+    /// and its rate: `e₀ a(t) + e₁ b(t)` and its derivative for the errors of
+    /// [`Start::with_errors`] (`(e₀ + e₁ t) w(t)` on the smooth blend; the blend time capped
+    /// by the horizon as when planning); `None` without them.
+    pub fn offset_at(&self, t: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (e0, e1) = self.errors.as_ref()?;
+        let tb = self.blend.min(self.horizon);
+        let (a, b) = match self.kind {
+            BlendKind::Responsive { .. } => responsive_weights(t, tb),
+            BlendKind::Smooth => {
+                let w = blend_weight(t, tb);
+                (w, rate_weight(t, &w))
+            }
+        };
+        let value = e0.iter().zip(e1).map(|(x, v)| x * a[0] + v * b[0]).collect();
+        let rate = e0.iter().zip(e1).map(|(x, v)| x * a[1] + v * b[1]).collect();
+        Some((value, rate))
     }
 
     /// Sets the blend time `T_b`, s (finite, > 0). Default 1 s. Where the horizon is shorter,
@@ -193,6 +263,17 @@ pub(crate) fn responsive_weights(t: f64, tb: f64) -> ([f64; 5], [f64; 5]) {
     let a = poly_jet([1.0, 0.0, -15.0, 40.0, -45.0, 24.0, -5.0], t, tb, 1.0);
     let b = poly_jet([0.0, 1.0, -5.0, 10.0, -10.0, 5.0, -1.0], t, tb, tb);
     (a, b)
+}
+
+/// The acceleration weight `c₂ = t²/2 (1 − s)⁵`, `s = t/tb`, and its derivatives up to the 4th
+/// order (`c₂(0) = ċ₂(0) = 0`, `c̈₂(0) = 1`; C⁴ into zero at `s = 1`, zero after).
+pub(crate) fn acceleration_weight(t: f64, tb: f64) -> [f64; 5] {
+    poly_jet(
+        [0.0, 0.0, 0.5, -2.5, 5.0, -5.0, 2.5, -0.5],
+        t,
+        tb,
+        tb * tb,
+    )
 }
 
 /// `v = t·w` and its derivatives up to the 4th order from `w`'s (`v⁽ᵏ⁾ = t w⁽ᵏ⁾ + k w⁽ᵏ⁻¹⁾`).

@@ -333,6 +333,10 @@ impl Scenario {
                 },
                 ..base
             };
+            let replan = match r.anchor {
+                Some(crate::schema::ReplanAnchor::Plan) => replan.gentle(),
+                Some(crate::schema::ReplanAnchor::Desired) | None => replan,
+            };
             let smooth = r.kind.map(|k| k == crate::schema::ReplanKind::Smooth);
             o.settings.replan = Some(
                 replan

@@ -149,6 +149,20 @@ pub struct ReplanTable {
     /// `measured` (real time on this machine, default) or `budget` (each plan charged the
     /// whole period: reproducible).
     pub timing: Option<ReplanTiming>,
+    /// `desired` (default: each new plan blends out the measured deviation from the desired
+    /// motion) or `plan` (the deviation from the current plan, with a hand-over continuous in
+    /// the shape accelerations: gentle replanning, docs/replanning.md).
+    pub anchor: Option<ReplanAnchor>,
+}
+
+/// Which errors a replan blends out (`anchor = "desired"` or `"plan"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanAnchor {
+    /// The measured deviation from the desired motion.
+    Desired,
+    /// The deviation from the current plan, C² hand-over ([`shapeplan_sim::Replan::gentle`]).
+    Plan,
 }
 
 /// How a replan blends from the measured state (`kind = "responsive"` or `"smooth"`).

@@ -415,6 +415,10 @@ pub static SETTINGS: &[Setting] = &[
         .none("0.5")
         .unit("s")
         .doc("Shape blend time of the responsive blend"),
+    row("simulation.replan.anchor", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-anchor")
+        .none("desired")
+        .doc("Which errors each new plan blends out: `desired` (the measured deviation from the desired motion) or `plan` (the deviation from the current plan, with a hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

@@ -60,7 +60,8 @@ pub use control::{
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantFriction, PlantOptions, Push, Rng};
 pub use replan::{
-    BLEND, Replan, ReplanStats, SHAPE_BLEND, ShapeStart, Timing, simulate_replanning,
+    BLEND, DRIFT, Replan, ReplanErrors, ReplanStats, SHAPE_BLEND, ShapeStart, Timing,
+    simulate_replanning,
 };
 pub use setup::{Mismatch, Setup};
 pub use shapeplan_planner::BlendKind;

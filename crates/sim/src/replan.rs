@@ -62,7 +62,44 @@ pub struct Replan {
     /// The optimiser's iteration limit for replans (≥ 1), in place of the request's (which the
     /// plan before the run keeps). Default `None`: the request's.
     pub max_iters: Option<u64>,
+    /// Which errors a replan blends out of its desired motion. Default
+    /// [`ReplanErrors::Desired`]; [`Replan::gentle`] sets [`ReplanErrors::CurrentPlan`] with a
+    /// drift gain of [`DRIFT`] (docs/replanning.md, "Gentle replanning").
+    pub errors: ReplanErrors,
+    /// Start each replan's shapes at the current plan's commanded shape accelerations as well
+    /// as at the measured shapes and rates
+    /// ([`Start::with_shape_acceleration`](shapeplan_planner::Start::with_shape_acceleration)),
+    /// so the commanded shape accelerations, and the torques fed forward from them, do not jump
+    /// at a hand-over. Default `false`; `true` with [`Replan::gentle`] (docs/replanning.md,
+    /// "Gentle replanning").
+    pub continuous_acceleration: bool,
 }
+
+/// Which position and velocity errors a replan blends out of its desired motion
+/// (docs/replanning.md, "Gentle replanning").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReplanErrors {
+    /// The measured deviation from the desired motion (what replanning did before issue 23
+    /// item 2). It also "corrects" the current plan's own, feasible deviation (a balancing
+    /// robot first moves backwards to go forwards), so replans from the very state the current
+    /// plan predicted bend it anew every period: measured, this loop swings the ballbot to 26°
+    /// undisturbed.
+    Desired,
+    /// The measured deviation from the *current plan*, plus what that plan is still blending
+    /// out ([`Start::offset_at`](shapeplan_planner::Start::offset_at)), plus `drift` (0..=1)
+    /// times the current plan's own deviation from its desired motion: a replan from the state
+    /// the current plan predicted continues that plan, and the plan's drift from the desired
+    /// path is returned a fraction `drift` per replan.
+    CurrentPlan {
+        /// The share of the current plan's own deviation from its desired motion each replan
+        /// blends out (finite, 0..=1).
+        drift: f64,
+    },
+}
+
+/// The drift gain of [`Replan::gentle`] (docs/replanning.md, "Gentle replanning": 0.3 swings
+/// the ballbot runs again, 0 leaves the plans' own drift uncorrected).
+pub const DRIFT: f64 = 0.1;
 
 /// Where a replan's shapes (and shape rates) start; its position and velocity always start at
 /// the measured ones.
@@ -102,7 +139,20 @@ impl Replan {
             predict: true,
             warm_start: false,
             max_iters: None,
+            errors: ReplanErrors::Desired,
+            continuous_acceleration: false,
         }
+    }
+
+    /// These settings with gentle replanning (docs/replanning.md, "Gentle replanning"): errors
+    /// against the current plan ([`ReplanErrors::CurrentPlan`] with [`DRIFT`]) and a hand-over
+    /// continuous in the shape accelerations (`continuous_acceleration`). Not the default:
+    /// measured, it meets issue 23 item 2 on seven of the table's eight runs, not on
+    /// two-wheeled-pushed.
+    pub fn gentle(mut self) -> Self {
+        self.errors = ReplanErrors::CurrentPlan { drift: DRIFT };
+        self.continuous_acceleration = true;
+        self
     }
 
     /// Sets the blend's kind from the parts a scenario file or the command line gives:
@@ -144,6 +194,14 @@ impl Replan {
         }
         if let Some(h) = self.horizon {
             positive("replan.horizon", h)?;
+        }
+        if let ReplanErrors::CurrentPlan { drift } = self.errors
+            && !(drift.is_finite() && (0.0..=1.0).contains(&drift))
+        {
+            return Err(SimError::Setting {
+                field: "replan.errors.drift",
+                reason: format!("{drift} must be finite and in 0..=1"),
+            });
         }
         if self.max_iters == Some(0) {
             return Err(SimError::Setting {
@@ -205,7 +263,10 @@ where
     let period = every as f64 * dt_c;
     let end = desired.duration();
     let mut current = reference.clone();
-    let mut pending: Option<(usize, PlanReference<NX, NS, N>)> = None;
+    let mut pending: Option<(usize, PlanReference<NX, NS, N>, Option<Start>)> = None;
+    // The start the current plan was made from (its errors, blended out along its desired
+    // motion); `None` for the plan made from rest.
+    let mut carried: Option<Start> = None;
     let mut stats = ReplanStats::default();
     // A replan from a pushed state may need more lean than the linear region of Sec. IV-E
     // allows; refusing it would leave the robot on a stale plan exactly when it needs a new
@@ -229,11 +290,12 @@ where
         options,
         settings,
         |k, t, qm, qdm| {
-            if let Some((from, _)) = &pending
+            if let Some((from, _, _)) = &pending
                 && k >= *from
-                && let Some((_, next)) = pending.take()
+                && let Some((_, next, start)) = pending.take()
             {
                 current = next;
+                carried = start;
             }
             if k > 0 && k % every == 0 && error.is_none() {
                 // Budget timing hands the plan over one period later: plan for that instant,
@@ -263,7 +325,30 @@ where
                 let made = Start::new(tp, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
                     .and_then(|s| s.with_blend(replan.blend))
                     .and_then(|s| s.with_kind(replan.kind))
+                    .and_then(|s| match replan.errors {
+                        ReplanErrors::Desired => Ok(s),
+                        ReplanErrors::CurrentPlan { drift } => {
+                            let (e0, e1) = plan_errors(
+                                model,
+                                desired,
+                                carried.as_ref(),
+                                tp,
+                                drift,
+                                (&q0, &qd0),
+                                &then,
+                            );
+                            s.with_errors(e0, e1)
+                        }
+                    })
                     .and_then(|s| {
+                        if replan.continuous_acceleration {
+                            s.with_shape_acceleration((NX..N).map(|i| then.qdd[i]).collect())
+                        } else {
+                            Ok(s)
+                        }
+                    })
+                    .and_then(|s| {
+                        let start = s.clone();
                         shapeplan_planner::plan(
                             model,
                             desired,
@@ -272,6 +357,7 @@ where
                                 .with_start(Some(s))
                                 .with_warm_start(last_k.clone())?,
                         )
+                        .map(|p| (p, start))
                     });
                 let took = clock.elapsed().as_secs_f64();
                 stats.replans += 1;
@@ -279,7 +365,7 @@ where
                 let missed = took > period;
                 stats.deadline_misses += usize::from(missed);
                 match made {
-                    Ok(p) if p.feasible => {
+                    Ok((p, start)) if p.feasible => {
                         if replan.warm_start {
                             last_k = Some(p.k.clone());
                         }
@@ -295,7 +381,7 @@ where
                                     }
                                 };
                                 if let Some(from) = from {
-                                    pending = Some((from, r));
+                                    pending = Some((from, r, Some(start)));
                                 }
                             }
                             Err(e) => error = Some(e),
@@ -312,4 +398,38 @@ where
     }
     result.metrics.replan = Some(stats);
     Ok(result)
+}
+
+/// The errors a replan at `tp` blends out with [`ReplanErrors::CurrentPlan`]: the start's
+/// deviation from the current plan (`then`, the current plan at `tp`), plus the offset the
+/// current plan's desired motion still carries at `tp` (`carried`, the start it was made from;
+/// none for the plan from rest), plus `drift` times the current plan's deviation from that
+/// desired motion (`q_x` units; positions and velocities).
+fn plan_errors<Sys, const NX: usize, const NS: usize, const N: usize>(
+    model: &Sys,
+    desired: &Trajectory,
+    carried: Option<&Start>,
+    tp: f64,
+    drift: f64,
+    (q0, qd0): (&SVector<f64, N>, &SVector<f64, N>),
+    then: &crate::control::RefState<N>,
+) -> (Vec<f64>, Vec<f64>)
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let (off0, off1) = carried
+        .and_then(|c| c.offset_at(tp - c.time()))
+        .unwrap_or_else(|| (vec![0.0; NX], vec![0.0; NX]));
+    let jet = desired.eval(tp);
+    let to_qx = |w: &nalgebra::Vector2<f64>| {
+        model.position_at_rest(&SVector::<f64, NX>::from_fn(|i, _| w[i]))
+    };
+    let (dx, dv) = (to_qx(&jet.d[0]), to_qx(&jet.d[1]));
+    let e0 = (0..NX)
+        .map(|i| q0[i] - then.q[i] + off0[i] + drift * (then.q[i] - dx[i] - off0[i]))
+        .collect();
+    let e1 = (0..NX)
+        .map(|i| qd0[i] - then.qd[i] + off1[i] + drift * (then.qd[i] - dv[i] - off1[i]))
+        .collect();
+    (e0, e1)
 }
