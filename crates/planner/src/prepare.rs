@@ -312,8 +312,8 @@ where
     // With a given initial shape acceleration (a replan continuing the current plan's,
     // docs/replanning.md, "A hand-over without jumps"): a third weight `c₂ = t²/2 (1 − s)⁵`
     // (`c₂(0) = ċ₂(0) = 0`, `c̈₂(0) = 1`) carries the difference `δ₂` between that
-    // acceleration and the one the pair alone starts with, and `n` loses `c₂ g̈(0)` so that
-    // `n̈(0) = 0`: the plan's first shape accelerations are the given ones for every `K`.
+    // acceleration and the one the pair alone starts with: the fixed part `c + Δ` starts at
+    // the given accelerations, and the plan at them plus `K n̈(0)` (below).
     let pair0 = if responsive {
         responsive_weights(0.0, ts)
     } else {
@@ -363,6 +363,9 @@ where
         }
         weights.push((t, w, v, x, smooth, c_left * delta[2]));
     }
+    // `n` loses `c₂ g̈(0)` only: `n̈(0) = −ẅ(0) g(0) − v̈(0) ġ(0)` stays, the responsive pair's
+    // feedback through `K` on top of the given accelerations (removing it too, so that the
+    // plan starts exactly at them, swings the ballbot again: docs/replanning.md).
     let (g0, g1, g2) = (prep.net[0][0], prep.net[0][1], prep.net[0][2]);
     // The leftover's bumps u₁ = w(1 − w), u₂ = t u₁ (zero value and rate at t = 0), from the
     // smooth blend.

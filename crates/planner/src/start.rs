@@ -128,13 +128,14 @@ impl Start {
         Ok(self)
     }
 
-    /// Starts the planned shapes at these accelerations `q̈_s(0)` (one entry per shape, every
-    /// entry finite; the length is checked when planning) as well as at the measured shapes
-    /// and rates, whatever `K`: a replanning loop passes the current plan's commanded shape
-    /// accelerations, so the commanded shapes stay twice continuously differentiable across
-    /// the hand-over and the torque they feed forward does not jump (docs/replanning.md,
-    /// "A hand-over without jumps"). Default: not given (the first accelerations follow from
-    /// the blend).
+    /// Starts the fixed part of the planned shapes (`c + Δ`, docs/replanning.md) at these
+    /// accelerations `q̈_s(0)` (one entry per shape, every entry finite; the length is checked
+    /// when planning) as well as at the measured shapes and rates; the plan starts at them
+    /// plus `K n̈(0)`, the responsive blend's feedback (zero on the smooth blend and on rows
+    /// without gain). A replanning loop passes the current plan's commanded shape
+    /// accelerations, so a hand-over keeps them and adds only that feedback, instead of the
+    /// blend's own `ä(0) δ₀ + b̈(0) δ₁` (docs/replanning.md, "Gentle replanning"). Default: not
+    /// given (the first accelerations follow from the blend).
     pub fn with_shape_acceleration(mut self, qdd: Vec<f64>) -> Result<Self, PlanError> {
         if let Some(x) = qdd.iter().find(|x| !x.is_finite()) {
             return Err(PlanError::setting(
@@ -349,6 +350,25 @@ mod tests {
                     c[k]
                 );
             }
+        }
+    }
+
+    #[test]
+    fn acceleration_weight_starts_with_unit_curvature_and_ends_flat() {
+        let tb = 0.6;
+        let c = acceleration_weight(0.0, tb);
+        assert_eq!((c[0], c[1]), (0.0, 0.0));
+        assert!((c[2] - 1.0).abs() < 1e-12, "{c:?}");
+        let end = acceleration_weight(tb * (1.0 - 1e-9), tb);
+        assert!(end.iter().all(|d| d.abs() < 1e-4), "{end:?}");
+        assert_eq!(acceleration_weight(tb, tb), [0.0; 5]);
+        let (t, h) = (0.2, 1e-5);
+        let m = acceleration_weight(t, tb);
+        assert!((m[0] - t * t / 2.0 * (1.0 - t / tb).powi(5)).abs() < 1e-12);
+        let (lo, hi) = (acceleration_weight(t - h, tb), acceleration_weight(t + h, tb));
+        for k in 1..5 {
+            let fd = (hi[k - 1] - lo[k - 1]) / (2.0 * h);
+            assert!((fd - m[k]).abs() < 1e-4 * m[k].abs().max(1.0), "order {k}");
         }
     }
 

@@ -291,3 +291,76 @@ fn a_moving_start_keeps_the_constrained_shapes_on_their_profiles() {
     }
     assert!(ns == 6 && worst < 1e-9, "{worst} rad off the profile");
 }
+
+/// Gentle replanning's two additions to a moving start (docs/replanning.md, "Gentle
+/// replanning"): given shape accelerations are the plan's first ones whatever `K` (the
+/// hand-over is continuous in them) while shapes and rates still start at the measured ones,
+/// and given errors replace the deviation from the desired motion as what the blend returns,
+/// while the plan still starts at the measured position and velocity. On the ballbot from the
+/// Table II plan's own state at 1.5 s, perturbed.
+#[test]
+fn given_shape_accelerations_and_errors_shape_the_start() {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let r_w = sys.world_position(&SVector::from([1.0, 0.0]), &SVector::zeros())[0];
+    let dq = [-0.02 / r_w, 0.0, 0.0, 0.5f64.to_radians()];
+    let dqd = [-0.05 / r_w, 0.0, 0.0, 2f64.to_radians()];
+    let (q, qd) = state_of(&base, 150, &dq, &dqd);
+    let responsive = BlendKind::Responsive { shape_blend: 0.5 };
+    let start = || {
+        Start::new(1.5, 3.5, q.clone(), qd.clone())
+            .and_then(|s| s.with_blend(2.0))
+            .and_then(|s| s.with_kind(responsive))
+            .unwrap()
+    };
+    let qdd = vec![0.3, -0.7];
+    let with_acc = start().with_shape_acceleration(qdd.clone()).unwrap();
+    let req = |s: Start| Request::default().with_start(Some(s));
+    let plain = plan(&sys, &table2(), &req(start())).unwrap();
+    let p = plan(&sys, &table2(), &req(with_acc.clone())).unwrap();
+    assert!(p.feasible, "{:?}", p.warnings);
+    check_continuity(&p, &q, &qd);
+    // The fixed part starts at the given accelerations; the plan at them plus K n̈(0), the
+    // responsive blend's feedback.
+    let (prep, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &req(with_acc)).unwrap();
+    let k = nalgebra::SMatrix::<f64, 2, 2>::from_fn(|r, c| p.k[(r, c)]);
+    let feedback = k * prep.net[0][2];
+    for (c, want) in qdd.iter().enumerate() {
+        let fixed = prep.constrained[0][2][c];
+        assert!((fixed - want).abs() < 1e-12, "shape {c}: {fixed} vs {want}");
+        let got = p.qs[2][(0, c)];
+        assert!((got - want - feedback[c]).abs() < 1e-9, "shape {c}: {got}");
+        // Without it the first accelerations follow from the blend (and differ).
+        assert!((plain.qs[2][(0, c)] - got).abs() > 1e-3);
+    }
+    // Given errors of zero: the desired motion is the user's from the start on, the plan still
+    // starts at the measured position and velocity (the blended one would start there too).
+    let zero = start()
+        .with_errors(vec![0.0; 2], vec![0.0; 2])
+        .unwrap();
+    assert_eq!(zero.offset_at(0.3), Some((vec![0.0; 2], vec![0.0; 2])));
+    let (prep, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &req(zero)).unwrap();
+    let d = table2().eval(1.5).d[0].x / r_w;
+    assert!((prep.pos_desired[0][0] - d).abs() < 1e-12, "the user's desired motion");
+    assert!((prep.pos0[0] - q[0]).abs() < 1e-12 && (prep.vel0[0] - qd[0]).abs() < 1e-12);
+    // A start's offset is its errors blended out: e₀ at 0, nothing after the blend.
+    let e = start().with_errors(vec![0.1, 0.0], vec![0.0, 0.2]).unwrap();
+    let (v0, r0) = e.offset_at(0.0).unwrap();
+    assert_eq!((v0, r0), (vec![0.1, 0.0], vec![0.0, 0.2]));
+    assert_eq!(e.offset_at(2.5), Some((vec![0.0; 2], vec![0.0; 2])));
+    // Bad sizes and values name their field.
+    let field = |s: Start| match plan(&sys, &table2(), &req(s)) {
+        Err(PlanError::Setting { field, .. }) => field,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        field(start().with_shape_acceleration(vec![0.0]).unwrap()),
+        "start.shape_acceleration"
+    );
+    assert_eq!(
+        field(start().with_errors(vec![0.0], vec![0.0]).unwrap()),
+        "start.errors"
+    );
+    assert!(start().with_errors(vec![f64::NAN, 0.0], vec![0.0; 2]).is_err());
+    assert!(start().with_shape_acceleration(vec![f64::INFINITY, 0.0]).is_err());
+}
