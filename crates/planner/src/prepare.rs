@@ -396,7 +396,10 @@ where
     let (gam1, gam2) = if det.is_finite() && det.abs() > 1e-300 {
         // Solve [∫u₁ ∫u₂; ∫t u₁ ∫t u₂] [γ₁; γ₂] = [∫w g0 + ∫v g1 + ∫c₂ g2 − ∫L; the same with
         // t], L the coupling left in (zero on the smooth blend).
-        let (mut rhs0, mut rhs1) = (g0 * ints[0][0] + g1 * ints[1][0], g0 * ints[0][1] + g1 * ints[1][1]);
+        let (mut rhs0, mut rhs1) = (
+            g0 * ints[0][0] + g1 * ints[1][0],
+            g0 * ints[0][1] + g1 * ints[1][1],
+        );
         if third {
             rhs0 += g2 * ints[2][0];
             rhs1 += g2 * ints[2][1];

@@ -154,7 +154,9 @@ impl Start {
 
     /// The errors given by [`Start::with_errors`], if any.
     pub fn errors(&self) -> Option<(&[f64], &[f64])> {
-        self.errors.as_ref().map(|(a, b)| (a.as_slice(), b.as_slice()))
+        self.errors
+            .as_ref()
+            .map(|(a, b)| (a.as_slice(), b.as_slice()))
     }
 
     /// The offset of this plan's desired motion from the user's, `t` s after the plan's start,
@@ -171,8 +173,16 @@ impl Start {
                 (w, rate_weight(t, &w))
             }
         };
-        let value = e0.iter().zip(e1).map(|(x, v)| x * a[0] + v * b[0]).collect();
-        let rate = e0.iter().zip(e1).map(|(x, v)| x * a[1] + v * b[1]).collect();
+        let value = e0
+            .iter()
+            .zip(e1)
+            .map(|(x, v)| x * a[0] + v * b[0])
+            .collect();
+        let rate = e0
+            .iter()
+            .zip(e1)
+            .map(|(x, v)| x * a[1] + v * b[1])
+            .collect();
         Some((value, rate))
     }
 
@@ -269,12 +279,7 @@ pub(crate) fn responsive_weights(t: f64, tb: f64) -> ([f64; 5], [f64; 5]) {
 /// The acceleration weight `c₂ = t²/2 (1 − s)⁵`, `s = t/tb`, and its derivatives up to the 4th
 /// order (`c₂(0) = ċ₂(0) = 0`, `c̈₂(0) = 1`; C⁴ into zero at `s = 1`, zero after).
 pub(crate) fn acceleration_weight(t: f64, tb: f64) -> [f64; 5] {
-    poly_jet(
-        [0.0, 0.0, 0.5, -2.5, 5.0, -5.0, 2.5, -0.5],
-        t,
-        tb,
-        tb * tb,
-    )
+    poly_jet([0.0, 0.0, 0.5, -2.5, 5.0, -5.0, 2.5, -0.5], t, tb, tb * tb)
 }
 
 /// `v = t·w` and its derivatives up to the 4th order from `w`'s (`v⁽ᵏ⁾ = t w⁽ᵏ⁾ + k w⁽ᵏ⁻¹⁾`).
@@ -365,7 +370,10 @@ mod tests {
         let (t, h) = (0.2, 1e-5);
         let m = acceleration_weight(t, tb);
         assert!((m[0] - t * t / 2.0 * (1.0 - t / tb).powi(5)).abs() < 1e-12);
-        let (lo, hi) = (acceleration_weight(t - h, tb), acceleration_weight(t + h, tb));
+        let (lo, hi) = (
+            acceleration_weight(t - h, tb),
+            acceleration_weight(t + h, tb),
+        );
         for k in 1..5 {
             let fd = (hi[k - 1] - lo[k - 1]) / (2.0 * h);
             assert!((fd - m[k]).abs() < 1e-4 * m[k].abs().max(1.0), "order {k}");

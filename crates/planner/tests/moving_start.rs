@@ -335,13 +335,14 @@ fn given_shape_accelerations_and_errors_shape_the_start() {
     }
     // Given errors of zero: the desired motion is the user's from the start on, the plan still
     // starts at the measured position and velocity (the blended one would start there too).
-    let zero = start()
-        .with_errors(vec![0.0; 2], vec![0.0; 2])
-        .unwrap();
+    let zero = start().with_errors(vec![0.0; 2], vec![0.0; 2]).unwrap();
     assert_eq!(zero.offset_at(0.3), Some((vec![0.0; 2], vec![0.0; 2])));
     let (prep, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &req(zero)).unwrap();
     let d = table2().eval(1.5).d[0].x / r_w;
-    assert!((prep.pos_desired[0][0] - d).abs() < 1e-12, "the user's desired motion");
+    assert!(
+        (prep.pos_desired[0][0] - d).abs() < 1e-12,
+        "the user's desired motion"
+    );
     assert!((prep.pos0[0] - q[0]).abs() < 1e-12 && (prep.vel0[0] - qd[0]).abs() < 1e-12);
     // A start's offset is its errors blended out: e₀ at 0, nothing after the blend.
     let e = start().with_errors(vec![0.1, 0.0], vec![0.0, 0.2]).unwrap();
@@ -361,6 +362,14 @@ fn given_shape_accelerations_and_errors_shape_the_start() {
         field(start().with_errors(vec![0.0], vec![0.0]).unwrap()),
         "start.errors"
     );
-    assert!(start().with_errors(vec![f64::NAN, 0.0], vec![0.0; 2]).is_err());
-    assert!(start().with_shape_acceleration(vec![f64::INFINITY, 0.0]).is_err());
+    assert!(
+        start()
+            .with_errors(vec![f64::NAN, 0.0], vec![0.0; 2])
+            .is_err()
+    );
+    assert!(
+        start()
+            .with_shape_acceleration(vec![f64::INFINITY, 0.0])
+            .is_err()
+    );
 }
