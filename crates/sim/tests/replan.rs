@@ -132,6 +132,23 @@ fn replan_settings_are_checked() {
         }),
         "replan.max_iters"
     );
+    for drift in [-0.1, 1.5, f64::NAN] {
+        assert_eq!(
+            bad(Replan {
+                errors: ReplanErrors::CurrentPlan { drift },
+                ..Replan::at(50.0)
+            }),
+            "replan.errors.drift"
+        );
+    }
+    // Gentle replanning (docs/replanning.md): errors against the current plan, continuous
+    // shape accelerations at a hand-over; not the default.
+    let gentle = Replan::at(50.0).gentle();
+    assert_eq!(gentle.errors, ReplanErrors::CurrentPlan { drift: DRIFT });
+    assert!(gentle.continuous_acceleration);
+    let plain = Replan::at(50.0);
+    assert_eq!(plain.errors, ReplanErrors::Desired);
+    assert!(!plain.continuous_acceleration);
     // Parts as a file or the flags give them: a shape blend on the smooth blend is refused.
     let e = Replan::at(50.0).with_blend_kind(Some(true), Some(0.3));
     assert!(
