@@ -148,7 +148,7 @@ impl Replan {
     /// against the current plan ([`ReplanErrors::CurrentPlan`] with [`DRIFT`]) and a hand-over
     /// continuous in the shape accelerations (`continuous_acceleration`). Not the default:
     /// measured, it meets issue 23 item 2 on seven of the table's eight runs, not on
-    /// two-wheeled-pushed.
+    /// two-wheeled-pushed, and arms-forward's plans diverge with it.
     pub fn gentle(mut self) -> Self {
         self.errors = ReplanErrors::CurrentPlan { drift: DRIFT };
         self.continuous_acceleration = true;
