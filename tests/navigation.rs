@@ -65,7 +65,17 @@ fn the_planned_footprint_clears_every_example_map_by_the_margin() {
             "{name}"
         );
         let drawn: serde_json::Value = serde_json::from_str(&read("map.json")).unwrap();
-        assert!(!drawn["obstacles"].as_array().unwrap().is_empty(), "{name}");
+        // A map of bounds alone (the crossing corridor, whose walls are the map's edges) draws
+        // no obstacle; every other example has some.
+        let text = std::fs::read_to_string(map).unwrap();
+        let shapes = ["boxes", "circles", "polygons", "file =", "walls"]
+            .iter()
+            .any(|k| text.contains(k));
+        assert_eq!(
+            !drawn["obstacles"].as_array().unwrap().is_empty(),
+            shapes,
+            "{name}"
+        );
         let plan: serde_json::Value = serde_json::from_str(&read("plan.json")).unwrap();
         assert_eq!(plan["feasible"], true, "{name}");
         let x = column(&read("route.csv"), "x_m");
