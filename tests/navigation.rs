@@ -68,9 +68,14 @@ fn the_planned_footprint_clears_every_example_map_by_the_margin() {
         // A map of bounds alone (the crossing corridor, whose walls are the map's edges) draws
         // no obstacle; every other example has some.
         let text = std::fs::read_to_string(map).unwrap();
-        let shapes = ["boxes", "circles", "polygons", "file =", "walls"]
+        let keys: Vec<&str> = text
+            .lines()
+            .map(str::trim_start)
+            .filter(|l| !l.starts_with('#'))
+            .collect();
+        let shapes = ["boxes", "circles", "polygons", "file =", "line ="]
             .iter()
-            .any(|k| text.contains(k));
+            .any(|k| keys.iter().any(|l| l.starts_with(k)));
         assert_eq!(
             !drawn["obstacles"].as_array().unwrap().is_empty(),
             shapes,
