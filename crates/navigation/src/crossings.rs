@@ -1,13 +1,13 @@
 //! A Monte Carlo study of random crossings (issue 25 item 5; docs/navigation.md, "Random
 //! crossings"; results in docs/results/navigation.md): the navigation is planned once on the
-//! static map, and each trial simulates it closed loop ([`crate::drive`]) with one person
+//! static map, and each trial simulates it closed loop ([`mod@crate::drive`]) with one person
 //! crossing the route, drawn from `(seed, trial)` only, so a study is deterministic per seed
 //! and a trial can be rerun alone ([`draw`]).
 //!
 //! A trial's person (a disc of [`Crossings::radius`]) walks at constant velocity across the
 //! route at a point drawn along it, at a drawn speed and angle, timed to be there when the
 //! plan made before the run is nearest to it, give or take a drawn offset: without replanning
-//! most trials collide (the control case, [`Crossings::replan`] off).
+//! most trials collide (the control case, [`Avoidance::replan`](crate::drive::Avoidance::replan) off).
 
 use crate::drive::{Avoidance, Driven, drive_navigated};
 use crate::map::Map;

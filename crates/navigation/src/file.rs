@@ -34,10 +34,10 @@ pub struct NavFile {
     pub map: MapSpec,
     /// Where from, where to, the margin.
     pub navigation: Navigation,
-    /// Moving obstacles (`[[movers]]`, [`crate::movers`]).
+    /// Moving obstacles (`[[movers]]`, [`mod@crate::movers`]).
     #[serde(default)]
     pub movers: Vec<MoverSpec>,
-    /// The closed loop's checks and replans (`[avoidance]`, [`crate::drive`]).
+    /// The closed loop's checks and replans (`[avoidance]`, [`mod@crate::drive`]).
     #[serde(default)]
     pub avoidance: Avoidance,
 }

@@ -5,7 +5,7 @@
 //! trajectory along it ([`smooth`]) and the fastest timing whose planned footprint clears the
 //! map ([`mod@navigate`]); its output files ([`files`]) for every front end, the figure and the
 //! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
-//! a line map ([`line`]); a task visits waypoints or goes round a surveillance loop
+//! a line map ([`mod@line`]); a task visits waypoints or goes round a surveillance loop
 //! ([`task`]); moving obstacles ([`mod@movers`]) and the closed-loop run among them,
 //! replanning ([`mod@drive`]).
 //!
