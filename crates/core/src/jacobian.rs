@@ -59,6 +59,68 @@ impl<const NX: usize, const NS: usize> GammaJacobian<NX, NS> {
     }
 }
 
+impl<const NS: usize> GammaJacobian<2, NS> {
+    /// Γ and the columns `cols` of its Jacobian from a generated closed form of the two
+    /// unactuated rows (the ballbots' `fast::gamma_jacobian`): `m[r]` the coefficients of row
+    /// `r` (`[k]` that of `q̈[k]`, the two positions first and then the `NS` shapes, and
+    /// `[W − 1]` the rest `h`, so `W = NS + 3`), `dm[c][r]` their partials with respect to
+    /// `q_s[cols[c]]` and `dh[c][r]` that of `h` with respect to `q̇_s[cols[c]]`; the other
+    /// columns are zero. Differentiating `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6 with `q̈_x = Γ`):
+    /// `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus` (Γ is
+    /// linear in `q̈_s`); one inverse of `M_sux` serves Γ and every column.
+    #[inline(always)]
+    pub fn from_rows<const W: usize, const K: usize>(
+        qs: &SVector<f64, NS>,
+        qsdd: &SVector<f64, NS>,
+        m: [[f64; W]; 2],
+        cols: [usize; K],
+        dm: [[[f64; W]; 2]; K],
+        dh: [[f64; 2]; K],
+    ) -> Result<Self, ModelError> {
+        debug_assert_eq!(W, NS + 3, "two positions, the shapes, then h");
+        let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
+        let mut b = [-m[0][W - 1], -m[1][W - 1]];
+        for (br, mr) in b.iter_mut().zip(&m) {
+            for i in 0..NS {
+                *br -= mr[i + 2] * qsdd[i];
+            }
+        }
+        let [g0, g1] = crate::engine::solve2(a, b).ok_or_else(|| crate::singular(qs))?;
+        // solve2's arithmetic, its determinant computed once (it was non-singular just now).
+        let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
+        let solve = |b: [f64; 2]| {
+            [
+                (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
+                (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
+            ]
+        };
+        let mut jac = GammaJacobian {
+            value: SVector::<f64, 2>::new(g0, g1),
+            d_qs: SMatrix::zeros(),
+            d_qsd: SMatrix::zeros(),
+            d_qsdd: SMatrix::zeros(),
+        };
+        for ((&j, d), h) in cols.iter().zip(&dm).zip(&dh) {
+            let r = d.map(|dr| {
+                let mut acc = dr[0] * g0 + dr[1] * g1 + dr[W - 1];
+                for i in 0..NS {
+                    acc += dr[i + 2] * qsdd[i];
+                }
+                -acc
+            });
+            let cq = solve(r);
+            let cqd = solve([-h[0], -h[1]]);
+            let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
+            for r in 0..2 {
+                jac.d_qs[(r, j)] = cq[r];
+                jac.d_qsd[(r, j)] = cqd[r];
+                jac.d_qsdd[(r, j)] = cqdd[r];
+            }
+        }
+        Ok(jac)
+    }
+}
+
 /// The shape indices some direction moves (`q_s`, `q̇_s` or `q̈_s` non-zero in that row): the
 /// columns of a [`GammaJacobian`] that a set of directional derivatives needs.
 pub fn moved_shapes<const NS: usize>(directions: &[[SVector<f64, NS>; 3]]) -> [bool; NS] {

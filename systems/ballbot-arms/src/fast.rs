@@ -12,7 +12,7 @@
 // Generated code: lints about its shape do not apply.
 #![allow(clippy::all, unused_variables)]
 
-use nalgebra::{SMatrix, SVector, Vector2};
+use nalgebra::{SVector, Vector2};
 use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [α_lx, α_ly, α_rx, α_ry, φx, φy]`.
@@ -1897,7 +1897,7 @@ pub(crate) fn gamma_jacobian(
             - x564 * x8
             + x570 * x8
             - x85 * (x162 * x521 + x343 * x520);
-        columns(
+        GammaJacobian::from_rows(
             qs,
             qsdd,
             [
@@ -4078,7 +4078,7 @@ pub(crate) fn gamma_jacobian(
             + x832 * x861
             + x838
             - x86 * (x395 * x833 + x828 * x834);
-        columns(
+        GammaJacobian::from_rows(
             qs,
             qsdd,
             [
@@ -4158,61 +4158,4 @@ pub(crate) fn gamma_jacobian(
             ],
         )
     }
-}
-
-/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (`[k]` the coefficient of
-/// `q̈[k]`, `[8]` the rest h), and the columns `cols` of its Jacobian from their partials
-/// (`dm[c][r]` with respect to `q_s[cols[c]]`, `dh[c][r]` of h with respect to
-/// `q̇_s[cols[c]]`). Differentiating the unactuated rows `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6
-/// with `q̈_x = Γ`): `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus`
-/// (Γ is linear in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
-#[inline(always)]
-fn columns<const K: usize>(
-    qs: &SVector<f64, 6>,
-    qsdd: &SVector<f64, 6>,
-    m: [[f64; 9]; 2],
-    cols: [usize; K],
-    dm: [[[f64; 9]; 2]; K],
-    dh: [[f64; 2]; K],
-) -> Result<GammaJacobian<2, 6>, ModelError> {
-    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
-    let mut b = [-m[0][8], -m[1][8]];
-    for (br, mr) in b.iter_mut().zip(&m) {
-        for i in 0..6 {
-            *br -= mr[i + 2] * qsdd[i];
-        }
-    }
-    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
-    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
-    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
-    let solve = |b: [f64; 2]| {
-        [
-            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
-            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
-        ]
-    };
-    let mut jac = GammaJacobian {
-        value: Vector2::new(g0, g1),
-        d_qs: SMatrix::zeros(),
-        d_qsd: SMatrix::zeros(),
-        d_qsdd: SMatrix::zeros(),
-    };
-    for ((&j, d), h) in cols.iter().zip(&dm).zip(&dh) {
-        let r = d.map(|dr| {
-            let mut acc = dr[0] * g0 + dr[1] * g1 + dr[8];
-            for i in 0..6 {
-                acc += dr[i + 2] * qsdd[i];
-            }
-            -acc
-        });
-        let cq = solve(r);
-        let cqd = solve([-h[0], -h[1]]);
-        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
-        for r in 0..2 {
-            jac.d_qs[(r, j)] = cq[r];
-            jac.d_qsd[(r, j)] = cqd[r];
-            jac.d_qsdd[(r, j)] = cqdd[r];
-        }
-    }
-    Ok(jac)
 }

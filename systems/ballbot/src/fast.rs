@@ -9,7 +9,7 @@
 //! `gamma_jacobian`, Γ's closed-form Jacobian for the planner's Jacobian pass, against AD of
 //! the derived Γ.
 
-use nalgebra::{SMatrix, SVector, Vector2};
+use nalgebra::{SVector, Vector2};
 use shapeplan_core::{GammaJacobian, ModelError, Scalar, engine, lit, singular};
 
 /// Γ(q_s, q̇_s, q̈_s) (Eq. 9) for `q_s = [φx, φy]`.
@@ -141,13 +141,14 @@ pub(crate) fn gamma_jacobian(
     let dy_h1 = -cx * cy * x19 + k(2.0) * dpx * dpy * l_b * m_b * r_w * sx * sy;
     let dy_hd0 = dpy * sx * x24;
     let dy_hd1 = k(2.0) * cx * dpx * sx * x18 - cy * x26 - dpy * x27;
-    columns(
+    GammaJacobian::from_rows(
         qs,
         qsdd,
         [
             [m_sux00, m_sux01, m_sus00, m_sus01, h0],
             [m_sux10, m_sux11, m_sus10, m_sus11, h1],
         ],
+        [0, 1],
         [
             [
                 [dx_m_sux00, dx_m_sux01, dx_m_sus00, dx_m_sus01, dx_h0],
@@ -160,50 +161,4 @@ pub(crate) fn gamma_jacobian(
         ],
         [[dx_hd0, dx_hd1], [dy_hd0, dy_hd1]],
     )
-}
-
-/// `gamma_jacobian`'s tail: Γ from the rows' coefficients `m[r]` (of `θ̈x, θ̈y, φ̈x, φ̈y`, then
-/// the rest h), and its Jacobian from their partials (`dm[j][r]` with respect to `q_s[j]`,
-/// `dh[j][r]` of h with respect to `q̇_s[j]`). Differentiating the unactuated rows
-/// `M_sux Γ + M_sus q̈_s + h = 0` (Eq. 6 with `q̈_x = Γ`):
-/// `M_sux ∂Γ = −(∂M_sux Γ + ∂M_sus q̈_s + ∂h)`, and `∂Γ/∂q̈_s = −M_sux⁻¹ M_sus` (Γ is linear
-/// in `q̈_s`). One inverse of `M_sux` serves Γ and every column.
-#[inline(always)]
-fn columns(
-    qs: &SVector<f64, 2>,
-    qsdd: &SVector<f64, 2>,
-    m: [[f64; 5]; 2],
-    dm: [[[f64; 5]; 2]; 2],
-    dh: [[f64; 2]; 2],
-) -> Result<GammaJacobian<2, 2>, ModelError> {
-    let a = [[m[0][0], m[0][1]], [m[1][0], m[1][1]]];
-    // As `gamma` forms it.
-    let b = m.map(|r| -(r[2] * qsdd[0] + r[3] * qsdd[1] + r[4]));
-    let [g0, g1] = engine::solve2(a, b).ok_or_else(|| singular(qs))?;
-    // solve2's arithmetic, its determinant computed once (it was non-singular just now).
-    let inv = (a[0][0] * a[1][1] - a[0][1] * a[1][0]).recip();
-    let solve = |b: [f64; 2]| {
-        [
-            (b[0] * a[1][1] - a[0][1] * b[1]) * inv,
-            (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
-        ]
-    };
-    let mut jac = GammaJacobian {
-        value: Vector2::new(g0, g1),
-        d_qs: SMatrix::zeros(),
-        d_qsd: SMatrix::zeros(),
-        d_qsdd: SMatrix::zeros(),
-    };
-    for j in 0..2 {
-        let r = dm[j].map(|d| -(d[0] * g0 + d[1] * g1 + d[2] * qsdd[0] + d[3] * qsdd[1] + d[4]));
-        let cq = solve(r);
-        let cqd = solve([-dh[j][0], -dh[j][1]]);
-        let cqdd = solve([-m[0][j + 2], -m[1][j + 2]]);
-        for r in 0..2 {
-            jac.d_qs[(r, j)] = cq[r];
-            jac.d_qsd[(r, j)] = cqd[r];
-            jac.d_qsdd[(r, j)] = cqdd[r];
-        }
-    }
-    Ok(jac)
 }
