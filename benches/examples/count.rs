@@ -1,7 +1,7 @@
 //! A driver for instruction counts (`valgrind --tool=callgrind`), which do not depend on what
 //! else the machine runs: `N` repetitions of one problem of the benches.
 //!
-//! `cargo build --profile bench -p shapeplan-benches --example count`, then e.g.
+//! `cargo build --profile bench -p shapeplan-benches --features measure --example count`, then e.g.
 //! `valgrind --tool=callgrind target/release/examples/count replan ballbot-arms 20` and the same
 //! with `0`; the difference divided by 20 is one call's instructions (docs/benchmarks.md).
 //!

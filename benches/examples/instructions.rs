@@ -4,7 +4,7 @@
 //! "Generated equations of motion").
 //!
 //! ```text
-//! cargo build --profile bench -p shapeplan-benches --example instructions
+//! cargo build --profile bench -p shapeplan-benches --features measure --example instructions
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
 //!     target/release/examples/instructions own ballbot-arms 1000
 //! ```
