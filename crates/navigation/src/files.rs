@@ -39,7 +39,9 @@ pub fn with_map(
 }
 
 /// The summary document (navigation.json): the system, the route, the clearance kept and its
-/// parts, the timing found, the least clearance and every timing tried with its verdict.
+/// parts, the timing found, the least clearance, every timing tried with its verdict, and
+/// the repair (`repair`: whether the timing was set by the planned footprint touching, where,
+/// and every re-route tried with the regions it kept clearer and what came of it).
 pub fn summary(n: &Navigated) -> Value {
     let tries: Vec<_> = n
         .tries
@@ -53,6 +55,38 @@ pub fn summary(n: &Navigated) -> Value {
             })
         })
         .collect();
+    let touch = |t: &crate::navigate::Touch| {
+        json!({
+            "t_s": t.t,
+            "planned": t.planned,
+            "desired": t.desired,
+            "clearance_m": t.clearance,
+        })
+    };
+    let reroutes: Vec<_> = n
+        .repair
+        .reroutes
+        .iter()
+        .map(|r| {
+            json!({
+                "tighten": r.tighten.iter().map(|t| json!({
+                    "at": t.at,
+                    "radius_m": t.radius,
+                    "extra_m": t.extra,
+                })).collect::<Vec<_>>(),
+                "outcome": r.outcome,
+                "duration_s": r.duration,
+                "used": r.used,
+            })
+        })
+        .collect();
+    let repair = json!({
+        "retimed": n.repair.retimed.is_some(),
+        "touch": n.repair.retimed.as_ref().map(touch),
+        "first_duration_s": n.repair.first_duration,
+        "rerouted": n.repair.rerouted(),
+        "reroutes": reroutes,
+    });
     json!({
         "system": n.planned.system.name,
         "route": n.route.points,
@@ -65,6 +99,7 @@ pub fn summary(n: &Navigated) -> Value {
         "duration_s": n.planned.desired.duration(),
         "min_clearance_m": n.min_clearance(),
         "tries": tries,
+        "repair": repair,
     })
 }
 

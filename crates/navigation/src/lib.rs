@@ -66,8 +66,10 @@ pub use grid::{FULL_HEIGHT, Grid};
 pub use line::LineSpec;
 pub use map::Map;
 pub use movers::{Mover, MoverSpec, movers};
-pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
-pub use search::{Route, search};
+pub use navigate::{
+    NavError, Navigated, Navigation, Repair, Reroute, Touch, Try, Verdict, navigate, try_timing,
+};
+pub use search::{Route, Tighten, search, search_tightened};
 pub use shapes::MapSpec;
 pub use task::Task;
 
@@ -83,3 +85,5 @@ mod route_tests;
 mod task_tests;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod repair_tests;

@@ -173,7 +173,61 @@ pub struct Try {
     pub duration: f64,
     /// How it went.
     pub verdict: Verdict,
+    /// Where the planned footprint came nearest the map, when it came nearer than the margin
+    /// ([`Verdict::Collides`]): what the repair tightens the route around.
+    pub touch: Option<Touch>,
 }
+
+/// Where a plan's footprint came nearest the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Touch {
+    /// When, s.
+    pub t: f64,
+    /// The planned ground position then, world x, y (m; y = 0 on a line).
+    pub planned: [f64; 2],
+    /// The desired position then.
+    pub desired: [f64; 2],
+    /// The footprint's clearance then, m.
+    pub clearance: f64,
+}
+
+/// What the repair did (docs/navigation.md, "Repair"): whether the timing was set by the
+/// planned footprint touching (a faster timing came nearer than the margin: the motion was
+/// *retimed*, passed more slowly), and each re-route tried with the route tightened where it
+/// touched.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Repair {
+    /// The touch of the fastest timing refused for it, next to the first route's timing (none:
+    /// the first timing was set by the linear region, and nothing was repaired).
+    pub retimed: Option<Touch>,
+    /// The first route's motion's duration, s (the navigation's, unless a re-route was used).
+    pub first_duration: f64,
+    /// The re-routes tried, in order.
+    pub reroutes: Vec<Reroute>,
+}
+
+impl Repair {
+    /// Whether a re-route's motion was used instead of the first route's.
+    pub fn rerouted(&self) -> bool {
+        self.reroutes.iter().any(|r| r.used)
+    }
+}
+
+/// One re-route of the repair.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reroute {
+    /// The regions kept clearer, every one in effect (each round adds one).
+    pub tighten: Vec<crate::search::Tighten>,
+    /// What came of it: `"used"`, `"slower"`, `"same route"`, or why no route or timing held.
+    pub outcome: String,
+    /// Its motion's duration, s, when a timing held.
+    pub duration: Option<f64>,
+    /// Whether its motion is the navigation's.
+    pub used: bool,
+}
+
+/// Re-routes the repair tries at most, each tightening one more region.
+pub const MAX_REROUTES: usize = 3;
 
 /// A navigation: the route, the timing found, its plan and the footprint's clearance along it.
 #[derive(Clone, Debug)]
@@ -194,8 +248,10 @@ pub struct Navigated {
     pub planned: Planned,
     /// The planned footprint's clearance at each plan sample, m (the plan's `t`).
     pub clearance: Vec<f64>,
-    /// Every timing tried, in order.
+    /// Every timing tried, in order (of the route used).
     pub tries: Vec<Try>,
+    /// What the repair did ([`Repair`]).
+    pub repair: Repair,
 }
 
 impl Navigated {
@@ -223,10 +279,77 @@ pub fn navigate(
         )
         .into());
     }
-    match visit(problem, map, nav, file, None)? {
-        Out::Done(n) => Ok(*n),
-        Out::Tried(_) => unreachable!("a search returns its navigation"),
+    let done = |tight: &[crate::search::Tighten]| -> Result<Navigated, NavError> {
+        match visit(problem, map, nav, file, None, tight)? {
+            Out::Done(n) => Ok(*n),
+            Out::Tried(_) => unreachable!("a search returns its navigation"),
+        }
+    };
+    let mut best = done(&[])?;
+    let mut repair = Repair {
+        retimed: limiting_touch(&best),
+        first_duration: best.planned.desired.duration(),
+        reroutes: Vec::new(),
+    };
+    // Repair: while the timing is set by a touch, keep the route clearer around it (the
+    // deficit and a cell more, over the footprint's reach there) and search and time again;
+    // a faster motion is used.
+    let mut tight = Vec::new();
+    let mut touch = repair.retimed;
+    let mut route = best.route.clone();
+    while let Some(at) = touch {
+        if repair.reroutes.len() >= MAX_REROUTES {
+            break;
+        }
+        let off = (at.planned[0] - at.desired[0]).hypot(at.planned[1] - at.desired[1]);
+        let extra = nav.margin - at.clearance + map.grid().resolution();
+        tight.push(crate::search::Tighten {
+            at: at.planned,
+            radius: best.route.inflation + off + extra,
+            extra,
+        });
+        touch = None;
+        let (outcome, duration, used) = match done(&tight) {
+            Err(e) => (e.to_string(), None, false),
+            Ok(n) if n.route.points == route.points => {
+                ("same route".to_string(), Some(n.planned.desired.duration()), false)
+            }
+            Ok(n) => {
+                route = n.route.clone();
+                let d = n.planned.desired.duration();
+                touch = limiting_touch(&n);
+                if d < best.planned.desired.duration() {
+                    best = n;
+                    ("used".to_string(), Some(d), true)
+                } else {
+                    ("slower".to_string(), Some(d), false)
+                }
+            }
+        };
+        if used {
+            for r in &mut repair.reroutes {
+                r.used = false;
+            }
+        }
+        repair.reroutes.push(Reroute {
+            tighten: tight.clone(),
+            outcome,
+            duration,
+            used,
+        });
     }
+    best.repair = repair;
+    Ok(best)
+}
+
+/// The touch that set `n`'s timing: that of the fastest timing refused, next to the one
+/// found, when it was refused for the footprint coming nearer than the margin.
+fn limiting_touch(n: &Navigated) -> Option<Touch> {
+    n.tries
+        .iter()
+        .filter(|t| t.scale < n.scale)
+        .max_by(|a, b| a.scale.total_cmp(&b.scale))
+        .and_then(|t| t.touch)
 }
 
 /// One timing of a navigation, `scale` times the linear region's durations: for tests and
@@ -238,7 +361,7 @@ pub fn try_timing(
     file: &str,
     scale: f64,
 ) -> Result<Try, NavError> {
-    match visit(problem, map, nav, file, Some(scale))? {
+    match visit(problem, map, nav, file, Some(scale), &[])? {
         Out::Tried(t) => Ok(t),
         Out::Done(_) => unreachable!("one timing returns its try"),
     }
@@ -252,6 +375,7 @@ fn visit(
     nav: &Navigation,
     file: &str,
     scale: Option<f64>,
+    tight: &[crate::search::Tighten],
 ) -> Result<Out, NavError> {
     problem
         .system
@@ -261,6 +385,7 @@ fn visit(
             nav,
             file,
             scale,
+            tight,
         })
         .map_err(ProblemError::from)?
 }
@@ -281,6 +406,8 @@ struct NavigateOn<'a> {
     file: &'a str,
     /// Only this timing (no search).
     scale: Option<f64>,
+    /// The regions the route keeps clearer (the repair's re-route).
+    tight: &'a [crate::search::Tighten],
 }
 
 /// The planned footprint's clearance at every sample of `planned`, m.
@@ -310,6 +437,21 @@ where
         .collect()
 }
 
+/// The touch at sample `k` of `planned`, of clearance `clearance`.
+fn touch_at(planned: &Planned, k: usize, clearance: f64) -> Touch {
+    let plan = &planned.plan;
+    let xy = |m: &nalgebra::DMatrix<f64>| {
+        let y = if m.ncols() > 1 { m[(k, 1)] } else { 0.0 };
+        [m[(k, 0)], y]
+    };
+    Touch {
+        t: plan.t.get(k).copied().unwrap_or(0.0),
+        planned: xy(&plan.world),
+        desired: xy(&plan.world_desired),
+        clearance,
+    }
+}
+
 impl SystemVisitor for NavigateOn<'_> {
     type Output = Result<Out, NavError>;
     fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
@@ -336,8 +478,13 @@ impl SystemVisitor for NavigateOn<'_> {
         let margin = self.nav.margin;
         // The route keeps the footprint at rest clear by the margin as measured (the map's
         // slack over the true distance).
-        let route =
-            crate::task::route(self.map, self.nav, radius + margin + self.map.slack(), file)?;
+        let route = crate::task::route_tightened(
+            self.map,
+            self.nav,
+            radius + margin + self.map.slack(),
+            self.tight,
+            file,
+        )?;
         let accel = acceleration_bound(self.problem.planner.limits().body_deg);
         let dt = self.problem.planner.dt();
         let info = info_of(sys, self.problem.system.preset_name().to_string());
@@ -355,6 +502,7 @@ impl SystemVisitor for NavigateOn<'_> {
                 .check_samples(traj.duration(), request.dt())
                 .map_err(ProblemError::from)?;
             let duration = traj.duration();
+            let mut touch = None;
             let (verdict, made) =
                 match shapeplan_planner::plan(sys, &traj, &request) {
                     Err(e @ PlanError::OutsideLinearRegion { .. }) => {
@@ -378,6 +526,7 @@ impl SystemVisitor for NavigateOn<'_> {
                         let verdict = if !planned.plan.feasible {
                             Verdict::Infeasible(planned.plan.warnings.join("; "))
                         } else if worst < margin {
+                            touch = Some(touch_at(&planned, at, worst));
                             Verdict::Collides(worst, planned.plan.t.get(at).copied().unwrap_or(0.0))
                         } else {
                             Verdict::Holds(worst)
@@ -390,6 +539,7 @@ impl SystemVisitor for NavigateOn<'_> {
                 scale,
                 duration,
                 verdict,
+                touch,
             });
             Ok((holds, made))
         };
@@ -405,6 +555,7 @@ impl SystemVisitor for NavigateOn<'_> {
                 planned,
                 clearance,
                 tries,
+                repair: Repair::default(),
             }
         };
         if let Some(scale) = self.scale {

@@ -60,13 +60,47 @@ fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
     [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
 }
 
-/// Whether every point of the segment `a b` is at least `need` from the obstacles of `f`
-/// (samples at most `step` apart, each with `need` plus half the spacing).
-fn segment_clear(f: &Field, step: f64, a: [f64; 2], b: [f64; 2], need: f64) -> bool {
+/// A region where the route keeps more clearance than its inflation: the repair of a planned
+/// motion that came too near an obstacle there (crate::navigate, docs/navigation.md,
+/// "Repair"). Every point of the route within `radius` of `at` keeps `extra` m more.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tighten {
+    /// The centre, world x, y (m): where the planned footprint came too near.
+    pub at: [f64; 2],
+    /// The region's radius, m.
+    pub radius: f64,
+    /// The clearance added there, m.
+    pub extra: f64,
+}
+
+/// The clearance a route point `p` needs: `inflation`, plus the largest `extra` of the
+/// tightenings whose region holds `p`, less `s/2` of the sample spacing's allowance below.
+fn need_at(inflation: f64, tight: &[Tighten], p: [f64; 2]) -> f64 {
+    tight
+        .iter()
+        .filter(|t| dist(t.at, p) <= t.radius)
+        .map(|t| t.extra)
+        .fold(inflation, |a, e| a.max(inflation + e))
+}
+
+/// Whether every point of the segment `a b` is at least its need ([`need_at`]) from the
+/// obstacles of `f` (samples at most `step` apart, each with the need plus half the spacing;
+/// a tightened region's need is taken at the sample, so its edge is kept to half a sample).
+fn segment_clear(
+    f: &Field,
+    step: f64,
+    a: [f64; 2],
+    b: [f64; 2],
+    inflation: f64,
+    tight: &[Tighten],
+) -> bool {
     let len = dist(a, b);
     let n = (len / step).ceil().max(1.0) as usize;
     let s = len / n as f64;
-    (0..=n).all(|k| f.clearance(lerp(a, b, k as f64 / n as f64)) >= need + s / 2.0)
+    (0..=n).all(|k| {
+        let p = lerp(a, b, k as f64 / n as f64);
+        f.clearance(p) >= need_at(inflation, tight, p) + s / 2.0
+    })
 }
 
 /// An open-list entry: a node and its `f = g + h`, ordered so the heap pops the least `f`.
@@ -96,6 +130,22 @@ pub fn search(
     start: [f64; 2],
     goal: [f64; 2],
     inflation: f64,
+    file: &str,
+) -> Result<Route, MapError> {
+    search_tightened(map, start, goal, inflation, &[], file)
+}
+
+/// [`search`] with more clearance kept in the regions `tight` (the repair's re-route,
+/// crate::navigate). The start and the goal are checked for `inflation` alone (they are
+/// where they are); every other point of the route keeps its need in the regions, so a
+/// route through a region that cannot keep it goes round it or is
+/// [`ErrorKind::Unreachable`].
+pub fn search_tightened(
+    map: &Map,
+    start: [f64; 2],
+    goal: [f64; 2],
+    inflation: f64,
+    tight: &[Tighten],
     file: &str,
 ) -> Result<Route, MapError> {
     if !(inflation.is_finite() && inflation >= 0.0) {
@@ -134,7 +184,7 @@ pub fn search(
         inflation,
         expanded,
     };
-    if segment_clear(field, step, start, goal, inflation) {
+    if segment_clear(field, step, start, goal, inflation, tight) {
         return Ok(route(vec![start, goal], 0));
     }
     let (w, h) = (grid.width(), grid.height());
@@ -149,7 +199,7 @@ pub fn search(
         }
     };
     let passable: Vec<bool> = (0..n)
-        .map(|k| field.clearance(pos(k)) >= inflation + step / 2.0)
+        .map(|k| field.clearance(pos(k)) >= need_at(inflation, tight, pos(k)) + step / 2.0)
         .collect();
     let mut g = vec![f64::INFINITY; n + 2];
     let mut parent = vec![usize::MAX; n + 2];
@@ -213,7 +263,7 @@ pub fn search(
             }
             let d = dist(pos(k), pos(m));
             let cost = g[k] + d;
-            if cost < g[m] && segment_clear(field, step, pos(k), pos(m), inflation) {
+            if cost < g[m] && segment_clear(field, step, pos(k), pos(m), inflation, tight) {
                 g[m] = cost;
                 parent[m] = k;
                 open.push(Open(cost + heur(m), m));
@@ -251,7 +301,7 @@ pub fn search(
     let mut i = 0;
     while i + 1 < cells.len() {
         let mut j = cells.len() - 1;
-        while j > i + 1 && !segment_clear(field, step, cells[i], cells[j], inflation) {
+        while j > i + 1 && !segment_clear(field, step, cells[i], cells[j], inflation, tight) {
             j -= 1;
         }
         points.push(cells[j]);

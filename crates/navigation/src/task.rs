@@ -16,7 +16,7 @@
 use crate::error::{ErrorKind, MapError};
 use crate::map::Map;
 use crate::navigate::Navigation;
-use crate::search::{Route, search};
+use crate::search::{Route, Tighten, search_tightened};
 use serde::Deserialize;
 use shapeplan_core::error::number as num;
 
@@ -175,6 +175,18 @@ fn check_stop(
 /// all along it: every leg's route joined, the stops among its vertices. `file` names the
 /// navigation file in errors, each stop by its field (`navigation.waypoints[2]`).
 pub fn route(map: &Map, nav: &Navigation, inflation: f64, file: &str) -> Result<Route, MapError> {
+    route_tightened(map, nav, inflation, &[], file)
+}
+
+/// [`route`] keeping more clearance in the regions `tight` (the repair's re-route,
+/// crate::navigate; [`search_tightened`]). The stops are checked for `inflation` alone.
+pub fn route_tightened(
+    map: &Map,
+    nav: &Navigation,
+    inflation: f64,
+    tight: &[Tighten],
+    file: &str,
+) -> Result<Route, MapError> {
     let stops = stops(nav, file)?;
     if map.line().is_none() {
         for (field, p) in &stops {
@@ -196,7 +208,7 @@ pub fn route(map: &Map, nav: &Navigation, inflation: f64, file: &str) -> Result<
                 file,
             )?;
         }
-        let leg = search(map, *from, *to, inflation, file).map_err(|mut e| {
+        let leg = search_tightened(map, *from, *to, inflation, tight, file).map_err(|mut e| {
             // The search names its ends as a start and a goal: name the stops.
             e.field = match e.field.as_str() {
                 "navigation.start" => from_field.clone(),
