@@ -38,7 +38,8 @@ pub fn with_map(
     Ok(out)
 }
 
-/// The summary document (navigation.json): the system, the route, the clearance kept and its
+/// The summary document (navigation.json): the system, the task (`task`: goto or surveillance,
+/// start, goal, waypoints, loops), the route, the clearance kept and its
 /// parts, the timing found, the least clearance, every timing tried with its verdict, and
 /// the repair (`repair`: whether the timing was set by the planned footprint touching, where,
 /// and every re-route tried with the regions it kept clearer and what came of it).
@@ -87,8 +88,17 @@ pub fn summary(n: &Navigated) -> Value {
         "rerouted": n.repair.rerouted(),
         "reroutes": reroutes,
     });
+    let task = &n.navigation;
+    let task = json!({
+        "task": task.task.to_string(),
+        "start": task.start,
+        "goal": task.goal,
+        "waypoints": task.waypoints,
+        "loops": task.loops,
+    });
     json!({
         "system": n.planned.system.name,
+        "task": task,
         "route": n.route.points,
         "route_length_m": n.route.length(),
         "inflation_m": n.route.inflation,

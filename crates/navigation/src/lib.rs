@@ -80,10 +80,10 @@ mod figure_tests;
 #[cfg(test)]
 mod line_tests;
 #[cfg(test)]
+mod repair_tests;
+#[cfg(test)]
 mod route_tests;
 #[cfg(test)]
 mod task_tests;
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-mod repair_tests;

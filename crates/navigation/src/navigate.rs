@@ -252,6 +252,8 @@ pub struct Navigated {
     pub tries: Vec<Try>,
     /// What the repair did ([`Repair`]).
     pub repair: Repair,
+    /// The `[navigation]` table navigated: the task, its stops and rounds, the margin.
+    pub navigation: Navigation,
 }
 
 impl Navigated {
@@ -311,9 +313,11 @@ pub fn navigate(
         touch = None;
         let (outcome, duration, used) = match done(&tight) {
             Err(e) => (e.to_string(), None, false),
-            Ok(n) if n.route.points == route.points => {
-                ("same route".to_string(), Some(n.planned.desired.duration()), false)
-            }
+            Ok(n) if n.route.points == route.points => (
+                "same route".to_string(),
+                Some(n.planned.desired.duration()),
+                false,
+            ),
             Ok(n) => {
                 route = n.route.clone();
                 let d = n.planned.desired.duration();
@@ -556,6 +560,7 @@ impl SystemVisitor for NavigateOn<'_> {
                 clearance,
                 tries,
                 repair: Repair::default(),
+                navigation: self.nav.clone(),
             }
         };
         if let Some(scale) = self.scale {

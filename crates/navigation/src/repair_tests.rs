@@ -54,13 +54,27 @@ fn a_door_the_ball_passes_but_the_body_does_not_is_routed_around_or_refused() {
     // door: the ball and the margin need 2 × (0.106 + 0.05 + the map's slack) = 0.41 m.
     let ball = navigate(&system("ballbot"), &map, &nav, "s.toml").unwrap();
     assert_eq!(ball.route.points, vec![nav.start, nav.goal]);
-    assert!(ball.min_clearance() >= nav.margin, "{}", ball.min_clearance());
+    assert!(
+        ball.min_clearance() >= nav.margin,
+        "{}",
+        ball.min_clearance()
+    );
     // The ballbot with arms (its body 0.23 m wide about the ball's centre) does not fit: it
     // goes round, through the wide door, and its planned footprint (arms swinging, body
     // leaning) clears the map by the margin.
     let arms = navigate(&system("ballbot-arms"), &map, &nav, "s.toml").unwrap();
-    assert!(arms.radius > 2.0 * ball.radius, "{} vs {}", arms.radius, ball.radius);
-    let highest = arms.route.points.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+    assert!(
+        arms.radius > 2.0 * ball.radius,
+        "{} vs {}",
+        arms.radius,
+        ball.radius
+    );
+    let highest = arms
+        .route
+        .points
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::MIN, f64::max);
     assert!(
         highest > 2.9 + arms.route.inflation - 1e-9,
         "through the wide door: {:?}",
@@ -68,7 +82,11 @@ fn a_door_the_ball_passes_but_the_body_does_not_is_routed_around_or_refused() {
     );
     assert!(arms.route.length() > ball.route.length() + 0.5);
     assert!(arms.planned.plan.feasible);
-    assert!(arms.min_clearance() >= nav.margin, "{}", arms.min_clearance());
+    assert!(
+        arms.min_clearance() >= nav.margin,
+        "{}",
+        arms.min_clearance()
+    );
     // The narrow door alone: the ballbot still passes, the body with arms cannot even at
     // rest, a typed error naming the goal.
     let closed = doors(0.5, false);
@@ -103,7 +121,10 @@ fn a_planned_motion_that_touches_is_retimed_then_rerouted() {
     let problem = Problem::default();
     let map = corner();
     let n = navigate(&problem, &map, &nav, "s.toml").unwrap();
-    let touch = n.repair.retimed.expect("the first route's timing was set by a touch");
+    let touch = n
+        .repair
+        .retimed
+        .expect("the first route's timing was set by a touch");
     assert!(touch.clearance < nav.margin, "{touch:?}");
     let off = (touch.planned[0] - touch.desired[0]).hypot(touch.planned[1] - touch.desired[1]);
     assert!(off > 0.005, "the plan left the desired path: {off}");
@@ -118,13 +139,20 @@ fn a_planned_motion_that_touches_is_retimed_then_rerouted() {
     for p in &n.route.points[1..n.route.points.len() - 1] {
         let d = (p[0] - t.at[0]).hypot(p[1] - t.at[1]);
         if d <= t.radius {
-            assert!(f.clearance(*p) >= n.route.inflation + t.extra - 1e-9, "{p:?}");
+            assert!(
+                f.clearance(*p) >= n.route.inflation + t.extra - 1e-9,
+                "{p:?}"
+            );
         }
     }
     // Faster than the first route's retimed motion, feasible, and clear by the margin.
     let duration = n.planned.desired.duration();
     assert_eq!(used.duration, Some(duration));
-    assert!(duration < n.repair.first_duration, "{duration} vs {}", n.repair.first_duration);
+    assert!(
+        duration < n.repair.first_duration,
+        "{duration} vs {}",
+        n.repair.first_duration
+    );
     assert!(n.planned.plan.feasible);
     assert!(n.min_clearance() >= nav.margin, "{}", n.min_clearance());
     // navigation.json says what was done.
@@ -132,7 +160,12 @@ fn a_planned_motion_that_touches_is_retimed_then_rerouted() {
     assert_eq!(j["repair"]["retimed"], true);
     assert_eq!(j["repair"]["rerouted"], true);
     assert_eq!(j["repair"]["reroutes"][0]["outcome"], "used");
-    assert!(j["repair"]["reroutes"][0]["tighten"][0]["extra_m"].as_f64().unwrap() > 0.0);
+    assert!(
+        j["repair"]["reroutes"][0]["tighten"][0]["extra_m"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
 }
 
 #[test]
@@ -144,4 +177,24 @@ fn a_timing_set_by_the_linear_region_is_not_repaired() {
     assert_eq!(n.repair.retimed, None);
     assert!(n.repair.reroutes.is_empty());
     assert_eq!(files::summary(&n)["repair"]["retimed"], false);
+}
+
+#[test]
+fn navigation_json_records_the_task() {
+    let map = map_of("[map]\nbounds = [[0.0, 0.0], [6.0, 4.0]]\nresolution = 0.05\n");
+    let mut nav = Navigation::new([1.0, 1.0], [1.0, 1.0]);
+    nav.task = Task::Surveillance;
+    nav.waypoints = vec![[5.0, 1.0], [5.0, 3.0]];
+    nav.loops = 2;
+    let n = navigate(&Problem::default(), &map, &nav, "s.toml").unwrap();
+    let j = files::summary(&n);
+    assert_eq!(j["task"]["task"], "surveillance");
+    assert_eq!(j["task"]["loops"], 2);
+    assert_eq!(
+        j["task"]["waypoints"],
+        serde_json::json!([[5.0, 1.0], [5.0, 3.0]])
+    );
+    assert_eq!(j["task"]["start"], serde_json::json!([1.0, 1.0]));
+    // Two rounds of start → two waypoints → start: six legs.
+    assert_eq!(n.route.points.len(), 7, "{:?}", n.route.points);
 }
