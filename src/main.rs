@@ -31,6 +31,7 @@ mod collocate_cmd;
 mod drive_cmd;
 mod info_cmd;
 mod montecarlo_cmd;
+mod nav_scenario;
 mod navigate_cmd;
 mod plan_cmd;
 mod progress;

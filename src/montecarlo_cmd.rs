@@ -31,7 +31,9 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let json = cli::json(m);
     // Every check before any trial runs or any file is written.
     let s = cli::scenario(Cmd::Montecarlo, m)?;
-    let settings = s.study()?;
+    let mut settings = s.study()?;
+    // A navigation scenario: the study runs over its route's desired trajectory.
+    crate::nav_scenario::apply(&s, &mut settings.study.problem)?;
     let (study, shard) = (&settings.study, settings.shard);
     let out = settings
         .out

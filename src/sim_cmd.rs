@@ -75,16 +75,28 @@ pub fn simulate(m: &ArgMatches) -> Result<()> {
     // The output folder is checked before the run (docs/reliability.md, "Outputs").
     let checked = |output: &Output| -> Result<()> {
         if let Some(dir) = folder(output) {
-            shapeplan_report::atomic::check_output(&dir, &["signals.csv", "summary.json"])?;
+            shapeplan_report::atomic::check_output(
+                &dir,
+                &[
+                    "signals.csv",
+                    "summary.json",
+                    "navigation.json",
+                    "map.svg",
+                    "map.json",
+                ],
+            )?;
         }
         Ok(())
     };
+    let mut nav = None;
     let (out, name, paper, output) = if given.as_deref() == Some(named::PHASED) {
         phased(m, &checked)?
     } else {
         let s = cli::scenario(Cmd::Simulate, m)?;
-        let problem = s.problem()?;
+        let mut problem = s.problem()?;
         checked(&problem.output)?;
+        // A navigation scenario: its route's desired trajectory is the problem's.
+        nav = crate::nav_scenario::apply(&s, &mut problem)?.map(|n| (n, problem.clone()));
         // A built-in scenario keeps its name and the paper's figures while its problem is
         // the paper's.
         let (name, paper) = match given.as_deref() {
@@ -95,9 +107,18 @@ pub fn simulate(m: &ArgMatches) -> Result<()> {
         };
         (problem.simulate()?, name, paper, problem.output)
     };
-    let doc = report::summary(&out, &name, &paper);
+    let mut doc = report::summary(&out, &name, &paper);
+    if let (Some((n, problem)), Some(o)) = (&nav, doc.as_object_mut()) {
+        o.insert(
+            "navigation".into(),
+            crate::nav_scenario::summary(n, problem, &out)?,
+        );
+    }
     if let Some(dir) = &folder(&output) {
         let mut files = report::files(&out, &name, 1)?;
+        if let Some((n, _)) = &nav {
+            files.extend(crate::nav_scenario::files(n)?);
+        }
         files.push(File::json("summary.json", &doc)?);
         if output.animate {
             files.push(crate::animate_cmd::page(

@@ -224,3 +224,113 @@ fn bad_maps_and_requests_name_the_file_and_the_field() {
     }
     assert!(Path::new("examples/maps/corridor.pgm").is_file());
 }
+
+/// `simulate` runs a navigation scenario like any other (docs/navigation.md, "Navigation
+/// scenarios"): the room's navigation is simulated closed loop, its files written beside the
+/// simulation's, and the simulated footprint (every body at the true `q`) clears the map.
+#[test]
+fn simulate_runs_a_navigation_scenario_and_its_footprint_clears_the_map() {
+    let dir = scratch("navigation", "simulate");
+    let out = run(&[
+        "simulate",
+        "--scenario",
+        "examples/maps/room.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+    let signals = read("signals.csv");
+    let t = column(&signals, "t");
+    // The run lasts the navigation's motion (and the simulator's tail).
+    let nav: serde_json::Value = serde_json::from_str(&read("navigation.json")).unwrap();
+    let duration = nav["duration_s"].as_f64().unwrap();
+    assert!(
+        *t.last().unwrap() >= duration - 1e-9,
+        "{} < {duration}",
+        t.last().unwrap()
+    );
+    let summary: serde_json::Value = serde_json::from_str(&read("summary.json")).unwrap();
+    let n = &summary["navigation"];
+    assert_eq!(n["route"], nav["route"]);
+    let simulated = n["simulated_min_clearance_m"].as_f64().unwrap();
+    assert!(
+        simulated > 0.0,
+        "the simulated footprint touches: {simulated}"
+    );
+    assert!(n["planned_min_clearance_m"].as_f64().unwrap() >= nav["margin_m"].as_f64().unwrap());
+    // The simulation followed the route: it ends near the goal.
+    let (x, y) = (column(&signals, "x_sim"), column(&signals, "y_sim"));
+    let goal = nav["route"].as_array().unwrap().last().unwrap().clone();
+    let end = (x.last().unwrap() - goal[0].as_f64().unwrap())
+        .hypot(y.last().unwrap() - goal[1].as_f64().unwrap());
+    assert!(end < 0.1, "{end} m from the goal");
+    for f in ["map.svg", "map.json"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `montecarlo --scenario` runs its study over a navigation's motion; what a navigation
+/// scenario cannot hold under these commands is refused at its key.
+#[test]
+fn montecarlo_runs_a_navigation_scenario_and_misplaced_tables_are_refused() {
+    let dir = scratch("navigation", "montecarlo");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("short.toml");
+    std::fs::write(
+        &file,
+        "[map]\nbounds = [[0.0, 0.0], [3.0, 2.0]]\nresolution = 0.05\n\
+         [navigation]\nstart = [0.5, 1.0]\ngoal = [1.5, 1.0]\n",
+    )
+    .unwrap();
+    let out_dir = dir.join("mc");
+    let out = run(&[
+        "montecarlo",
+        "--scenario",
+        file.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let trials = std::fs::read_to_string(out_dir.join("trials.csv")).unwrap();
+    // Two trials of each architecture, a header.
+    assert!(trials.lines().count() > 2, "{trials}");
+    let bad = |extra: &str, cmd: &str| {
+        let text = format!(
+            "[map]\nbounds = [[0.0, 0.0], [3.0, 2.0]]\nresolution = 0.05\n\
+             [navigation]\nstart = [0.5, 1.0]\ngoal = [1.5, 1.0]\n{extra}"
+        );
+        std::fs::write(&file, text).unwrap();
+        let out = run(&[cmd, "--scenario", file.to_str().unwrap()]);
+        assert!(!out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let e = bad(
+        "[trajectory]\nkind = \"line\"\nto = [1.0, 0.0]\nduration = 2.0\n",
+        "simulate",
+    );
+    assert!(
+        e.contains("trajectory: a navigation's desired trajectory is its route's"),
+        "{e}"
+    );
+    let e = bad("", "plan");
+    assert!(e.contains("map: not used by `shapeplan plan`"), "{e}");
+    let e = bad("[avoidance]\ncheck_hz = 10.0\n", "simulate");
+    assert!(
+        e.contains("avoidance: not used by `shapeplan simulate`"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

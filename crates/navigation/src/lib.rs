@@ -52,6 +52,7 @@ pub mod map;
 pub mod movers;
 pub mod navigate;
 pub mod ros;
+pub mod scenario;
 pub mod search;
 pub mod shapes;
 pub mod smooth;

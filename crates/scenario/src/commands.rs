@@ -38,7 +38,71 @@ fn hint(cmd: Cmd, key: &str) -> &'static str {
 /// ([`Cmd::reads`]); the first key it does not use is an error at its place.
 pub fn check_uses(s: &Scenario, cmd: Cmd) -> Result<(), ScenarioError> {
     let root = s.doc.merged()?;
+    check_navigation(s, cmd, root.get_ref())?;
     walk(s, cmd, root.get_ref(), "")
+}
+
+/// The navigation tables (docs/navigation.md, "Navigation scenarios"): `[map]` and
+/// `[navigation]` are read whole by `simulate` and `montecarlo` (the navigation crate checks
+/// their fields) and give the run's desired trajectory, so a `[trajectory]` beside them is
+/// refused, as is one without the other; every other command that reads documents refuses
+/// them, and `[[movers]]` and `[avoidance]` are `navigate --simulate`'s.
+fn check_navigation(s: &Scenario, cmd: Cmd, root: &DeTable<'_>) -> Result<(), ScenarioError> {
+    let at = |key: &str, reason: String| -> ScenarioError {
+        match root.get_key_value(key) {
+            Some((k, _)) => s.doc.error_at(k.span(), Some(key), reason),
+            None => ScenarioError::File {
+                file: s.doc.file().to_string(),
+                reason: format!("{key}: {reason}"),
+            },
+        }
+    };
+    let has = |key: &str| root.get(key).is_some();
+    if !cmd.reads_documents()
+        || !(has("map") || has("navigation") || has("movers") || has("avoidance"))
+    {
+        return Ok(());
+    }
+    let runs = matches!(cmd, Cmd::Simulate | Cmd::Montecarlo);
+    for key in ["map", "navigation"] {
+        if has(key) && !runs {
+            return Err(at(
+                key,
+                format!(
+                    "not used by `shapeplan {}` (a navigation runs under `shapeplan navigate`, `simulate` and `montecarlo`)",
+                    cmd.as_str()
+                ),
+            ));
+        }
+    }
+    for key in ["movers", "avoidance"] {
+        if has(key) {
+            return Err(at(
+                key,
+                format!(
+                    "not used by `shapeplan {}` (moving obstacles are `shapeplan navigate FILE --simulate`'s)",
+                    cmd.as_str()
+                ),
+            ));
+        }
+    }
+    match (has("map"), has("navigation")) {
+        (true, false) => {
+            return Err(at(
+                "map",
+                "a map needs a [navigation] table (start, goal)".into(),
+            ));
+        }
+        (false, true) => return Err(at("navigation", "a navigation needs a [map] table".into())),
+        _ => {}
+    }
+    if has("trajectory") {
+        return Err(at(
+            "trajectory",
+            "a navigation's desired trajectory is its route's: give [map] and [navigation], or a [trajectory]".into(),
+        ));
+    }
+    Ok(())
 }
 
 fn walk(s: &Scenario, cmd: Cmd, table: &DeTable<'_>, prefix: &str) -> Result<(), ScenarioError> {
@@ -49,7 +113,8 @@ fn walk(s: &Scenario, cmd: Cmd, table: &DeTable<'_>, prefix: &str) -> Result<(),
         } else {
             format!("{prefix}.{name}")
         };
-        if prefix.is_empty() && !cmd.reads(&key) {
+        if prefix.is_empty() && (!cmd.reads(&key) || matches!(key.as_str(), "map" | "navigation")) {
+            // The navigation tables: check_navigation.
             continue;
         }
         let row = settings::by_key(&key);

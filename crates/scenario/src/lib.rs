@@ -121,6 +121,23 @@ impl Scenario {
     pub fn document(&self) -> &Document {
         &self.doc
     }
+
+    /// The navigation the document describes, as a navigation file's text (`system`, `[map]`,
+    /// `[navigation]`: what `shapeplan_navigation::file::parse` reads), when it has `[map]`
+    /// and `[navigation]` (docs/navigation.md, "Navigation scenarios"); none otherwise.
+    pub fn navigation_text(&self) -> Option<String> {
+        let (map, nav) = (self.spec.map.as_ref()?, self.spec.navigation.as_ref()?);
+        let mut t = toml::Table::new();
+        if let Some(system) = &self.spec.system {
+            t.insert(
+                "system".into(),
+                toml::Value::String(system.get_ref().clone()),
+            );
+        }
+        t.insert("map".into(), map.get_ref().clone());
+        t.insert("navigation".into(), nav.get_ref().clone());
+        toml::to_string(&t).ok()
+    }
 }
 
 impl Document {

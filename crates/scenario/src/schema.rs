@@ -52,6 +52,16 @@ pub struct Spec {
     /// Table II (`shapeplan table2`).
     #[serde(default)]
     pub table2: Table2Table,
+    /// A navigation's map (`[map]`, docs/navigation.md): with `[navigation]`, the run's desired
+    /// trajectory is the navigation's (`simulate`, `montecarlo`; `shapeplan navigate` reads
+    /// the same file). Kept as written here; the navigation crate reads and checks it.
+    pub map: Option<Spanned<toml::Value>>,
+    /// A navigation's task (`[navigation]`: start, goal, waypoints, margin, task, loops).
+    pub navigation: Option<Spanned<toml::Value>>,
+    /// A navigation's moving obstacles (`[[movers]]`: `shapeplan navigate --simulate` only).
+    pub movers: Option<Spanned<toml::Value>>,
+    /// A navigation's closed-loop checks (`[avoidance]`: `shapeplan navigate --simulate` only).
+    pub avoidance: Option<Spanned<toml::Value>>,
 }
 
 /// Shape-planner settings (`[planner]`); missing ones take `Request::default()`'s values.
