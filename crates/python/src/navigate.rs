@@ -1,18 +1,23 @@
 //! Navigation from Python (crates/navigation, docs/navigation.md):
-//! `shapeplan.navigate(path, out=None)` runs a navigation file as `shapeplan navigate FILE
-//! [--out DIR]` does, with the GIL released, and returns a `Navigation` whose getters are
-//! numpy arrays and whose `to_dict()` is the CLI's navigation.json (the same function builds
-//! both, [`shapeplan_navigation::files::summary`]); `out` writes the CLI's files.
+//! `shapeplan.navigate(path, out=None, simulate=False)` runs a navigation file as `shapeplan
+//! navigate FILE [--out DIR] [--simulate]` does, with the GIL released, and returns a
+//! `Navigation` whose getters are numpy arrays and whose `to_dict()` is the CLI's
+//! navigation.json (the same function builds both, [`shapeplan_navigation::files::summary`]),
+//! or with `simulate` the closed loop's drive.json ([`shapeplan_navigation::drive_files::summary`]);
+//! `out` writes the CLI's files.
 
 use crate::convert::{json_to_py, matrix, vector};
 use crate::error::Failure;
-use crate::results::PyPlan;
+use crate::results::{PyPlan, PySimulation};
 use crate::solve::off_gil;
 use nalgebra::DMatrix;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use shapeplan_navigation::files::{names, summary, with_map};
-use shapeplan_navigation::{Map, MapError, NavError, Navigated, load, navigate as run, problem};
+use shapeplan_navigation::{
+    Driven, Map, MapError, NavError, Navigated, drive, drive_files, load, movers, navigate as run,
+    problem,
+};
 use shapeplan_report::ReportError;
 use std::path::{Path, PathBuf};
 
@@ -43,10 +48,21 @@ fn report_failure(e: ReportError) -> Failure {
     Failure::at("out", e)
 }
 
-/// Writes the navigation's files (the map's figure and obstacles too) into `out` as one
+/// Writes the navigation's files (the map's figure and obstacles too; with the closed loop
+/// `driven`, the run's files as `navigate --simulate --out` writes them) into `out` as one
 /// atomic set.
-fn write(n: &Navigated, map: &Map, out: &Path) -> Result<(), Failure> {
-    let files = with_map(n, map).map_err(|e| Failure::at("out", e))?;
+/// `name` is the navigation file's, as the CLI names the run in its files.
+fn write(
+    n: &Navigated,
+    map: &Map,
+    driven: Option<&Driven>,
+    name: &str,
+    out: &Path,
+) -> Result<(), Failure> {
+    let files = match driven {
+        Some(d) => drive_files::files(d, name).map_err(|e| Failure::at("out", e))?,
+        None => with_map(n, map).map_err(|e| Failure::at("out", e))?,
+    };
     shapeplan_report::write_files(out, &files).map_err(report_failure)?;
     Ok(())
 }
@@ -58,6 +74,10 @@ pub struct PyNavigation {
     nav: Navigated,
     /// The map navigated, for the files that draw it (map.svg, map.json).
     map: Map,
+    /// The closed-loop run (`simulate=True`).
+    driven: Option<Box<Driven>>,
+    /// The navigation file, as given (the run's name in its files).
+    name: String,
 }
 
 #[pymethods]
@@ -141,15 +161,43 @@ impl PyNavigation {
         json_to_py(py, &summary(&self.nav)["tries"])
     }
     /// navigation.json, as `shapeplan navigate --json` prints it (the same function builds
-    /// both).
+    /// both); with `simulate=True`, drive.json, as `shapeplan navigate --simulate --json`
+    /// prints it.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &summary(&self.nav))
+        match &self.driven {
+            Some(d) => json_to_py(py, &drive_files::summary(d)),
+            None => json_to_py(py, &summary(&self.nav)),
+        }
+    }
+    /// The closed-loop run (`simulate=True`), a `shapeplan.Simulation`; None otherwise.
+    #[getter]
+    fn simulation(&self) -> Option<PySimulation> {
+        self.driven.as_ref().map(|d| PySimulation {
+            simulated: d.simulated.clone(),
+        })
+    }
+    /// The simulated footprint's clearance to the map at every control tick, m
+    /// (`simulate=True`; sim_clearance.csv's); None otherwise.
+    #[getter]
+    fn simulated_clearance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.driven
+            .as_ref()
+            .map(|d| vector(py, &d.static_clearance))
     }
     /// Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv, map.svg,
-    /// map.json, navigation.json) into folder `out`, as one atomic set.
+    /// map.json, navigation.json; with `simulate=True` also the run's, as `navigate --simulate
+    /// --out`) into folder `out`, as one atomic set.
     fn write(&self, py: Python<'_>, out: PathBuf) -> PyResult<()> {
-        py.detach(|| write(&self.nav, &self.map, &out))
-            .map_err(PyErr::from)
+        py.detach(|| {
+            write(
+                &self.nav,
+                &self.map,
+                self.driven.as_deref(),
+                &self.name,
+                &out,
+            )
+        })
+        .map_err(PyErr::from)
     }
 
     fn __repr__(&self) -> String {
@@ -165,15 +213,27 @@ impl PyNavigation {
 }
 
 /// Navigates a navigation file (its `[map]`, `[navigation]` and optional `system`;
-/// docs/navigation.md) as `shapeplan navigate FILE [--out DIR]` does, with the GIL released
-/// (Ctrl-C raises `KeyboardInterrupt`), and returns a `Navigation`. `out` is a folder for the
-/// CLI's files, checked before the work. A bad map, an unreachable goal, a planar system or no
-/// timing that holds raise `shapeplan.Error` with the CLI's message and the field it names.
+/// docs/navigation.md) as `shapeplan navigate FILE [--out DIR] [--simulate]` does, with the
+/// GIL released (Ctrl-C raises `KeyboardInterrupt`), and returns a `Navigation`. `out` is a
+/// folder for the CLI's files, checked before the work; `simulate` runs the navigation closed
+/// loop among the file's movers, replanning as its `[avoidance]` says (the CLI's `--simulate`).
+/// A bad map, an unreachable goal, a planar system or no timing that holds raise
+/// `shapeplan.Error` with the CLI's message and the field it names.
 #[pyfunction]
-#[pyo3(signature = (path, *, out=None))]
-pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult<PyNavigation> {
+#[pyo3(signature = (path, *, out=None, simulate=false))]
+pub fn navigate(
+    py: Python<'_>,
+    path: PathBuf,
+    out: Option<PathBuf>,
+    simulate: bool,
+) -> PyResult<PyNavigation> {
     if let Some(dir) = &out {
-        shapeplan_report::atomic::check_output(dir, &names())
+        let all = if simulate {
+            drive_files::names()
+        } else {
+            names()
+        };
+        shapeplan_report::atomic::check_output(dir, &all)
             .map_err(|e| PyErr::from(report_failure(e)))?;
     }
     off_gil(py, move |_| {
@@ -182,12 +242,34 @@ pub fn navigate(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
         // Python has no `--limit`: the default caps.
         let limits = shapeplan_problem::Limits::default();
         let (nav, map) = load(&path, &limits).map_err(|e| fail(e.into()))?;
+        let movers = movers(&nav.movers, &name).map_err(|e| fail(e.into()))?;
         let problem = problem(&nav, &name, &limits).map_err(|e| fail(e.into()))?;
-        let n = run(&problem, &map, &nav.navigation, &name).map_err(fail)?;
+        let (n, driven) = if simulate {
+            let d = drive(
+                &problem,
+                &map,
+                &nav.navigation,
+                &movers,
+                &nav.avoidance,
+                &name,
+            )
+            .map_err(fail)?;
+            (d.navigated.clone(), Some(Box::new(d)))
+        } else {
+            (
+                run(&problem, &map, &nav.navigation, &name).map_err(fail)?,
+                None,
+            )
+        };
         if let Some(dir) = &out {
-            write(&n, &map, dir)?;
+            write(&n, &map, driven.as_deref(), &name, dir)?;
         }
-        Ok::<_, Failure>(PyNavigation { nav: n, map })
+        Ok::<_, Failure>(PyNavigation {
+            nav: n,
+            map,
+            driven,
+            name,
+        })
     })?
     .map_err(PyErr::from)
 }

@@ -162,3 +162,32 @@ def test_a_line_map_on_a_3d_system_and_a_bad_waypoint_name_their_field(tmp_path)
     assert e.value.field == "navigation.waypoints[0]"
     assert "inside an obstacle" in str(e.value)
     assert str(e.value) == cli_error("navigate", str(path))
+
+
+CROSSING = str(REPO / "examples" / "maps" / "crossing.toml")
+
+
+def test_simulate_is_the_clis_navigate_simulate(cli, tmp_path):
+    # The closed loop among the crossing's mover, replanning: the CLI's `--simulate` twin.
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    nav = shapeplan.navigate(CROSSING, out=str(py_out), simulate=True)
+    want = cli("navigate", CROSSING, "--simulate", "--json", "--out", str(cli_out))
+    # Each replan's wall time is measured, not computed.
+    assert_close(nav.to_dict(), want,
+                 skip=("wall_time_s", "time_s", "replan_time_max_s", "replan_time_median_s"))
+    names = sorted(p.name for p in cli_out.iterdir())
+    assert names == sorted(p.name for p in py_out.iterdir())
+    assert {"signals.csv", "sim_clearance.csv", "drive.json", "navigation.json"} <= set(names)
+    for name in ("signals.csv", "sim_clearance.csv", "route.csv", "clearance.csv"):
+        assert (py_out / name).read_bytes() == (cli_out / name).read_bytes(), name
+    assert nav.simulation is not None and len(nav.simulated_clearance) == len(nav.simulation.t)
+    assert nav.simulated_clearance.min() == pytest.approx(want["min_static_clearance_m"])
+    # Without `simulate`, no run.
+    plain = shapeplan.navigate(ROOM)
+    assert plain.simulation is None and plain.simulated_clearance is None
+
+
+def test_navigation_json_records_the_task(cli):
+    want = cli("navigate", ROOM, "--json")
+    assert shapeplan.navigate(ROOM).to_dict()["task"] == want["task"]
+    assert want["task"]["task"] == "goto" and want["task"]["loops"] == 1

@@ -229,13 +229,22 @@ class Navigation:
     min_clearance: float
     plan: Plan
     tries: List[Dict[str, Any]]
+    simulation: Optional[Simulation]
+    """The closed-loop run (``simulate=True``); None otherwise."""
+    simulated_clearance: Optional[FloatArray]
+    """The simulated footprint's clearance to the map at every control tick, m
+    (``simulate=True``); None otherwise."""
     def to_dict(self) -> Dict[str, Any]:
-        """navigation.json, as ``shapeplan navigate --json`` prints it."""
+        """navigation.json, as ``shapeplan navigate --json`` prints it; with ``simulate=True``,
+        drive.json, as ``shapeplan navigate --simulate --json`` prints it."""
     def write(self, out: Union[str, "PathLike[str]"]) -> None:
         """Writes the CLI's files (plan.csv, plan.json, route.csv, clearance.csv, map.svg,
-        map.json, navigation.json) into folder ``out`` (one atomic set)."""
+        map.json, navigation.json; with ``simulate=True`` the run's too) into folder ``out``
+        (one atomic set)."""
 
 def navigate(path: Union[str, "PathLike[str]"], *,
-             out: Union[str, "PathLike[str]", None] = None) -> Navigation:
-    """A navigation file navigated, as ``shapeplan navigate FILE [--out DIR]``; a bad map, an
+             out: Union[str, "PathLike[str]", None] = None,
+             simulate: bool = False) -> Navigation:
+    """A navigation file navigated, as ``shapeplan navigate FILE [--out DIR] [--simulate]``;
+    ``simulate`` runs it closed loop among the file's movers, replanning; a bad map, an
     unreachable goal or a planar system raise ``Error`` naming the field."""
