@@ -22,9 +22,9 @@ fn map_of(toml_text: &str) -> Map {
     .unwrap()
 }
 
-fn system(name: &str) -> Problem {
+fn system(entry: &'static registry::Entry) -> Problem {
     Problem {
-        system: SystemChoice::new(registry::find(name).unwrap()),
+        system: SystemChoice::new(entry),
         ..Problem::default()
     }
 }
@@ -52,7 +52,7 @@ fn a_door_the_ball_passes_but_the_body_does_not_is_routed_around_or_refused() {
     let map = doors(0.5, true);
     // The ballbot (its upright body inside its ball's disc) goes straight through the 0.5 m
     // door: the ball and the margin need 2 × (0.106 + 0.05 + the map's slack) = 0.41 m.
-    let ball = navigate(&system("ballbot"), &map, &nav, "s.toml").unwrap();
+    let ball = navigate(&system(registry::BALLBOT), &map, &nav, "s.toml").unwrap();
     assert_eq!(ball.route.points, vec![nav.start, nav.goal]);
     assert!(
         ball.min_clearance() >= nav.margin,
@@ -62,7 +62,7 @@ fn a_door_the_ball_passes_but_the_body_does_not_is_routed_around_or_refused() {
     // The ballbot with arms (its body 0.23 m wide about the ball's centre) does not fit: it
     // goes round, through the wide door, and its planned footprint (arms swinging, body
     // leaning) clears the map by the margin.
-    let arms = navigate(&system("ballbot-arms"), &map, &nav, "s.toml").unwrap();
+    let arms = navigate(&system(registry::BALLBOT_ARMS), &map, &nav, "s.toml").unwrap();
     assert!(
         arms.radius > 2.0 * ball.radius,
         "{} vs {}",
@@ -90,8 +90,8 @@ fn a_door_the_ball_passes_but_the_body_does_not_is_routed_around_or_refused() {
     // The narrow door alone: the ballbot still passes, the body with arms cannot even at
     // rest, a typed error naming the goal.
     let closed = doors(0.5, false);
-    assert!(navigate(&system("ballbot"), &closed, &nav, "s.toml").is_ok());
-    match navigate(&system("ballbot-arms"), &closed, &nav, "s.toml") {
+    assert!(navigate(&system(registry::BALLBOT), &closed, &nav, "s.toml").is_ok());
+    match navigate(&system(registry::BALLBOT_ARMS), &closed, &nav, "s.toml") {
         Err(NavError::Map(e)) => {
             assert_eq!(
                 (e.kind, e.field.as_str()),
