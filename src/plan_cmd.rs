@@ -22,17 +22,46 @@ pub fn title(s: &Scenario) -> String {
         .map_or("plan".into(), |s| s.to_string_lossy().into_owned())
 }
 
+/// `validate` of a navigation among moving obstacles (`[[movers]]`, `[avoidance]`: what only
+/// `navigate --simulate` runs): the file read, its movers and avoidance checked, navigated.
+fn validate_drive(text: &str, limits: &shapeplan_problem::Limits) -> Result<()> {
+    use shapeplan_navigation as nav;
+    let (file, map) = nav::load(std::path::Path::new(text), limits)?;
+    let movers = nav::movers(&file.movers, text)?;
+    file.avoidance.validate(text)?;
+    let n = nav::navigate(
+        &nav::problem(&file, text, limits)?,
+        &map,
+        &file.navigation,
+        text,
+    )?;
+    outln!(
+        "{text}: ok (a navigation among {} mover(s), system {}, route of {} legs, {:.3} s motion; `shapeplan navigate {text} --simulate` runs it)",
+        movers.len(),
+        n.planned.system.name,
+        n.route.points.len() - 1,
+        n.planned.desired.duration()
+    )?;
+    Ok(())
+}
+
 /// Runs `shapeplan validate NAME|FILE`: everything the commands the document is for would
 /// check of it, short of running them. Every document is checked as `plan` checks it (the
 /// system, preset and parameters, the trajectory, contributions, constraints, every setting,
 /// and the planner's preparation, linear region and constrained sets, by planning with K⁰
 /// only); a document with a command's own table (`[collocation]`, `[simulation]`,
 /// `[montecarlo]`, `[sweep]`, `[table2]`) is also checked as that command checks it, what it
-/// does not use of the document included.
+/// does not use of the document included. A navigation scenario (`[map]`, `[navigation]`) is
+/// checked as `simulate` checks it, and navigated: its problem is its route's.
 pub fn validate(text: &str, limits: &shapeplan_problem::Limits) -> Result<()> {
     let s = Document::scenario_named(text, limits)?.scenario()?;
-    check_uses(&s, Cmd::Plan)?;
     let has = |table: &str| s.document().has(table);
+    // A navigation scenario is checked as `simulate` runs it (its [map] is refused by `plan`).
+    let navigation = has("map") || has("navigation");
+    if navigation && (has("movers") || has("avoidance")) {
+        return validate_drive(text, limits);
+    }
+    check_uses(&s, if navigation { Cmd::Simulate } else { Cmd::Plan })?;
     for (table, cmd) in [
         ("collocation", Cmd::Collocate),
         ("simulation", Cmd::Simulate),
@@ -45,6 +74,8 @@ pub fn validate(text: &str, limits: &shapeplan_problem::Limits) -> Result<()> {
         }
     }
     let mut problem = s.problem()?;
+    // A navigation's desired trajectory is its route's.
+    crate::nav_scenario::apply(&s, &mut problem)?;
     // Every cap the runs check (collocation points, simulation steps, replans), short of
     // running them.
     shapeplan_problem::limits::check_problem(&problem)?;

@@ -334,3 +334,19 @@ fn montecarlo_runs_a_navigation_scenario_and_misplaced_tables_are_refused() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `validate` checks a navigation file as the commands that run it do: navigated (its
+/// problem is its route's), movers and avoidance checked for `navigate --simulate`.
+#[test]
+fn validate_checks_every_example_map() {
+    for name in ["room", "corridor", "door", "surveillance", "crossing"] {
+        let path = format!("examples/maps/{name}.toml");
+        let out = run(&["validate", &path]);
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && said.starts_with(&format!("{path}: ok")),
+            "{path}: {said} {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
