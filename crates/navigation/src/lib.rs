@@ -52,6 +52,7 @@ pub mod map;
 pub mod movers;
 pub mod navigate;
 pub mod ros;
+pub mod scenario;
 pub mod search;
 pub mod shapes;
 pub mod smooth;
@@ -66,8 +67,10 @@ pub use grid::{FULL_HEIGHT, Grid};
 pub use line::LineSpec;
 pub use map::Map;
 pub use movers::{Mover, MoverSpec, movers};
-pub use navigate::{NavError, Navigated, Navigation, Try, Verdict, navigate, try_timing};
-pub use search::{Route, search};
+pub use navigate::{
+    NavError, Navigated, Navigation, Repair, Reroute, Touch, Try, Verdict, navigate, try_timing,
+};
+pub use search::{Route, Tighten, search, search_tightened};
 pub use shapes::MapSpec;
 pub use task::Task;
 
@@ -77,6 +80,8 @@ mod drive_tests;
 mod figure_tests;
 #[cfg(test)]
 mod line_tests;
+#[cfg(test)]
+mod repair_tests;
 #[cfg(test)]
 mod route_tests;
 #[cfg(test)]
