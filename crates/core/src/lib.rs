@@ -95,6 +95,6 @@ pub use friction::{Friction, FrictionUnits};
 pub use jacobian::{GammaJacobian, gamma_directional_ad, moved_shapes};
 pub use lanes::{Lanes, Lanes64};
 pub use params::{Constraint, ParamKind, ParamSpec, ParameterSet, build_params};
-pub use scalar::{Scalar, lit, re, rot_x, rot_y, vee};
+pub use scalar::{Scalar, lit, re, rot_x, rot_y, sin_cos, vee};
 pub use system::{ShapeAcceleratedSystem, UnactuatedRows, derived_gamma, join, lift, singular};
 pub use visual::{Appearance, Shape, Visual, derive_appearance};

@@ -23,7 +23,8 @@ mod eom;
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use shapeplan_core::{
-    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
+    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, sin_cos,
+    singular,
 };
 
 shapeplan_core::parameters! {
@@ -146,7 +147,7 @@ impl ShapeAcceleratedSystem<1, 1, 2> for CartPole {
         qsdd: &SVector<S, 1>,
     ) -> Result<SVector<S, 1>, ModelError> {
         let p = &self.params;
-        let (s, c) = qs[0].sin_cos();
+        let (s, c) = sin_cos(qs[0]);
         let den = c * lit::<S>(p.m_p * p.l_p);
         if den.re().abs() < 1e-12 * p.m_p * p.l_p {
             return Err(singular(qs));

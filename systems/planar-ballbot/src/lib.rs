@@ -23,7 +23,8 @@ mod eom;
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use shapeplan_core::{
-    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
+    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, sin_cos,
+    singular,
 };
 
 shapeplan_core::parameters! {
@@ -147,7 +148,7 @@ impl ShapeAcceleratedSystem<1, 1, 2> for PlanarBallbot {
         let alpha = p.I_w + (p.m_w + p.m_b) * p.r_w * p.r_w;
         let beta = p.m_b * p.r_w * p.l_b;
         let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
-        let (s, c) = qs[0].sin_cos();
+        let (s, c) = sin_cos(qs[0]);
         let den = c * lit::<S>(beta) + lit::<S>(alpha);
         if den.re().abs() < 1e-12 * alpha {
             return Err(singular(qs));

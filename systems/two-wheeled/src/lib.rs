@@ -39,7 +39,8 @@ mod eom;
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use shapeplan_core::{
-    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, singular,
+    Body, Friction, Mechanism, ModelError, Scalar, ShapeAcceleratedSystem, lit, rot_y, sin_cos,
+    singular,
 };
 
 shapeplan_core::parameters! {
@@ -204,7 +205,7 @@ impl ShapeAcceleratedSystem<1, 1, 2> for TwoWheeled {
         let beta = p.m_b * p.r_w * p.l_b;
         let gamma = p.Iyy_b + p.m_b * p.l_b * p.l_b;
         let rho = 2.0 * p.J_m;
-        let (s, c) = qs[0].sin_cos();
+        let (s, c) = sin_cos(qs[0]);
         // Zero only with the body below the horizontal (cos φ = −(α + ρ n_g)/β).
         let den = c * lit::<S>(beta) + lit::<S>(alpha + rho * p.n_g);
         if den.re().abs() < 1e-12 * alpha {
