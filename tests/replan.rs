@@ -138,6 +138,10 @@ fn bad_replan_input_is_a_one_line_error() {
         ),
         (vec!["--replan-kind", "smooth"], "--replan-kind"),
         (vec!["--replan-warm-start"], "--replan-warm-start"),
+        (
+            vec!["--replan", "50", "--replan-prediction", "closed-loop"],
+            "applies to timing = \"budget\" only",
+        ),
         (vec!["--replan-max-iters", "2"], "--replan-max-iters"),
         (
             vec!["--replan", "50", "--replan-max-iters", "0"],
@@ -356,66 +360,107 @@ fn gentle_replanning_meets_item_2_on_every_pushed_system_and_experiment() {
         row("arms-waving", "off", false),
         row("carry", "off", false),
     ];
-    let gentle = [
-        "--replan",
-        "50",
-        "--replan-timing",
-        "budget",
-        "--replan-anchor",
-        "plan",
-    ];
-    let torque = |s: &serde_json::Value| {
-        s["peak_torque_nm"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap().abs())
-            .fold(0.0, f64::max)
-    };
     std::thread::scope(|scope| {
         for r in &rows {
-            scope.spawn(move || {
-                let go = |extra: &[&str]| {
-                    let mut args = vec![
-                        "simulate",
-                        "--scenario",
-                        r.scenario,
-                        "--friction",
-                        r.friction,
-                        "--json",
-                    ];
-                    args.extend(extra);
-                    json(&args)
-                };
-                let (fig4, s) = (go(&[]), go(&gentle));
-                let name = r.scenario;
-                assert_eq!(s["outcome"]["status"], "completed", "{name}: {s}");
-                let bound = s["shape_bound_deg"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .filter_map(serde_json::Value::as_f64)
-                    .fold(f64::INFINITY, f64::min);
-                let lean = s["max_lean_deg"].as_f64().unwrap();
-                assert!(lean <= bound, "{name}: peak lean {lean}° beyond {bound}°");
-                let (t, t4) = (torque(&s), torque(&fig4));
-                assert!(
-                    t <= r.torque_factor * t4,
-                    "{name}: peak torque {t} N·m, Fig. 4 {t4} N·m"
-                );
-                let failures = s["replan"]["failures"].as_u64().unwrap() as f64;
-                let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
-                let allowed = if r.disturbed { 0.01 * replans } else { 0.0 };
-                assert!(
-                    failures <= allowed,
-                    "{name}: {failures} of {replans} replans failed"
-                );
-                let (f, f4) = (
-                    s["vs_desired"]["final_m"].as_f64().unwrap(),
-                    fig4["vs_desired"]["final_m"].as_f64().unwrap(),
-                );
-                assert!(f <= f4, "{name}: final error {f} m, Fig. 4 {f4} m");
-            });
+            scope.spawn(move || meets_item_2(r, GENTLE));
+        }
+    });
+}
+
+/// Gentle replanning at 50 Hz on budget timing (`--replan-anchor plan`).
+const GENTLE: &[&str] = &[
+    "--replan",
+    "50",
+    "--replan-timing",
+    "budget",
+    "--replan-anchor",
+    "plan",
+];
+
+/// The largest peak torque of a run's summary, N·m.
+fn peak_torque(s: &serde_json::Value) -> f64 {
+    s["peak_torque_nm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap().abs())
+        .fold(0.0, f64::max)
+}
+
+/// Runs `r` without replanning (Fig. 4) and with the flags `replan`, and checks issue 23 item
+/// 2's four criteria against Fig. 4 on the same run; returns the replanned run's summary.
+fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
+    let go = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--scenario",
+            r.scenario,
+            "--friction",
+            r.friction,
+            "--json",
+        ];
+        args.extend(extra);
+        json(&args)
+    };
+    let (fig4, s) = (go(&[]), go(replan));
+    let name = r.scenario;
+    assert_eq!(s["outcome"]["status"], "completed", "{name}: {s}");
+    let bound = s["shape_bound_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(serde_json::Value::as_f64)
+        .fold(f64::INFINITY, f64::min);
+    let lean = s["max_lean_deg"].as_f64().unwrap();
+    assert!(lean <= bound, "{name}: peak lean {lean}° beyond {bound}°");
+    let (t, t4) = (peak_torque(&s), peak_torque(&fig4));
+    assert!(
+        t <= r.torque_factor * t4,
+        "{name}: peak torque {t} N·m, Fig. 4 {t4} N·m"
+    );
+    let failures = s["replan"]["failures"].as_u64().unwrap() as f64;
+    let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
+    let allowed = if r.disturbed { 0.01 * replans } else { 0.0 };
+    assert!(
+        failures <= allowed,
+        "{name}: {failures} of {replans} replans failed"
+    );
+    let (f, f4) = (
+        s["vs_desired"]["final_m"].as_f64().unwrap(),
+        fig4["vs_desired"]["final_m"].as_f64().unwrap(),
+    );
+    assert!(f <= f4, "{name}: final error {f} m, Fig. 4 {f4} m");
+    s
+}
+
+/// Issue 23, item 2 (docs/replanning.md, "Prediction from the designed closed loop"): with
+/// `--replan-prediction closed-loop` the hand-over state's shapes and rates come from the
+/// designed loop's transition over the period, which removes two-wheeled-pushed's period-two
+/// cycle at the hand-overs (measured 8.44× Fig. 4's torque with the error held, 1.01× with
+/// the closed loop): the run meets all four criteria, the torque within 3× Fig. 4's. Its
+/// documented price, ballbot-line-pushed at 7.4× Fig. 4's torque, is why it is not the
+/// gentle default; the row here keeps it from growing.
+#[test]
+fn the_closed_loop_prediction_removes_the_two_wheeled_hand_over_cycle() {
+    let closed = [GENTLE, &["--replan-prediction", "closed-loop"]].concat();
+    let rows = [
+        Row {
+            scenario: "examples/scenarios/two-wheeled-pushed.toml",
+            friction: "off",
+            disturbed: true,
+            torque_factor: 3.0,
+        },
+        Row {
+            scenario: "examples/scenarios/ballbot-line-pushed.toml",
+            friction: "off",
+            disturbed: true,
+            torque_factor: 10.0,
+        },
+    ];
+    std::thread::scope(|scope| {
+        for r in &rows {
+            let closed = &closed;
+            scope.spawn(move || meets_item_2(r, closed));
         }
     });
 }

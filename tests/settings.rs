@@ -178,6 +178,7 @@ fn the_enums_names_in_the_docs_are_the_schemas() {
         "collocation.init",
         "simulation.replan.kind",
         "simulation.replan.anchor",
+        "simulation.replan.prediction",
         "simulation.replan.timing",
     ] {
         let s = settings::by_key(key).unwrap();

@@ -320,6 +320,14 @@ impl Scenario {
                     "applies to timing = \"budget\" only (measured replans take over when they are computed)",
                 ));
             }
+            if r.prediction.is_some() && r.timing != Some(crate::schema::ReplanTiming::Budget) {
+                return Err(self.error_at_key_as(
+                    "simulation",
+                    "replan",
+                    "simulation.replan.prediction",
+                    "applies to timing = \"budget\" only (measured replans take over when they are computed)",
+                ));
+            }
             let base = shapeplan_sim::Replan::at(r.hz);
             let replan = shapeplan_sim::Replan {
                 horizon: r.horizon,
@@ -331,6 +339,12 @@ impl Scenario {
                     Some(crate::schema::ReplanTiming::Budget) => shapeplan_sim::Timing::Budget,
                     Some(crate::schema::ReplanTiming::Measured) => shapeplan_sim::Timing::Measured,
                     None => base.timing,
+                },
+                prediction: match r.prediction {
+                    Some(crate::schema::ReplanPrediction::ClosedLoop) => {
+                        shapeplan_sim::Prediction::ClosedLoop
+                    }
+                    Some(crate::schema::ReplanPrediction::ErrorHeld) | None => base.prediction,
                 },
                 ..base
             };

@@ -153,6 +153,21 @@ pub struct ReplanTable {
     /// motion) or `plan` (the deviation from the current plan, with a hand-over continuous in
     /// the shape accelerations: gentle replanning, docs/replanning.md).
     pub anchor: Option<ReplanAnchor>,
+    /// With `timing = "budget"` and `predict`: `error-held` (default: the deviation from the
+    /// current plan stays over the period) or `closed-loop` (the shapes and rates carried over
+    /// the period by the designed closed loop, docs/replanning.md).
+    pub prediction: Option<ReplanPrediction>,
+}
+
+/// How a budget-timed replan predicts the hand-over state (`prediction = "error-held"` or
+/// `"closed-loop"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanPrediction {
+    /// The deviation from the current plan stays ([`shapeplan_sim::Prediction::ErrorHeld`]).
+    ErrorHeld,
+    /// The designed closed loop ([`shapeplan_sim::Prediction::ClosedLoop`]).
+    ClosedLoop,
 }
 
 /// Which errors a replan blends out (`anchor = "desired"` or `"plan"`).

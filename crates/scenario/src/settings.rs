@@ -419,6 +419,10 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-anchor")
         .none("desired")
         .doc("Which errors each new plan blends out: `desired` (the measured deviation from the desired motion) or `plan` (the deviation from the current plan, with a hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md)"),
+    row("simulation.replan.prediction", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-prediction")
+        .none("error-held")
+        .doc("With budget timing: how each new plan predicts the state at its hand-over: `error-held` (the measured deviation from the current plan stays over the period) or `closed-loop` (the shapes and rates carried over the period by the designed balancing and outer loops, docs/replanning.md)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

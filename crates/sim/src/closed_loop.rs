@@ -296,13 +296,15 @@ where
         &reference.at(0.0),
         options,
         settings,
-        |_, t, _, _| reference.at(t),
+        |_, t, _, _, _| reference.at(t),
     )
 }
 
 /// The loop of [`simulate`], its reference given per tick by `reference(tick, t, q_measured,
-/// q̇_measured)` (the replanning loop makes new plans there); the run lasts `duration` plus the
-/// tail and starts at `r0` (plus the initial offset).
+/// q̇_measured, controller_state)` (the replanning loop makes new plans there;
+/// `controller_state` is the controllers' own state before this tick's update, the arms' error
+/// integrals and filtered compensation, [`Controller::state`]); the run lasts `duration` plus
+/// the tail and starts at `r0` (plus the initial offset).
 pub(crate) fn run_loop<Sys, const NX: usize, const NS: usize, const N: usize>(
     plant: &Sys,
     model: &Sys,
@@ -310,7 +312,13 @@ pub(crate) fn run_loop<Sys, const NX: usize, const NS: usize, const N: usize>(
     r0: &RefState<N>,
     options: &PlantOptions,
     settings: &Settings,
-    mut reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
+    mut reference: impl FnMut(
+        usize,
+        f64,
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+        &(SVector<f64, NS>, SVector<f64, NS>),
+    ) -> RefState<N>,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -351,7 +359,7 @@ where
                 qdm[i] += n.rate_std * g.normal();
             }
         }
-        let r = reference(k, t, &qm, &qdm);
+        let r = reference(k, t, &qm, &qdm, &ctl.state());
         let command = ctl.update(&qm, &qdm, &r);
         let (qx, qs) = split(&q);
         let (px, ps) = split(&r.q);

@@ -40,7 +40,7 @@ pub fn simulate_driven<Sys, const NX: usize, const NS: usize, const N: usize>(
     r0: &RefState<N>,
     options: &PlantOptions,
     settings: &Settings,
-    reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
+    mut reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -51,5 +51,13 @@ where
             reason: format!("{duration} s must be finite and >= 0"),
         });
     }
-    run_loop(plant, model, duration, r0, options, settings, reference)
+    run_loop(
+        plant,
+        model,
+        duration,
+        r0,
+        options,
+        settings,
+        |k, t, q, qd, _| reference(k, t, q, qd),
+    )
 }

@@ -64,7 +64,7 @@ pub use driven::simulate_driven;
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantFriction, PlantOptions, Push, Rng};
 pub use replan::{
-    BLEND, DRIFT, Replan, ReplanErrors, ReplanStats, SHAPE_BLEND, ShapeStart, Timing,
+    BLEND, DRIFT, Prediction, Replan, ReplanErrors, ReplanStats, SHAPE_BLEND, ShapeStart, Timing,
     simulate_replanning,
 };
 pub use setup::{Mismatch, Setup};

@@ -7,7 +7,7 @@
 use crate::SimError;
 use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop, whole_multiple};
 use crate::plant::{PlantOptions, positive};
-use nalgebra::SVector;
+use nalgebra::{DMatrix, DVector, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{BlendKind, Request, Start};
 use shapeplan_trajectory::Trajectory;
@@ -73,6 +73,31 @@ pub struct Replan {
     /// at a hand-over. Default `false`; `true` with [`Replan::gentle`] (docs/replanning.md,
     /// "Gentle replanning").
     pub continuous_acceleration: bool,
+    /// With [`Self::predict`] on budget timing: how the state at the hand-over is predicted.
+    /// Default [`Prediction::ErrorHeld`].
+    pub prediction: Prediction,
+}
+
+/// How a budget-timed replan predicts the state at the instant it takes over, one period after
+/// the measurement (docs/replanning.md, "Prediction from the designed closed loop").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Prediction {
+    /// The current plan's state there plus the measured deviation from it, as if the tracking
+    /// error stayed constant over the period (the usual MPC delay compensation).
+    #[default]
+    ErrorHeld,
+    /// The shapes and all rates: the current plan's state there plus the measured deviation
+    /// (and the controllers' own state) carried over the period by the designed closed loop,
+    /// the balancing and outer loops' discrete transition on the nominal model linearised at
+    /// rest (the matrix the stability check builds, [`crate::stability`]) raised to the
+    /// period's control ticks; the positions `q_x` keep their measured deviation, as with
+    /// [`Prediction::ErrorHeld`] (the outer loop's slow mode, which friction and pushes hold
+    /// where the model would remove it: measured, predicting them too leaves the pushed,
+    /// frictional ballbot 10 cm from the goal). On a robot whose balancing loop removes the
+    /// error within the period, "the error stays" starts every plan at an error the robot no
+    /// longer has, and the controllers kick the other way at each hand-over (measured: a
+    /// period-two cycle on the two-wheeled robot, which this removes).
+    ClosedLoop,
 }
 
 /// Which position and velocity errors a replan blends out of its desired motion
@@ -141,14 +166,15 @@ impl Replan {
             max_iters: None,
             errors: ReplanErrors::Desired,
             continuous_acceleration: false,
+            prediction: Prediction::ErrorHeld,
         }
     }
 
     /// These settings with gentle replanning (docs/replanning.md, "Gentle replanning"): errors
     /// against the current plan ([`ReplanErrors::CurrentPlan`] with [`DRIFT`]) and a hand-over
-    /// continuous in the shape accelerations (`continuous_acceleration`). Not the default:
-    /// measured, it meets issue 23 item 2 on seven of the table's eight runs, not on
-    /// two-wheeled-pushed, and arms-forward's plans diverge with it.
+    /// continuous in the shape accelerations (`continuous_acceleration`); the prediction is
+    /// left as it is. Not the default: measured, it meets issue 23 item 2 on seven of the
+    /// table's eight runs, with either prediction (a different run fails with each).
     pub fn gentle(mut self) -> Self {
         self.errors = ReplanErrors::CurrentPlan { drift: DRIFT };
         self.continuous_acceleration = true;
@@ -280,6 +306,22 @@ where
         None => request,
     };
     let mut error = None;
+    // With the closed-loop prediction: the designed loop's transition over one period.
+    let predict = replan.predict && replan.timing == Timing::Budget;
+    let transition = match replan.prediction {
+        Prediction::ClosedLoop if predict => {
+            let one = crate::stability::closed_loop_transition::<Sys, NX, NS, N>(
+                model,
+                &settings.control,
+            )?;
+            let mut m = DMatrix::<f64>::identity(one.matrix.nrows(), one.matrix.ncols());
+            for _ in 0..every {
+                m = &one.matrix * m;
+            }
+            Some((m, one.arms))
+        }
+        _ => None,
+    };
     // With `warm_start`: the newest feasible plan's gain, the next replan's start.
     let mut last_k = None;
     let mut result = run_loop(
@@ -289,7 +331,7 @@ where
         &reference.at(0.0),
         options,
         settings,
-        |k, t, qm, qdm| {
+        |k, t, qm, qdm, (integral, filtered)| {
             if let Some((from, _, _)) = &pending
                 && k >= *from
                 && let Some((_, next, start)) = pending.take()
@@ -300,7 +342,6 @@ where
             if k > 0 && k % every == 0 && error.is_none() {
                 // Budget timing hands the plan over one period later: plan for that instant,
                 // from the measured state moved on by what the current plan does meanwhile.
-                let predict = replan.predict && replan.timing == Timing::Budget;
                 let tp = if predict { t + period } else { t };
                 let horizon = replan.horizon.unwrap_or(if end - tp > replan.blend {
                     end - tp
@@ -313,8 +354,38 @@ where
                 let then = current.at(tp);
                 if predict {
                     let now = current.at(t);
-                    q0 += then.q - now.q;
-                    qd0 += then.qd - now.qd;
+                    match &transition {
+                        None => {
+                            q0 += then.q - now.q;
+                            qd0 += then.qd - now.qd;
+                        }
+                        Some((m, arms)) => {
+                            // z = [q − q^p, q̇ − q̇^p, ∫e, filtered] carried over the period.
+                            let na = arms.len();
+                            let mut z = DVector::<f64>::zeros(2 * N + 2 * na);
+                            for i in 0..N {
+                                z[i] = qm[i] - now.q[i];
+                                z[N + i] = qdm[i] - now.qd[i];
+                            }
+                            for (j, &a) in arms.iter().enumerate() {
+                                z[2 * N + j] = integral[a];
+                                z[2 * N + na + j] = filtered[a];
+                            }
+                            let z = m * z;
+                            // Shapes and every rate from the closed loop; the positions
+                            // keep their measured error (the outer loop's slow mode, which
+                            // friction and pushes hold where the model would remove it).
+                            for i in 0..N {
+                                if i >= NX {
+                                    q0[i] = then.q[i] + z[i];
+                                }
+                                qd0[i] = then.qd[i] + z[N + i];
+                            }
+                            for i in 0..NX {
+                                q0[i] += then.q[i] - now.q[i];
+                            }
+                        }
+                    }
                 }
                 if replan.shapes_from == ShapeStart::Commanded {
                     for i in NX..N {

@@ -55,6 +55,43 @@ pub fn closed_loop_radius<Sys, const NX: usize, const NS: usize, const N: usize>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
+    let cl = closed_loop_transition::<Sys, NX, NS, N>(model, control)?;
+    let nz = cl.matrix.nrows();
+    let (n, na) = (2 * N, cl.arms.len());
+    let keep: Vec<usize> = if control.outer_loop {
+        (0..nz).collect()
+    } else {
+        (0..nz)
+            .filter(|&i| !(i < NX || (N..N + NX).contains(&i) || i >= n + na))
+            .collect()
+    };
+    let sub = DMatrix::from_fn(keep.len(), keep.len(), |r, c| cl.matrix[(keep[r], keep[c])]);
+    Ok(sub
+        .complex_eigenvalues()
+        .iter()
+        .fold(0.0_f64, |m, z| m.max(z.norm())))
+}
+
+/// The designed closed loop over one control tick (the module doc): `z_{k+1} = matrix · z_k`,
+/// `z = [q − q^p, q̇ − q̇^p, ∫e_arms, filtered_arms]`, the deviation from the plan and the
+/// controllers' own state on the arms of `arms` (shape indices, in this order), on the nominal
+/// model linearised at rest and discretised by zero-order hold at `control`'s rate. The
+/// replanning loop predicts the state at a hand-over with it ([`crate::Prediction`]).
+pub(crate) struct ClosedLoop {
+    /// The transition matrix, `2N + 2·arms` square.
+    pub(crate) matrix: DMatrix<f64>,
+    /// The arms' shape indices (into `q_s`), the order of the controller-state rows.
+    pub(crate) arms: Vec<usize>,
+}
+
+/// [`ClosedLoop`] for `control` on `model`.
+pub(crate) fn closed_loop_transition<Sys, const NX: usize, const NS: usize, const N: usize>(
+    model: &Sys,
+    control: &ControlSettings,
+) -> Result<ClosedLoop, SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
     let mut ctl = Controller::<Sys, NX, NS, N>::new(model, control)?;
     let dt = 1.0 / control.control_hz;
     // The plant, x = [q, q̇], τ on every coordinate; ZOH by the augmented exponential.
@@ -123,18 +160,7 @@ where
     cl.view_mut((0, 0), (n, n)).copy_from(&plant);
     cl.view_mut((n, 0), (2 * na, nz))
         .copy_from(&jac.rows(N, 2 * na));
-    let keep: Vec<usize> = if control.outer_loop {
-        (0..nz).collect()
-    } else {
-        (0..nz)
-            .filter(|&i| !(i < NX || (N..N + NX).contains(&i) || i >= n + na))
-            .collect()
-    };
-    let sub = DMatrix::from_fn(keep.len(), keep.len(), |r, c| cl[(keep[r], keep[c])]);
-    Ok(sub
-        .complex_eigenvalues()
-        .iter()
-        .fold(0.0_f64, |m, z| m.max(z.norm())))
+    Ok(ClosedLoop { matrix: cl, arms })
 }
 
 /// `settings` with the control rate `hz` (and, above the integration rate, the integration

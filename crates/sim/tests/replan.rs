@@ -149,6 +149,11 @@ fn replan_settings_are_checked() {
     let plain = Replan::at(50.0);
     assert_eq!(plain.errors, ReplanErrors::Desired);
     assert!(!plain.continuous_acceleration);
+    // The hand-over prediction is a setting of its own: "the error stays" by default, and
+    // gentle replanning leaves it (docs/replanning.md, "Prediction from the designed closed
+    // loop").
+    assert_eq!(plain.prediction, Prediction::ErrorHeld);
+    assert_eq!(gentle.prediction, Prediction::ErrorHeld);
     // Parts as a file or the flags give them: a shape blend on the smooth blend is refused.
     let e = Replan::at(50.0).with_blend_kind(Some(true), Some(0.3));
     assert!(
