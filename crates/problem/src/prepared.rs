@@ -12,7 +12,7 @@ use crate::limits::Limits;
 use crate::problem::Problem;
 use crate::run::{feasible, simulate_reference};
 use crate::simulation::{PlanSummary, Simulated};
-use crate::visitor::SystemVisitor;
+use crate::visitor::{SystemVisitor, Visit};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
 use shapeplan_sim::{PlanReference, Setup};

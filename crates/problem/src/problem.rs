@@ -11,30 +11,7 @@ use shapeplan_planner::Request;
 use shapeplan_trajectory::Trajectory;
 use std::path::PathBuf;
 
-/// The collocation baseline's initial guess.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
-pub enum Init {
-    /// All states and inputs zero (as in the paper's Table II).
-    #[default]
-    Zeros,
-    /// The shape planner's plan (its sampled states; the inputs by inverse dynamics).
-    Plan,
-}
-
-impl Init {
-    /// `zeros` or `plan`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Init::Zeros => "zeros",
-            Init::Plan => "plan",
-        }
-    }
-}
+pub use shapeplan_results::Init;
 
 /// Where results go (`[output]` of a scenario file).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -53,7 +30,7 @@ pub struct Output {
 /// The fields are plain and public: each is a typed value that checks itself (the planner's
 /// [`Request`] and the collocation's settings through their validating setters, the
 /// trajectory and constraints when built).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Problem {
     /// The system, its preset and parameter overrides.
     pub system: SystemChoice,
@@ -75,6 +52,23 @@ pub struct Problem {
     /// The caps every run of this problem is checked against before it allocates
     /// ([`Limits::default`] unless a front end raised one: the CLI's `--limit`).
     pub limits: Limits,
+}
+
+impl Default for Problem {
+    /// Table II's problem on [`registry::DEFAULT`](crate::registry::DEFAULT).
+    fn default() -> Self {
+        Self {
+            system: SystemChoice::new(crate::registry::DEFAULT),
+            trajectory: TrajectorySpec::default(),
+            constraints: Vec::new(),
+            planner: Request::default(),
+            collocation: shapeplan_collocation::Settings::default(),
+            init: Init::default(),
+            simulation: shapeplan_sim::Setup::default(),
+            output: Output::default(),
+            limits: Limits::default(),
+        }
+    }
 }
 
 impl Problem {

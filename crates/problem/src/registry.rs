@@ -9,115 +9,64 @@
 //! (docs/adding-a-system.md).
 
 use crate::visitor::SystemVisitor;
-use shapeplan_core::{ModelError, ParamSpec, ParameterSet, ShapeAcceleratedSystem, build_params};
+use shapeplan_core::ModelError;
+use shapeplan_results::entry::build;
+pub use shapeplan_results::{Dims, Entry, SystemChoice};
 
-/// Dimensions of a system: `n = n_x + n_s`, `n_s = n_sa + n_su`, `n_su = n_x`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Dims {
-    /// Number of coordinates `n`.
-    pub n: usize,
-    /// Position variables `n_x`.
-    pub nx: usize,
-    /// Shape variables `n_s`.
-    pub ns: usize,
-    /// Actuated shape variables `n_sa`.
-    pub nsa: usize,
+/// The registry's visit of a [`SystemChoice`]: builds the chosen system and runs generic code
+/// on it. A trait (not an inherent method) because the choice is a `shapeplan-results` type,
+/// below the systems; bring it into scope with `use shapeplan_problem::Visit`.
+pub trait Visit {
+    /// Builds the system (preset, overrides) and runs `visitor` on it.
+    fn visit<V: SystemVisitor>(&self, visitor: V) -> Result<V::Output, ModelError>;
 }
 
-/// One registered system.
-#[derive(Debug)]
-pub struct Entry {
-    id: Id,
-    /// Machine name (`ParameterSet::SYSTEM` of the system crate), e.g. `ballbot-arms`.
-    pub name: &'static str,
-    /// One-line description.
-    pub about: &'static str,
-    /// Dimensions.
-    pub dims: Dims,
-    /// Preset names.
-    pub presets: &'static [&'static str],
-    /// Preset used when none is named.
-    pub default_preset: &'static str,
-    /// Parameter specs, in display order.
-    pub params: &'static [ParamSpec],
+/// The registry's visit of an [`Entry`] with a preset and overrides (as [`Visit`] does for a
+/// choice); `use shapeplan_problem::VisitEntry`.
+pub trait VisitEntry {
+    /// Builds the system from `preset` (default: its own) and `overrides`, and runs `visitor`
+    /// on it. Errors are the system's own: unknown preset or parameter, a value out of range.
+    fn visit<V: SystemVisitor>(
+        &self,
+        preset: Option<&str>,
+        overrides: &[(String, f64)],
+        visitor: V,
+    ) -> Result<V::Output, ModelError>;
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.id == other.id
+impl Visit for SystemChoice {
+    fn visit<V: SystemVisitor>(&self, visitor: V) -> Result<V::Output, ModelError> {
+        self.entry
+            .visit(self.preset.as_deref(), &self.overrides, visitor)
     }
-}
-
-impl Eq for Entry {}
-
-/// A system's constants, read at compile time from its crate (the const generic dimensions are
-/// inferred from its one `ShapeAcceleratedSystem` impl).
-const fn describe<S, const NX: usize, const NS: usize, const N: usize>(
-    id: Id,
-    about: &'static str,
-) -> Entry
-where
-    S: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    Entry {
-        id,
-        name: <S::Params as ParameterSet>::SYSTEM,
-        about,
-        dims: Dims {
-            n: N,
-            nx: NX,
-            ns: NS,
-            nsa: NS - NX,
-        },
-        presets: <S::Params as ParameterSet>::PRESETS,
-        default_preset: <S::Params as ParameterSet>::DEFAULT_PRESET,
-        params: <S::Params as ParameterSet>::SPECS,
-    }
-}
-
-/// Builds a system from a preset (default: its own) and `name = value` overrides, checked.
-fn build<S, const NX: usize, const NS: usize, const N: usize>(
-    preset: Option<&str>,
-    overrides: &[(String, f64)],
-) -> Result<S, ModelError>
-where
-    S: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    S::from_params(build_params::<S::Params>(preset, overrides)?)
 }
 
 macro_rules! registry {
     ($($konst:ident => $ty:ty, $about:literal;)*) => {
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        #[allow(clippy::upper_case_acronyms, non_camel_case_types)]
-        enum Id {
-            $($konst,)*
-        }
-
         $(
             #[doc = concat!("`", stringify!($ty), "`: ", $about, ".")]
-            pub const $konst: &Entry = &describe::<$ty, _, _, _>(Id::$konst, $about);
+            pub const $konst: &Entry = &Entry::of::<$ty, _, _, _>(stringify!($konst), $about);
         )*
 
         /// Every system, in display order.
         pub const SYSTEMS: &[&Entry] = &[$($konst),*];
 
-        impl Entry {
-            /// Builds the system from `preset` (default: its own) and `overrides`, and runs
-            /// `visitor` on it. Errors are the system's own: unknown preset or parameter, a
-            /// value out of range.
-            pub fn visit<V: SystemVisitor>(
+        impl VisitEntry for Entry {
+            fn visit<V: SystemVisitor>(
                 &self,
                 preset: Option<&str>,
                 overrides: &[(String, f64)],
                 visitor: V,
             ) -> Result<V::Output, ModelError> {
-                match self.id {
-                    $(Id::$konst => {
-                        let sys: $ty = build(preset, overrides)?;
-                        Ok(visitor.visit(&sys))
-                    })*
-                }
+                $(if self == $konst {
+                    let sys: $ty = build(preset, overrides)?;
+                    return Ok(visitor.visit(&sys));
+                })*
+                // An entry built outside this registry ([`Entry::of`] is public).
+                Err(ModelError::UnknownSystem {
+                    name: self.name.to_string(),
+                    allowed: names().join(", "),
+                })
             }
         }
     };
@@ -151,16 +100,10 @@ pub fn names() -> Vec<&'static str> {
     SYSTEMS.iter().map(|e| e.name).collect()
 }
 
-impl Entry {
-    /// Whether `name` is one of this system's parameters.
-    pub fn has_parameter(&self, name: &str) -> bool {
-        self.params.iter().any(|p| p.name == name)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shapeplan_core::ParameterSet;
 
     /// Derived from the registry itself (no list of names to edit when a system is added):
     /// each name is the system crate's `ParameterSet::SYSTEM`, found by `find`, and unique.

@@ -7,40 +7,14 @@ use crate::limits::Limits;
 use crate::problem::{Init, Problem};
 use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
-use crate::visitor::SystemVisitor;
-use shapeplan_collocation::{InitialGuess, Observer, Solution};
+use crate::visitor::{SystemVisitor, Visit};
+use shapeplan_collocation::{InitialGuess, Observer};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
 use shapeplan_sim::PlanReference;
 use shapeplan_trajectory::{Segment, Trajectory};
 
-/// A plan of a problem, with what front ends print next to it.
-#[derive(Clone, Debug)]
-pub struct Planned {
-    /// The system planned on.
-    pub system: SystemInfo,
-    /// The request as run (constraints resolved).
-    pub request: Request,
-    /// The desired trajectory.
-    pub desired: Trajectory,
-    /// The plan.
-    pub plan: Plan,
-}
-
-/// A collocation solve of a problem.
-#[derive(Clone, Debug)]
-pub struct Collocated {
-    /// The system solved on.
-    pub system: SystemInfo,
-    /// The initial guess used.
-    pub init: Init,
-    /// The settings solved with.
-    pub settings: shapeplan_collocation::Settings,
-    /// The desired trajectory.
-    pub desired: Trajectory,
-    /// The solution (its status says how the solve went).
-    pub solution: Solution,
-}
+pub use shapeplan_results::{Collocated, Planned};
 
 impl Problem {
     /// Plans the problem (Algorithm 1) on its system.
