@@ -56,7 +56,12 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         .into_owned();
     // The output is checked before the input is read (a FIFO or a device is refused).
     shapeplan_report::atomic::check_output(&dir, &[&name])?;
-    let file = page(read::motion(&path, asked.as_ref(), &cli::limits(m)?))?;
+    let file = page(read::motion(
+        &path,
+        asked.as_ref(),
+        shapeplan_problem::registry::SYSTEMS,
+        &cli::limits(m)?,
+    ))?;
     let written = write_files(&dir, &[File::new(name, file.contents)])?;
     outln!("wrote {}", written[0].display())?;
     Ok(())

@@ -37,7 +37,11 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         if animate {
             let title = crate::plan_cmd::title(&s);
             files.push(crate::animate_cmd::page(
-                shapeplan_view::Motion::from_collocated(&c, &title),
+                shapeplan_view::Motion::from_collocated(
+                    &c,
+                    &title,
+                    shapeplan_problem::registry::SYSTEMS,
+                ),
             )?);
         }
         let written = write_files(dir, &files)?;

@@ -103,7 +103,11 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         let mut files = report::files(&planned, plot)?;
         if animate {
             let title = title(&s);
-            files.push(animate_cmd::page(Motion::from_planned(&planned, &title))?);
+            files.push(animate_cmd::page(Motion::from_planned(
+                &planned,
+                &title,
+                shapeplan_problem::registry::SYSTEMS,
+            ))?);
         }
         // Files by their names, not their places in the list.
         for (f, path) in files.iter().zip(write_files(dir, &files)?) {

@@ -101,7 +101,11 @@ pub fn simulate(m: &ArgMatches) -> Result<()> {
         files.push(File::json("summary.json", &doc)?);
         if output.animate {
             files.push(crate::animate_cmd::page(
-                shapeplan_view::Motion::from_simulated(&out, &name),
+                shapeplan_view::Motion::from_simulated(
+                    &out,
+                    &name,
+                    shapeplan_problem::registry::SYSTEMS,
+                ),
             )?);
         }
         write_files(dir, &files)?;

@@ -20,7 +20,7 @@ fuzz_target!(|data: &[u8]| {
     let entry = registry::SYSTEMS[(pick as usize / 3) % registry::SYSTEMS.len()];
     let choice = SystemChoice::new(entry);
     let (file, got) = match pick % 3 {
-        0 => ("plan.json", read::plan_json_text("plan.json", text, None, "fuzz".into())),
+        0 => ("plan.json", read::plan_json_text("plan.json", text, None, registry::SYSTEMS, "fuzz".into())),
         1 => ("plan.csv", read::plan_csv_text("plan.csv", text, choice, "fuzz".into())),
         _ => ("signals.csv", read::signals_csv_text("signals.csv", text, choice, "fuzz".into())),
     };

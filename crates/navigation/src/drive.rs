@@ -22,6 +22,8 @@ use serde::Deserialize;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{BlendKind, Start};
 use shapeplan_problem::{PlanSummary, Problem, ProblemError, Simulated, SystemVisitor, info_of};
+// The registry's visit of a choice (a trait: the choice is a type below the systems).
+use shapeplan_problem::Visit as _;
 use shapeplan_sim::PlanReference;
 use shapeplan_trajectory::{Jet, Segment, Trajectory};
 use std::time::Instant;

@@ -14,6 +14,8 @@ use serde_json::Value;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_core::error::ModelError;
 use shapeplan_problem::{Planned, SystemChoice, SystemVisitor, registry};
+// The registry's visit of a choice (a trait: the choice is a type below the systems).
+use shapeplan_problem::Visit as _;
 use shapeplan_report::doc::{MapDoc, ObstacleDoc};
 use shapeplan_report::svg::{Stroke, Svg};
 use shapeplan_report::{File, ReportError};

@@ -20,6 +20,8 @@ use serde::Deserialize;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::PlanError;
 use shapeplan_problem::{Planned, Problem, ProblemError, SystemVisitor, TrajectorySpec, info_of};
+// The registry's visit of a choice (a trait: the choice is a type below the systems).
+use shapeplan_problem::Visit as _;
 use thiserror::Error;
 
 /// The factor of each step of the bracketing search, down or up.

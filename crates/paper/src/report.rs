@@ -83,7 +83,11 @@ pub fn all(
                 .map(|f| f.name.clone())
                 .collect();
             files.extend(under(folder, f));
-            let motion = shapeplan_view::Motion::from_simulated(o, folder)?;
+            let motion = shapeplan_view::Motion::from_simulated(
+                o,
+                folder,
+                shapeplan_problem::registry::SYSTEMS,
+            )?;
             let stride = (o.signals.t.len() as f64
                 / o.signals.t.last().copied().unwrap_or(1.0)
                 / ANIMATION_HZ)

@@ -14,4 +14,3 @@ pub fn check_problem(problem: &crate::Problem) -> Result<(), crate::ProblemError
     limits.check_collocation_points(problem.collocation.points())?;
     limits.check_simulation(&problem.simulation.settings, duration, dt)
 }
-

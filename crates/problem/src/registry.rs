@@ -85,14 +85,7 @@ pub const DEFAULT: &Entry = BALLBOT;
 
 /// The entry called `name`.
 pub fn find(name: &str) -> Result<&'static Entry, ModelError> {
-    SYSTEMS
-        .iter()
-        .copied()
-        .find(|e| e.name == name)
-        .ok_or_else(|| ModelError::UnknownSystem {
-            name: name.to_string(),
-            allowed: names().join(", "),
-        })
+    shapeplan_results::entry::find(SYSTEMS, name)
 }
 
 /// Every system's name, in display order.

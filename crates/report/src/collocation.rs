@@ -8,7 +8,7 @@ use crate::table::{AXES, column, rows};
 use crate::{File, ReportError};
 use serde_json::{Value, json};
 use shapeplan_plot::{Chart, Figure, HLine, LegendPosition, Series, Style};
-use shapeplan_problem::Collocated;
+use shapeplan_results::Collocated;
 
 /// The table's name.
 pub const CSV: &str = "collocation.csv";

@@ -172,7 +172,7 @@ impl Table {
                     "header".into(),
                     format!(
                         "column `{}` is given twice (columns {} and {})",
-                        shapeplan_problem::fmt::text(h),
+                        shapeplan_results::fmt::text(h),
                         j + 1,
                         i + 1
                     ),
@@ -233,7 +233,7 @@ impl Table {
                         at: format!("line {}, column {name}", k + 2),
                         reason: format!(
                             "`{}` is not a finite number",
-                            shapeplan_problem::fmt::text(f)
+                            shapeplan_results::fmt::text(f)
                         ),
                     })
             })

@@ -4,7 +4,7 @@
 use crate::table::rows;
 use serde_json::{Map, Value, json};
 use shapeplan_core::Contributions;
-use shapeplan_problem::{Entry, Inspection, ShapeState, SystemInfo};
+use shapeplan_results::{Entry, Inspection, ShapeState, SystemInfo};
 
 /// One system of `systems --json`: name, dimensions, coordinates, shape sets, presets and
 /// parameter names; `info` is the entry built with its default preset.

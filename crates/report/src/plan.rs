@@ -9,7 +9,7 @@ use crate::{File, ReportError};
 use serde_json::Value;
 use shapeplan_planner::{Objective, Status};
 use shapeplan_plot::{Chart, Figure, HLine, LegendPosition, LineStyle, Series, Style};
-use shapeplan_problem::Planned;
+use shapeplan_results::Planned;
 
 /// The table's name.
 pub const CSV: &str = "plan.csv";

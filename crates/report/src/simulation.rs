@@ -9,7 +9,7 @@ use crate::{File, ReportError};
 use nalgebra::DMatrix;
 use serde_json::{Value, json};
 use shapeplan_plot::{Chart, Series};
-use shapeplan_problem::{Simulated, SystemInfo};
+use shapeplan_results::{Simulated, SystemInfo};
 use shapeplan_sim::SimStatus;
 
 /// What a simulation is compared with: a figure of the paper, or nothing.
@@ -272,8 +272,8 @@ pub fn summary(s: &Simulated, name: &str, paper: &Reference) -> Value {
     doc
 }
 
-/// A [`Tracking`](shapeplan_problem::simulation::Tracking) as summary.json has it.
-fn tracking(t: &shapeplan_problem::simulation::Tracking) -> Value {
+/// A [`Tracking`](shapeplan_results::simulation::Tracking) as summary.json has it.
+fn tracking(t: &shapeplan_results::simulation::Tracking) -> Value {
     json!({"rmse_m": t.rmse, "max_m": t.max, "final_m": t.last})
 }
 

@@ -41,11 +41,8 @@ type Preset<'a> = (Option<&'a str>, &'a [(String, f64)]);
 struct Ops {
     info: fn(Preset<'_>) -> Result<SystemInfo, ModelError>,
     scale: fn(Preset<'_>) -> Result<Scale, ModelError>,
-    inspect: fn(
-        &SystemChoice,
-        &Contributions,
-        Option<&ShapeState>,
-    ) -> Result<Inspection, ProblemError>,
+    inspect:
+        fn(&SystemChoice, &Contributions, Option<&ShapeState>) -> Result<Inspection, ProblemError>,
     place: fn(Preset<'_>, &DMatrix<f64>) -> Result<Placement, ModelError>,
 }
 
@@ -109,7 +106,10 @@ fn info_on<S, const NX: usize, const NS: usize, const N: usize>(
 where
     S: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    Ok(info_of(&build::<S, NX, NS, N>(preset, overrides)?, String::new()))
+    Ok(info_of(
+        &build::<S, NX, NS, N>(preset, overrides)?,
+        String::new(),
+    ))
 }
 
 fn scale_on<S, const NX: usize, const NS: usize, const N: usize>(
@@ -174,6 +174,24 @@ impl Entry {
     pub fn has_parameter(&self, name: &str) -> bool {
         self.params.iter().any(|p| p.name == name)
     }
+}
+
+/// The entry called `name` among `systems` (the registry's list,
+/// `shapeplan_problem::registry::SYSTEMS`, which a reader below the registry is given); an
+/// unknown name is an error listing every name.
+pub fn find(systems: &[&'static Entry], name: &str) -> Result<&'static Entry, ModelError> {
+    systems
+        .iter()
+        .copied()
+        .find(|e| e.name == name)
+        .ok_or_else(|| ModelError::UnknownSystem {
+            name: name.to_string(),
+            allowed: systems
+                .iter()
+                .map(|e| e.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
 }
 
 impl SystemChoice {

@@ -58,24 +58,24 @@ where
     let sys: S = build(choice.preset.as_deref(), &choice.overrides)?;
     let sys = &sys;
     let k0_qs = sys.k0_qs()?;
-        let k0_qx = sys.k0_qx(contributions)?;
-        let (gamma, gamma_static) = match state {
-            Some(st) => {
-                let qs = vector::<NS>("qs", &st.qs)?;
-                let qsd = vector::<NS>("qs_dot", &st.qs_dot)?;
-                let qsdd = vector::<NS>("qs_ddot", &st.qs_ddot)?;
-                (
-                    Some(finite_result("gamma", sys.gamma(&qs, &qsd, &qsdd)?)?),
-                    Some(finite_result("gamma_static", sys.gamma_static(&qs)?)?),
-                )
-            }
-            None => (None, None),
-        };
-        Ok(Inspection {
-            system: info_of(sys, choice.preset_name().to_string()),
-            k0_qs: DMatrix::from_column_slice(NX, NS, k0_qs.as_slice()),
-            k0_qx: DMatrix::from_column_slice(NS, NX, k0_qx.as_slice()),
-            gamma,
-            gamma_static,
-        })
-    }
+    let k0_qx = sys.k0_qx(contributions)?;
+    let (gamma, gamma_static) = match state {
+        Some(st) => {
+            let qs = vector::<NS>("qs", &st.qs)?;
+            let qsd = vector::<NS>("qs_dot", &st.qs_dot)?;
+            let qsdd = vector::<NS>("qs_ddot", &st.qs_ddot)?;
+            (
+                Some(finite_result("gamma", sys.gamma(&qs, &qsd, &qsdd)?)?),
+                Some(finite_result("gamma_static", sys.gamma_static(&qs)?)?),
+            )
+        }
+        None => (None, None),
+    };
+    Ok(Inspection {
+        system: info_of(sys, choice.preset_name().to_string()),
+        k0_qs: DMatrix::from_column_slice(NX, NS, k0_qs.as_slice()),
+        k0_qx: DMatrix::from_column_slice(NS, NX, k0_qx.as_slice()),
+        gamma,
+        gamma_static,
+    })
+}

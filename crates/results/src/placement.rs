@@ -8,9 +8,9 @@
 //! [`SystemChoice::place`]: crate::SystemChoice::place
 
 use nalgebra::{DMatrix, SVector};
+use shapeplan_core::Shape;
 use shapeplan_core::visual::{bodies_at, rotation_of};
 use shapeplan_core::{Coordinate, ModelError, ShapeAcceleratedSystem, ShapeSet};
-use shapeplan_core::Shape;
 
 /// What a shape is to the viewer: on the ground reference (ball, wheel, cart), the lean body,
 /// or another body (an arm).

@@ -103,7 +103,7 @@ pub fn check(m: &Motion) -> Result<(), ViewError> {
                 field: format!("t[{}]", k + 1),
                 reason: format!(
                     "{} s is within the page's time step ({TIME} s) of the sample before it",
-                    shapeplan_problem::fmt::number(w[1])
+                    shapeplan_results::fmt::number(w[1])
                 ),
             });
         }
@@ -145,8 +145,8 @@ fn within(field: &str, x: &DMatrix<f64>, scale: f64, unit: &str) -> Result<(), V
                     field: format!("{field}[{k}][{i}]"),
                     reason: format!(
                         "{} is beyond the page's range of ±{} {unit}",
-                        shapeplan_problem::fmt::number(x[(k, i)]),
-                        shapeplan_problem::fmt::number(bound)
+                        shapeplan_results::fmt::number(x[(k, i)]),
+                        shapeplan_results::fmt::number(bound)
                     ),
                 });
             }

@@ -7,17 +7,20 @@
 //! (Sec. IV-E) and the floor-contact lean, and for simulations the compensation shapes and
 //! inputs. No network, no CDN: the script and the data are inline.
 //!
-//! The robot is drawn from its own body description: the registry builds the motion's system
-//! and [`SceneOf`] (a [`SystemVisitor`](shapeplan_problem::SystemVisitor)) places the shapes of
-//! its [`appearance`](shapeplan_core::ShapeAcceleratedSystem::appearance) at every sample, so
-//! no system has drawing code. docs/animation.md.
+//! The robot is drawn from its own body description: the motion's system (its
+//! [`SystemChoice`](shapeplan_results::SystemChoice)) places the shapes of its
+//! [`appearance`](shapeplan_core::ShapeAcceleratedSystem::appearance) at every sample
+//! ([`SystemChoice::place`](shapeplan_results::SystemChoice::place)), so no system has drawing
+//! code, and this crate depends on no system (the registry's list of systems is given to the
+//! readers and constructors that find a system by name). docs/animation.md.
 //!
 //! ```
-//! use shapeplan_problem::Problem;
+//! use shapeplan_problem::{Problem, registry};
 //! use shapeplan_view::{Motion, animation};
 //!
 //! let planned = Problem::default().plan().unwrap(); // Table II on the ballbot
-//! let file = animation(&Motion::from_planned(&planned, "table2").unwrap()).unwrap();
+//! let motion = Motion::from_planned(&planned, "table2", registry::SYSTEMS).unwrap();
+//! let file = animation(&motion).unwrap();
 //! assert_eq!(file.name, "animation.html");
 //! assert!(file.contents.starts_with("<!DOCTYPE html>"));
 //! // Self-contained: nothing is fetched from anywhere.
@@ -41,11 +44,16 @@ use shapeplan_report::File;
 /// The file name the commands write.
 pub const FILE_NAME: &str = "animation.html";
 
-/// The scene of a motion, computed on its system (which the registry builds from the motion's
-/// [`SystemChoice`](shapeplan_problem::SystemChoice)).
+/// The scene of a motion, computed on its system (built from the motion's
+/// [`SystemChoice`](shapeplan_results::SystemChoice), its appearance placed at every sample).
 pub fn scene(motion: &Motion) -> Result<Scene, ViewError> {
     html::check(motion)?;
-    motion.system.visit(SceneOf(motion))?
+    // The system is built first (an unknown preset or parameter is its own error), then the
+    // motion's arrays are checked against its sizes, then every sample is placed.
+    let entry = motion.system.entry;
+    motion.system.info()?;
+    scene::check(motion, entry.name, entry.dims)?;
+    Ok(scene::scene_of(motion, motion.system.place(&motion.q)?))
 }
 
 /// The page of a motion, as [`FILE_NAME`].

@@ -3,8 +3,8 @@
 use crate::error::ViewError;
 use nalgebra::DMatrix;
 use shapeplan_planner::LinearLimits;
-use shapeplan_problem::{Collocated, Planned, Simulated, SystemChoice, SystemInfo, registry};
 use shapeplan_report::doc::ObstacleDoc;
+use shapeplan_results::{Collocated, Entry, Planned, Simulated, SystemChoice, SystemInfo, entry};
 
 /// Whether the motion was planned or simulated (a simulation has an actual path, compensation
 /// shapes and torques).
@@ -48,11 +48,12 @@ pub struct Motion {
     pub obstacles: Vec<ObstacleDoc>,
 }
 
-/// The choice that rebuilds a system exactly as `info` describes it: its registry entry, its
-/// preset, and every parameter's value as an override.
-pub fn choice_of(info: &SystemInfo) -> Result<SystemChoice, ViewError> {
+/// The choice that rebuilds a system exactly as `info` describes it: its entry among
+/// `systems` (the registry's, `shapeplan_problem::registry::SYSTEMS`), its preset, and every
+/// parameter's value as an override.
+pub fn choice_of(info: &SystemInfo, systems: &[&'static Entry]) -> Result<SystemChoice, ViewError> {
     Ok(SystemChoice {
-        entry: registry::find(info.name)?,
+        entry: entry::find(systems, info.name)?,
         preset: Some(info.preset.clone()),
         overrides: info
             .parameters
@@ -63,8 +64,13 @@ pub fn choice_of(info: &SystemInfo) -> Result<SystemChoice, ViewError> {
 }
 
 impl Motion {
-    /// The motion of a plan: `q = [q_x, q_s]` as planned.
-    pub fn from_planned(planned: &Planned, title: &str) -> Result<Self, ViewError> {
+    /// The motion of a plan: `q = [q_x, q_s]` as planned; its system found among `systems`
+    /// (the registry's).
+    pub fn from_planned(
+        planned: &Planned,
+        title: &str,
+        systems: &[&'static Entry],
+    ) -> Result<Self, ViewError> {
         let p = &planned.plan;
         let (m, nx, ns) = (p.t.len(), p.qx.ncols(), p.qs[0].ncols());
         let q = DMatrix::from_fn(m, nx + ns, |k, i| {
@@ -76,7 +82,7 @@ impl Motion {
         });
         Ok(Self {
             title: title.to_string(),
-            system: choice_of(&planned.system)?,
+            system: choice_of(&planned.system, systems)?,
             kind: Kind::Plan,
             t: p.t.clone(),
             q,
@@ -91,12 +97,16 @@ impl Motion {
     }
 
     /// The motion of a simulation: the simulated `q`, all three paths, compensation and
-    /// torques, at every logged tick.
-    pub fn from_simulated(sim: &Simulated, title: &str) -> Result<Self, ViewError> {
+    /// torques, at every logged tick; its system found among `systems` (the registry's).
+    pub fn from_simulated(
+        sim: &Simulated,
+        title: &str,
+        systems: &[&'static Entry],
+    ) -> Result<Self, ViewError> {
         let g = &sim.signals;
         Ok(Self {
             title: title.to_string(),
-            system: choice_of(&sim.system)?,
+            system: choice_of(&sim.system, systems)?,
             kind: Kind::Simulation,
             t: g.t.clone(),
             q: g.q.clone(),
@@ -111,12 +121,17 @@ impl Motion {
     }
 
     /// The motion of a collocation solution: its `q` at the collocation points, the solved
-    /// world position as the planned path, and its inputs.
-    pub fn from_collocated(c: &Collocated, title: &str) -> Result<Self, ViewError> {
+    /// world position as the planned path, and its inputs; its system found among `systems`
+    /// (the registry's).
+    pub fn from_collocated(
+        c: &Collocated,
+        title: &str,
+        systems: &[&'static Entry],
+    ) -> Result<Self, ViewError> {
         let s = &c.solution;
         Ok(Self {
             title: title.to_string(),
-            system: choice_of(&c.system)?,
+            system: choice_of(&c.system, systems)?,
             kind: Kind::Plan,
             t: s.t.clone(),
             q: s.q.clone(),

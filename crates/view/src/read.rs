@@ -7,15 +7,15 @@ use crate::error::ViewError;
 use crate::motion::{Kind, Motion, choice_of};
 use nalgebra::DMatrix;
 use shapeplan_planner::LinearLimits;
-use shapeplan_problem::input::{self, Kind as Input};
-use shapeplan_problem::{Limits, SystemChoice, SystemInfo, registry};
 use shapeplan_report::csv::{CsvError, Table};
 use shapeplan_report::doc::{MapDoc, ObstacleDoc, PlanDoc, SimulationSummary};
+use shapeplan_results::input::{self, Kind as Input};
+use shapeplan_results::{Entry, Limits, SystemChoice, SystemInfo, entry};
 use std::path::{Path, PathBuf};
 
 const AXES: [&str; 2] = ["x", "y"];
 
-/// A file's text: a regular file only, under its kind's cap ([`shapeplan_problem::input`]).
+/// A file's text: a regular file only, under its kind's cap ([`shapeplan_results::input`]).
 fn read(path: &Path, kind: Input, limits: &Limits) -> Result<String, ViewError> {
     input::read(path, kind, limits).map_err(|e| ViewError::input(&e.path, "file", e.reason))
 }
@@ -60,12 +60,14 @@ pub fn settle(dir: &Path) -> Result<(), ViewError> {
 }
 
 /// The system a file names, checked against the one asked for (if any): same name, and the
-/// asked-for choice (its preset and overrides) wins.
+/// asked-for choice (its preset and overrides) wins; a named system is found among `systems`
+/// (the registry's, `shapeplan_problem::registry::SYSTEMS`).
 fn resolve(
     file: &str,
     named: Option<&str>,
     preset: Option<&str>,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
 ) -> Result<SystemChoice, ViewError> {
     match (named, asked) {
         (Some(n), Some(a)) if n != a.entry.name => Err(ViewError::input(
@@ -75,8 +77,8 @@ fn resolve(
         )),
         (_, Some(a)) => Ok(a.clone()),
         (Some(n), None) => {
-            let entry =
-                registry::find(n).map_err(|e| ViewError::input(file, "system", e.to_string()))?;
+            let entry = entry::find(systems, n)
+                .map_err(|e| ViewError::input(file, "system", e.to_string()))?;
             let mut c = SystemChoice::new(entry);
             c.preset = preset.map(str::to_string);
             Ok(c)
@@ -130,17 +132,26 @@ fn matrix(
 pub fn plan_json(
     path: &Path,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     limits: &Limits,
 ) -> Result<Motion, ViewError> {
     let text = read(path, Input::Plan, limits)?;
-    plan_json_text(&path.display().to_string(), &text, asked, title_of(path))
+    plan_json_text(
+        &path.display().to_string(),
+        &text,
+        asked,
+        systems,
+        title_of(path),
+    )
 }
 
-/// A plan from the text of a `plan.json` named `file` (no I/O: the fuzz target's entry).
+/// A plan from the text of a `plan.json` named `file` (no I/O: the fuzz target's entry); the
+/// system it names is found among `systems` (the registry's).
 pub fn plan_json_text(
     file: &str,
     text: &str,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     title: String,
 ) -> Result<Motion, ViewError> {
     let doc: PlanDoc = serde_json::from_str(text).map_err(|e| {
@@ -151,7 +162,13 @@ pub fn plan_json_text(
         )
     })?;
     let file = file.to_string();
-    let choice = resolve(&file, Some(&doc.system), doc.preset.as_deref(), asked)?;
+    let choice = resolve(
+        &file,
+        Some(&doc.system),
+        doc.preset.as_deref(),
+        asked,
+        systems,
+    )?;
     let sys = info(&file, &choice)?;
     let (nx, ns) = (sys.positions().len(), sys.shapes().len());
     let s = &doc.samples;
@@ -164,7 +181,7 @@ pub fn plan_json_text(
     });
     Ok(Motion {
         title,
-        system: choice_of(&sys).unwrap_or(choice),
+        system: choice_of(&sys, &[choice.entry]).unwrap_or(choice),
         kind: Kind::Plan,
         t,
         q,
@@ -190,8 +207,8 @@ fn times(file: &str, field: &str, t: Vec<f64>) -> Result<Vec<f64>, ViewError> {
                 format!("{field}[{}]", k + 1),
                 format!(
                     "{} does not follow {} (times must increase)",
-                    shapeplan_problem::fmt::number(w[1]),
-                    shapeplan_problem::fmt::number(w[0])
+                    shapeplan_results::fmt::number(w[1]),
+                    shapeplan_results::fmt::number(w[0])
                 ),
             ));
         }
@@ -247,6 +264,7 @@ fn with_sibling(
     path: &Path,
     sibling: &str,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     limits: &Limits,
 ) -> Result<SystemChoice, ViewError> {
     let file = path.display().to_string();
@@ -256,8 +274,9 @@ fn with_sibling(
             Some(&name),
             preset.as_deref(),
             asked,
+            systems,
         ),
-        None => resolve(&file, None, None, asked),
+        None => resolve(&file, None, None, asked, systems),
     }
 }
 
@@ -265,9 +284,10 @@ fn with_sibling(
 pub fn plan_csv(
     path: &Path,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     limits: &Limits,
 ) -> Result<Motion, ViewError> {
-    let choice = with_sibling(path, "plan.json", asked, limits)?;
+    let choice = with_sibling(path, "plan.json", asked, systems, limits)?;
     let text = read(path, Input::Plan, limits)?;
     plan_csv_text(&path.display().to_string(), &text, choice, title_of(path))
 }
@@ -314,9 +334,10 @@ pub fn plan_csv_text(
 pub fn signals_csv(
     path: &Path,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     limits: &Limits,
 ) -> Result<Motion, ViewError> {
-    let choice = with_sibling(path, "summary.json", asked, limits)?;
+    let choice = with_sibling(path, "summary.json", asked, systems, limits)?;
     let text = read(path, Input::Signals, limits)?;
     signals_csv_text(&path.display().to_string(), &text, choice, title_of(path))
 }
@@ -361,10 +382,13 @@ pub fn signals_csv_text(
 }
 
 /// A motion from `path`: a folder holding `plan.json`, `plan.csv` or `signals.csv` (in that
-/// order of preference), or one of those files. `asked` is the system the user named, if any.
+/// order of preference), or one of those files. `asked` is the system the user named, if any;
+/// the system a file names is found among `systems` (the registry's,
+/// `shapeplan_problem::registry::SYSTEMS`).
 pub fn motion(
     path: &Path,
     asked: Option<&SystemChoice>,
+    systems: &[&'static Entry],
     limits: &Limits,
 ) -> Result<Motion, ViewError> {
     if !path.exists() {
@@ -402,11 +426,11 @@ pub fn motion(
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let mut m = if name.ends_with(".json") {
-        plan_json(&file, asked, limits)
+        plan_json(&file, asked, systems, limits)
     } else if name == "signals.csv" {
-        signals_csv(&file, asked, limits)
+        signals_csv(&file, asked, systems, limits)
     } else if name.ends_with(".csv") {
-        plan_csv(&file, asked, limits)
+        plan_csv(&file, asked, systems, limits)
     } else {
         Err(ViewError::input(
             &file.display().to_string(),

@@ -29,7 +29,12 @@ fn encoding_round_trips_to_the_quantum() {
 }
 
 fn planned() -> Motion {
-    Motion::from_planned(&Problem::default().plan().unwrap(), "test").unwrap()
+    Motion::from_planned(
+        &Problem::default().plan().unwrap(),
+        "test",
+        registry::SYSTEMS,
+    )
+    .unwrap()
 }
 
 #[test]
