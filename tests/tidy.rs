@@ -95,7 +95,7 @@ fn every_system_folder_is_registered() {
 }
 
 /// Library crates do no I/O of their own (docs/ARCHITECTURE.md, invariants): no printing, no
-/// programs run, no stdout/stderr; files are read by `shapeplan_problem::input` and written by
+/// programs run, no stdout/stderr; files are read by `shapeplan_results::input` and written by
 /// `shapeplan_report::atomic` only, whose job it is. The Python crate is a front end, like
 /// `src/`, and is not a library here.
 #[test]
@@ -116,7 +116,7 @@ fn library_crates_do_no_io_of_their_own() {
     // `canonicalize` calls that compare an output folder with the inputs (montecarlo merge,
     // the view's reader).
     const FILES_ARE_ITS_JOB: &[&str] =
-        &["crates/problem/src/input.rs", "crates/report/src/atomic.rs"];
+        &["crates/results/src/input.rs", "crates/report/src/atomic.rs"];
     const CANONICALIZE: &[&str] = &["crates/montecarlo/src/merge.rs", "crates/view/src/read.rs"];
     let mut found = Vec::new();
     for krate in std::fs::read_dir(root().join("crates")).unwrap().flatten() {
@@ -289,4 +289,92 @@ fn no_cli_file_is_over_300_lines() {
         .map(|(n, f)| format!("{}: {n} lines", f.display()))
         .collect();
     assert!(long.is_empty(), "{}", long.join("\n"));
+}
+
+/// Every workspace crate's package name and the `shapeplan-*` crates of its `[dependencies]`
+/// (not its dev-dependencies: those build only its tests), read from the manifests under
+/// `crates/` and `systems/`.
+fn internal_dependencies() -> std::collections::BTreeMap<String, Vec<String>> {
+    let mut out = std::collections::BTreeMap::new();
+    for group in ["crates", "systems"] {
+        for dir in std::fs::read_dir(root().join(group)).unwrap().flatten() {
+            let Ok(manifest) = std::fs::read_to_string(dir.path().join("Cargo.toml")) else {
+                continue;
+            };
+            let (mut section, mut name, mut deps) = (String::new(), None, Vec::new());
+            for line in manifest.lines().map(str::trim) {
+                if line.starts_with('[') {
+                    section = line.to_string();
+                    continue;
+                }
+                let key = line
+                    .split(['.', '=', ' '])
+                    .next()
+                    .unwrap_or_default()
+                    .to_string();
+                match section.as_str() {
+                    "[package]" if key == "name" => {
+                        name = line.split('"').nth(1).map(str::to_string);
+                    }
+                    "[dependencies]" if key.starts_with("shapeplan-") => deps.push(key),
+                    _ => {}
+                }
+            }
+            out.insert(name.expect("every manifest names its package"), deps);
+        }
+    }
+    out
+}
+
+/// The crates `krate` depends on, directly or through others (normal dependencies only).
+fn reaches(deps: &std::collections::BTreeMap<String, Vec<String>>, krate: &str) -> Vec<String> {
+    let mut seen: Vec<String> = Vec::new();
+    let mut stack = vec![krate.to_string()];
+    while let Some(k) = stack.pop() {
+        for d in deps.get(&k).into_iter().flatten() {
+            if !seen.contains(d) {
+                seen.push(d.clone());
+                stack.push(d.clone());
+            }
+        }
+    }
+    seen.sort();
+    seen
+}
+
+/// The result types live below the systems (issue 21, item 7): `shapeplan-results` and its
+/// readers, the report and the view, depend on no system crate, directly or through another
+/// crate, so editing a system rebuilds none of them (docs/ARCHITECTURE.md). The registry's
+/// crate, `shapeplan-problem`, is the one that reaches every system (and is what the check
+/// would catch if one of these depended on it again).
+#[test]
+fn the_results_and_their_readers_depend_on_no_system() {
+    let deps = internal_dependencies();
+    let systems: Vec<String> = std::fs::read_dir(root().join("systems"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().join("Cargo.toml").is_file())
+        .map(|e| format!("shapeplan-{}", e.file_name().to_string_lossy()))
+        .collect();
+    assert!(systems.len() >= 5, "{systems:?}");
+    for krate in ["shapeplan-results", "shapeplan-report", "shapeplan-view"] {
+        assert!(deps.contains_key(krate), "{krate} is a workspace crate");
+        let through: Vec<String> = reaches(&deps, krate)
+            .into_iter()
+            .filter(|d| systems.contains(d) || d == "shapeplan-problem")
+            .collect();
+        assert!(
+            through.is_empty(),
+            "{krate} depends on {through:?}: a system change would rebuild it (move what it \
+             needs into crates/results, or pass the registry's list in from above)"
+        );
+    }
+    // The check can fail: the registry's crate reaches every system.
+    let problem = reaches(&deps, "shapeplan-problem");
+    for s in &systems {
+        assert!(
+            problem.contains(s),
+            "shapeplan-problem reaches {s}: {problem:?}"
+        );
+    }
 }
