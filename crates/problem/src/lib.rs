@@ -5,8 +5,8 @@
 //!
 //! - [`registry`]: the systems, one line each, with what front ends list (name, dimensions,
 //!   presets, parameters); the only place outside the system crates that names a system;
-//! - [`SystemVisitor`]: generic code run on the chosen system ([`registry::Entry::visit`],
-//!   [`SystemChoice::visit`]): commands are written once, generic over
+//! - [`SystemVisitor`]: generic code run on the chosen system ([`VisitEntry::visit`],
+//!   [`Visit::visit`]): commands are written once, generic over
 //!   [`ShapeAcceleratedSystem`](shapeplan_core::ShapeAcceleratedSystem), and work on every
 //!   system;
 //! - [`Problem`]: system choice, desired trajectory ([`TrajectorySpec`]), constrained shapes
@@ -15,6 +15,11 @@
 //!   [`Problem::plan`], [`Problem::collocate`] and [`Problem::simulate`];
 //! - [`Scale`]: a system's mass, centre-of-mass height and pendulum rate from its body
 //!   description ([`SystemChoice::scale`]), what a Monte Carlo study's defaults scale with.
+//!
+//! The result types, the system handles ([`Entry`], [`SystemChoice`], [`SystemVisitor`]), the
+//! caps, the reader and the errors live in `shapeplan-results`, below the systems (so the
+//! report and the view do not rebuild when a system changes); they are re-exported here at
+//! their former paths.
 //!
 //! With the `serde` feature the problem's own types (and the planner's and collocation's
 //! enums) deserialize, which is how scenario files (`shapeplan-scenario`) are read.
