@@ -42,7 +42,7 @@ pub struct Problem {
     /// The shape planner's settings, contribution ratios included.
     pub planner: Request,
     /// The direct-collocation baseline's settings.
-    pub collocation: shapeplan_collocation::Settings,
+    pub collocation: shapeplan_collocation::CollocationSettings,
     /// The baseline's initial guess.
     pub init: Init,
     /// The closed-loop simulation: mismatch, plant options, settings.
@@ -62,7 +62,7 @@ impl Default for Problem {
             trajectory: TrajectorySpec::default(),
             constraints: Vec::new(),
             planner: Request::default(),
-            collocation: shapeplan_collocation::Settings::default(),
+            collocation: shapeplan_collocation::CollocationSettings::default(),
             init: Init::default(),
             simulation: shapeplan_sim::Setup::default(),
             output: Output::default(),

@@ -5,9 +5,9 @@ use crate::choice::{SystemChoice, SystemInfo, info_of};
 use crate::error::ProblemError;
 use crate::limits::Limits;
 use crate::problem::{Init, Problem};
-use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
 use crate::visitor::{SystemVisitor, Visit};
+use crate::warm_start;
 use shapeplan_collocation::{InitialGuess, Observer};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
@@ -127,7 +127,7 @@ impl SystemVisitor for CollocateOn<'_> {
         let init = self.problem.init;
         let guess = match init {
             Init::Zeros => InitialGuess::Zero,
-            Init::Plan => seed::from_plan(&plan_checked(
+            Init::Plan => warm_start::from_plan(&plan_checked(
                 sys,
                 &self.desired,
                 &request,
@@ -324,7 +324,7 @@ where
 /// (`simulation.control_hz`).
 pub fn control_rate_error(
     e: shapeplan_sim::SimError,
-    settings: &shapeplan_sim::Settings,
+    settings: &shapeplan_sim::LoopSettings,
 ) -> ProblemError {
     match e {
         // The design is a function of the model and the control rate; the rate is the

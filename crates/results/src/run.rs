@@ -53,7 +53,7 @@ pub struct Collocated {
     /// The initial guess used.
     pub init: Init,
     /// The settings solved with.
-    pub settings: shapeplan_collocation::Settings,
+    pub settings: shapeplan_collocation::CollocationSettings,
     /// The desired trajectory.
     pub desired: Trajectory,
     /// The solution (its status says how the solve went).
