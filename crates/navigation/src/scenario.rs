@@ -12,6 +12,7 @@ use crate::navigate::{NavError, Navigated, navigate};
 use nalgebra::{DMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_problem::{Problem, ProblemError, SystemVisitor};
+use shapeplan_problem::Visit as _;
 use std::path::Path;
 
 /// Navigates the navigation file text `text` (`system`, `[map]`, `[navigation]`; `file` names
