@@ -16,6 +16,7 @@ use crate::footprint::{Capsule, footprint_into};
 use crate::map::Map;
 use crate::movers::{Mover, clearance_at, clearance_to};
 use crate::navigate::{NavError, Navigated, Navigation, navigate};
+use crate::reroute::swept_route;
 use crate::smooth::leg_duration;
 use nalgebra::{SVector, Vector2};
 use serde::Deserialize;
@@ -35,6 +36,27 @@ pub const WAITS: [f64; 14] = [
 /// first: where waiting on the route is not enough (a person walking along it), the robot
 /// steps aside, waits, and comes back.
 pub const DODGES: [f64; 5] = [0.0, 0.6, -0.6, 1.2, -1.2];
+/// The escapes tried after the waits on the route, the new route round the movers' swept
+/// region and [`DODGES`]: steps from the stop of a distance (m) at an angle from the leg's
+/// direction (degrees; 180: backing off along the route, positive: to its left), the wait
+/// there and back. Where a person walks along the route towards the robot (a route turning
+/// round a partition in short legs), neither waiting nor stepping across the leg gets out
+/// of their way; backing off, or stepping aside and back, does.
+pub const ESCAPES: [(f64, f64); 13] = [
+    (180.0, 0.6),
+    (180.0, 1.2),
+    (135.0, 0.8),
+    (-135.0, 0.8),
+    (180.0, 2.0),
+    (135.0, 1.6),
+    (-135.0, 1.6),
+    (90.0, 2.0),
+    (-90.0, 2.0),
+    (45.0, 0.8),
+    (-45.0, 0.8),
+    (45.0, 1.6),
+    (-45.0, 1.6),
+];
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -112,8 +134,15 @@ pub struct Replan {
     pub predicted: f64,
     /// The wait chosen, s (`None`: no candidate was accepted; the plan was kept).
     pub wait: Option<f64>,
-    /// The sidestep chosen, m across the route (0: none; `None` as for `wait`).
+    /// The sidestep chosen, m across the route (0: none; `None` as for `wait`); of an
+    /// [`ESCAPES`] step, its component across the leg.
     pub dodge: Option<f64>,
+    /// The step aside chosen (across the leg or back along the route), m in the world
+    /// frame, from the stop and back after the wait (`None`: none).
+    pub aside: Option<[f64; 2]>,
+    /// The new route chosen round the movers' swept region ([`crate::reroute`]), from the
+    /// stop to the goal (`None`: the route was kept).
+    pub reroute: Option<Vec<[f64; 2]>>,
     /// The accepted motion's predicted clearance, m.
     pub clearance: Option<f64>,
     /// Shape plans made.
@@ -291,6 +320,16 @@ where
     [w[0], w[1.min(NX - 1)]]
 }
 
+/// How a replan's candidate leaves the stop.
+enum Via {
+    /// On along the route (after the wait).
+    Route,
+    /// A step aside by this offset (m), the wait there, and back to the route.
+    Aside(Vector2<f64>),
+    /// The wait, then this new route (from the stop to the goal).
+    Reroute(Vec<[f64; 2]>),
+}
+
 /// A replan's plan, waiting for its hand-over: the reference, the desired motion it tracks and
 /// when that starts, s.
 struct Next<const NX: usize, const NS: usize, const N: usize> {
@@ -315,6 +354,8 @@ struct Replanner<'a, S> {
     dt: f64,
     /// The planned footprint's reach from the desired position, m (the screen's disc).
     reach: f64,
+    /// The route's inflation (footprint radius at rest + margin), m.
+    inflation: f64,
     request: shapeplan_planner::Request,
 }
 
@@ -361,44 +402,78 @@ impl<S> Replanner<'_, S> {
         (map, movers)
     }
 
-    /// The desired motion of a replan that takes over from the current desired motion at
-    /// its jet `jet` (position and derivatives 1–4, so the new desired motion is C⁴ with the
-    /// old one and the measured errors stay tracking errors): a stop (a Bézier of degree 11
-    /// whose first five control points continue the jet and whose last seven are the stop,
-    /// lengthened until its acceleration keeps the timing's bound), a wait of `wait` s, and
-    /// the rest of the route from the stop, rest to rest, at the navigation's timing.
-    fn candidate(&self, jet: &Jet, wait: f64, dodge: f64) -> Option<Trajectory> {
-        let mut segs = Vec::new();
+    /// The stop a replan's candidates start with, from the current desired motion's jet
+    /// `jet` at the hand-over: the stop segment (none at rest) and where it ends.
+    /// Where the current desired motion (`desired`, from its start, s) is at `tp` s comes to
+    /// rest sooner than the stop would, or nearer (a corner of the route ahead), the stop is
+    /// at that corner: the stop's Bézier ends there, not past it along the velocity, so the robot
+    /// stops on its route, as far from the map as the route is.
+    fn stop_of(
+        &self,
+        jet: &Jet,
+        desired: &(Trajectory, f64),
+        tp: f64,
+    ) -> Option<(Option<Segment>, Vector2<f64>)> {
         let moving = jet.d[1].norm() > 1e-3 || jet.d[2].norm() > 1e-3;
-        let stop = if moving {
-            let (seg, stop) = stop_segment(jet, self.accel, self.dt)?;
-            segs.push(seg);
-            stop
-        } else {
-            jet.d[0]
-        };
-        // The rest of the route: from the leg the robot is on (the nearest leg to the stop).
-        let k = nearest_leg(self.route, [stop[0], stop[1]]);
-        if dodge != 0.0 {
-            // Aside, across the leg, and back after the wait.
-            let (a, b) = (self.route[k], self.route[k + 1]);
-            let along = Vector2::new(b[0] - a[0], b[1] - a[1]);
-            let len = along.norm();
-            if len <= 0.0 {
-                return None;
-            }
-            let aside = stop + Vector2::new(-along[1], along[0]) * (dodge / len);
-            let dur = leg_duration(dodge.abs(), self.accel0, self.scale, self.dt);
-            segs.push(Segment::nonic(stop, aside, dur).ok()?);
-            if wait > 0.0 {
-                segs.push(Segment::hold(aside, wait).ok()?);
-            }
-            segs.push(Segment::nonic(aside, stop, dur).ok()?);
-        } else if wait > 0.0 {
-            segs.push(Segment::hold(stop, wait).ok()?);
+        if !moving {
+            return Some((None, jet.d[0]));
         }
+        let (seg, stop) = stop_segment(jet, self.accel, self.dt)?;
+        let dir = jet.d[1].normalize();
+        if let Some((corner, left)) = rest_ahead(&desired.0, tp - desired.1)
+            && (left < seg.duration() || (stop - corner).dot(&dir) > 0.0)
+            && let Some(at_corner) = stop_at(jet, corner, left, self.accel, self.dt)
+        {
+            return Some((Some(at_corner), corner));
+        }
+        Some((Some(seg), stop))
+    }
+
+    /// The desired motion of a replan that takes over from the current desired motion at
+    /// its jet (position and derivatives 1–4, so the new desired motion is C⁴ with the old
+    /// one and the measured errors stay tracking errors): the stop `stop` ([`Self::stop_of`]:
+    /// a Bézier of degree 11 whose first five control points continue the jet and whose last
+    /// seven are the stop, lengthened until its acceleration keeps the timing's bound), then
+    /// as `via` says a wait of `wait` s and the rest of the route from the stop, or a step
+    /// aside, the wait there and back, or a wait and a new route, rest to rest at the
+    /// navigation's timing.
+    fn candidate(
+        &self,
+        stop: &(Option<Segment>, Vector2<f64>),
+        wait: f64,
+        via: &Via,
+    ) -> Option<Trajectory> {
+        let mut segs: Vec<Segment> = stop.0.iter().cloned().collect();
+        let stop = stop.1;
+        let rest: &[[f64; 2]] = match via {
+            Via::Route => {
+                if wait > 0.0 {
+                    segs.push(Segment::hold(stop, wait).ok()?);
+                }
+                let k = nearest_leg(self.route, [stop[0], stop[1]]);
+                &self.route[k + 1..]
+            }
+            Via::Aside(off) => {
+                // Aside (across the leg, or back along the route), and back after the wait.
+                let aside = stop + off;
+                let dur = leg_duration(off.norm(), self.accel0, self.scale, self.dt);
+                segs.push(Segment::nonic(stop, aside, dur).ok()?);
+                if wait > 0.0 {
+                    segs.push(Segment::hold(aside, wait).ok()?);
+                }
+                segs.push(Segment::nonic(aside, stop, dur).ok()?);
+                let k = nearest_leg(self.route, [stop[0], stop[1]]);
+                &self.route[k + 1..]
+            }
+            Via::Reroute(points) => {
+                if wait > 0.0 {
+                    segs.push(Segment::hold(stop, wait).ok()?);
+                }
+                &points[1..]
+            }
+        };
         let mut from = stop;
-        for q in &self.route[k + 1..] {
+        for q in rest {
             let to = Vector2::new(q[0], q[1]);
             let len = (to - from).norm();
             if len < 1e-3 {
@@ -412,6 +487,82 @@ impl<S> Replanner<'_, S> {
             segs.push(Segment::hold(stop, 1.0).ok()?);
         }
         Trajectory::sequence(segs).ok()
+    }
+
+    /// The candidates' ways from the stop besides the route: the new route round the movers'
+    /// swept region over the window from `now` ([`crate::reroute`]), then the escapes.
+    fn alternatives(&self, stop: Option<&(Option<Segment>, Vector2<f64>)>, now: f64) -> Vec<Via> {
+        let Some(stop) = stop else {
+            return Vec::new();
+        };
+        let mut vias = Vec::new();
+        let from = [stop.1[0], stop.1[1]];
+        let goal = *self.route.last().expect("a route has a goal");
+        let res = self.map.grid().resolution();
+        // From a stop nearer the map than the inflation (a stop past a corner), the route
+        // keeps what the stop has (the planned footprint is verified against the map anyway).
+        let inflation = self
+            .inflation
+            .min(self.map.field().clearance(from) - res / 2.0);
+        let keep = self.inflation + 2.0 * res;
+        if inflation > 0.0
+            && let Some(r) = swept_route(
+                self.map,
+                self.movers,
+                now,
+                self.horizon,
+                from,
+                goal,
+                inflation,
+                keep,
+                "reroute",
+            )
+        {
+            vias.push(Via::Reroute(r.points));
+        }
+        vias.extend(self.escapes(stop.1).into_iter().map(Via::Aside));
+        vias
+    }
+
+    /// The escapes from the stop `stop`, as offsets (m, world): [`DODGES`] across the leg it
+    /// is on, then [`ESCAPES`] (angles from the leg's direction), those whose straight step
+    /// keeps the route's inflation from the static map.
+    fn escapes(&self, stop: Vector2<f64>) -> Vec<Vector2<f64>> {
+        let k = nearest_leg(self.route, [stop[0], stop[1]]);
+        let (a, b) = (self.route[k], self.route[k + 1]);
+        let along = Vector2::new(b[0] - a[0], b[1] - a[1]);
+        let len = along.norm();
+        if len <= 0.0 {
+            return Vec::new();
+        }
+        let u = along / len;
+        let left = Vector2::new(-u[1], u[0]);
+        let dodges = DODGES.iter().filter(|d| **d != 0.0).map(|d| left * *d);
+        let more = ESCAPES.iter().map(|&(deg, dist)| {
+            let (s, c) = deg.to_radians().sin_cos();
+            (u * c + left * s) * dist
+        });
+        dodges
+            .chain(more)
+            .filter(|off| self.segment_clear(stop, stop + off))
+            .collect()
+    }
+
+    /// Whether the straight segment `a b` keeps the route's inflation from the static map, or
+    /// where `a` is nearer than that (a stop past a corner), `a`'s clearance (sampled every
+    /// half cell, each sample with half the spacing more).
+    fn segment_clear(&self, a: Vector2<f64>, b: Vector2<f64>) -> bool {
+        let f = self.map.field();
+        let step = self.map.grid().resolution() / 2.0;
+        let n = ((b - a).norm() / step).ceil().max(1.0) as usize;
+        let s = (b - a).norm() / n as f64;
+        let need = self
+            .inflation
+            .min(f.clearance([a[0], a[1]]) - s / 2.0 - 1e-9);
+        (0..=n).all(|k| {
+            let p = a + (b - a) * (k as f64 / n as f64);
+            f.clearance([p[0], p[1]]) >= need + s / 2.0
+        })
     }
 
     /// One replan at the check of `t` (s), the measured state `qm`, `qdm`, the current plan
@@ -451,15 +602,28 @@ impl<S> Replanner<'_, S> {
             current_desired.0.eval(tp - current_desired.1)
         };
         let mut plans = 0;
-        let mut best: Option<(f64, f64, f64, Next<NX, NS, N>)> = None;
-        let options = DODGES
-            .iter()
-            .flat_map(|&d| WAITS.iter().map(move |&w| (w, d)));
-        for (wait, dodge) in options {
-            if plans >= MAX_PLANS {
-                break;
+        let mut best: Option<(f64, usize, f64, Next<NX, NS, N>)> = None;
+        let stop = self.stop_of(&jet, current_desired, tp);
+        let mut vias = vec![Via::Route];
+        // The waits on the route first; only where none holds, the new route round the
+        // movers' swept region and the escapes (a search on the swept map costs more).
+        let mut v = 0;
+        let mut w = 0;
+        let mut done = false;
+        while !done && plans < MAX_PLANS {
+            if w == WAITS.len() {
+                (v, w) = (v + 1, 0);
+                if v == 1 {
+                    vias.extend(self.alternatives(stop.as_ref(), t));
+                }
+                if v >= vias.len() {
+                    break;
+                }
             }
-            let Some(traj) = self.candidate(&jet, wait, dodge) else {
+            let wait = WAITS[w];
+            w += 1;
+            let Some(stop) = &stop else { break };
+            let Some(traj) = self.candidate(stop, wait, &vias[v]) else {
                 continue;
             };
             if !self.screen(&traj, t, tp) {
@@ -498,7 +662,7 @@ impl<S> Replanner<'_, S> {
             if map_ok && best.as_ref().is_none_or(|b| c > b.2) {
                 best = Some((
                     wait,
-                    dodge,
+                    v,
                     c,
                     Next {
                         reference: r,
@@ -507,19 +671,32 @@ impl<S> Replanner<'_, S> {
                     },
                 ));
             }
-            if good {
-                break;
-            }
+            done = good;
         }
         let took = clock.elapsed().as_secs_f64();
         // A candidate is used when it keeps the margin, or at least does better than
         // the plan it replaces (or the plan ended short).
         let accepted = best.filter(|b| b.2 >= self.margin || b.2 > worst || short);
+        let via = accepted.as_ref().map(|b| &vias[b.1]);
+        let (dodge, aside, reroute) = match (via, &stop) {
+            (None, _) | (_, None) => (None, None, None),
+            (Some(Via::Route), _) => (Some(0.0), None, None),
+            (Some(Via::Aside(off)), Some(stop)) => {
+                let k = nearest_leg(self.route, [stop.1[0], stop.1[1]]);
+                let (a, b) = (self.route[k], self.route[k + 1]);
+                let along = Vector2::new(b[0] - a[0], b[1] - a[1]).normalize();
+                let across = along[0] * off[1] - along[1] * off[0];
+                (Some(across), Some([off[0], off[1]]), None)
+            }
+            (Some(Via::Reroute(p)), _) => (Some(0.0), None, Some(p.clone())),
+        };
         let record = Replan {
             t,
             predicted: worst,
             wait: accepted.as_ref().map(|b| b.0),
-            dodge: accepted.as_ref().map(|b| b.1),
+            dodge,
+            aside,
+            reroute,
             clearance: accepted.as_ref().map(|b| b.2),
             plans,
             time_s: took,
@@ -584,6 +761,59 @@ fn stop_segment(jet: &Jet, accel: f64, dt: f64) -> Option<(Segment, Vector2<f64>
         t = tt * 1.2;
     }
     last
+}
+
+/// Where the segment of `desired` at `t` s ends, if the motion is at rest there (a corner
+/// of a route of rest-to-rest legs), and the time left to it, s.
+fn rest_ahead(desired: &Trajectory, t: f64) -> Option<(Vector2<f64>, f64)> {
+    let segs = desired.segments();
+    let total: f64 = segs.iter().map(Segment::duration).sum();
+    let mut end = desired.duration() - total;
+    for seg in segs {
+        end += seg.duration();
+        if end > t + 1e-9 {
+            let last = seg.eval(seg.duration());
+            let at_rest = (1..=4).all(|k| last.d[k].norm() < 1e-9);
+            return at_rest.then_some((last.d[0], end - t));
+        }
+    }
+    None
+}
+
+/// The stop from `jet` at `to`: a Bézier of degree [`STOP_DEGREE`] whose first five control
+/// points give the jet and whose last seven are `to`, of at least `least` s (a multiple of
+/// `dt`), lengthened by 20 % until its sampled acceleration keeps `accel` (at most 12 times;
+/// `None` if it never does).
+fn stop_at(jet: &Jet, to: Vector2<f64>, least: f64, accel: f64, dt: f64) -> Option<Segment> {
+    let n = STOP_DEGREE as f64;
+    let mut t = least.max(dt);
+    for _ in 0..12 {
+        let tt = (t / dt - 1e-9).ceil() * dt;
+        let pts = jet_points(jet, tt, n);
+        let mut all = pts.to_vec();
+        all.extend(std::iter::repeat_n(to, STOP_DEGREE - 4));
+        let seg = Segment::bezier(all, tt).ok()?;
+        let peak = (0..=50)
+            .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
+            .fold(0.0, f64::max);
+        if peak <= accel * 1.05 {
+            return Some(seg);
+        }
+        t = tt * 1.2;
+    }
+    None
+}
+
+/// The first five control points of a Bézier of degree `n` and duration `tt` that start with
+/// `jet` (position and derivatives 1–4).
+fn jet_points(jet: &Jet, tt: f64, n: f64) -> [Vector2<f64>; 5] {
+    let p0 = jet.d[0];
+    let p1 = p0 + jet.d[1] * (tt / n);
+    let p2 = p1 * 2.0 - p0 + jet.d[2] * (tt * tt / (n * (n - 1.0)));
+    let p3 = p2 * 3.0 - p1 * 3.0 + p0 + jet.d[3] * (tt.powi(3) / (n * (n - 1.0) * (n - 2.0)));
+    let p4 = p3 * 4.0 - p2 * 6.0 + p1 * 4.0 - p0
+        + jet.d[4] * (tt.powi(4) / (n * (n - 1.0) * (n - 2.0) * (n - 3.0)));
+    [p0, p1, p2, p3, p4]
 }
 
 /// The index of the route's leg nearest to `p`.
@@ -671,6 +901,7 @@ impl SystemVisitor for DriveOn<'_> {
             scale: n.scale,
             dt,
             reach,
+            inflation: n.route.inflation,
             request: planned.request.clone().with_allow_nonlinear(true),
         };
         if let Some(t) = self.replan_at {

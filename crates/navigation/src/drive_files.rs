@@ -44,6 +44,8 @@ pub fn summary(d: &Driven) -> Value {
                 "predicted_clearance_m": r.predicted,
                 "wait_s": r.wait,
                 "dodge_m": r.dodge,
+                "aside_m": r.aside,
+                "reroute": r.reroute,
                 "clearance_m": r.clearance,
                 "plans": r.plans,
                 "time_s": r.time_s,

@@ -248,3 +248,62 @@ fn random_crossings_never_collide_where_the_robot_replans() {
     // The same draws in both.
     assert_eq!(blind.trials[3].mover, s.trials[3].mover);
 }
+
+/// Trial `i` of the room's random crossings of seed 1, replanning as `avoid` says.
+fn room_trial(i: usize, replan: bool) -> crate::drive::Driven {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/room.toml");
+    let (nav, map) = load(&path, &L).unwrap();
+    let p = problem(&nav, "room.toml", &L).unwrap();
+    let n = navigate(&p, &map, &nav.navigation, "room.toml").unwrap();
+    let c = Crossings::new(100, 1);
+    let m = crate::crossings::person(&n, &draw(&c, i), c.radius);
+    let avoid = Avoidance {
+        replan,
+        ..nav.avoidance.clone()
+    };
+    crate::drive::drive_navigated(&p, &map, &n, std::slice::from_ref(&m), &avoid, "room.toml")
+        .unwrap()
+}
+
+#[test]
+fn room_crossings_that_no_wait_or_sidestep_avoids_back_off_or_reroute() {
+    // Trial 8: the person walks along the route's short legs round the partition towards
+    // the robot; waiting and stepping across the leg all came within the margin (a collision
+    // before the escapes, results/navigation.md). It backs off along the route.
+    let run = room_trial(8, true);
+    assert!(
+        run.succeeded(),
+        "{} {:?}",
+        run.min_clearance(),
+        run.time_to_goal
+    );
+    assert!(!run.collided());
+    let back = run.replans.iter().filter_map(|r| r.aside).any(|a| {
+        // Back along the first leg, (1, 1) to (2.625, 3.375): against its direction.
+        a[0] * 1.625 + a[1] * 2.375 < 0.0
+    });
+    assert!(back, "{:?}", run.replans);
+    // Trial 11: a new route round the person's swept region.
+    let run = room_trial(11, true);
+    assert!(
+        run.succeeded(),
+        "{} {:?}",
+        run.min_clearance(),
+        run.time_to_goal
+    );
+    let r = run
+        .replans
+        .iter()
+        .find_map(|r| r.reroute.clone())
+        .expect("a reroute");
+    assert!(r.len() >= 2);
+    // The control: the same people, no replanning, hit the robot.
+    for i in [8, 11] {
+        let blind = room_trial(i, false);
+        assert!(
+            blind.collided(),
+            "trial {i}: {}",
+            blind.min_mover_clearance()
+        );
+    }
+}

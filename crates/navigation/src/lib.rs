@@ -51,6 +51,7 @@ pub mod line;
 pub mod map;
 pub mod movers;
 pub mod navigate;
+pub mod reroute;
 pub mod ros;
 pub mod search;
 pub mod shapes;
