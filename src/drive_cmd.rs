@@ -170,7 +170,7 @@ fn crossings(
         v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"))
     };
     outln!(
-        "{name}: {} random crossings (seed {seed}, {}): {} succeeded ({:.1} %), {} collided, {} not at the goal",
+        "{name}: {} random crossings (seed {seed}, {}): {} succeeded ({:.1} %), {} collided ({} shown unavoidable), {} not at the goal",
         s.trials.len(),
         if s.replan {
             "replanning"
@@ -180,6 +180,7 @@ fn crossings(
         s.successes(),
         100.0 * s.successes() as f64 / s.trials.len() as f64,
         s.collisions(),
+        s.unavoidable(),
         sum["not_reached"],
     )?;
     outln!(

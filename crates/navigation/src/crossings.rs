@@ -108,6 +108,11 @@ pub struct Trial {
     pub replan_times_s: Vec<f64>,
     /// How the run ended (`completed`, `fell`, `failed`).
     pub status: String,
+    /// Of a collision with the person: whether no motion from the state at the warning
+    /// could have avoided it ([`crate::avoidable`]); `None` without a collision with them.
+    pub unavoidable: Option<bool>,
+    /// The person's warning: when they start to move, s ([`crate::avoidable::warning`]).
+    pub warning_s: Option<f64>,
 }
 
 /// A study.
@@ -132,6 +137,14 @@ impl Study {
     /// Trials that collided.
     pub fn collisions(&self) -> usize {
         self.trials.iter().filter(|t| t.collided).count()
+    }
+
+    /// Collisions with the person shown unavoidable ([`crate::avoidable`]).
+    pub fn unavoidable(&self) -> usize {
+        self.trials
+            .iter()
+            .filter(|t| t.unavoidable == Some(true))
+            .count()
     }
 }
 
@@ -262,6 +275,9 @@ pub fn crossings(
             avoid,
             file,
         )?;
+        let unavoidable = (run.min_mover_clearance() < 0.0)
+            .then(|| crate::avoidable::unavoidable_at(&run, &m, navigated.acceleration).is_some());
+        let warning_s = crate::avoidable::warning(&run, &m);
         trials.push(Trial {
             index: i,
             draw: d,
@@ -275,6 +291,8 @@ pub fn crossings(
             failed_replans: run.failed_replans(),
             replan_times_s: run.replans.iter().map(|r| r.time_s).collect(),
             status: run.simulated.status.as_str().to_string(),
+            unavoidable,
+            warning_s,
         });
     }
     Ok(Study {

@@ -57,6 +57,10 @@ pub const ESCAPES: [(f64, f64); 13] = [
     (45.0, 1.6),
     (-45.0, 1.6),
 ];
+/// The swerves tried last, m across the velocity (positive: to its left): the stop ends
+/// this far aside of where it would, reached within the linear region's acceleration bound
+/// (not the timing's), then the wait there and back.
+pub const SWERVES: [f64; 6] = [0.6, -0.6, 1.2, -1.2, 1.8, -1.8];
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -143,6 +147,9 @@ pub struct Replan {
     /// The new route chosen round the movers' swept region ([`crate::reroute`]), from the
     /// stop to the goal (`None`: the route was kept).
     pub reroute: Option<Vec<[f64; 2]>>,
+    /// Whether the step aside was a swerve: the stop itself ending aside ([`SWERVES`]),
+    /// not a stop on the route and a step from there.
+    pub swerve: bool,
     /// The accepted motion's predicted clearance, m.
     pub clearance: Option<f64>,
     /// Shape plans made.
@@ -168,6 +175,10 @@ pub struct Driven {
     pub time_to_goal: Option<f64>,
     /// The margin kept, m.
     pub margin: f64,
+    /// The radius of the disc about the world position that the footprint holds at the
+    /// run's start (the ball: a capsule of one point there), m; 0 where there is none
+    /// ([`crate::avoidable`]).
+    pub inner_radius: f64,
 }
 
 impl Driven {
@@ -328,6 +339,10 @@ enum Via {
     Aside(Vector2<f64>),
     /// The wait, then this new route (from the stop to the goal).
     Reroute(Vec<[f64; 2]>),
+    /// A stop that swerves: this segment from the moving jet to rest at the given point
+    /// aside of the stop (within the linear region's acceleration bound), the wait there,
+    /// and back to the stop and the route.
+    Swerve(Segment, Vector2<f64>),
 }
 
 /// A replan's plan, waiting for its hand-over: the reference, the desired motion it tracks and
@@ -443,9 +458,21 @@ impl<S> Replanner<'_, S> {
         wait: f64,
         via: &Via,
     ) -> Option<Trajectory> {
-        let mut segs: Vec<Segment> = stop.0.iter().cloned().collect();
+        let mut segs: Vec<Segment> = match via {
+            Via::Swerve(seg, _) => vec![seg.clone()],
+            _ => stop.0.iter().cloned().collect(),
+        };
         let stop = stop.1;
         let rest: &[[f64; 2]] = match via {
+            Via::Swerve(_, aside) => {
+                if wait > 0.0 {
+                    segs.push(Segment::hold(*aside, wait).ok()?);
+                }
+                let dur = leg_duration((aside - stop).norm(), self.accel0, self.scale, self.dt);
+                segs.push(Segment::nonic(*aside, stop, dur).ok()?);
+                let k = nearest_leg(self.route, [stop[0], stop[1]]);
+                &self.route[k + 1..]
+            }
             Via::Route => {
                 if wait > 0.0 {
                     segs.push(Segment::hold(stop, wait).ok()?);
@@ -491,7 +518,12 @@ impl<S> Replanner<'_, S> {
 
     /// The candidates' ways from the stop besides the route: the new route round the movers'
     /// swept region over the window from `now` ([`crate::reroute`]), then the escapes.
-    fn alternatives(&self, stop: Option<&(Option<Segment>, Vector2<f64>)>, now: f64) -> Vec<Via> {
+    fn alternatives(
+        &self,
+        jet: &Jet,
+        stop: Option<&(Option<Segment>, Vector2<f64>)>,
+        now: f64,
+    ) -> Vec<Via> {
         let Some(stop) = stop else {
             return Vec::new();
         };
@@ -521,6 +553,25 @@ impl<S> Replanner<'_, S> {
             vias.push(Via::Reroute(r.points));
         }
         vias.extend(self.escapes(stop.1).into_iter().map(Via::Aside));
+        // Moving: the stop itself swerves aside, across the velocity, at the linear region's
+        // bound (a late person, whom stopping on the route cannot avoid).
+        if let Some(seg) = &stop.0 {
+            let v = jet.d[1];
+            if v.norm() > 1e-3 {
+                let left = Vector2::new(-v[1], v[0]) / v.norm();
+                for d in SWERVES {
+                    let aside = stop.1 + left * d;
+                    if !self.segment_clear(stop.1, aside) {
+                        continue;
+                    }
+                    if let Some(sw) =
+                        stop_at(jet, aside, seg.duration() * 0.5, self.accel0, self.dt)
+                    {
+                        vias.push(Via::Swerve(sw, aside));
+                    }
+                }
+            }
+        }
         vias
     }
 
@@ -614,7 +665,7 @@ impl<S> Replanner<'_, S> {
             if w == WAITS.len() {
                 (v, w) = (v + 1, 0);
                 if v == 1 {
-                    vias.extend(self.alternatives(stop.as_ref(), t));
+                    vias.extend(self.alternatives(&jet, stop.as_ref(), t));
                 }
                 if v >= vias.len() {
                     break;
@@ -681,7 +732,11 @@ impl<S> Replanner<'_, S> {
         let (dodge, aside, reroute) = match (via, &stop) {
             (None, _) | (_, None) => (None, None, None),
             (Some(Via::Route), _) => (Some(0.0), None, None),
-            (Some(Via::Aside(off)), Some(stop)) => {
+            (Some(Via::Aside(off)), Some(stop)) | (Some(Via::Swerve(_, off)), Some(stop)) => {
+                let off = match via {
+                    Some(Via::Swerve(_, aside)) => aside - stop.1,
+                    _ => *off,
+                };
                 let k = nearest_leg(self.route, [stop.1[0], stop.1[1]]);
                 let (a, b) = (self.route[k], self.route[k + 1]);
                 let along = Vector2::new(b[0] - a[0], b[1] - a[1]).normalize();
@@ -697,6 +752,7 @@ impl<S> Replanner<'_, S> {
             dodge,
             aside,
             reroute,
+            swerve: matches!(via, Some(Via::Swerve(..))),
             clearance: accepted.as_ref().map(|b| b.2),
             plans,
             time_s: took,
@@ -1016,6 +1072,18 @@ impl SystemVisitor for DriveOn<'_> {
         );
         simulated.rate = rate;
         let margin = n.margin;
+        // The ball: a capsule of one point at the world position.
+        let q0 = first.at(0.0).q;
+        footprint_into(sys, &look, &q0, &mut caps);
+        let w0 = world_first(0.0);
+        let inner_radius = caps
+            .iter()
+            .filter(|c| {
+                let d = |p: [f64; 2]| (p[0] - w0[0]).hypot(p[1] - w0[1.min(NX - 1)]);
+                d(c.a) < 1e-6 && d(c.b) < 1e-6
+            })
+            .map(|c| c.radius)
+            .fold(0.0, f64::max);
         Ok(Out::Driven(Box::new(Driven {
             navigated: self.navigated.clone(),
             simulated,
@@ -1024,6 +1092,7 @@ impl SystemVisitor for DriveOn<'_> {
             replans,
             time_to_goal,
             margin,
+            inner_radius,
         })))
     }
 }

@@ -46,6 +46,7 @@ pub fn summary(d: &Driven) -> Value {
                 "dodge_m": r.dodge,
                 "aside_m": r.aside,
                 "reroute": r.reroute,
+                "swerve": r.swerve,
                 "clearance_m": r.clearance,
                 "plans": r.plans,
                 "time_s": r.time_s,
@@ -143,6 +144,7 @@ pub fn crossings_summary(s: &crate::crossings::Study) -> Value {
         "successes": s.successes(),
         "success_rate": s.successes() as f64 / n.max(1) as f64,
         "collisions": s.collisions(),
+        "unavoidable_collisions": s.unavoidable(),
         "falls": s.trials.iter().filter(|t| t.status != "completed").count(),
         "not_reached": s.trials.iter().filter(|t| t.time_to_goal.is_none()).count(),
         "min_clearance_m": dist(s.trials.iter().map(|t| t.min_clearance).collect()),
@@ -172,6 +174,8 @@ pub fn crossings_files(s: &crate::crossings::Study) -> Result<Vec<File>, ReportE
         "replans",
         "failed_replans",
         "status",
+        "unavoidable",
+        "warning_s",
     ]);
     for t in &s.trials {
         let d = &t.draw;
@@ -191,6 +195,8 @@ pub fn crossings_files(s: &crate::crossings::Study) -> Result<Vec<File>, ReportE
             t.replans.to_string(),
             t.failed_replans.to_string(),
             t.status.clone(),
+            t.unavoidable.map_or(String::new(), |x| x.to_string()),
+            t.warning_s.map_or(String::new(), |x| x.to_string()),
         ]);
     }
     Ok(vec![

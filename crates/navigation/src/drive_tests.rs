@@ -307,3 +307,67 @@ fn room_crossings_that_no_wait_or_sidestep_avoids_back_off_or_reroute() {
         );
     }
 }
+
+#[test]
+fn a_person_who_appears_too_late_is_shown_unavoidable_and_an_early_one_is_not() {
+    let (nav, map, _) = crossing();
+    let p = problem(&nav, "crossing.toml", &L).unwrap();
+    let n = navigate(&p, &map, &nav.navigation, "crossing.toml").unwrap();
+    let plan = &n.planned.plan;
+    // Where the plan made before the run is at t = 4 s (on the route, y = 1.5).
+    let k = plan.t.iter().position(|&t| t >= 4.0).unwrap();
+    let (x, y) = (plan.world[(k, 0)], plan.world[(k, 1)]);
+    let blind = Avoidance {
+        replan: false,
+        ..nav.avoidance.clone()
+    };
+    let run_with = |m: &Mover| {
+        crate::drive::drive_navigated(&p, &map, &n, std::slice::from_ref(m), &blind, "c.toml")
+            .unwrap()
+    };
+    // Late: far off the map until 3.7 s, then there at 4 s (0.3 s of warning), standing.
+    let late = Mover::path("late", 0.3, vec![[3.7, x, y + 30.0], [4.0, x, y]]).unwrap();
+    let run = run_with(&late);
+    assert!(run.min_mover_clearance() < 0.0);
+    assert!(run.inner_radius > 0.05, "{}", run.inner_radius);
+    let at = crate::avoidable::unavoidable_at(&run, &late, n.acceleration);
+    assert!(at.is_some_and(|t| t <= 4.1), "{at:?}");
+    assert_eq!(
+        crate::avoidable::warning(&run, &late).map(|t| t >= 3.7),
+        Some(true)
+    );
+    // Early: the same point, walked to from 3 m away over 3 s: the robot could have gone
+    // round or stopped (the run without replanning still hits them).
+    let early = Mover::path("early", 0.3, vec![[1.0, x, y + 3.0], [4.0, x, y]]).unwrap();
+    let run = run_with(&early);
+    assert!(run.min_mover_clearance() < 0.0);
+    assert_eq!(
+        crate::avoidable::unavoidable_at(&run, &early, n.acceleration),
+        None
+    );
+}
+
+#[test]
+fn a_late_person_whom_stopping_cannot_avoid_is_avoided_by_a_swerve() {
+    // Trial 32 of `--appear`, seed 1: the person sets off 2.1 s before the robot reaches
+    // them, too late to stop on the route (a collision before the swerves).
+    let (nav, map, _) = crossing();
+    let p = problem(&nav, "crossing.toml", &L).unwrap();
+    let n = navigate(&p, &map, &nav.navigation, "crossing.toml").unwrap();
+    let mut c = Crossings::new(100, 1);
+    c.appear_m = Some(crate::crossings::APPEAR_M);
+    let m = crate::crossings::person(&n, &draw(&c, 32), c.radius);
+    let go = |replan: bool| {
+        let avoid = Avoidance {
+            replan,
+            ..nav.avoidance.clone()
+        };
+        crate::drive::drive_navigated(&p, &map, &n, std::slice::from_ref(&m), &avoid, "c.toml")
+            .unwrap()
+    };
+    let run = go(true);
+    assert!(run.succeeded(), "{}", run.min_clearance());
+    assert!(run.replans.iter().any(|r| r.swerve), "{:?}", run.replans);
+    // The control: without replanning, the person hits the robot.
+    assert!(go(false).collided());
+}

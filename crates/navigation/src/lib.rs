@@ -37,6 +37,7 @@
 //! # Ok::<(), shapeplan_navigation::MapError>(())
 //! ```
 
+pub mod avoidable;
 pub mod crossings;
 pub mod drive;
 pub mod drive_files;
