@@ -5,7 +5,9 @@
 //! static map and each mover's predicted position over [`Avoidance::horizon`]. When the
 //! predicted clearance falls below the margin, the robot replans from the measured state:
 //! it stops on its route and waits ([`WAITS`]), the least wait whose motion is predicted
-//! clear, planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
+//! clear; where no wait holds, it takes a new route round the movers' swept region
+//! ([`mod@crate::reroute`]), steps aside or backs off ([`DODGES`], [`ESCAPES`]) or, moving,
+//! swerves ([`SWERVES`]); planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
 //! and handed over to the loop one check period later (planned for that instant from the
 //! measured state moved on by the current plan, as `simulate_replanning`'s budget timing).
 //!

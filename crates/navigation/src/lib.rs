@@ -7,7 +7,8 @@
 //! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
 //! a line map ([`mod@line`]); a task visits waypoints or goes round a surveillance loop
 //! ([`task`]); moving obstacles ([`mod@movers`]) and the closed-loop run among them,
-//! replanning ([`mod@drive`]).
+//! replanning ([`mod@drive`]: waits, a route round the movers' swept region ([`reroute`]),
+//! steps aside and swerves; which collisions are unavoidable, [`avoidable`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
