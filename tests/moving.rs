@@ -91,6 +91,7 @@ fn the_crossing_example_clears_the_person_and_its_control_case_does_not() {
     }
     assert_eq!(a, b);
     assert_eq!(a["collisions"], 0, "{a}");
+    assert_eq!(a["unavoidable_collisions"], 0, "{a}");
     assert_eq!(a["trials"], 3);
 }
 
