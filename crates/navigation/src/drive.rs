@@ -620,7 +620,8 @@ impl<S> Replanner<'_, S> {
 
     /// One replan at the check of `t` (s), the measured state `qm`, `qdm`, the current plan
     /// `current` tracking `desired` (from its start, s) predicted at `worst` (m), or `short` of
-    /// the goal: the candidates ([`WAITS`] × [`DODGES`]) screened on their desired path, the
+    /// the goal: the candidates ([`WAITS`] on the route, then with a reroute, [`DODGES`],
+    /// [`ESCAPES`] and [`SWERVES`]) screened on their desired path, the
     /// first [`MAX_PLANS`] that pass planned from the moving start and verified on their
     /// planned footprint. The record, and the plan to hand over one period on, if any.
     #[allow(clippy::too_many_arguments)]
