@@ -10,11 +10,11 @@ use nalgebra::Vector2;
 use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_cart_pole::CartPole;
-use shapeplan_collocation::{InitialGuess, Settings, Status, collocate};
+use shapeplan_collocation::{CollocationSettings, InitialGuess, Status, collocate};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
-use shapeplan_problem::seed;
+use shapeplan_problem::warm_start;
 use shapeplan_trajectory::Trajectory;
 use std::hint::black_box;
 
@@ -23,8 +23,8 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap();
-    let st = Settings::default();
-    let seeded = seed::from_plan(&plan(sys, &line, &Request::default()).unwrap());
+    let st = CollocationSettings::default();
+    let seeded = warm_start::from_plan(&plan(sys, &line, &Request::default()).unwrap());
     for (group, guess) in [
         ("collocation", InitialGuess::Zero),
         ("collocation-seeded", seeded),

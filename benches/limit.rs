@@ -6,7 +6,7 @@
 //! ([`shapeplan_planner::Evaluations`]), the system's own Γ calls on those samples, nothing
 //! else. A residual pass is one `gamma` per sample, a Jacobian pass one `gamma_directional`
 //! per sample with the directions the planner hands it there (one per active gain entry,
-//! [`PlanProblem::directions`]): the call the planner makes, whatever the system runs in it
+//! [`PlanResiduals::directions`]): the call the planner makes, whatever the system runs in it
 //! (one `Dual64` pass per direction by default; ballbot-arms' generated closed-form Jacobian).
 //! Both are timed as bare loops over the plan's own inputs (the shapes of its final gain at
 //! every sample, computed beforehand), so their cost is Γ's on the values the plan meets:
@@ -30,7 +30,7 @@ use shapeplan_benches::{replan_problem, table2};
 use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
-use shapeplan_planner::{Evaluations, PlanProblem, Request, plan, prepare};
+use shapeplan_planner::{Evaluations, PlanResiduals, Request, plan, prepare};
 use shapeplan_two_wheeled::TwoWheeled;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -101,7 +101,7 @@ where
         // deterministic); the test `evaluations_count_the_passes_over_the_samples` pins them.
         let reference = plan(sys, &line, &req).unwrap();
         let (prep, _) = prepare::<Sys, NX, NS, N>(sys, &line, &req).unwrap();
-        let problem = PlanProblem { sys, prep: &prep };
+        let problem = PlanResiduals { sys, prep: &prep };
         let k = SMatrix::<f64, NS, NX>::from_column_slice(reference.k.as_slice());
         let m = prep.net.len();
         let inputs: Vec<[SVector<f64, NS>; 3]> = (0..m).map(|i| prep.shapes(&k, i)).collect();

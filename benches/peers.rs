@@ -19,7 +19,7 @@ use shapeplan_ballbot::Ballbot;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_benches::table2;
 use shapeplan_cart_pole::CartPole;
-use shapeplan_collocation::{InitialGuess, Settings, collocate};
+use shapeplan_collocation::{CollocationSettings, InitialGuess, collocate};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
@@ -69,7 +69,7 @@ where
             );
         }
         "collocation" => {
-            let st = Settings::default();
+            let st = CollocationSettings::default();
             let (median, min, s) = time(runs, || {
                 collocate(sys, &line, &InitialGuess::Zero, &st).unwrap()
             });

@@ -15,7 +15,7 @@ use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
 use shapeplan_planner::{Request, plan};
-use shapeplan_sim::{PlanReference, PlantFriction, PlantOptions, Settings, simulate};
+use shapeplan_sim::{LoopSettings, PlanReference, PlantFriction, PlantOptions, simulate};
 use shapeplan_trajectory::Trajectory;
 use std::hint::black_box;
 
@@ -31,7 +31,7 @@ where
         friction: PlantFriction::Own,
         ..Default::default()
     };
-    let settings = Settings {
+    let settings = LoopSettings {
         tail: 0.0,
         ..Default::default()
     };

@@ -57,7 +57,7 @@ pub fn validate(text: &str, limits: &shapeplan_problem::Limits) -> Result<()> {
     if has("table2") {
         s.table2()?;
     }
-    problem.planner = std::mem::take(&mut problem.planner).with_method(Method::InitialGuess);
+    problem.planner = std::mem::take(&mut problem.planner).with_method(Method::K0Only);
     let planned = problem
         .plan()
         .with_context(|| format!("{text}: the planner refuses the scenario"))?;

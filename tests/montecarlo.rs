@@ -190,7 +190,7 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
-/// The study's trials run through `Problem::prepare` and `Prepared::simulate`: simulating a
+/// The study's trials run through `Problem::plan_once` and `PlannedOnce::simulate`: simulating a
 /// prepared problem is simulating the problem, the same run bit for bit. (Here, not in the
 /// problem crate's unit tests: those would compile the simulator for every system once more.)
 #[test]
@@ -208,7 +208,7 @@ fn a_prepared_problem_simulates_as_the_problem_does() {
     problem.simulation.settings.tail = 0.5;
     problem.simulation.plant.initial_offset = [0.02, -0.01];
     let direct = problem.simulate().unwrap();
-    let prepared = problem.prepare().unwrap();
+    let prepared = problem.plan_once().unwrap();
     let again = prepared.simulate(&problem.simulation).unwrap();
     assert_eq!(again.signals.world, direct.signals.world);
     assert_eq!(again.signals.tau, direct.signals.tau);

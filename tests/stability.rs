@@ -9,15 +9,15 @@
 use shapeplan_montecarlo::study::PUSH_WEIGHT_FRACTION;
 use shapeplan_problem::prepared::check_control_rate;
 use shapeplan_problem::{Problem, SystemChoice, registry};
-use shapeplan_sim::{Mismatch, PlantFriction, Push, Settings};
+use shapeplan_sim::{LoopSettings, Mismatch, PlantFriction, Push};
 
 #[test]
 fn every_system_s_default_loop_is_stable_and_completes_its_pushed_scenario() {
     for entry in registry::SYSTEMS {
         let choice = SystemChoice::new(entry);
-        let radius = check_control_rate(&choice, &Settings::default())
+        let radius = check_control_rate(&choice, &LoopSettings::default())
             .unwrap_or_else(|e| panic!("{}: {e}", entry.name));
-        let mut open = Settings::default();
+        let mut open = LoopSettings::default();
         open.control.outer_loop = false;
         let open_radius = check_control_rate(&choice, &open)
             .unwrap_or_else(|e| panic!("{} without the outer loop: {e}", entry.name));

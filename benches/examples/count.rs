@@ -18,7 +18,7 @@ use shapeplan_benches::{replan_problem, table2};
 use shapeplan_cart_pole::CartPole;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planar_ballbot::PlanarBallbot;
-use shapeplan_planner::{PlanProblem, Request, plan, prepare};
+use shapeplan_planner::{PlanResiduals, Request, plan, prepare};
 use shapeplan_two_wheeled::TwoWheeled;
 use std::hint::black_box;
 
@@ -57,7 +57,7 @@ where
         return;
     }
     let (prep, _) = prepare::<Sys, NX, NS, N>(sys, &line, &req).unwrap();
-    let problem = PlanProblem { sys, prep: &prep };
+    let problem = PlanResiduals { sys, prep: &prep };
     let k = SMatrix::<f64, NS, NX>::from_column_slice(p.k.as_slice());
     let m = prep.net.len();
     let inputs: Vec<[SVector<f64, NS>; 3]> = (0..m).map(|i| prep.shapes(&k, i)).collect();

@@ -3,7 +3,7 @@
 //! Run: `cargo run --release -p shapeplan-collocation --features measure --example phases`.
 
 use nalgebra::Vector2;
-use shapeplan_collocation::{InitialGuess, Settings, collocate};
+use shapeplan_collocation::{CollocationSettings, InitialGuess, collocate};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::Trajectory;
 
@@ -12,7 +12,7 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0).unwrap();
-    let st = Settings::default();
+    let st = CollocationSettings::default();
     let _ = collocate(sys, &line, &InitialGuess::Zero, &st).unwrap();
     let s = collocate(sys, &line, &InitialGuess::Zero, &st).unwrap();
     let qp: f64 = s.history.iter().map(|h| h.qp_seconds).sum();

@@ -3,11 +3,13 @@
 //!
 //! Run: `cargo run --release -p shapeplan-collocation --features measure --example variants`.
 
-#[path = "../../problem/src/seed.rs"]
+#[path = "../../problem/src/warm_start.rs"]
 mod seed;
 
 use nalgebra::Vector2;
-use shapeplan_collocation::{Globalization, InitialGuess, Settings, Transcription, collocate};
+use shapeplan_collocation::{
+    CollocationSettings, Globalization, InitialGuess, Transcription, collocate,
+};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Request, plan};
 use shapeplan_trajectory::Trajectory;
@@ -22,7 +24,7 @@ where
         for gl in [Globalization::Filter, Globalization::L1Merit] {
             for delta in [1e-6, 1e-3] {
                 for (name, g) in [("zero", &InitialGuess::Zero), ("plan", &seeded)] {
-                    let st = Settings::default()
+                    let st = CollocationSettings::default()
                         .with_transcription(tr)
                         .with_globalization(gl)
                         .with_regularization(delta)

@@ -7,7 +7,7 @@
 //!
 //! - Transcriptions: trapezoidal or compressed Hermite–Simpson ([`Transcription`]).
 //! - Objective: `Σ_k ‖p_k − p^d_k‖² + ε Σ_k ‖τ_k‖²`, `p` the world position
-//!   ([`ShapeAcceleratedSystem::world_position`]), `ε` = [`Settings::epsilon`].
+//!   ([`ShapeAcceleratedSystem::world_position`]), `ε` = [`CollocationSettings::epsilon`].
 //! - Constraints: defects, start at rest on the path, optional rest at the end, `|φ| ≤ 30°` on
 //!   every unactuated shape, optional torque bounds.
 //! - Solver: SQP. Exact sparse constraint Jacobians (the core's forward-mode linearisation of
@@ -17,7 +17,7 @@
 //!   LDLᵀ when no bound is active at its solution, else by clarabel; a backtracking filter (or
 //!   ℓ1-merit) line search ([`Globalization`]); stops on the KKT residual and the violation
 //!   (both ≤ 1e-6 by default).
-//! - [`Settings`]: private fields with documented defaults, changed by validated `with_*`
+//! - [`CollocationSettings`]: private fields with documented defaults, changed by validated `with_*`
 //!   methods, so a bad value is refused where it is set. With the `serde` feature the plain
 //!   enums ([`Transcription`], [`Globalization`]) (de)serialise under their kebab-case names.
 //!
@@ -27,12 +27,12 @@
 //! ```
 //! use nalgebra::Vector2;
 //! use shapeplan_cart_pole::CartPole;
-//! use shapeplan_collocation::{collocate, CollocationError, InitialGuess, Settings, Status};
+//! use shapeplan_collocation::{collocate, CollocationError, InitialGuess, CollocationSettings, Status};
 //! use shapeplan_trajectory::Trajectory;
 //!
 //! // Table II's problem (2 m in 5 s, nonic) on a coarse grid of 21 points.
 //! let line = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 5.0)?;
-//! let settings = Settings::default().with_points(21)?;
+//! let settings = CollocationSettings::default().with_points(21)?;
 //! let sol = collocate(&CartPole::default(), &line, &InitialGuess::Zero, &settings)?;
 //! assert_eq!(sol.status, Status::Solved);
 //! assert!(sol.violation <= 1e-6);
@@ -54,9 +54,9 @@ mod desired;
 mod dynamics;
 pub mod error;
 mod guess;
+mod nlp;
 mod norms;
 pub mod observer;
-mod problem;
 pub mod settings;
 mod solution;
 mod sqp;
@@ -64,10 +64,10 @@ mod sqp;
 pub use error::CollocationError;
 pub use guess::InitialGuess;
 pub use observer::Observer;
-pub use settings::{Globalization, Settings, Transcription};
+pub use settings::{CollocationSettings, Globalization, Transcription};
 pub use solution::{Iteration, Solution, Status};
 
-use problem::Transcribed;
+use nlp::Transcribed;
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_trajectory::Trajectory;
 use std::time::Instant;
@@ -81,7 +81,7 @@ pub fn collocate<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     desired: &Trajectory,
     guess: &InitialGuess,
-    settings: &Settings,
+    settings: &CollocationSettings,
 ) -> Result<Solution, CollocationError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -94,7 +94,7 @@ pub fn collocate_observed<Sys, const NX: usize, const NS: usize, const N: usize>
     sys: &Sys,
     desired: &Trajectory,
     guess: &InitialGuess,
-    settings: &Settings,
+    settings: &CollocationSettings,
     observer: &mut dyn Observer,
 ) -> Result<Solution, CollocationError>
 where
@@ -104,7 +104,7 @@ where
     let pd = desired::sample(sys, desired, settings.points())?;
     let mut prob = Transcribed::<Sys, NX, NS, N>::new(sys, desired.duration(), pd, settings);
     let mut x0 = guess.variables::<Sys, NX, NS, N>(sys, &prob.b, &prob.t)?;
-    problem::project(&prob.bounded, &mut x0);
+    nlp::project(&prob.bounded, &mut x0);
     let out = sqp::solve(&mut prob, x0, settings, observer)?;
     Ok(Solution::new(sys, &mut prob, out, start, settings))
 }

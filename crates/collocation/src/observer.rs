@@ -27,7 +27,9 @@ impl<F: FnMut(&Iteration)> Observer for F {
 
 #[cfg(test)]
 mod tests {
-    use crate::{Iteration, Settings, collocate, collocate_observed, guess::InitialGuess};
+    use crate::{
+        CollocationSettings, Iteration, collocate, collocate_observed, guess::InitialGuess,
+    };
     use nalgebra::Vector2;
     use shapeplan_cart_pole::CartPole;
     use shapeplan_trajectory::Trajectory;
@@ -37,7 +39,7 @@ mod tests {
     #[test]
     fn the_observer_hears_every_accepted_step() {
         let line = Trajectory::line(Vector2::zeros(), Vector2::new(1.0, 0.0), 4.0).unwrap();
-        let st = Settings::default().with_points(21).unwrap();
+        let st = CollocationSettings::default().with_points(21).unwrap();
         let sys = CartPole::default();
         let mut heard: Vec<Iteration> = Vec::new();
         let sol = collocate_observed(

@@ -1,9 +1,9 @@
 //! The result of a solve: how it ended ([`Status`]), the per-iteration log ([`Iteration`]),
 //! and the [`Solution`], built complete once from the iterate the SQP returns.
 
+use crate::nlp::Transcribed;
 use crate::norms::inf_norm;
-use crate::problem::Transcribed;
-use crate::settings::{Settings, Transcription};
+use crate::settings::{CollocationSettings, Transcription};
 use crate::sqp::Outcome;
 use nalgebra::{DMatrix, SMatrix};
 use shapeplan_core::{Role, ShapeAcceleratedSystem};
@@ -97,7 +97,7 @@ pub struct Solution {
     pub peak_lean_deg: f64,
     /// Peak |q_s| per shape, degrees.
     pub peak_shape_deg: Vec<f64>,
-    /// Each shape's bound in the solve, degrees ([`Settings::shape_bounds_deg`]), what
+    /// Each shape's bound in the solve, degrees ([`CollocationSettings::shape_bounds_deg`]), what
     /// [`Self::peak_shape_deg`] is reported against.
     pub shape_bound_deg: Vec<f64>,
     /// Per-iteration log.
@@ -112,7 +112,7 @@ impl Solution {
         prob: &mut Transcribed<'_, Sys, NX, NS, N>,
         out: Outcome,
         start: Instant,
-        settings: &Settings,
+        settings: &CollocationSettings,
     ) -> Self
     where
         Sys: ShapeAcceleratedSystem<NX, NS, N>,

@@ -52,7 +52,13 @@ fn table2_row<Sys, const NX: usize, const NS: usize, const N: usize>(sys: &Sys, 
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let full = collocate(sys, &table2(), &InitialGuess::Zero, &Settings::default()).unwrap();
+    let full = collocate(
+        sys,
+        &table2(),
+        &InitialGuess::Zero,
+        &CollocationSettings::default(),
+    )
+    .unwrap();
     assert_eq!(full.status, Status::Solved, "{}", sys.name());
     assert!(full.violation <= 1e-6 && full.kkt <= 1e-6);
     assert_eq!(full.t.len(), 101);
@@ -67,7 +73,7 @@ where
     assert!(full.qd.row(0).amax() <= 1e-6 && full.world[(0, 0)].abs() <= 1e-6);
 
     let p = plan(sys, &table2(), &Request::default()).unwrap();
-    let coarse = Settings::default().with_points(26).unwrap();
+    let coarse = CollocationSettings::default().with_points(26).unwrap();
     let zero = collocate(sys, &table2(), &InitialGuess::Zero, &coarse).unwrap();
     let seeded = collocate(sys, &table2(), &seed::<NX, NS, N>(&p), &coarse).unwrap();
     assert_eq!(zero.status, Status::Solved);
@@ -139,14 +145,14 @@ fn the_seed_does_not_save_iterations_and_why() {
     let sys = PlanarBallbot::default();
     let p = plan(&sys, &table2(), &Request::default()).unwrap();
     let seed = seed::<1, 1, 2>(&p);
-    let run = |g: &InitialGuess, st: &Settings| {
+    let run = |g: &InitialGuess, st: &CollocationSettings| {
         let s = collocate(&sys, &table2(), g, st).unwrap();
         assert_eq!(s.status, Status::Solved);
         s
     };
     let (h, t_end) = (0.05, 5.0);
 
-    let free = Settings::default();
+    let free = CollocationSettings::default();
     let (zero, seeded) = (run(&InitialGuess::Zero, &free), run(&seed, &free));
     eprintln!(
         "free end: zero {} it, seeded {} it; after step 1: violation {:.3e} at t = {:.3} s vs \
@@ -179,7 +185,7 @@ fn the_seed_does_not_save_iterations_and_why() {
     assert!(zero.q[(last, 1)].to_degrees() > 5.0 && zero.qd[(last, 1)].to_degrees() > 20.0);
     assert!(p.qs[0][(p.t.len() - 1, 0)].abs() < 1e-9);
 
-    let rest = Settings::default().with_rest_at_end(true);
+    let rest = CollocationSettings::default().with_rest_at_end(true);
     let (zero, seeded) = (run(&InitialGuess::Zero, &rest), run(&seed, &rest));
     eprintln!(
         "rest at end: zero {} it, seeded {} it; after step 1: violation {:.3e} vs {:.3e}",
@@ -191,7 +197,9 @@ fn the_seed_does_not_save_iterations_and_why() {
     assert!(seeded.history[1].violation < 0.5 * zero.history[1].violation);
     assert!(seeded.history[1].violation > 100.0 * rest.violation_tol());
 
-    let damped = Settings::default().with_regularization(1e-3).unwrap();
+    let damped = CollocationSettings::default()
+        .with_regularization(1e-3)
+        .unwrap();
     let (zero, seeded) = (run(&InitialGuess::Zero, &damped), run(&seed, &damped));
     eprintln!(
         "damped (δ = 1e-3): zero {} it, seeded {} it",
@@ -213,7 +221,7 @@ fn roughness(tau: &DMatrix<f64>) -> f64 {
 fn epsilon_smooths_the_inputs() {
     let sys = Ballbot::default();
     let run = |epsilon| {
-        let st = Settings::default()
+        let st = CollocationSettings::default()
             .with_points(51)
             .and_then(|s| s.with_epsilon(epsilon))
             .unwrap();
@@ -235,7 +243,7 @@ fn epsilon_smooths_the_inputs() {
 #[test]
 fn lean_bound_is_active_and_respected() {
     let fast = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 2.0).unwrap();
-    let st = Settings::default().with_points(41).unwrap();
+    let st = CollocationSettings::default().with_points(41).unwrap();
     let free = collocate(&PlanarBallbot::default(), &fast, &InitialGuess::Zero, &st).unwrap();
     let bounded = collocate(
         &PlanarBallbot::default(),
@@ -258,7 +266,7 @@ fn lean_bound_is_active_and_respected() {
 /// Rest at the end: stops at the goal, upright; an active torque bound holds.
 #[test]
 fn rest_at_end_and_torque_bound() {
-    let st = Settings::default()
+    let st = CollocationSettings::default()
         .with_points(26)
         .unwrap()
         .with_rest_at_end(true)
@@ -294,7 +302,7 @@ fn rest_at_end_and_torque_bound() {
 /// Bounds that cannot be met (2 m at rest with a millinewton-metre of torque): `infeasible`.
 #[test]
 fn infeasible_bounds_are_a_status() {
-    let st = Settings::default()
+    let st = CollocationSettings::default()
         .with_points(21)
         .and_then(|s| s.with_rest_at_end(true).with_torque_limit(Some(1e-3)))
         .unwrap();
@@ -315,7 +323,7 @@ fn infeasible_bounds_are_a_status() {
 /// The iteration limit stops the solve and returns the best iterate seen.
 #[test]
 fn iteration_limit_returns_the_best_iterate() {
-    let st = Settings::default()
+    let st = CollocationSettings::default()
         .with_points(21)
         .and_then(|s| s.with_max_iters(1))
         .unwrap();
@@ -342,11 +350,11 @@ fn bad_input_is_a_typed_error() {
     let sys = CartPole::default();
     // A bad setting is refused where it is set, naming the field (every field and message:
     // the settings module's unit tests).
-    let bad = |st: Result<Settings, CollocationError>, field: &str| match st {
+    let bad = |st: Result<CollocationSettings, CollocationError>, field: &str| match st {
         Err(CollocationError::Setting { field: f, .. }) => assert_eq!(f, field),
         other => panic!("{field}: {other:?}"),
     };
-    let d = Settings::default;
+    let d = CollocationSettings::default;
     bad(d().with_points(2), "points");
     bad(d().with_epsilon(f64::NAN), "epsilon");
     bad(d().with_lean_limit_deg(95.0), "lean_limit_deg");
@@ -363,7 +371,7 @@ fn bad_input_is_a_typed_error() {
         qd: DMatrix::zeros(3, 2),
     };
     assert!(matches!(
-        collocate(&sys, &table2(), &g, &Settings::default()),
+        collocate(&sys, &table2(), &g, &CollocationSettings::default()),
         Err(CollocationError::Model(ModelError::NonFinite { .. }))
     ));
     // Wrong shape, short coverage, non-increasing time.
@@ -373,7 +381,7 @@ fn bad_input_is_a_typed_error() {
         qd: DMatrix::zeros(2, 2),
     };
     assert!(matches!(
-        collocate(&sys, &table2(), &g, &Settings::default()),
+        collocate(&sys, &table2(), &g, &CollocationSettings::default()),
         Err(CollocationError::Guess { field, .. }) if field == "q"
     ));
     for t in [vec![0.0, 4.0], vec![0.0, 0.0]] {
@@ -383,14 +391,19 @@ fn bad_input_is_a_typed_error() {
             qd: DMatrix::zeros(2, 2),
         };
         assert!(matches!(
-            collocate(&sys, &table2(), &g, &Settings::default()),
+            collocate(&sys, &table2(), &g, &CollocationSettings::default()),
             Err(CollocationError::Guess { field, .. }) if field == "t"
         ));
     }
     // A sideways path for a planar system.
     let diag = Trajectory::line(Vector2::zeros(), Vector2::new(1.0, 1.0), 5.0).unwrap();
     assert!(matches!(
-        collocate(&sys, &diag, &InitialGuess::Zero, &Settings::default()),
+        collocate(
+            &sys,
+            &diag,
+            &InitialGuess::Zero,
+            &CollocationSettings::default()
+        ),
         Err(CollocationError::NotPlanar { .. })
     ));
 }

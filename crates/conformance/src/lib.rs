@@ -66,7 +66,7 @@
 //!     fn params(&self) -> &P { &self.params }
 //!     fn from_params(p: P) -> Result<Self, ModelError> { Self::new(p) }
 //! }
-//! let settings = shapeplan_conformance::Settings { cases: 8, ..Default::default() };
+//! let settings = shapeplan_conformance::KitSettings { cases: 8, ..Default::default() };
 //! for (name, outcome) in shapeplan_conformance::check_all(&CartPole::default(), &settings) {
 //!     assert!(outcome.is_ok(), "{name}: {outcome:?}");
 //! }
@@ -86,7 +86,7 @@ use shapeplan_core::{
 
 /// Ranges and sizes of the checks.
 #[derive(Clone, Debug)]
-pub struct Settings {
+pub struct KitSettings {
     /// Random cases per property. Default 64.
     pub cases: u32,
     /// Shape angles are drawn from ±this, rad. Default 0.35 (20°).
@@ -107,7 +107,7 @@ pub struct Settings {
     pub energy_drift: f64,
 }
 
-impl Default for Settings {
+impl Default for KitSettings {
     fn default() -> Self {
         Self {
             cases: 64,
@@ -167,7 +167,7 @@ fn max_abs<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 {
 /// `M(q)` symmetric and positive definite at random configurations (random `q_x` too).
 pub fn check_mass_matrix<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -193,7 +193,7 @@ where
 /// `M`, `C q̇`, `G` do not change with `q_x`, `q̇_x`; `G` is zero in the `q_x` rows (Eq. 5).
 pub fn check_position_independence<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -241,7 +241,7 @@ where
 /// The engine's `M q̈ + C q̇ + G` equals the energy-based derivation of [`lagrange`].
 pub fn check_against_lagrange<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -271,7 +271,7 @@ where
 /// vanish when `q̈_x = Γ(q_s, q̇_s, q̈_s)`.
 pub fn check_theorem1<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -312,7 +312,7 @@ where
 /// and in its derivative along a random direction (so AD through the fast path is right too).
 pub fn check_gamma_fast_path<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -360,10 +360,10 @@ where
 /// override, if it has one), equals forward-mode AD (`Dual64`) of [`derived_gamma`]: Γ's value,
 /// and every one of the 3·n_s columns of `∂Γ/∂(q_s, q̇_s, q̈_s)`, asked for one at a time and
 /// all in one call, and the derivative along random dense directions (several per call, as the
-/// planner hands them). Relative tolerance [`Settings::tolerance`] (absolute below 1).
+/// planner hands them). Relative tolerance [`KitSettings::tolerance`] (absolute below 1).
 pub fn check_gamma_jacobian<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -458,7 +458,7 @@ where
 /// sample and apply to derivatives (a linear map), so each property matters.
 pub fn check_world_position<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -754,7 +754,7 @@ where
 /// The Eq. 6 blocks agree with `M`, `C q̇`, `G` and with Γ.
 pub fn check_unactuated_rows<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -835,7 +835,7 @@ where
 /// Theorem 2 and the weighted pseudo-inverse (Eqs. 19, 24).
 pub fn check_theorem2<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -897,10 +897,10 @@ where
 }
 
 /// Passive motion (no input) from random leaning states conserves `T + V` (independent
-/// energy functions) to [`Settings::energy_drift`] under RK4 on the engine's dynamics.
+/// energy functions) to [`KitSettings::energy_drift`] under RK4 on the engine's dynamics.
 pub fn check_energy<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -950,7 +950,7 @@ where
 
 /// The system's forward dynamics (the trait's provided method over its
 /// [`mass_and_bias`](ShapeAcceleratedSystem::mass_and_bias): generated equations of motion
-/// where it has them, AD otherwise) equal, value for value to [`Settings::tolerance`]
+/// where it has them, AD otherwise) equal, value for value to [`KitSettings::tolerance`]
 /// (relative to the largest entry, absolute below 1), at random states `(q, q̇)` and random
 /// generalised forces `τ`:
 /// - `M` and `C q̇ + G` from `mass_and_bias` equal the AD engine's
@@ -960,7 +960,7 @@ where
 ///   `τ` (so `q̈` solves Eq. 2 as derived from energy).
 pub fn check_forward_dynamics<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -1017,11 +1017,11 @@ where
 /// collocation's Jacobian) equals forward-mode AD (`Dual64`) of the engine's forward dynamics
 /// ([`engine_forward_dynamics`]) along random directions `(δq, δq̇, δτ)`:
 /// `∂q̈/∂q δq + ∂q̈/∂q̇ δq̇ + M⁻¹ δτ`, and its `q̈` the system's `forward_dynamics`; relative
-/// tolerance [`Settings::tolerance`] (absolute below 1). `Dual64` through the system's own
+/// tolerance [`KitSettings::tolerance`] (absolute below 1). `Dual64` through the system's own
 /// `forward_dynamics` (generated code where it has it) must agree too.
 pub fn check_forward_dynamics_jacobian<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> CheckResult
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -1133,7 +1133,7 @@ where
 /// Runs every check; `(name, outcome)` in a fixed order.
 pub fn check_all<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
-    s: &Settings,
+    s: &KitSettings,
 ) -> Vec<(&'static str, CheckResult)>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -1177,8 +1177,8 @@ macro_rules! conformance_tests {
         mod conformance {
             #[allow(unused_imports)]
             use super::*;
-            fn settings() -> $crate::Settings {
-                $crate::Settings::default()
+            fn settings() -> $crate::KitSettings {
+                $crate::KitSettings::default()
             }
             #[test]
             fn mass_matrix_symmetric_positive_definite() {

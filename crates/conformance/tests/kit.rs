@@ -2,8 +2,8 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use shapeplan_conformance::{
-    Settings, check_all, check_appearance, check_gamma_jacobian, check_lean_body, check_structure,
-    check_world_position,
+    KitSettings, check_all, check_appearance, check_gamma_jacobian, check_lean_body,
+    check_structure, check_world_position,
 };
 use shapeplan_core::{
     Body, Coordinate, Mechanism, ModelError, Role, Scalar, ShapeAcceleratedSystem, ShapeSet,
@@ -162,9 +162,9 @@ fn fails(outcome: Result<(), String>, says: &str) {
 
 #[test]
 fn the_toy_passes_every_check() {
-    let s = Settings {
+    let s = KitSettings {
         cases: 8,
-        ..Settings::default()
+        ..KitSettings::default()
     };
     for (name, outcome) in check_all(&Toy::default(), &s) {
         assert!(outcome.is_ok(), "{name}: {outcome:?}");
@@ -202,9 +202,9 @@ fn roles_and_shape_sets_must_follow_the_partition() {
 
 #[test]
 fn world_maps_must_be_linear_and_inverse() {
-    let s = Settings {
+    let s = KitSettings {
         cases: 16,
-        ..Settings::default()
+        ..KitSettings::default()
     };
     let sway = Toy {
         sway: 0.3,
@@ -236,9 +236,9 @@ fn appearance_must_draw_every_massive_body_with_real_sizes() {
 
 #[test]
 fn a_closed_form_jacobian_must_equal_ad() {
-    let s = Settings {
+    let s = KitSettings {
         cases: 8,
-        ..Settings::default()
+        ..KitSettings::default()
     };
     let wrong = Toy {
         jacobian_error: 1e-6,

@@ -3,7 +3,7 @@
 //! shards merged), the summary JSON and Markdown and the figures.
 
 use crate::error::StudyError;
-use crate::outcome::{COLUMNS, Row, Timing};
+use crate::outcome::{COLUMNS, Timing, TrialRow};
 use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::{Architecture, Ranges, Study};
@@ -295,7 +295,7 @@ impl Manifest {
 }
 
 /// `trials.csv`.
-pub fn trials_csv(rows: &[Row]) -> String {
+pub fn trials_csv(rows: &[TrialRow]) -> String {
     let mut w = Writer::new(COLUMNS.map(|(name, _)| name)).reserve(rows.len(), 200);
     for r in rows {
         w.row(r.fields());
@@ -314,7 +314,7 @@ pub const TIMING_COLUMNS: [&str; 5] = [
 
 /// `timing.csv`: the measured replan times per row (machine-dependent; not part of the
 /// byte-identical set).
-pub fn timing_csv(rows: &[Row], timing: &[Timing]) -> String {
+pub fn timing_csv(rows: &[TrialRow], timing: &[Timing]) -> String {
     let mut w = Writer::new(TIMING_COLUMNS).reserve(rows.len(), 40);
     for (r, t) in rows.iter().zip(timing) {
         w.row([
@@ -549,7 +549,7 @@ pub fn summary_md(manifest: &Manifest, summaries: &[Summary]) -> String {
 
 /// The CDF of the final error per architecture, over every trial (a fallen trial never
 /// arrives, so each curve tops out at its success rate).
-pub fn cdf_chart(rows: &[Row]) -> Chart {
+pub fn cdf_chart(rows: &[TrialRow]) -> Chart {
     let series = Architecture::ALL
         .iter()
         .filter_map(|&a| {
@@ -588,7 +588,7 @@ pub const SURVIVAL_BINS: usize = 10;
 
 /// The survival rate per push-magnitude bin (10 equal bins up to the largest push), per
 /// architecture; empty bins are skipped.
-pub fn survival_chart(rows: &[Row], push_max: f64) -> Chart {
+pub fn survival_chart(rows: &[TrialRow], push_max: f64) -> Chart {
     let width = push_max.max(f64::MIN_POSITIVE) / SURVIVAL_BINS as f64;
     let series = Architecture::ALL
         .iter()

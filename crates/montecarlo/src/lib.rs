@@ -14,9 +14,9 @@
 //! - [`DEFAULT_TRIALS`], [`DEFAULT_SEED`]: the defaults of a front end (the settings are the
 //!   scenario document's `[montecarlo]` keys, read by `shapeplan_scenario::Scenario::study`);
 //! - [`Study::run`]: trials in parallel (rayon), each a simulation of the problem's plan on
-//!   the trial's plant ([`shapeplan_problem::Prepared`]; [`Study::run_until`]: the same,
+//!   the trial's plant ([`shapeplan_problem::PlannedOnce`]; [`Study::run_until`]: the same,
 //!   stoppable between trials);
-//! - [`Outcome`], [`Row`]: per-trial metrics; [`Summary`]: per architecture;
+//! - [`Outcome`], [`TrialRow`]: per-trial metrics; [`Summary`]: per architecture;
 //! - [`Shard`], [`files`](files::files), [`merge`](merge::merge): shards and their merge into
 //!   a summary byte-identical to a single run's.
 //!
@@ -55,7 +55,7 @@ pub use error::StudyError;
 pub use files::{Manifest, files};
 pub use merge::merge;
 pub use options::{DEFAULT_SEED, DEFAULT_TRIALS};
-pub use outcome::{Outcome, Row, Timing};
+pub use outcome::{Outcome, Timing, TrialRow};
 pub use run::Trials;
 pub use shard::Shard;
 pub use study::{

@@ -21,7 +21,7 @@
 use crate::draw::Draw;
 use crate::error::StudyError;
 use crate::files::{Manifest, ManifestDoc, TIMING_COLUMNS, content_hash};
-use crate::outcome::{COLUMNS, Row, Timing};
+use crate::outcome::{COLUMNS, Timing, TrialRow};
 use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::Architecture;
@@ -146,7 +146,7 @@ pub fn check_shard(
     let mut rows = Vec::with_capacity(expected);
     for (j, fields) in table.rows.iter().enumerate() {
         let line = format!("{csv_at}:{}", j + 2);
-        let r = Row::from_fields(fields, &line)?;
+        let r = TrialRow::from_fields(fields, &line)?;
         let (trial, arch) = (manifest.range.start + j / a, Architecture::ALL[j % a]);
         if r.draw.trial != trial || r.architecture != arch {
             return Err(StudyError::field(
@@ -200,7 +200,7 @@ pub fn check_shard(
 
 /// `timing.csv` beside the rows (named `at`): measured, informative only; a shard without it
 /// merges with zeros, but one that is there must be whole and in range.
-fn read_timing(at: &str, text: &str, rows: &[Row]) -> Result<Vec<Timing>, StudyError> {
+fn read_timing(at: &str, text: &str, rows: &[TrialRow]) -> Result<Vec<Timing>, StudyError> {
     let table = Table::parse(at, text).map_err(csv_error)?;
     if table.header != TIMING_COLUMNS {
         return Err(StudyError::field(at, "not a timing table (header differs)"));
@@ -344,7 +344,7 @@ pub fn merge(dirs: &[impl AsRef<Path>], limits: &Limits) -> Result<(Manifest, Tr
 }
 
 /// A folder's manifest with its rows (the trials of the manifest's range).
-fn with_trials(manifest: Manifest, rows: Vec<Row>, timing: Vec<Timing>) -> (Manifest, Trials) {
+fn with_trials(manifest: Manifest, rows: Vec<TrialRow>, timing: Vec<Timing>) -> (Manifest, Trials) {
     let range = manifest.range.clone();
     let (positions, duration) = (manifest.positions, manifest.duration);
     (

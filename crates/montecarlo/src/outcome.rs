@@ -120,7 +120,7 @@ fn shape_bound_share(peak_deg: &[f64], bound_deg: &[Option<f64>]) -> f64 {
 
 /// One row of `trials.csv`: a trial's draw, an architecture and its outcome.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Row {
+pub struct TrialRow {
     /// The trial's disturbances.
     pub draw: Draw,
     /// The architecture.
@@ -129,15 +129,15 @@ pub struct Row {
     pub outcome: Outcome,
 }
 
-/// How a column of `trials.csv` reads its value from a [`Row`].
+/// How a column of `trials.csv` reads its value from a [`TrialRow`].
 #[derive(Clone, Copy, Debug)]
 pub enum Column {
     /// A count or an index.
-    Whole(fn(&Row) -> u64),
+    Whole(fn(&TrialRow) -> u64),
     /// A number (metres, degrees, newtons, relative errors, shares).
-    Number(fn(&Row) -> f64),
+    Number(fn(&TrialRow) -> f64),
     /// A name (architecture, status).
-    Text(fn(&Row) -> &'static str),
+    Text(fn(&TrialRow) -> &'static str),
 }
 
 /// The columns of `trials.csv`, in order: the one list the CSV writer, its header and the
@@ -181,9 +181,9 @@ pub fn header() -> String {
     COLUMNS.map(|(name, _)| name).join(",")
 }
 
-impl Row {
+impl TrialRow {
     /// The row's fields as text, in [`COLUMNS`] order. Numbers in Rust's shortest round-trip
-    /// form, so a row read back ([`Row::parse`]) is the same row, bit for bit.
+    /// form, so a row read back ([`TrialRow::parse`]) is the same row, bit for bit.
     pub fn fields(&self) -> [String; 22] {
         COLUMNS.map(|(_, column)| match column {
             Column::Whole(f) => f(self).to_string(),
@@ -197,7 +197,7 @@ impl Row {
         self.fields().join(",")
     }
 
-    /// A row written by [`Row::csv`]; `at` names it in errors (`file:line`). Every number is
+    /// A row written by [`TrialRow::csv`]; `at` names it in errors (`file:line`). Every number is
     /// checked finite and in its range (distances, angles, torques and shares not negative,
     /// a share at most 1, lean at most a half turn, no more failed replans than replans, no
     /// replans under an architecture that does not replan).
@@ -206,7 +206,7 @@ impl Row {
         Self::from_fields(&f, at)
     }
 
-    /// [`Row::parse`] of fields already split.
+    /// [`TrialRow::parse`] of fields already split.
     pub fn from_fields<S: AsRef<str>>(f: &[S], at: &str) -> Result<Self, StudyError> {
         let f: Vec<&str> = f.iter().map(AsRef::as_ref).collect();
         let columns = COLUMNS.len();
@@ -279,7 +279,7 @@ impl Row {
                 format!("{replans}, but {} does not replan", architecture.as_str()),
             ));
         }
-        Ok(Row {
+        Ok(TrialRow {
             draw: Draw {
                 trial: whole(0)? as usize,
                 mismatch: shapeplan_sim::Mismatch {

@@ -1,12 +1,12 @@
 //! Running a study's trials on its system (any registered system: the problem plans once and
-//! simulates each trial, [`shapeplan_problem::Prepared`]), in parallel over trials.
+//! simulates each trial, [`shapeplan_problem::PlannedOnce`]), in parallel over trials.
 
 use crate::draw::Draw;
 use crate::error::StudyError;
-use crate::outcome::{Outcome, Row, Timing};
+use crate::outcome::{Outcome, Timing, TrialRow};
 use crate::study::{Architecture, Study};
 use rayon::prelude::*;
-use shapeplan_sim::{Replan, Settings, Setup};
+use shapeplan_sim::{LoopSettings, Replan, Setup};
 use std::ops::Range;
 
 /// The trials of a study (or of one shard of it): one row per trial and architecture, in trial
@@ -16,7 +16,7 @@ pub struct Trials {
     /// The trial indices run.
     pub range: Range<usize>,
     /// One per trial and architecture.
-    pub rows: Vec<Row>,
+    pub rows: Vec<TrialRow>,
     /// The measured planning times, one per row.
     pub timing: Vec<Timing>,
     /// The system's position coordinates (1 or 2): with the study's seed, ranges and the
@@ -71,11 +71,11 @@ impl Study {
         }
         // Planned once on the nominal model; each trial simulates that plan on its own plant
         // through the problem crate (which compiles the simulator for every system once).
-        let prepared = self.problem.prepare()?;
+        let prepared = self.problem.plan_once()?;
         let desired = prepared.desired();
         let nx = prepared.system().positions().len();
         // One settings value per architecture, checked before any trial runs.
-        let settings: Vec<Settings> = Architecture::ALL
+        let settings: Vec<LoopSettings> = Architecture::ALL
             .iter()
             .map(|a| {
                 let mut s = self.problem.simulation.settings.clone();
@@ -103,7 +103,7 @@ impl Study {
         }
         // Trials in parallel; `collect` keeps index order, and each trial depends on its
         // index only, so the rows are the same whatever the thread count.
-        let per_trial: Vec<Vec<(Row, Timing)>> = range
+        let per_trial: Vec<Vec<(TrialRow, Timing)>> = range
             .clone()
             .into_par_iter()
             .map(|i| {
@@ -123,7 +123,7 @@ impl Study {
                         })?;
                         let (outcome, timing) = Outcome::of(&run);
                         Ok((
-                            Row {
+                            TrialRow {
                                 draw,
                                 architecture,
                                 outcome,

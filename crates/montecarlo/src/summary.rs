@@ -1,7 +1,7 @@
 //! The summary per architecture: survival, and the median, p95 and max of each metric over
 //! the trials that survived.
 
-use crate::outcome::{Outcome, Row};
+use crate::outcome::{Outcome, TrialRow};
 use crate::study::Architecture;
 
 /// A metric's value in an outcome.
@@ -70,7 +70,7 @@ pub struct Summary {
 
 impl Summary {
     /// The summaries of `rows`, one per architecture in [`Architecture::ALL`] order.
-    pub fn of(rows: &[Row]) -> Vec<Summary> {
+    pub fn of(rows: &[TrialRow]) -> Vec<Summary> {
         Architecture::ALL
             .iter()
             .map(|&a| {
@@ -119,9 +119,9 @@ mod tests {
     #[test]
     fn degraded_trials_survive_but_are_no_success() {
         use crate::draw::Draw;
-        use crate::outcome::{DEGRADED, Row};
+        use crate::outcome::{DEGRADED, TrialRow};
         let study = crate::Study::new(shapeplan_problem::Problem::default(), 2, 1).unwrap();
-        let row = |i, status| Row {
+        let row = |i, status| TrialRow {
             draw: Draw::new(&study, i, 2, 5.0),
             architecture: Architecture::Replan,
             outcome: Outcome {
@@ -143,7 +143,7 @@ mod tests {
         assert_eq!((s.trials, s.survived, s.degraded), (2, 2, 1));
         assert_eq!(s.success_rate(), 0.5);
         // A degraded row reads back as written.
-        let back = Row::parse(&rows[1].csv(), "t").unwrap();
+        let back = TrialRow::parse(&rows[1].csv(), "t").unwrap();
         assert_eq!(back, rows[1]);
     }
 

@@ -5,7 +5,7 @@
 use crate::PaperError;
 use crate::provenance::Provenance;
 use serde_json::{Value, json};
-use shapeplan_collocation::{Observer, Settings, Solution, Transcription};
+use shapeplan_collocation::{CollocationSettings, Observer, Solution, Transcription};
 use shapeplan_planner::Plan;
 use shapeplan_problem::{Entry, Init, Problem, SystemChoice, registry};
 use std::fmt::Write as _;
@@ -31,21 +31,21 @@ pub struct Table2 {
     /// Timed runs per solver and system; the median is reported (≥ 1). Default 3.
     pub runs: usize,
     /// The collocation settings (points, transcription, end condition).
-    pub settings: Settings,
+    pub settings: CollocationSettings,
 }
 
 impl Default for Table2 {
     fn default() -> Self {
         Self {
             runs: 3,
-            settings: Settings::default(),
+            settings: CollocationSettings::default(),
         }
     }
 }
 
 /// One system's row.
 #[derive(Clone, Debug)]
-pub struct Row {
+pub struct Table2Row {
     /// The system.
     pub system: &'static Entry,
     /// Its preset (the default one).
@@ -82,7 +82,7 @@ impl Table2 {
         &self,
         observer: &mut dyn Observer,
         progress: &mut dyn FnMut(&str),
-    ) -> Result<Vec<Row>, PaperError> {
+    ) -> Result<Vec<Table2Row>, PaperError> {
         if self.runs == 0 {
             return Err(PaperError::Setting {
                 field: "runs",
@@ -126,7 +126,7 @@ impl Table2 {
             let seeded = solve(Init::Plan, &mut *observer)?;
             let seeded_s =
                 time_runs(&mut || Ok(solve(Init::Plan, &mut ())?.wall_time.as_secs_f64()))?;
-            rows.push(Row {
+            rows.push(Table2Row {
                 system: entry,
                 preset: entry.default_preset,
                 states: 2 * entry.dims.n,
@@ -143,7 +143,7 @@ impl Table2 {
     }
 
     /// The rows as one JSON document (what `table2 --json` prints).
-    pub fn json(&self, rows: &[Row]) -> Value {
+    pub fn json(&self, rows: &[Table2Row]) -> Value {
         let out: Vec<_> = rows
             .iter()
             .map(|r| {
@@ -177,7 +177,7 @@ impl Table2 {
     }
 
     /// The rows as a plain-text table (what `table2` prints).
-    pub fn text(&self, rows: &[Row]) -> String {
+    pub fn text(&self, rows: &[Table2Row]) -> String {
         let tr: Transcription = self.settings.transcription();
         let mut o = String::new();
         let _ = writeln!(
@@ -233,7 +233,7 @@ impl Table2 {
 
     /// The rows as Markdown (docs/results/table2.md), with where they came from (`provenance`,
     /// gathered by the caller) and `command`.
-    pub fn markdown(&self, rows: &[Row], provenance: &Provenance, command: &str) -> String {
+    pub fn markdown(&self, rows: &[Table2Row], provenance: &Provenance, command: &str) -> String {
         let tr: Transcription = self.settings.transcription();
         let mut o = String::new();
         let _ = writeln!(o, "# Table II reproduced\n");
@@ -253,7 +253,7 @@ impl Table2 {
              the median of {} runs, one process, release build\n",
             tr.as_str(),
             self.settings.points(),
-            Settings::default().epsilon(),
+            CollocationSettings::default().epsilon(),
             self.end_condition(),
             self.runs
         );

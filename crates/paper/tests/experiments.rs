@@ -3,7 +3,7 @@
 
 use shapeplan_paper::experiments::{self, ALL, Experiment};
 use shapeplan_problem::Limits;
-use shapeplan_sim::{Mismatch, PlantFriction, PlantOptions, Push, Settings, Setup, SimStatus};
+use shapeplan_sim::{LoopSettings, Mismatch, PlantFriction, PlantOptions, Push, Setup, SimStatus};
 
 /// The robustness requirement: ±10 % body mass and CoM height, 5 cm initial offset, a 20 N push
 /// for 0.5 s and CMU friction. The closed loop balances and finishes on the plan; the same plan
@@ -28,7 +28,7 @@ fn feedback_is_what_makes_it_robust() {
                 inertia: 0.0,
             },
             plant,
-            settings: Settings::default(),
+            settings: LoopSettings::default(),
         };
         let closed = Experiment::BodyLine.run(&opts, &Limits::DEFAULT).unwrap();
         opts.settings.control.outer_loop = false;

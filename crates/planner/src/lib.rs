@@ -45,7 +45,9 @@ pub use error::PlanError;
 pub use limits::LinearLimits;
 pub use lm::LevenbergMarquardt;
 pub use prepare::prepare;
-pub use problem::{Bound, Objective, PlanProblem, Prepared, cost_and_gradient, integrate};
+pub use problem::{
+    ArgminProblem, Objective, PlanResiduals, Prepared, cost_and_gradient, integrate,
+};
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Evaluations, Plan, Status};
 pub use solve::plan;
@@ -76,7 +78,7 @@ mod serde_names {
     fn names_match_the_scenario_files() {
         round_trip("lm", Method::LevenbergMarquardt);
         round_trip("nelder-mead", Method::NelderMead);
-        round_trip("k0", Method::InitialGuess);
+        round_trip("k0", Method::K0Only);
         round_trip("position", Objective::Position);
         round_trip("acceleration", Objective::Acceleration);
         round_trip("eq35", NetSign::Eq35);

@@ -155,14 +155,14 @@ where
 }
 
 /// The planner's least-squares problem for a system.
-pub struct PlanProblem<'a, Sys, const NX: usize, const NS: usize> {
+pub struct PlanResiduals<'a, Sys, const NX: usize, const NS: usize> {
     /// The system.
     pub sys: &'a Sys,
     /// Its prepared data.
     pub prep: &'a Prepared<NX, NS>,
 }
 
-impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
+impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
     /// `q̈_x^p` per sample for `K` (Γ on the combined trajectory). `None` where Γ is undefined.
     pub fn accelerations<const N: usize>(
         &self,
@@ -369,11 +369,11 @@ impl<Sys, const NX: usize, const NS: usize> PlanProblem<'_, Sys, NX, NS> {
 }
 
 /// Binds the problem to a system's full dimension `N` for argmin.
-pub struct Bound<'a, Sys, const NX: usize, const NS: usize, const N: usize>(
-    pub PlanProblem<'a, Sys, NX, NS>,
+pub struct ArgminProblem<'a, Sys, const NX: usize, const NS: usize, const N: usize>(
+    pub PlanResiduals<'a, Sys, NX, NS>,
 );
 
-impl<Sys, const NX: usize, const NS: usize, const N: usize> Bound<'_, Sys, NX, NS, N>
+impl<Sys, const NX: usize, const NS: usize, const N: usize> ArgminProblem<'_, Sys, NX, NS, N>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
@@ -389,7 +389,7 @@ where
 
 /// argmin's `Operator` (the residuals), `Jacobian` and `CostFunction` (`J = ‖r‖²`, Eq. 30;
 /// `f64::MAX` where it is not finite, so a line search backs off) for a type with `residuals`
-/// and `jacobian_at`: [`Bound`] and `Tracked` differ only in what `residuals` records.
+/// and `jacobian_at`: [`ArgminProblem`] and `Tracked` differ only in what `residuals` records.
 macro_rules! argmin_problem {
     ($ty:ident) => {
         impl<Sys, const NX: usize, const NS: usize, const N: usize> Operator
@@ -431,7 +431,7 @@ macro_rules! argmin_problem {
     };
 }
 
-argmin_problem!(Bound);
+argmin_problem!(ArgminProblem);
 argmin_problem!(Tracked);
 
 /// The accelerations of the lowest-cost point evaluated so far, kept so that the final plan
@@ -456,11 +456,11 @@ impl<const NX: usize> Best<NX> {
     }
 }
 
-/// [`Bound`] for the optimiser's run: every residual evaluation is also offered to a
+/// [`ArgminProblem`] for the optimiser's run: every residual evaluation is also offered to a
 /// [`Best`] record, which outlives the run (argmin's executor owns the problem).
 pub(crate) struct Tracked<'a, Sys, const NX: usize, const NS: usize, const N: usize> {
     /// The problem.
-    pub bound: Bound<'a, Sys, NX, NS, N>,
+    pub bound: ArgminProblem<'a, Sys, NX, NS, N>,
     /// The lowest-cost evaluation so far.
     pub best: &'a RefCell<Option<Best<NX>>>,
 }
@@ -501,7 +501,7 @@ pub fn cost_and_gradient<Sys, const NX: usize, const NS: usize, const N: usize>(
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
-    let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep });
+    let problem = ArgminProblem::<Sys, NX, NS, N>(PlanResiduals { sys, prep });
     let ks = SMatrix::<f64, NS, NX>::from_column_slice(k.as_slice());
     let p = prep.params_from(&ks);
     let r = problem.residuals(&p);

@@ -22,7 +22,7 @@ pub enum Method {
     NelderMead,
     /// No optimisation: `K = K⁰_qx` (the constant-shape special case of Sec. IV-A). Named `k0`.
     #[cfg_attr(feature = "serde", serde(rename = "k0"))]
-    InitialGuess,
+    K0Only,
 }
 
 /// The sign of Algorithm 1, step 4.
@@ -208,7 +208,7 @@ impl Request {
     /// replanning loop passes the previous plan's gain: the problem changes little between
     /// replans, so the optimisation starts near its optimum (docs/replanning.md, "Warm start").
     /// Only the free rows are used (a constrained shape's row is fixed by its constraint);
-    /// [`Method::InitialGuess`] ignores it.
+    /// [`Method::K0Only`] ignores it.
     pub fn warm_start(&self) -> Option<&DMatrix<f64>> {
         self.warm_start.as_ref()
     }

@@ -3,7 +3,7 @@
 
 use crate::limits::feasibility;
 use crate::problem::step;
-use crate::{Objective, PlanError, PlanProblem, Prepared, Request};
+use crate::{Objective, PlanError, PlanResiduals, Prepared, Request};
 use nalgebra::{DMatrix, SMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 use std::time::{Duration, Instant};
@@ -39,7 +39,7 @@ pub struct Plan {
     /// Iterations taken.
     pub iterations: u64,
     /// J per iteration, starting with J at the start gain (K⁰, or [`Request::warm_start`] when
-    /// its J is lower; with [`Method::InitialGuess`](crate::Method::InitialGuess) always K⁰).
+    /// its J is lower; with [`Method::K0Only`](crate::Method::K0Only) always K⁰).
     pub j_history: Vec<f64>,
     /// Final J (objective units: m² for position, (m/s²)² for acceleration).
     pub j: f64,
@@ -137,7 +137,7 @@ impl Plan {
         let (acc, passes) = match acc {
             Some(acc) => (acc, 0),
             None => {
-                let acc = PlanProblem { sys, prep }
+                let acc = PlanResiduals { sys, prep }
                     .accelerations::<N>(k)
                     .ok_or(PlanError::Singular)?;
                 (acc, 1)

@@ -4,7 +4,8 @@
 use crate::problem::{Best, Tracked};
 use crate::result::{Evaluations, Outcome};
 use crate::{
-    Bound, LevenbergMarquardt, Method, Plan, PlanError, PlanProblem, Request, Status, prepare,
+    ArgminProblem, LevenbergMarquardt, Method, Plan, PlanError, PlanResiduals, Request, Status,
+    prepare,
 };
 use argmin::core::{Executor, State, TerminationReason};
 use argmin::solver::neldermead::NelderMead;
@@ -29,7 +30,7 @@ where
     // those at the best point rather than from one more pass over the samples.
     let best = RefCell::new(None);
     let problem = Tracked {
-        bound: Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep }),
+        bound: ArgminProblem::<Sys, NX, NS, N>(PlanResiduals { sys, prep: &prep }),
         best: &best,
     };
     let p0 = prep.params_from(&k0);
@@ -40,9 +41,9 @@ where
     }
     // Where the optimisation starts: K⁰, or the warm start when its J is lower (one more pass
     // over the samples; a warm start that is worse, or undefined, costs only that pass).
-    // Without optimisation (`Method::InitialGuess`) the plan is K⁰'s, whatever the request.
+    // Without optimisation (`Method::K0Only`) the plan is K⁰'s, whatever the request.
     let (p0, r0, j0, tried) = match req.warm_start() {
-        Some(_) if req.method() == Method::InitialGuess => (p0, r0, j0, 0),
+        Some(_) if req.method() == Method::K0Only => (p0, r0, j0, 0),
         None => (p0, r0, j0, 0),
         Some(k) => {
             let pw = prep.params_from(&gain::<NS, NX>(k)?);
@@ -71,7 +72,7 @@ where
         (p0.clone(), outcome)
     };
     let (p_best, mut outcome) = match req.method() {
-        Method::InitialGuess => at_start(Status::Converged(
+        Method::K0Only => at_start(Status::Converged(
             "initial guess K0 (no optimisation)".into(),
         )),
         Method::LevenbergMarquardt => {

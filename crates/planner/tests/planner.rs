@@ -110,7 +110,7 @@ fn optimum_is_a_local_minimum_better_than_k0() {
 /// The independent implementation: MINPACK-style LM from the `levenberg-marquardt` crate on the
 /// same residuals and Jacobian.
 struct Minpack<'a, Sys, const NX: usize, const NS: usize, const N: usize> {
-    problem: Bound<'a, Sys, NX, NS, N>,
+    problem: ArgminProblem<'a, Sys, NX, NS, N>,
     p: DVector<f64>,
 }
 
@@ -142,7 +142,7 @@ where
 {
     let ours = plan(sys, &table2(), req).unwrap();
     let (prep, k0) = prepare::<Sys, NX, NS, N>(sys, &table2(), req).unwrap();
-    let problem = Bound::<Sys, NX, NS, N>(PlanProblem { sys, prep: &prep });
+    let problem = ArgminProblem::<Sys, NX, NS, N>(PlanResiduals { sys, prep: &prep });
     let start = Minpack {
         p: prep.params_from(&k0),
         problem,
@@ -201,7 +201,7 @@ fn ad_jacobian_matches_finite_differences() {
                 ("right-arm", 0.04),
             ]));
         let (prep, k0) = prepare::<_, 2, 6, 8>(&sys, &desired, &req).unwrap();
-        let problem = Bound::<_, 2, 6, 8>(PlanProblem {
+        let problem = ArgminProblem::<_, 2, 6, 8>(PlanResiduals {
             sys: &sys,
             prep: &prep,
         });
@@ -369,7 +369,7 @@ fn arms_raised(sign: NetSign, method: Method) -> Plan {
 #[test]
 fn constrained_arms_keep_the_ball_still_with_eq35() {
     let p = arms_raised(NetSign::Eq35, Method::LevenbergMarquardt);
-    let k0 = arms_raised(NetSign::Eq35, Method::InitialGuess);
+    let k0 = arms_raised(NetSign::Eq35, Method::K0Only);
     assert!(
         k0.world.column(0).amax() < 0.05,
         "K0 alone keeps the ball within 5 cm"
@@ -393,7 +393,7 @@ fn constrained_arms_keep_the_ball_still_with_eq35() {
 #[test]
 fn algorithm1_step4_plus_sign_drifts_metres() {
     // Planning with K0 (Algorithm 1 step 5) on q̈_net = q̈_d + q̈_ac: the body leans the wrong way.
-    let p = arms_raised(NetSign::AsPrintedInAlgorithm1, Method::InitialGuess);
+    let p = arms_raised(NetSign::AsPrintedInAlgorithm1, Method::K0Only);
     let drift = p.world.column(0).amax();
     assert!(
         drift > 1.0,
@@ -569,7 +569,7 @@ fn evaluations_count_the_passes_over_the_samples() {
     let k0 = plan(
         &Ballbot::default(),
         &table2(),
-        &Request::default().with_method(Method::InitialGuess),
+        &Request::default().with_method(Method::K0Only),
     )
     .unwrap();
     assert_eq!(
@@ -583,7 +583,7 @@ fn evaluations_count_the_passes_over_the_samples() {
     let sys = Ballbot::default();
     let (prep, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &Request::default()).unwrap();
     let k = SMatrix::<f64, 2, 2>::from_column_slice(lm.k.as_slice());
-    let acc = PlanProblem {
+    let acc = PlanResiduals {
         sys: &sys,
         prep: &prep,
     }

@@ -56,16 +56,16 @@ pub mod profile;
 pub mod registry;
 pub mod run;
 pub mod scale;
-pub mod seed;
 pub mod simulation;
 pub mod trajectory;
 pub mod visitor;
+pub mod warm_start;
 
 pub use choice::{SystemChoice, SystemInfo, info_of};
 pub use error::{ProblemError, SpecError};
 pub use inspect::{Inspection, ShapeState};
 pub use limits::{LimitError, Limits};
-pub use prepared::Prepared;
+pub use prepared::PlannedOnce;
 pub use problem::{Init, Output, Problem};
 pub use profile::{ConstraintSpec, ShapeProfile};
 pub use registry::{Dims, Entry};

@@ -340,7 +340,7 @@ impl Limits {
     /// (`simulation.replan.horizon`, …).
     pub fn check_simulation(
         &self,
-        settings: &shapeplan_sim::Settings,
+        settings: &shapeplan_sim::LoopSettings,
         duration: f64,
         dt: f64,
     ) -> Result<(), crate::ProblemError> {
@@ -458,10 +458,10 @@ mod tests {
 
     #[test]
     fn replans_are_checked_before_the_run_allocates() {
-        use shapeplan_sim::{Replan, Settings};
-        let with = |r: Replan| Settings {
+        use shapeplan_sim::{LoopSettings, Replan};
+        let with = |r: Replan| LoopSettings {
             replan: Some(r),
-            ..Settings::default()
+            ..LoopSettings::default()
         };
         assert!(
             L.check_simulation(&with(Replan::at(50.0)), 5.0, 0.01)

@@ -2,7 +2,7 @@
 //! Carlo study's trials), through a system-independent value.
 //!
 //! Why here and not in the caller: the simulator is generic over the system, and Rust compiles
-//! a generic function once per crate that instantiates it. [`Prepared::simulate`] runs the
+//! a generic function once per crate that instantiates it. [`PlannedOnce::simulate`] runs the
 //! simulation this crate already instantiates for `simulate` on every registered system, so a
 //! caller of it (crates/montecarlo) compiles no simulator of its own.
 
@@ -20,7 +20,7 @@ use shapeplan_trajectory::Trajectory;
 
 /// A problem's plan on its nominal model (checked executable), with what simulating it needs.
 #[derive(Clone, Debug)]
-pub struct Prepared {
+pub struct PlannedOnce {
     choice: SystemChoice,
     system: SystemInfo,
     desired: Trajectory,
@@ -31,11 +31,11 @@ pub struct Prepared {
 
 impl Problem {
     /// Plans the problem once on its nominal model (the sample cap and memory estimate
-    /// checked) for [`Prepared::simulate`]; a plan that is not executable is an error, as for
+    /// checked) for [`PlannedOnce::simulate`]; a plan that is not executable is an error, as for
     /// [`Problem::simulate`].
-    pub fn prepare(&self) -> Result<Prepared, ProblemError> {
+    pub fn plan_once(&self) -> Result<PlannedOnce, ProblemError> {
         let planned = self.plan()?;
-        Ok(Prepared {
+        Ok(PlannedOnce {
             choice: self.system.clone(),
             system: planned.system,
             desired: planned.desired,
@@ -46,7 +46,7 @@ impl Problem {
     }
 }
 
-impl Prepared {
+impl PlannedOnce {
     /// The system planned on.
     pub fn system(&self) -> &SystemInfo {
         &self.system
@@ -85,7 +85,7 @@ impl Prepared {
 }
 
 struct SimulateOn<'a> {
-    prepared: &'a Prepared,
+    prepared: &'a PlannedOnce,
     setup: &'a Setup,
 }
 
@@ -118,9 +118,9 @@ impl SystemVisitor for SimulateOn<'_> {
 /// spectral radius when stable (< 1).
 pub fn check_control_rate(
     choice: &SystemChoice,
-    settings: &shapeplan_sim::Settings,
+    settings: &shapeplan_sim::LoopSettings,
 ) -> Result<f64, ProblemError> {
-    struct Check<'a>(&'a shapeplan_sim::Settings);
+    struct Check<'a>(&'a shapeplan_sim::LoopSettings);
     impl SystemVisitor for Check<'_> {
         type Output = Result<f64, shapeplan_sim::SimError>;
         fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output

@@ -65,7 +65,7 @@ pub struct Problem {
     /// The shape planner's settings, contribution ratios included.
     pub planner: Request,
     /// The direct-collocation baseline's settings.
-    pub collocation: shapeplan_collocation::Settings,
+    pub collocation: shapeplan_collocation::CollocationSettings,
     /// The baseline's initial guess.
     pub init: Init,
     /// The closed-loop simulation: mismatch, plant options, settings.

@@ -5,9 +5,9 @@ use crate::choice::{SystemChoice, SystemInfo, info_of};
 use crate::error::ProblemError;
 use crate::limits::Limits;
 use crate::problem::{Init, Problem};
-use crate::seed;
 use crate::simulation::{PlanSummary, Simulated};
 use crate::visitor::SystemVisitor;
+use crate::warm_start;
 use shapeplan_collocation::{InitialGuess, Observer, Solution};
 use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_planner::{Plan, Request};
@@ -35,7 +35,7 @@ pub struct Collocated {
     /// The initial guess used.
     pub init: Init,
     /// The settings solved with.
-    pub settings: shapeplan_collocation::Settings,
+    pub settings: shapeplan_collocation::CollocationSettings,
     /// The desired trajectory.
     pub desired: Trajectory,
     /// The solution (its status says how the solve went).
@@ -153,7 +153,7 @@ impl SystemVisitor for CollocateOn<'_> {
         let init = self.problem.init;
         let guess = match init {
             Init::Zeros => InitialGuess::Zero,
-            Init::Plan => seed::from_plan(&plan_checked(
+            Init::Plan => warm_start::from_plan(&plan_checked(
                 sys,
                 &self.desired,
                 &request,
@@ -350,7 +350,7 @@ where
 /// (`simulation.control_hz`).
 pub fn control_rate_error(
     e: shapeplan_sim::SimError,
-    settings: &shapeplan_sim::Settings,
+    settings: &shapeplan_sim::LoopSettings,
 ) -> ProblemError {
     match e {
         // The design is a function of the model and the control rate; the rate is the

@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use shapeplan_montecarlo::files::summary_doc;
 use shapeplan_montecarlo::outcome::{COLUMNS, Column};
-use shapeplan_montecarlo::{Architecture, Manifest, Row, StudyError, Summary, Trials, files};
+use shapeplan_montecarlo::{Architecture, Manifest, StudyError, Summary, TrialRow, Trials, files};
 use shapeplan_scenario::grammar::inline;
 use shapeplan_scenario::{Cmd, Document, Origin, ScenarioError, StudySettings, check_uses};
 use std::path::{Path, PathBuf};
@@ -141,7 +141,7 @@ impl PyMonteCarlo {
         architecture: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let rows = self.selected(architecture)?;
-        let rows: Vec<&Row> = rows.iter().map(|&i| &self.trials.rows[i]).collect();
+        let rows: Vec<&TrialRow> = rows.iter().map(|&i| &self.trials.rows[i]).collect();
         let numpy = py.import("numpy")?;
         let out = PyDict::new(py);
         for (name, column) in &COLUMNS {

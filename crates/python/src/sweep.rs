@@ -11,7 +11,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use shapeplan_scenario::{Cmd, ScenarioError, check_uses};
-use shapeplan_sweep::{COLUMNS, Column, Row, Sweep, Value};
+use shapeplan_sweep::{COLUMNS, Column, PointRow, Sweep, Value};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
@@ -19,10 +19,10 @@ use std::sync::atomic::Ordering;
 #[pyclass(module = "shapeplan", name = "Sweep", frozen)]
 pub struct PySweep {
     sweep: Sweep,
-    rows: Vec<Row>,
+    rows: Vec<PointRow>,
 }
 
-fn write(sweep: &Sweep, rows: &[Row], out: &Path) -> Result<(), Failure> {
+fn write(sweep: &Sweep, rows: &[PointRow], out: &Path) -> Result<(), Failure> {
     let files = sweep
         .files(rows)
         .map_err(|e| Failure::at("out", e.to_string()))?;

@@ -2,7 +2,7 @@
 //! at the key it is about.
 
 use crate::{Scenario, ScenarioError};
-use shapeplan_collocation::{CollocationError, Settings};
+use shapeplan_collocation::{CollocationError, CollocationSettings};
 use shapeplan_core::Contributions;
 use shapeplan_planner::{PlanError, Request};
 use shapeplan_problem::{Output, Problem, SystemChoice, TrajectorySpec, registry};
@@ -184,9 +184,11 @@ impl Scenario {
         Ok(req)
     }
 
-    /// The collocation settings: `[collocation]` over `Settings::default()` through their
+    /// The collocation settings: `[collocation]` over `CollocationSettings::default()` through their
     /// validating setters (an error pointing at its key), and the initial guess.
-    pub(crate) fn collocation(&self) -> Result<(Settings, shapeplan_problem::Init), ScenarioError> {
+    pub(crate) fn collocation(
+        &self,
+    ) -> Result<(CollocationSettings, shapeplan_problem::Init), ScenarioError> {
         let c = &self.spec.collocation;
         let at = |e: CollocationError| match &e {
             CollocationError::Setting { field, reason } => {
@@ -197,7 +199,7 @@ impl Scenario {
                 reason: format!("[collocation] {e}"),
             },
         };
-        let mut s = Settings::default();
+        let mut s = CollocationSettings::default();
         if let Some(n) = c.points {
             s = s.with_points(n).map_err(at)?;
         }

@@ -75,7 +75,7 @@ pub struct PlannerTable {
 }
 
 /// Direct-collocation settings (`[collocation]`); missing ones take the baseline's defaults
-/// (`shapeplan_collocation::Settings::default()`: 101 points, trapezoidal, ε = 1e-4, |φ| ≤ 30°).
+/// (`shapeplan_collocation::CollocationSettings::default()`: 101 points, trapezoidal, ε = 1e-4, |φ| ≤ 30°).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CollocationTable {

@@ -27,7 +27,7 @@ pub struct Table2Settings {
     pub runs: usize,
     /// The collocation baseline's settings (`collocation.points`, `transcription`,
     /// `rest_at_end`; the rest the defaults).
-    pub collocation: shapeplan_collocation::Settings,
+    pub collocation: shapeplan_collocation::CollocationSettings,
     /// The Markdown file to write, `None` with `table2.write = false`.
     pub out: Option<PathBuf>,
 }

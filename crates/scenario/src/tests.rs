@@ -160,7 +160,7 @@ fn the_planner_table_is_validated_and_points_at_its_key() {
     let r = s.problem().unwrap().planner;
     assert_eq!(
         (r.objective(), r.method(), r.max_iters()),
-        (Objective::Acceleration, Method::InitialGuess, 7)
+        (Objective::Acceleration, Method::K0Only, 7)
     );
     let s = Scenario::parse("f.toml", "system = \"ballbot\"\n[planner]\nmax_iters = 0\n").unwrap();
     let e = s.problem().unwrap_err().to_string();

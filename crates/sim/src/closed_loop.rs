@@ -11,10 +11,10 @@ use shapeplan_core::ShapeAcceleratedSystem;
 use shapeplan_core::numeric::cumulative_trapezoid;
 use shapeplan_planner::Plan;
 
-/// Simulation settings. Plain struct with documented defaults; [`Settings::validate`] runs
+/// Simulation settings. Plain struct with documented defaults; [`LoopSettings::validate`] runs
 /// before a simulation.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
+pub struct LoopSettings {
     /// The controllers.
     pub control: ControlSettings,
     /// Integration rate, Hz; a whole multiple of the control rate. Default 2000.
@@ -30,7 +30,7 @@ pub struct Settings {
     pub replan: Option<crate::replan::Replan>,
 }
 
-impl Default for Settings {
+impl Default for LoopSettings {
     fn default() -> Self {
         Self {
             control: ControlSettings::default(),
@@ -43,7 +43,7 @@ impl Default for Settings {
     }
 }
 
-impl Settings {
+impl LoopSettings {
     /// Checks the settings; returns the number of integration steps per control tick.
     pub fn validate(&self) -> Result<usize, SimError> {
         self.control.validate()?;
@@ -284,7 +284,7 @@ pub fn simulate<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
     reference: &PlanReference<NX, NS, N>,
     options: &PlantOptions,
-    settings: &Settings,
+    settings: &LoopSettings,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -309,7 +309,7 @@ pub(crate) fn run_loop<Sys, const NX: usize, const NS: usize, const N: usize>(
     duration: f64,
     r0: &RefState<N>,
     options: &PlantOptions,
-    settings: &Settings,
+    settings: &LoopSettings,
     mut reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where

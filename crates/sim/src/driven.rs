@@ -5,7 +5,7 @@
 //! obstacles, the caller returns the reference to track at every control tick.
 
 use crate::SimError;
-use crate::closed_loop::{Settings, SimResult, run_loop};
+use crate::closed_loop::{LoopSettings, SimResult, run_loop};
 use crate::control::RefState;
 use crate::plant::PlantOptions;
 use nalgebra::SVector;
@@ -22,13 +22,13 @@ use shapeplan_core::ShapeAcceleratedSystem;
 /// use nalgebra::Vector2;
 /// use shapeplan_planar_ballbot::PlanarBallbot;
 /// use shapeplan_planner::{plan, Request};
-/// use shapeplan_sim::{simulate, simulate_driven, PlanReference, PlantOptions, Settings};
+/// use shapeplan_sim::{simulate, simulate_driven, PlanReference, PlantOptions, LoopSettings};
 /// use shapeplan_trajectory::Trajectory;
 ///
 /// let sys = PlanarBallbot::default();
 /// let line = Trajectory::line(Vector2::zeros(), Vector2::new(0.5, 0.0), 2.5).unwrap();
 /// let r = PlanReference::<1, 1, 2>::from_plan(&plan(&sys, &line, &Request::default()).unwrap()).unwrap();
-/// let (o, s) = (PlantOptions::default(), Settings { tail: 0.5, ..Settings::default() });
+/// let (o, s) = (PlantOptions::default(), LoopSettings { tail: 0.5, ..LoopSettings::default() });
 /// let a = simulate(&sys, &sys, &r, &o, &s).unwrap();
 /// let b = simulate_driven(&sys, &sys, r.duration(), &r.at(0.0), &o, &s, |_, t, _, _| r.at(t)).unwrap();
 /// assert_eq!(a.samples, b.samples);
@@ -39,7 +39,7 @@ pub fn simulate_driven<Sys, const NX: usize, const NS: usize, const N: usize>(
     duration: f64,
     r0: &RefState<N>,
     options: &PlantOptions,
-    settings: &Settings,
+    settings: &LoopSettings,
     reference: impl FnMut(usize, f64, &SVector<f64, N>, &SVector<f64, N>) -> RefState<N>,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where

@@ -28,7 +28,7 @@
 //! use nalgebra::Vector2;
 //! use shapeplan_planar_ballbot::PlanarBallbot;
 //! use shapeplan_planner::{plan, Request};
-//! use shapeplan_sim::{simulate, PlanReference, PlantOptions, Settings};
+//! use shapeplan_sim::{simulate, PlanReference, PlantOptions, LoopSettings};
 //! use shapeplan_trajectory::Trajectory;
 //!
 //! let sys = PlanarBallbot::default();
@@ -38,7 +38,7 @@
 //! // Start 3 cm behind the plan: the outer loop pulls the robot back onto it.
 //! let plant = PlantOptions { initial_offset: [-0.03, 0.0], ..Default::default() };
 //! // 1 s of standing still after the plan ends (the default is 2 s).
-//! let settings = Settings { tail: 1.0, ..Settings::default() };
+//! let settings = LoopSettings { tail: 1.0, ..LoopSettings::default() };
 //! let run = simulate(&sys, &sys, &reference, &plant, &settings).unwrap();
 //! assert_eq!(run.status.as_str(), "completed");
 //! assert!(run.metrics.final_error < 0.005, "{:?}", run.metrics);
@@ -56,7 +56,9 @@ pub mod replan;
 pub mod setup;
 pub mod stability;
 
-pub use closed_loop::{Metrics, PlanReference, Sample, Settings, SimResult, SimStatus, simulate};
+pub use closed_loop::{
+    LoopSettings, Metrics, PlanReference, Sample, SimResult, SimStatus, simulate,
+};
 pub use control::{
     BalanceGains, Command, CompensationLimits, ControlSettings, Controller, LqrWeights, RefState,
 };

@@ -5,7 +5,7 @@
 //! deadline miss, counted, and the previous plan is kept.
 
 use crate::SimError;
-use crate::closed_loop::{PlanReference, Settings, SimResult, run_loop, whole_multiple};
+use crate::closed_loop::{LoopSettings, PlanReference, SimResult, run_loop, whole_multiple};
 use crate::plant::{PlantOptions, positive};
 use nalgebra::SVector;
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -28,7 +28,7 @@ pub enum Timing {
 }
 
 /// Replanning settings. Plain struct with documented defaults; checked by
-/// [`Settings::validate`](crate::Settings::validate).
+/// [`LoopSettings::validate`](crate::LoopSettings::validate).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Replan {
     /// Replan rate, Hz (finite, > 0, and the control rate a whole multiple of it). E.g. 50.
@@ -249,7 +249,7 @@ pub fn simulate_replanning<Sys, const NX: usize, const NS: usize, const N: usize
     desired: &Trajectory,
     request: &Request,
     options: &PlantOptions,
-    settings: &Settings,
+    settings: &LoopSettings,
 ) -> Result<SimResult<NX, NS, N>, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,

@@ -2,7 +2,7 @@
 //! the simulation settings, for any system.
 
 use crate::SimError;
-use crate::closed_loop::Settings;
+use crate::closed_loop::LoopSettings;
 use crate::plant::{PlantOptions, finite};
 use shapeplan_core::{ParamKind, ParameterSet, ShapeAcceleratedSystem};
 
@@ -80,7 +80,7 @@ pub struct Setup {
     /// Plant options.
     pub plant: PlantOptions,
     /// Simulation settings.
-    pub settings: Settings,
+    pub settings: LoopSettings,
 }
 
 impl Setup {

@@ -24,7 +24,7 @@
 //! them) and are left out, as are the arm filters the outer loop feeds.
 
 use crate::SimError;
-use crate::closed_loop::Settings;
+use crate::closed_loop::LoopSettings;
 use crate::control::{ControlSettings, Controller, RefState, linear_model};
 use nalgebra::{DMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -139,7 +139,7 @@ where
 
 /// `settings` with the control rate `hz` (and, above the integration rate, the integration
 /// rate with it), if that is a valid set of settings.
-fn at_rate(settings: &Settings, hz: f64) -> Option<Settings> {
+fn at_rate(settings: &LoopSettings, hz: f64) -> Option<LoopSettings> {
     let mut s = settings.clone();
     s.control.control_hz = hz;
     if hz > s.integration_hz {
@@ -163,7 +163,7 @@ fn typeable(hz: f64) -> bool {
 /// none.
 pub fn needed_rate<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
-    settings: &Settings,
+    settings: &LoopSettings,
 ) -> Option<(f64, f64)>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -187,7 +187,7 @@ where
 /// else [`SimError::Unstable`] with the rate that would be ([`needed_rate`]).
 pub fn require_stable<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
-    settings: &Settings,
+    settings: &LoopSettings,
 ) -> Result<f64, SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
@@ -211,8 +211,8 @@ where
 /// Otherwise [`SimError::Unstable`], naming the rate needed.
 pub fn resolve_rate<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
-    settings: &Settings,
-) -> Result<(Settings, Option<RateChoice>), SimError>
+    settings: &LoopSettings,
+) -> Result<(LoopSettings, Option<RateChoice>), SimError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {

@@ -7,7 +7,7 @@
 use nalgebra::Vector2;
 use shapeplan_ballbot_arms::BallbotArms;
 use shapeplan_planner::{Request, plan};
-use shapeplan_sim::{PlanReference, PlantFriction, PlantOptions, Push, Settings, simulate};
+use shapeplan_sim::{LoopSettings, PlanReference, PlantFriction, PlantOptions, Push, simulate};
 use shapeplan_trajectory::Trajectory;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -61,7 +61,7 @@ fn simulation_steps_do_not_allocate() {
         initial_offset: [0.01, 0.0],
     };
     let count = |tail: f64| {
-        let s = Settings {
+        let s = LoopSettings {
             tail,
             ..Default::default()
         };

@@ -30,7 +30,7 @@ fn line_run_on(
     let req = Request::default();
     let p = plan(&sys, &line, &req).unwrap();
     let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
-    let settings = Settings {
+    let settings = LoopSettings {
         replan,
         tail,
         ..Default::default()
@@ -48,7 +48,7 @@ fn without_replanning_it_is_the_plain_simulation() {
     let line = Trajectory::line(Vector2::zeros(), Vector2::new(1.0, 0.0), 4.0).unwrap();
     let p = plan(&sys, &line, &Request::default()).unwrap();
     let reference = PlanReference::<2, 2, 4>::from_plan(&p).unwrap();
-    let settings = Settings {
+    let settings = LoopSettings {
         tail: 1.0,
         ..Default::default()
     };
@@ -92,7 +92,7 @@ fn budget_timing_replans_reproducibly_and_recovers_an_offset() {
 #[test]
 fn replan_settings_are_checked() {
     let bad = |r: Replan| {
-        let s = Settings {
+        let s = LoopSettings {
             replan: Some(r),
             ..Default::default()
         };

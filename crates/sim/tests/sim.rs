@@ -8,8 +8,8 @@ use shapeplan_sim::control::{design_balance, dlqr};
 use shapeplan_sim::dynamics::{body_jacobian, energy, forward_dynamics};
 use shapeplan_sim::plant::{add_friction, declared_friction};
 use shapeplan_sim::{
-    Friction, Integrator, LqrWeights, Mismatch, PlantFriction, PlantOptions, Push, Rng, Settings,
-    SimError,
+    Friction, Integrator, LoopSettings, LqrWeights, Mismatch, PlantFriction, PlantOptions, Push,
+    Rng, SimError,
 };
 
 fn passive<const N: usize>(
@@ -259,7 +259,7 @@ fn given_friction_is_on_the_position_coordinates() {
 
 #[test]
 fn friction_and_bad_settings() {
-    let bad = Settings {
+    let bad = LoopSettings {
         integration_hz: 1234.0,
         ..Default::default()
     };

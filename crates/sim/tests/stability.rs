@@ -10,7 +10,7 @@ use shapeplan_core::{
 };
 use shapeplan_planner::{Request, plan};
 use shapeplan_sim::stability::{closed_loop_radius, needed_rate, require_stable, resolve_rate};
-use shapeplan_sim::{ControlSettings, PlanReference, PlantOptions, Push, Settings, SimError};
+use shapeplan_sim::{ControlSettings, LoopSettings, PlanReference, PlantOptions, Push, SimError};
 use shapeplan_trajectory::Trajectory;
 
 shapeplan_core::parameters! {
@@ -178,7 +178,7 @@ fn heavy_torso_the_check_catches_the_500_hz_failure() {
     eprintln!("hip held as an arm: spectral radius {r500:.4} at 500 Hz, {r2000:.6} at 2 kHz");
     assert!(r500 > 1.0, "{r500}");
     assert!(r2000 < 1.0, "{r2000}");
-    let settings = Settings::default();
+    let settings = LoopSettings::default();
     let needed = needed_rate::<_, 1, 2, 3>(&locked, &settings).unwrap();
     eprintln!("needed {needed:?}");
     assert!(needed.0 > 500.0 && needed.0 <= 2000.0 && needed.1 < 1.0);
@@ -277,12 +277,12 @@ fn heavy_torso_the_check_catches_the_500_hz_failure() {
 #[test]
 fn a_rate_too_low_is_refused() {
     let sys = shapeplan_ballbot_arms::BallbotArms::default();
-    let settings = Settings {
+    let settings = LoopSettings {
         control: ControlSettings {
             control_hz: 25.0,
             ..ControlSettings::default()
         },
-        ..Settings::default()
+        ..LoopSettings::default()
     };
     match resolve_rate::<_, 2, 6, 8>(&sys, &settings) {
         Err(SimError::Unstable {
@@ -297,6 +297,6 @@ fn a_rate_too_low_is_refused() {
         }
         other => panic!("{other:?}"),
     }
-    let r = require_stable::<_, 2, 6, 8>(&sys, &Settings::default()).unwrap();
+    let r = require_stable::<_, 2, 6, 8>(&sys, &LoopSettings::default()).unwrap();
     assert!(r < 1.0);
 }

@@ -1,7 +1,7 @@
 //! The sweep's figure: tracking error and lean against the varied setting.
 
 use crate::axis::{Setting, Value};
-use crate::row::Row;
+use crate::row::PointRow;
 use crate::sweep::Sweep;
 use shapeplan_planner::LinearLimits;
 use shapeplan_plot::{Chart, Figure, HLine, LegendPosition, Series, Style};
@@ -10,7 +10,7 @@ impl Sweep {
     /// The sweep figure (`sweep.svg`): world RMSE and peak lean against the first numeric
     /// setting, one line per value of the other setting. `None` when no setting is numeric or
     /// no point planned.
-    pub fn figure(&self, rows: &[Row]) -> Option<Figure> {
+    pub fn figure(&self, rows: &[PointRow]) -> Option<Figure> {
         let (axes, grid) = (&self.axes, &self.grid);
         // The x axis is the first numeric setting; the other (if any) gives the lines.
         let xa = axes.iter().position(|a| a.setting != Setting::System)?;

@@ -4,7 +4,7 @@
 //! varied settings (`duration`, `distance`, `body-share`, `system`, or a parameter of the
 //! system), each with its grid (`SETTING=A:B:N` or `SETTING=v1,v2,..`, the grammar the command
 //! line and scenario files share: [`Axis::parse`]); every grid point planned in parallel into
-//! one [`Row`], whose columns are one table ([`COLUMNS`]) that makes `sweep.csv`, the JSON rows
+//! one [`PointRow`], whose columns are one table ([`COLUMNS`]) that makes `sweep.csv`, the JSON rows
 //! and the Python package's arrays; and the figure. The CLI (`shapeplan sweep`) and the Python
 //! package (`shapeplan.sweep`) both run sweeps through this crate and write the same bytes
 //! ([`Sweep::files`]).
@@ -36,7 +36,7 @@ mod tests;
 
 pub use axis::{Axis, Setting, Value};
 pub use error::SweepError;
-pub use row::{COLUMNS, Column, Row};
+pub use row::{COLUMNS, Column, PointRow};
 pub use sweep::Sweep;
 
 use shapeplan_report::File;
@@ -44,7 +44,7 @@ use shapeplan_report::File;
 impl Sweep {
     /// The sweep's files: `sweep.csv` and, when it has one, `sweep.svg` (write them with
     /// [`shapeplan_report::write_files`], one atomic set).
-    pub fn files(&self, rows: &[Row]) -> Result<Vec<File>, shapeplan_report::ReportError> {
+    pub fn files(&self, rows: &[PointRow]) -> Result<Vec<File>, shapeplan_report::ReportError> {
         let mut files = vec![File::new("sweep.csv", self.csv(rows))];
         if let Some(f) = self.figure(rows) {
             files.push(File::new("sweep.svg", f.to_svg()?));

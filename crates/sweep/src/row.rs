@@ -6,7 +6,7 @@ use serde_json::{Value as Json, json};
 
 /// One grid point's outcome (a row of `sweep.csv`).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Row {
+pub struct PointRow {
     /// The varied settings' values at this point, as written.
     pub settings: Vec<String>,
     /// The system planned on.
@@ -51,15 +51,15 @@ fn chain(e: &dyn std::error::Error) -> String {
     s
 }
 
-impl Row {
+impl PointRow {
     /// Plans grid point `g` of `sweep`; every failure becomes the row's error.
-    pub fn of(sweep: &Sweep, g: &[usize]) -> Row {
-        let mut row = Row {
+    pub fn of(sweep: &Sweep, g: &[usize]) -> PointRow {
+        let mut row = PointRow {
             settings: sweep.point(g).iter().map(|v| v.to_string()).collect(),
             system: sweep.base.system.entry.name.to_string(),
-            ..Row::default()
+            ..PointRow::default()
         };
-        let fail = |mut row: Row, e: String| {
+        let fail = |mut row: PointRow, e: String| {
             row.status = "error".into();
             row.error = e;
             row
@@ -103,17 +103,17 @@ impl Row {
     }
 }
 
-/// How a column reads its value from a [`Row`] (`None`: an empty cell, JSON null).
+/// How a column reads its value from a [`PointRow`] (`None`: an empty cell, JSON null).
 #[derive(Clone, Copy, Debug)]
 pub enum Column {
     /// A name or free text.
-    Text(fn(&Row) -> Option<&str>),
+    Text(fn(&PointRow) -> Option<&str>),
     /// A number.
-    Number(fn(&Row) -> Option<f64>),
+    Number(fn(&PointRow) -> Option<f64>),
     /// A count.
-    Whole(fn(&Row) -> Option<u64>),
+    Whole(fn(&PointRow) -> Option<u64>),
     /// Yes or no.
-    Flag(fn(&Row) -> Option<bool>),
+    Flag(fn(&PointRow) -> Option<bool>),
 }
 
 /// The columns of a row after the varied settings' (`vary_<setting>`), in order.
@@ -142,7 +142,7 @@ pub const COLUMNS: [(&str, Column); 14] = [
 
 impl Column {
     /// The CSV cell (RFC 4180 quoting for text).
-    pub fn cell(&self, r: &Row) -> String {
+    pub fn cell(&self, r: &PointRow) -> String {
         let plain = |v: Option<String>| v.unwrap_or_default();
         match self {
             Column::Text(f) => f(r).map_or_else(String::new, quote),
@@ -153,7 +153,7 @@ impl Column {
     }
 
     /// The JSON value.
-    pub fn json(&self, r: &Row) -> Json {
+    pub fn json(&self, r: &PointRow) -> Json {
         match self {
             Column::Text(f) => json!(f(r)),
             Column::Number(f) => json!(f(r)),
@@ -183,7 +183,7 @@ impl Sweep {
     }
 
     /// `sweep.csv`.
-    pub fn csv(&self, rows: &[Row]) -> String {
+    pub fn csv(&self, rows: &[PointRow]) -> String {
         let mut out = self.header().join(",");
         out.push('\n');
         for r in rows {
@@ -200,7 +200,7 @@ impl Sweep {
     }
 
     /// What `shapeplan sweep --json` prints: the varied settings and one object per row.
-    pub fn json(&self, rows: &[Row]) -> Json {
+    pub fn json(&self, rows: &[PointRow]) -> Json {
         json!({
             "vary": self.axes.iter().map(|a| a.setting.name()).collect::<Vec<_>>(),
             "rows": rows.iter().map(|r| {

@@ -4,7 +4,7 @@
 
 use crate::axis::{Axis, Setting, Value, systems_of};
 use crate::error::SweepError;
-use crate::row::Row;
+use crate::row::PointRow;
 use rayon::prelude::*;
 use shapeplan_core::Contributions;
 use shapeplan_problem::{Problem, TrajectorySpec, limits};
@@ -169,7 +169,7 @@ impl Sweep {
     /// Plans every grid point in parallel (rayon; rows in grid order); `progress` is called
     /// once per planned point, from any thread. A point that cannot be planned is a row with
     /// status `error` and the reason, never an abort: a sweep is for finding such limits.
-    pub fn run(&self, progress: &(dyn Fn(&Row) + Sync)) -> Vec<Row> {
+    pub fn run(&self, progress: &(dyn Fn(&PointRow) + Sync)) -> Vec<PointRow> {
         self.run_until(progress, &|| false)
             .expect("a sweep that is never stopped finishes")
     }
@@ -178,16 +178,16 @@ impl Sweep {
     /// from any thread): `None` then. The Python package's Ctrl-C stops a sweep this way.
     pub fn run_until(
         &self,
-        progress: &(dyn Fn(&Row) + Sync),
+        progress: &(dyn Fn(&PointRow) + Sync),
         stop: &(dyn Fn() -> bool + Sync),
-    ) -> Option<Vec<Row>> {
+    ) -> Option<Vec<PointRow>> {
         self.grid
             .par_iter()
             .map(|g| {
                 if stop() {
                     return None;
                 }
-                let row = Row::of(self, g);
+                let row = PointRow::of(self, g);
                 progress(&row);
                 Some(row)
             })

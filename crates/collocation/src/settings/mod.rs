@@ -1,17 +1,17 @@
-//! Settings of a collocation solve: private fields with documented defaults, read by getters
-//! and changed by validated builder methods (argmin's style), so every [`Settings`] value is
+//! CollocationSettings of a collocation solve: private fields with documented defaults, read by getters
+//! and changed by validated builder methods (argmin's style), so every [`CollocationSettings`] value is
 //! valid and a solve never starts from a bad one.
 //!
 //! ```
-//! use shapeplan_collocation::{CollocationError, Settings, Transcription};
+//! use shapeplan_collocation::{CollocationError, CollocationSettings, Transcription};
 //!
-//! let st = Settings::default()
+//! let st = CollocationSettings::default()
 //!     .with_points(51)?
 //!     .with_transcription(Transcription::HermiteSimpson)
 //!     .with_torque_limit(Some(2.0))?;
 //! assert_eq!(st.points(), 51);
 //! // A bad value is refused where it is set, naming the field.
-//! let err = Settings::default().with_points(2).unwrap_err();
+//! let err = CollocationSettings::default().with_points(2).unwrap_err();
 //! assert_eq!(err.to_string(), "setting `points`: 2 must be >= 3");
 //! # Ok::<(), CollocationError>(())
 //! ```
@@ -25,11 +25,11 @@ pub use transcription::Transcription;
 use crate::error::CollocationError;
 
 /// Everything a collocation solve needs besides the system, the desired path and the initial
-/// guess. Start from [`Settings::default`] and change fields with the `with_*` methods; those
+/// guess. Start from [`CollocationSettings::default`] and change fields with the `with_*` methods; those
 /// whose value can be out of range return the [`CollocationError::Setting`] that names the
 /// field. Each getter documents its field's default.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
+pub struct CollocationSettings {
     points: usize,
     transcription: Transcription,
     epsilon: f64,
@@ -46,7 +46,7 @@ pub struct Settings {
     min_step: f64,
 }
 
-impl Default for Settings {
+impl Default for CollocationSettings {
     fn default() -> Self {
         Self {
             points: 101,
@@ -98,14 +98,14 @@ fn below(field: &'static str, v: f64, hi: f64) -> Result<f64, CollocationError> 
     }
 }
 
-impl Settings {
+impl CollocationSettings {
     /// Number of collocation points `N` on `[0, T]`, both ends included. Default 101 (the
     /// paper's PROPT set-up, Sec. IV-F).
     pub fn points(&self) -> usize {
         self.points
     }
 
-    /// Sets [`Settings::points`]; at least 3.
+    /// Sets [`CollocationSettings::points`]; at least 3.
     pub fn with_points(mut self, points: usize) -> Result<Self, CollocationError> {
         if points < 3 {
             return Err(refuse("points", format!("{points} must be >= 3")));
@@ -120,7 +120,7 @@ impl Settings {
         self.transcription
     }
 
-    /// Sets [`Settings::transcription`].
+    /// Sets [`CollocationSettings::transcription`].
     pub fn with_transcription(mut self, transcription: Transcription) -> Self {
         self.transcription = transcription;
         self
@@ -134,7 +134,7 @@ impl Settings {
         self.epsilon
     }
 
-    /// Sets [`Settings::epsilon`]; finite and `>= 0`.
+    /// Sets [`CollocationSettings::epsilon`]; finite and `>= 0`.
     pub fn with_epsilon(mut self, epsilon: f64) -> Result<Self, CollocationError> {
         self.epsilon = nonneg("epsilon", epsilon)?;
         Ok(self)
@@ -146,7 +146,7 @@ impl Settings {
         self.lean_limit_deg
     }
 
-    /// Sets [`Settings::lean_limit_deg`]; finite, `> 0` and `< 90`.
+    /// Sets [`CollocationSettings::lean_limit_deg`]; finite, `> 0` and `< 90`.
     pub fn with_lean_limit_deg(mut self, lean_limit_deg: f64) -> Result<Self, CollocationError> {
         positive("lean_limit_deg", lean_limit_deg)?;
         if lean_limit_deg >= 90.0 {
@@ -167,7 +167,7 @@ impl Settings {
         self.arm_limit_deg
     }
 
-    /// Sets [`Settings::arm_limit_deg`]; finite, `> 0` and `< 180`.
+    /// Sets [`CollocationSettings::arm_limit_deg`]; finite, `> 0` and `< 180`.
     pub fn with_arm_limit_deg(mut self, arm_limit_deg: f64) -> Result<Self, CollocationError> {
         positive("arm_limit_deg", arm_limit_deg)?;
         if arm_limit_deg >= 180.0 {
@@ -208,7 +208,7 @@ impl Settings {
         self.torque_limit
     }
 
-    /// Sets [`Settings::torque_limit`]; a bound must be finite and `> 0`.
+    /// Sets [`CollocationSettings::torque_limit`]; a bound must be finite and `> 0`.
     pub fn with_torque_limit(
         mut self,
         torque_limit: Option<f64>,
@@ -226,7 +226,7 @@ impl Settings {
         self.rest_at_end
     }
 
-    /// Sets [`Settings::rest_at_end`].
+    /// Sets [`CollocationSettings::rest_at_end`].
     pub fn with_rest_at_end(mut self, rest_at_end: bool) -> Self {
         self.rest_at_end = rest_at_end;
         self
@@ -237,7 +237,7 @@ impl Settings {
         self.max_iters
     }
 
-    /// Sets [`Settings::max_iters`]; at least 1.
+    /// Sets [`CollocationSettings::max_iters`]; at least 1.
     pub fn with_max_iters(mut self, max_iters: usize) -> Result<Self, CollocationError> {
         if max_iters == 0 {
             return Err(refuse("max_iters", "must be >= 1".into()));
@@ -247,12 +247,12 @@ impl Settings {
     }
 
     /// Stop when the KKT stationarity residual `‖∇f + Aᵀz‖∞ / max(1, ‖∇f‖∞)` is at most this
-    /// (and the violation is within [`Settings::violation_tol`]). Default 1e-6.
+    /// (and the violation is within [`CollocationSettings::violation_tol`]). Default 1e-6.
     pub fn kkt_tol(&self) -> f64 {
         self.kkt_tol
     }
 
-    /// Sets [`Settings::kkt_tol`]; finite and `> 0`.
+    /// Sets [`CollocationSettings::kkt_tol`]; finite and `> 0`.
     pub fn with_kkt_tol(mut self, kkt_tol: f64) -> Result<Self, CollocationError> {
         self.kkt_tol = positive("kkt_tol", kkt_tol)?;
         Ok(self)
@@ -263,7 +263,7 @@ impl Settings {
         self.violation_tol
     }
 
-    /// Sets [`Settings::violation_tol`]; finite and `> 0`.
+    /// Sets [`CollocationSettings::violation_tol`]; finite and `> 0`.
     pub fn with_violation_tol(mut self, violation_tol: f64) -> Result<Self, CollocationError> {
         self.violation_tol = positive("violation_tol", violation_tol)?;
         Ok(self)
@@ -276,7 +276,7 @@ impl Settings {
         self.regularization
     }
 
-    /// Sets [`Settings::regularization`]; finite and `>= 0`.
+    /// Sets [`CollocationSettings::regularization`]; finite and `>= 0`.
     pub fn with_regularization(mut self, regularization: f64) -> Result<Self, CollocationError> {
         self.regularization = nonneg("regularization", regularization)?;
         Ok(self)
@@ -287,7 +287,7 @@ impl Settings {
         self.globalization
     }
 
-    /// Sets [`Settings::globalization`].
+    /// Sets [`CollocationSettings::globalization`].
     pub fn with_globalization(mut self, globalization: Globalization) -> Self {
         self.globalization = globalization;
         self
@@ -299,7 +299,7 @@ impl Settings {
         self.armijo
     }
 
-    /// Sets [`Settings::armijo`]; in `(0, 0.5)`.
+    /// Sets [`CollocationSettings::armijo`]; in `(0, 0.5)`.
     pub fn with_armijo(mut self, armijo: f64) -> Result<Self, CollocationError> {
         self.armijo = below("armijo", armijo, 0.5)?;
         Ok(self)
@@ -310,7 +310,7 @@ impl Settings {
         self.min_step
     }
 
-    /// Sets [`Settings::min_step`]; in `(0, 1)`.
+    /// Sets [`CollocationSettings::min_step`]; in `(0, 1)`.
     pub fn with_min_step(mut self, min_step: f64) -> Result<Self, CollocationError> {
         self.min_step = below("min_step", min_step, 1.0)?;
         Ok(self)
@@ -321,11 +321,11 @@ impl Settings {
 mod tests {
     use super::*;
 
-    /// The defaults pass every setter's check: no `Settings` value is out of range.
+    /// The defaults pass every setter's check: no `CollocationSettings` value is out of range.
     #[test]
     fn defaults_are_valid() -> Result<(), CollocationError> {
-        let d = Settings::default();
-        let rebuilt = Settings::default()
+        let d = CollocationSettings::default();
+        let rebuilt = CollocationSettings::default()
             .with_points(d.points())?
             .with_transcription(d.transcription())
             .with_epsilon(d.epsilon())?
@@ -344,10 +344,10 @@ mod tests {
         Ok(())
     }
 
-    /// The messages of the former `Settings::validate`, word for word (the CLI prints them).
+    /// The messages of the former `CollocationSettings::validate`, word for word (the CLI prints them).
     #[test]
     fn refusals_name_the_field_and_keep_their_wording() {
-        let d = Settings::default;
+        let d = CollocationSettings::default;
         let cases = [
             (d().with_points(2), "setting `points`: 2 must be >= 3"),
             (

@@ -2,7 +2,7 @@
 //! out once per solve, each iteration overwrites `q = ∇f`, `A`'s values and `b` in place, and
 //! clarabel is updated with them (see [`super::qp`]), so nothing is reallocated per iteration.
 
-use crate::problem::{Transcribed, block_cols};
+use crate::nlp::{Transcribed, block_cols};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
 use shapeplan_core::ShapeAcceleratedSystem;

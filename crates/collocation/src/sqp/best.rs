@@ -3,7 +3,7 @@
 
 /// An evaluated iterate: what it is ranked by, and its variables.
 struct BestIterate {
-    /// Violation within [`Settings::violation_tol`](crate::Settings::violation_tol).
+    /// Violation within [`CollocationSettings::violation_tol`](crate::CollocationSettings::violation_tol).
     feasible: bool,
     /// `f` at the iterate.
     objective: f64,

@@ -5,8 +5,8 @@ use super::line_search::{Filter, L1Merit, LineSearch};
 use super::step::{Next, SqpState, SqpStep};
 use crate::Observer;
 use crate::error::CollocationError;
-use crate::problem::Transcribed;
-use crate::settings::{Globalization, Settings};
+use crate::nlp::Transcribed;
+use crate::settings::{CollocationSettings, Globalization};
 use crate::{Iteration, Status};
 use shapeplan_core::ShapeAcceleratedSystem;
 
@@ -29,7 +29,7 @@ pub(crate) struct Outcome {
 pub(crate) fn solve<Sys, const NX: usize, const NS: usize, const N: usize>(
     prob: &mut Transcribed<'_, Sys, NX, NS, N>,
     x: Vec<f64>,
-    st: &Settings,
+    st: &CollocationSettings,
     observer: &mut dyn Observer,
 ) -> Result<Outcome, CollocationError>
 where

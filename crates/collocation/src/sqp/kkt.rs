@@ -231,8 +231,8 @@ impl EqualityKkt {
 mod tests {
     use super::super::qp::QpSolver;
     use super::*;
-    use crate::problem::{Transcribed, block_cols};
-    use crate::settings::Settings;
+    use crate::nlp::{Transcribed, block_cols};
+    use crate::settings::CollocationSettings;
     use nalgebra::SVector;
     use shapeplan_ballbot::Ballbot;
     use shapeplan_cart_pole::CartPole;
@@ -245,7 +245,7 @@ mod tests {
     /// (or `None` if it declines) and clarabel's step and multipliers.
     fn both<Sys, const NX: usize, const NS: usize, const N: usize>(
         sys: &Sys,
-        st: &Settings,
+        st: &CollocationSettings,
         x: impl Fn(usize) -> f64,
     ) -> (Option<StepAndMultipliers>, StepAndMultipliers)
     where
@@ -256,7 +256,7 @@ mod tests {
             .collect();
         let mut p = Transcribed::<Sys, NX, NS, N>::new(sys, 2.0, pd, st);
         let mut x: Vec<f64> = (0..p.n_var()).map(x).collect();
-        crate::problem::project(&p.bounded, &mut x);
+        crate::nlp::project(&p.bounded, &mut x);
         let mut c = vec![0.0; p.n_eq()];
         let mut blocks = vec![0.0; 20 * 2 * N * block_cols::<N, NS>()];
         assert!(p.linearize(&x, &mut c, &mut blocks));
@@ -284,7 +284,7 @@ mod tests {
     fn the_fast_path_is_the_qp_solution() {
         let perturbed = |i: usize| 0.02 * ((i as f64) * 0.37).sin();
         for rest in [false, true] {
-            let st = Settings::default()
+            let st = CollocationSettings::default()
                 .with_points(21)
                 .unwrap()
                 .with_rest_at_end(rest);
@@ -314,7 +314,7 @@ mod tests {
     /// A step that would cross a bound is left to clarabel, whose step keeps it.
     #[test]
     fn an_active_bound_falls_back_to_clarabel() {
-        let st = Settings::default()
+        let st = CollocationSettings::default()
             .with_points(21)
             .unwrap()
             .with_lean_limit_deg(0.5)

@@ -8,9 +8,9 @@ use super::line_search::{self, Base, LineSearch, Trial};
 use super::qp::{QpSolver, stop_status};
 use super::termination::{Termination, kkt_residual};
 use crate::error::CollocationError;
+use crate::nlp::{Transcribed, block_cols};
 use crate::norms::{inf_norm_at, l1_norm};
-use crate::problem::{Transcribed, block_cols};
-use crate::settings::Settings;
+use crate::settings::CollocationSettings;
 use crate::{Iteration, Status};
 use shapeplan_core::ShapeAcceleratedSystem;
 
@@ -77,7 +77,7 @@ where
     /// Lays the QP out for `prob` and allocates the buffers.
     pub(super) fn new(
         prob: &'p mut Transcribed<'s, Sys, NX, NS, N>,
-        st: &Settings,
+        st: &CollocationSettings,
         search: L,
     ) -> Self {
         let (nv, neq) = (prob.n_var(), prob.n_eq());

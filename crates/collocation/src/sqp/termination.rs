@@ -4,7 +4,7 @@
 
 use crate::Status;
 use crate::norms::inf_norm;
-use crate::settings::Settings;
+use crate::settings::CollocationSettings;
 
 /// The scaled stationarity residual `‖∇f + Aᵀz‖∞ / max(1, ‖∇f‖∞)` from the stationarity
 /// vector and the gradient.
@@ -12,7 +12,7 @@ pub(super) fn kkt_residual(stationarity: &[f64], gradient: &[f64]) -> f64 {
     inf_norm(stationarity) / inf_norm(gradient).max(1.0)
 }
 
-/// The stopping tests of [`Settings::kkt_tol`] and [`Settings::max_iters`].
+/// The stopping tests of [`CollocationSettings::kkt_tol`] and [`CollocationSettings::max_iters`].
 pub(super) struct Termination {
     kkt_tol: f64,
     max_iters: usize,
@@ -20,7 +20,7 @@ pub(super) struct Termination {
 
 impl Termination {
     /// The tests `st` asks for.
-    pub(super) fn new(st: &Settings) -> Self {
+    pub(super) fn new(st: &CollocationSettings) -> Self {
         Self {
             kkt_tol: st.kkt_tol(),
             max_iters: st.max_iters(),
@@ -28,7 +28,7 @@ impl Termination {
     }
 
     /// At an iterate with KKT residual `kkt` and feasibility `feasible` (violation within
-    /// [`Settings::violation_tol`]), after `iterations` accepted steps: `Solved`,
+    /// [`CollocationSettings::violation_tol`]), after `iterations` accepted steps: `Solved`,
     /// `MaxIterations`, or `None` to take another step.
     pub(super) fn check(&self, kkt: f64, feasible: bool, iterations: usize) -> Option<Status> {
         if kkt <= self.kkt_tol && feasible {

@@ -1,5 +1,5 @@
 //! Step acceptance: one backtracking loop (halve the step from 1 until a trial point is
-//! acceptable, give up below [`Settings::min_step`](crate::Settings::min_step)), and what
+//! acceptable, give up below [`CollocationSettings::min_step`](crate::CollocationSettings::min_step)), and what
 //! "acceptable" means behind the [`LineSearch`] trait: the [`Filter`] (default) or the
 //! [`L1Merit`].
 
@@ -9,8 +9,8 @@ mod merit;
 pub(super) use filter::Filter;
 pub(super) use merit::L1Merit;
 
+use crate::nlp::Transcribed;
 use crate::norms::l1_norm;
-use crate::problem::Transcribed;
 use shapeplan_core::ShapeAcceleratedSystem;
 
 /// What a line search knows about the current iterate `x` and the QP's step `d`.

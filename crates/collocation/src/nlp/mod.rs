@@ -17,7 +17,7 @@ mod objective;
 pub(crate) use bounds::{Bounded, project};
 
 use crate::dynamics::Lin;
-use crate::settings::{Settings, Transcription};
+use crate::settings::{CollocationSettings, Transcription};
 use nalgebra::{SMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
 
@@ -54,7 +54,12 @@ where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
     /// Sets the problem up; `pd` holds the desired world positions at the `points` points.
-    pub fn new(sys: &'s Sys, duration: f64, pd: Vec<SVector<f64, NX>>, st: &Settings) -> Self {
+    pub fn new(
+        sys: &'s Sys,
+        duration: f64,
+        pd: Vec<SVector<f64, NX>>,
+        st: &CollocationSettings,
+    ) -> Self {
         let points = st.points();
         let h = duration / (points - 1) as f64;
         let bd = sys.actuation_map();

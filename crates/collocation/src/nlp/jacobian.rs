@@ -151,8 +151,8 @@ impl<const N: usize> Block<'_, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::block_cols;
-    use crate::settings::Settings;
+    use crate::nlp::block_cols;
+    use crate::settings::CollocationSettings;
     use nalgebra::SVector;
     use shapeplan_ballbot::Ballbot;
     use shapeplan_cart_pole::CartPole;
@@ -164,7 +164,7 @@ mod tests {
         Sys: ShapeAcceleratedSystem<NX, NS, N>,
     {
         for tr in [Transcription::Trapezoidal, Transcription::HermiteSimpson] {
-            let st = Settings::default()
+            let st = CollocationSettings::default()
                 .with_points(5)
                 .unwrap()
                 .with_transcription(tr)

@@ -2,7 +2,7 @@
 //! every actuated shape (the linear region the planner checks, Sec. IV-E) and, optionally,
 //! `|τ_i| ≤ torque limit` on every input, at every point.
 
-use crate::settings::Settings;
+use crate::settings::CollocationSettings;
 use shapeplan_core::{Role, ShapeAcceleratedSystem};
 
 /// A bounded variable: index, lower and upper bound.
@@ -17,7 +17,7 @@ pub(crate) struct Bounded {
 pub(super) fn bounds<Sys, const NX: usize, const NS: usize, const N: usize>(
     sys: &Sys,
     points: usize,
-    st: &Settings,
+    st: &CollocationSettings,
 ) -> Vec<Bounded>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
