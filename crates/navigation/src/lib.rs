@@ -7,7 +7,8 @@
 //! obstacles the animated view draws ([`figure`]). A system that moves along a line navigates
 //! a line map ([`mod@line`]); a task visits waypoints or goes round a surveillance loop
 //! ([`task`]); moving obstacles ([`mod@movers`]) and the closed-loop run among them,
-//! replanning ([`mod@drive`]).
+//! replanning ([`mod@drive`]: waits, a route round the movers' swept region ([`reroute`]),
+//! steps aside and swerves; which collisions are unavoidable, [`avoidable`]).
 //!
 //! No file I/O of its own: a map's files are read through [`shapeplan_problem::input`].
 //!
@@ -37,6 +38,7 @@
 //! # Ok::<(), shapeplan_navigation::MapError>(())
 //! ```
 
+pub mod avoidable;
 pub mod crossings;
 pub mod drive;
 pub mod drive_files;
@@ -51,6 +53,7 @@ pub mod line;
 pub mod map;
 pub mod movers;
 pub mod navigate;
+pub mod reroute;
 pub mod ros;
 pub mod scenario;
 pub mod search;
