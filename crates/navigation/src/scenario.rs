@@ -11,8 +11,8 @@ use crate::map::Map;
 use crate::navigate::{NavError, Navigated, navigate};
 use nalgebra::{DMatrix, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
-use shapeplan_problem::{Problem, ProblemError, SystemVisitor};
 use shapeplan_problem::Visit as _;
+use shapeplan_problem::{Problem, ProblemError, SystemVisitor};
 use std::path::Path;
 
 /// Navigates the navigation file text `text` (`system`, `[map]`, `[navigation]`; `file` names
