@@ -3,24 +3,9 @@
 //! even at rest is refused; a planned motion whose deviation from the desired path touches is
 //! retimed or re-routed, and navigation.json says which.
 
+use crate::route_tests::map_of;
 use crate::*;
-use shapeplan_problem::{Limits, Problem, SystemChoice, registry};
-use std::path::Path;
-
-fn map_of(toml_text: &str) -> Map {
-    #[derive(serde::Deserialize)]
-    struct Doc {
-        map: MapSpec,
-    }
-    let d: Doc = toml::from_str(toml_text).unwrap();
-    Map::new(
-        d.map
-            .build("s.toml", Path::new("."), &Limits::DEFAULT)
-            .unwrap(),
-        "s.toml",
-    )
-    .unwrap()
-}
+use shapeplan_problem::{Problem, SystemChoice, registry};
 
 fn system(entry: &'static registry::Entry) -> Problem {
     Problem {

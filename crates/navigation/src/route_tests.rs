@@ -4,7 +4,8 @@ use crate::*;
 use shapeplan_problem::{Limits, Problem};
 use std::path::Path;
 
-fn map_of(toml_text: &str) -> Map {
+/// A `[map]` table's text built into a map (the route and repair tests' maps).
+pub(crate) fn map_of(toml_text: &str) -> Map {
     #[derive(serde::Deserialize)]
     struct Doc {
         map: MapSpec,
