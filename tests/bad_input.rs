@@ -676,7 +676,7 @@ fn hostile_cases() -> Vec<Hostile> {
             "prediction under measured timing",
             &["validate", "{FILE}"],
             Some("[simulation]\nreplan = { hz = 50.0, predict = true }\n".into()),
-            "error: {FILE}:2:1: simulation.replan.predict: applies to timing = \"budget\" only",
+            "error: {FILE}:2:23: simulation.replan.predict: applies to timing = \"budget\" only",
             Unused,
         ),
         hostile(

@@ -140,7 +140,7 @@ fn bad_replan_input_is_a_one_line_error() {
         (vec!["--replan-warm-start"], "--replan-warm-start"),
         (
             vec!["--replan", "50", "--replan-prediction", "closed-loop"],
-            "applies to timing = \"budget\" only",
+            "--replan-prediction: applies to timing = \"budget\" only",
         ),
         (vec!["--replan-max-iters", "2"], "--replan-max-iters"),
         (

@@ -313,19 +313,18 @@ impl Scenario {
         let in_file = |e: SimError| self.sim_error(e);
         if let Some(r) = f.replan {
             // Prediction acts on budget-timed replans only: asking for it otherwise would be
-            // a setting that silently does nothing.
+            // a setting that silently does nothing. The error stands at the prediction's own
+            // key, so a flag is named as written (`--replan-prediction`), not `--replan`.
             if r.predict.is_some() && r.timing != Some(crate::schema::ReplanTiming::Budget) {
-                return Err(self.error_at_key_as(
-                    "simulation",
-                    "replan",
+                return Err(self.error_at_path(
+                    "simulation.replan.predict",
                     "simulation.replan.predict",
                     "applies to timing = \"budget\" only (measured replans take over when they are computed)",
                 ));
             }
             if r.prediction.is_some() && r.timing != Some(crate::schema::ReplanTiming::Budget) {
-                return Err(self.error_at_key_as(
-                    "simulation",
-                    "replan",
+                return Err(self.error_at_path(
+                    "simulation.replan.prediction",
                     "simulation.replan.prediction",
                     "applies to timing = \"budget\" only (measured replans take over when they are computed)",
                 ));
