@@ -7,7 +7,7 @@
 //! README's test command passes on a fresh machine; elsewhere they fail, saying how to install
 //! it.
 
-use crate::cli::{run, scratch};
+use crate::cli::{run, run_ok, scratch};
 use serde_json::Value;
 use shapeplan_core::ShapeAcceleratedSystem;
 use std::path::{Path, PathBuf};
@@ -224,12 +224,7 @@ fn column(doc: &Value, key: &str, k: usize, i: usize) -> f64 {
 #[test]
 fn the_ballbot_is_drawn_where_the_plan_puts_it_leaning_the_planned_way() {
     let dir = scratch("animation", "plan");
-    let out = run(&["plan", "--out", dir.to_str().unwrap(), "--animate"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&["plan", "--out", dir.to_str().unwrap(), "--animate"]);
     let page = dir.join("animation.html");
     let plan: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
@@ -284,7 +279,7 @@ fn the_ballbot_is_drawn_where_the_plan_puts_it_leaning_the_planned_way() {
 #[test]
 fn a_simulation_shows_the_simulated_ball_and_its_signals() {
     let dir = scratch("animation", "sim");
-    let out = run(&[
+    run_ok(&[
         "simulate",
         "--scenario",
         "body-line",
@@ -294,11 +289,6 @@ fn a_simulation_shows_the_simulated_ball_and_its_signals() {
         "--push",
         "0,20,1,0.5",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let page = dir.join("animation.html");
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.contains("\"kind\":\"simulation\"") && html.contains("\"comp\":[{"));
@@ -506,17 +496,12 @@ fn refuses(args: &[&str], dir: &Path, says: &[&str]) {
 fn a_bad_map_beside_a_plan_is_one_line_error_and_no_html() {
     let dir = scratch("animation", "bad-map");
     let good = dir.join("good");
-    let out = run(&[
+    run_ok(&[
         "navigate",
         "examples/maps/door.toml",
         "--out",
         good.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let plan = std::fs::read_to_string(good.join("plan.json")).unwrap();
     let map = std::fs::read_to_string(good.join("map.json")).unwrap();
     let cases = [
@@ -741,7 +726,7 @@ fn bad_plan_and_signal_files_are_one_line_errors_and_no_html() {
 #[test]
 fn a_ten_second_simulation_at_its_logged_rate_is_under_two_megabytes() {
     let dir = scratch("animation", "size");
-    let out = run(&[
+    run_ok(&[
         "simulate",
         "--scenario",
         "body-bezier",
@@ -755,11 +740,6 @@ fn a_ten_second_simulation_at_its_logged_rate_is_under_two_megabytes() {
         dir.to_str().unwrap(),
         "--animate",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let html = std::fs::read_to_string(dir.join("animation.html")).unwrap();
     let ticks = std::fs::read_to_string(dir.join("signals.csv"))
         .unwrap()

@@ -10,6 +10,18 @@ pub fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// [`run`], asserting that the command succeeded (its stderr in the failure message).
+#[track_caller]
+pub fn run_ok(args: &[&str]) -> Output {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 /// A fresh scratch folder for one test (`prefix` names the test file, `name` the test), removed
 /// first if an earlier run left it.
 pub fn scratch(prefix: &str, name: &str) -> std::path::PathBuf {
@@ -667,14 +679,9 @@ fn simulate_cart_pole_and_two_wheeled_scenario_files() {
 fn table2_runs_planner_and_collocation_and_writes_markdown() {
     let md = std::env::temp_dir().join(format!("shapeplan-table2-{}.md", std::process::id()));
     let md_s = md.to_str().unwrap();
-    let out = run(&[
+    let out = run_ok(&[
         "table2", "--runs", "1", "--points", "26", "--json", "--out", md_s,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     assert!(out.stderr.is_empty(), "--json keeps stderr quiet");
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v["rows"].as_array().unwrap();
@@ -770,7 +777,7 @@ fn collocate_from_flags_and_from_a_scenario_file() {
     );
     // --plot: the four figures, titled and labelled, beside the CSV and JSON.
     let dir = std::env::temp_dir().join(format!("shapeplan-colplot-{}", std::process::id()));
-    let out = run(&[
+    run_ok(&[
         "collocate",
         "--system",
         "cart-pole",
@@ -780,11 +787,6 @@ fn collocate_from_flags_and_from_a_scenario_file() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     for (file, text) in [
         (
             "collocation_position.svg",

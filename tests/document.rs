@@ -2,7 +2,7 @@
 //! file and the flags meaning the same, built-in scenarios in every command, seeds exact. The
 //! refusals are rows of the hostile table (tests/bad_input.rs).
 
-use crate::cli::{json, run, scratch};
+use crate::cli::{json, run, run_ok, scratch};
 use serde_json::Value;
 use std::path::Path;
 
@@ -35,12 +35,7 @@ fn montecarlo_honours_the_files_replanning_study_and_output_folder() {
             mine.display()
         ),
     );
-    let out = run(&["montecarlo", "--scenario", &file]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&["montecarlo", "--scenario", &file]);
     let m = manifest(&mine);
     let settings = m["settings"].as_str().unwrap();
     assert!(settings.contains("replan_hz=10 "), "{settings}");
@@ -51,7 +46,7 @@ fn montecarlo_honours_the_files_replanning_study_and_output_folder() {
     assert!(!settings.contains("mine"), "{settings}");
     // The flags are the same keys: the same study, the same settings.
     let flags = dir.join("flags");
-    let out = run(&[
+    run_ok(&[
         "montecarlo",
         "--system",
         "cart-pole",
@@ -70,11 +65,6 @@ fn montecarlo_honours_the_files_replanning_study_and_output_folder() {
         "--out",
         flags.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     assert_eq!(manifest(&flags)["settings_hash"], m["settings_hash"]);
     for name in ["trials.csv", "summary.json"] {
         assert_eq!(
@@ -124,12 +114,7 @@ fn simulate_writes_the_files_its_document_asks_for() {
             mine.display()
         ),
     );
-    let out = run(&["simulate", "--scenario", &file]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&["simulate", "--scenario", &file]);
     for f in ["signals.csv", "summary.json", "position.svg"] {
         assert!(mine.join(f).is_file(), "{f}");
     }

@@ -15,7 +15,7 @@
 //! step 12): files that exist are still compared, so a change to their numbers still fails.
 //! Without `SHAPEPLAN_BLESS` a missing file fails, so a fresh clone cannot pass by writing them.
 
-use crate::cli::{run, scratch};
+use crate::cli::{run, run_ok, scratch};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -203,12 +203,7 @@ fn normalise(text: &str, out: &Path) -> String {
 #[test]
 fn golden_experiments_match_docs_results() {
     let dir = scratch("golden", "experiments");
-    let out = run(&["experiments", "--out", dir.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&["experiments", "--out", dir.to_str().unwrap()]);
     let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results");
     let generated = files(&dir);
     assert!(generated.len() > 20, "{generated:?}");
@@ -242,17 +237,12 @@ fn golden_experiments_match_docs_results() {
 #[test]
 fn golden_navigation_figure_matches_docs_figures() {
     let dir = scratch("golden", "navigation-room");
-    let out = run(&[
+    run_ok(&[
         "navigate",
         "examples/maps/room.toml",
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let got = std::fs::read_to_string(dir.join("map.svg")).unwrap();
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures/navigation-room.svg");
     if writes(&path) {

@@ -2,7 +2,7 @@
 //! with the planned footprint clear by the margin, and every bad map or request refused in one
 //! line naming the file and the field.
 
-use crate::cli::{run, scratch};
+use crate::cli::{run, run_ok, scratch};
 use std::path::Path;
 
 fn column(csv: &str, name: &str) -> Vec<f64> {
@@ -231,18 +231,13 @@ fn bad_maps_and_requests_name_the_file_and_the_field() {
 #[test]
 fn simulate_runs_a_navigation_scenario_and_its_footprint_clears_the_map() {
     let dir = scratch("navigation", "simulate");
-    let out = run(&[
+    run_ok(&[
         "simulate",
         "--scenario",
         "examples/maps/room.toml",
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
     let signals = read("signals.csv");
     let t = column(&signals, "t");
@@ -289,7 +284,7 @@ fn montecarlo_runs_a_navigation_scenario_and_misplaced_tables_are_refused() {
     )
     .unwrap();
     let out_dir = dir.join("mc");
-    let out = run(&[
+    run_ok(&[
         "montecarlo",
         "--scenario",
         file.to_str().unwrap(),
@@ -299,11 +294,6 @@ fn montecarlo_runs_a_navigation_scenario_and_misplaced_tables_are_refused() {
         out_dir.to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let trials = std::fs::read_to_string(out_dir.join("trials.csv")).unwrap();
     // Two trials of each architecture, a header.
     assert!(trials.lines().count() > 2, "{trials}");

@@ -1,6 +1,6 @@
 //! `plan --plot` (and `[output] plot = true`) write readable SVG figures.
 
-use crate::cli::run;
+use crate::cli::{run, run_ok};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
@@ -41,7 +41,7 @@ pub fn has_all(file: &str, text: &str, labels: &[&str]) {
 #[test]
 fn plan_plot_writes_the_four_figures_with_titles_labels_and_legends() {
     let dir = scratch("arms");
-    let out = run(&[
+    let out = run_ok(&[
         "plan",
         "--system",
         "ballbot",
@@ -53,11 +53,6 @@ fn plan_plot_writes_the_four_figures_with_titles_labels_and_legends() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     let p = svg(&dir, "position.svg");
     has_all(
@@ -125,7 +120,7 @@ fn plan_plot_writes_the_four_figures_with_titles_labels_and_legends() {
 #[test]
 fn arms_get_their_own_panel_and_straight_planar_moves_no_path() {
     let dir = scratch("cart");
-    let out = run(&[
+    run_ok(&[
         "plan",
         "--system",
         "ballbot-arms",
@@ -135,11 +130,6 @@ fn arms_get_their_own_panel_and_straight_planar_moves_no_path() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let s = svg(&dir, "shapes.svg");
     has_all(
         "shapes.svg",
@@ -174,12 +164,7 @@ fn scenario_output_plot_turns_plotting_on() {
         ),
     )
     .unwrap();
-    let out = run(&["plan", "--scenario", file.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&["plan", "--scenario", file.to_str().unwrap()]);
     let p = svg(&out_dir, "position.svg");
     has_all(
         "position.svg",

@@ -1,7 +1,7 @@
 //! `shapeplan sweep`: grids of plans into CSV and a figure; failed points are rows; bad specs
 //! are errors.
 
-use crate::cli::run;
+use crate::cli::{run, run_ok};
 use crate::plot::{has_all, longest_polyline, svg};
 use serde_json::Value;
 use std::path::PathBuf;
@@ -157,7 +157,7 @@ fn a_failing_grid_point_is_a_row_with_its_error_and_the_sweep_exits_1() {
 #[test]
 fn two_settings_give_one_line_per_system_and_no_progress_off_a_terminal() {
     let dir = scratch("two");
-    let out = run(&[
+    let out = run_ok(&[
         "sweep",
         "--vary",
         "duration=5,8",
@@ -166,11 +166,6 @@ fn two_settings_give_one_line_per_system_and_no_progress_off_a_terminal() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let err = String::from_utf8_lossy(&out.stderr);
     // Progress is for a terminal only (docs/reliability.md); the test's stderr is a pipe.
     assert!(!err.contains("plans done"), "{err:?}");
