@@ -363,7 +363,13 @@ pub fn montecarlo(
     let scenario = |e: ScenarioError| PyErr::from(Failure::from_scenario(&e, true));
     let s = doc.scenario().map_err(scenario)?;
     check_uses(&s, Cmd::Montecarlo).map_err(scenario)?;
-    let StudySettings { study, shard, out } = s.study().map_err(scenario)?;
+    let StudySettings {
+        mut study,
+        shard,
+        out,
+    } = s.study().map_err(scenario)?;
+    // A navigation document's study runs its route, as `shapeplan montecarlo --scenario`'s.
+    crate::problem::navigated(&s, &mut study.problem, true)?;
     // `out` is checked before any trial runs (docs/python.md: every check runs first).
     if let Some(out) = &out {
         shapeplan_report::atomic::check_output(out, &shapeplan_montecarlo::files::NAMES)

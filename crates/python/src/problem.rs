@@ -28,14 +28,45 @@ pub struct PyProblem {
     pub doc: Document,
 }
 
-/// `doc` read into a problem; `located`: errors keep `file:line:column`.
+/// `doc` read into a problem; `located`: errors keep `file:line:column`. A navigation
+/// document (`[map]` and `[navigation]`) is navigated, and its route's desired trajectory is
+/// the problem's, as `shapeplan simulate --scenario FILE` does ([`navigated`]).
 fn from_document(doc: Document, located: bool) -> Result<PyProblem, Failure> {
-    let problem = doc
+    let s = doc
         .clone()
         .scenario()
-        .and_then(|s| s.problem())
         .map_err(|e| Failure::from_scenario(&e, located))?;
+    let mut problem = s
+        .problem()
+        .map_err(|e| Failure::from_scenario(&e, located))?;
+    navigated(&s, &mut problem, located)?;
     Ok(PyProblem { problem, doc })
+}
+
+/// Navigates `s`'s `[map]` and `[navigation]`, if it has them, with `problem`'s system and
+/// settings, and makes the route's desired trajectory `problem`'s: the CLI's navigation
+/// scenario (docs/navigation.md, "Navigation scenarios"), through the same library call, so a
+/// problem from a navigation file is never the default trajectory with the map dropped. A
+/// ROS map the `[map]` names is read relative to the file's folder. One of the two tables
+/// without the other, a `[trajectory]` beside them, and `[[movers]]` / `[avoidance]` (which
+/// only `shapeplan.navigate(path, simulate=True)` runs) are refused at their key.
+pub(crate) fn navigated(
+    s: &shapeplan_scenario::Scenario,
+    problem: &mut Problem,
+    located: bool,
+) -> Result<(), Failure> {
+    shapeplan_scenario::check_navigation_tables(s, "a shapeplan.Problem")
+        .map_err(|e| Failure::from_scenario(&e, located))?;
+    let Some(text) = s.navigation_text() else {
+        return Ok(());
+    };
+    let file = s.file();
+    let base = std::path::Path::new(file)
+        .parent()
+        .unwrap_or(std::path::Path::new("."));
+    shapeplan_navigation::scenario::navigate_into(problem, &text, file, base)
+        .map(|_| ())
+        .map_err(|e| Failure::from(&e))
 }
 
 /// `text` (named `file`) read as a scenario; `located`: errors keep `file:line:column`.
@@ -171,7 +202,8 @@ impl PyProblem {
 
     /// A problem from a scenario file (examples/scenarios/*.toml) or a built-in scenario's
     /// name (`"body-line"`), as `--scenario NAME|FILE`; errors name the file, line, column
-    /// and field.
+    /// and field. A navigation file (`[map]` and `[navigation]`, examples/maps/room.toml) is
+    /// navigated, and its route's desired trajectory is the problem's.
     #[staticmethod]
     fn from_file(path: std::path::PathBuf) -> PyResult<Self> {
         let doc = Document::scenario_named(

@@ -191,3 +191,45 @@ def test_navigation_json_records_the_task(cli):
     want = cli("navigate", ROOM, "--json")
     assert shapeplan.navigate(ROOM).to_dict()["task"] == want["task"]
     assert want["task"]["task"] == "goto" and want["task"]["loops"] == 1
+
+
+def test_a_problem_from_a_navigation_file_is_its_route(cli, tmp_path):
+    # `Problem.from_file` navigates a navigation document as `simulate --scenario` does: the
+    # problem's desired trajectory is the route's, not the default line with the map dropped.
+    problem = shapeplan.Problem.from_file(ROOM)
+    plain = shapeplan.navigate(ROOM).to_dict()
+    desired = problem.desired()
+    np.testing.assert_allclose(desired["position"][0], plain["route"][0], atol=1e-12)
+    np.testing.assert_allclose(desired["position"][-1], plain["route"][-1], atol=1e-12)
+    assert problem.duration != shapeplan.Problem().duration
+    # Its closed loop is the CLI's; the CLI's summary adds the navigation's clearances.
+    want = cli("simulate", "--scenario", ROOM, "--json")
+    assert set(want.pop("navigation")) >= {"route", "planned_min_clearance_m"}
+    assert_close(shapeplan.simulate(problem).to_dict(), want)
+    # The study of a navigation file runs the route too, as the CLI's.
+    want = cli("montecarlo", "--scenario", ROOM, "--trials", "2", "--json")
+    assert_close(shapeplan.montecarlo(ROOM, trials=2).to_dict(), want,
+                 skip=("wall_time_s", "time_s"))
+
+
+def test_a_problem_refuses_what_only_navigate_runs(tmp_path):
+    # Moving obstacles are `navigate(path, simulate=True)`'s; a [trajectory] beside a map,
+    # or a map without a [navigation], is refused at its key, as under the CLI.
+    movers = tmp_path / "movers.toml"
+    movers.write_text(WALL.format(top=3.0)
+                      + "[[movers]]\nradius = 0.3\npath = [[3.5, 3.0, 0.0], [3.5, 0.0, 3.0]]\n")
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.Problem.from_file(movers)
+    assert e.value.field == "movers" and "movers.toml:" in str(e.value)
+    assert "navigate FILE --simulate" in str(e.value)
+    both = tmp_path / "both.toml"
+    both.write_text(WALL.format(top=3.0)
+                    + '[trajectory]\nkind = "line"\nto = [1.0, 0.0]\nduration = 4.0\n')
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.Problem.from_file(both)
+    assert e.value.field == "trajectory"
+    lone = tmp_path / "lone.toml"
+    lone.write_text(WALL.format(top=3.0).split("[navigation]")[0])
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.Problem.from_file(lone)
+    assert e.value.field == "map" and "needs a [navigation]" in str(e.value)

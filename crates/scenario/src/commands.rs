@@ -48,15 +48,6 @@ pub fn check_uses(s: &Scenario, cmd: Cmd) -> Result<(), ScenarioError> {
 /// refused, as is one without the other; every other command that reads documents refuses
 /// them, and `[[movers]]` and `[avoidance]` are `navigate --simulate`'s.
 fn check_navigation(s: &Scenario, cmd: Cmd, root: &DeTable<'_>) -> Result<(), ScenarioError> {
-    let at = |key: &str, reason: String| -> ScenarioError {
-        match root.get_key_value(key) {
-            Some((k, _)) => s.doc.error_at(k.span(), Some(key), reason),
-            None => ScenarioError::File {
-                file: s.doc.file().to_string(),
-                reason: format!("{key}: {reason}"),
-            },
-        }
-    };
     let has = |key: &str| root.get(key).is_some();
     if !cmd.reads_documents()
         || !(has("map") || has("navigation") || has("movers") || has("avoidance"))
@@ -67,6 +58,8 @@ fn check_navigation(s: &Scenario, cmd: Cmd, root: &DeTable<'_>) -> Result<(), Sc
     for key in ["map", "navigation"] {
         if has(key) && !runs {
             return Err(at(
+                s,
+                root,
                 key,
                 format!(
                     "not used by `shapeplan {}` (a navigation runs under `shapeplan navigate`, `simulate` and `montecarlo`)",
@@ -75,13 +68,40 @@ fn check_navigation(s: &Scenario, cmd: Cmd, root: &DeTable<'_>) -> Result<(), Sc
             ));
         }
     }
+    tables(s, root, &format!("`shapeplan {}`", cmd.as_str()))
+}
+
+/// The navigation tables' checks for a run that navigates a document (`simulate`,
+/// `montecarlo`, a Python `Problem`), `user` naming it in the messages (``"`shapeplan
+/// simulate`"``): `[[movers]]` and `[avoidance]` are refused (only `shapeplan navigate FILE
+/// --simulate` runs them), as are `[map]` without `[navigation]` or the other way round, and
+/// a `[trajectory]` beside them. Each error is at its key.
+pub fn check_navigation_tables(s: &Scenario, user: &str) -> Result<(), ScenarioError> {
+    let root = s.doc.merged()?;
+    tables(s, root.get_ref(), user)
+}
+
+/// An error at the top-level key `key` of `root`, or about the file if it has none.
+fn at(s: &Scenario, root: &DeTable<'_>, key: &str, reason: String) -> ScenarioError {
+    match root.get_key_value(key) {
+        Some((k, _)) => s.doc.error_at(k.span(), Some(key), reason),
+        None => ScenarioError::File {
+            file: s.doc.file().to_string(),
+            reason: format!("{key}: {reason}"),
+        },
+    }
+}
+
+fn tables(s: &Scenario, root: &DeTable<'_>, user: &str) -> Result<(), ScenarioError> {
+    let has = |key: &str| root.get(key).is_some();
     for key in ["movers", "avoidance"] {
         if has(key) {
             return Err(at(
+                s,
+                root,
                 key,
                 format!(
-                    "not used by `shapeplan {}` (moving obstacles are `shapeplan navigate FILE --simulate`'s)",
-                    cmd.as_str()
+                    "not used by {user} (moving obstacles are `shapeplan navigate FILE --simulate`'s)"
                 ),
             ));
         }
@@ -89,15 +109,26 @@ fn check_navigation(s: &Scenario, cmd: Cmd, root: &DeTable<'_>) -> Result<(), Sc
     match (has("map"), has("navigation")) {
         (true, false) => {
             return Err(at(
+                s,
+                root,
                 "map",
                 "a map needs a [navigation] table (start, goal)".into(),
             ));
         }
-        (false, true) => return Err(at("navigation", "a navigation needs a [map] table".into())),
+        (false, true) => {
+            return Err(at(
+                s,
+                root,
+                "navigation",
+                "a navigation needs a [map] table".into(),
+            ));
+        }
         _ => {}
     }
-    if has("trajectory") {
+    if has("trajectory") && has("map") {
         return Err(at(
+            s,
+            root,
             "trajectory",
             "a navigation's desired trajectory is its route's: give [map] and [navigation], or a [trajectory]".into(),
         ));

@@ -75,7 +75,7 @@ mod study;
 #[cfg(test)]
 mod tests;
 
-pub use commands::check_uses;
+pub use commands::{check_navigation_tables, check_uses};
 pub use document::{Document, Origin};
 pub use error::ScenarioError;
 pub use grammar::Grammar;
