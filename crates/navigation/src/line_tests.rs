@@ -94,7 +94,13 @@ fn every_registered_system_navigates_its_kind_of_map() {
         let files = files::files(&n).unwrap();
         assert!(files.iter().any(|f| f.name == files::CLEARANCE));
     }
-    assert_eq!((planar, spatial), (3, 2));
+    // Both kinds of map were exercised; the counts come from the registry, so a sixth system
+    // needs no edit here (issue 21's sixth-system trial found a hard-coded (3, 2)).
+    assert!(
+        planar >= 1 && spatial >= 1,
+        "planar {planar}, spatial {spatial}"
+    );
+    assert_eq!(planar + spatial, registry::SYSTEMS.len());
 }
 
 #[test]
