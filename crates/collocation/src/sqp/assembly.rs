@@ -41,20 +41,42 @@ pub(super) struct QpAssembly {
 }
 
 /// `(row, col, source index)` triplets → CSC arrays and, per nonzero, its source index.
+/// The triplets' `(row, col)` pairs are distinct, so the order (by column, rows ascending
+/// within each) is unique: two stable counting passes, by row and then by column, give it in
+/// linear time (a comparison sort of the ~4 k triplets was a tenth of a solve's instructions).
 fn csc_from_triplets(
     n: usize,
-    mut trip: Vec<(usize, usize, usize)>,
+    trip: Vec<(usize, usize, usize)>,
 ) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-    trip.sort_unstable_by_key(|&(r, c, _)| (c, r));
+    let n_rows = trip.iter().map(|t| t.0 + 1).max().unwrap_or(0);
+    // Pass 1: stable by row.
+    let mut start = vec![0usize; n_rows + 1];
+    for &(r, _, _) in &trip {
+        start[r + 1] += 1;
+    }
+    for i in 0..n_rows {
+        start[i + 1] += start[i];
+    }
+    let mut by_row = vec![(0usize, 0usize, 0usize); trip.len()];
+    for &t in &trip {
+        by_row[start[t.0]] = t;
+        start[t.0] += 1;
+    }
+    // Pass 2: stable by column, so rows stay ascending within a column.
     let mut colptr = vec![0usize; n + 1];
-    for &(_, c, _) in &trip {
+    for &(_, c, _) in &by_row {
         colptr[c + 1] += 1;
     }
     for j in 0..n {
         colptr[j + 1] += colptr[j];
     }
-    let rowval = trip.iter().map(|t| t.0).collect();
-    let src = trip.iter().map(|t| t.2).collect();
+    let mut next = colptr[..n].to_vec();
+    let (mut rowval, mut src) = (vec![0usize; trip.len()], vec![0usize; trip.len()]);
+    for &(r, c, s) in &by_row {
+        rowval[next[c]] = r;
+        src[next[c]] = s;
+        next[c] += 1;
+    }
     (colptr, rowval, src)
 }
 

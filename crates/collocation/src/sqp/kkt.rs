@@ -72,19 +72,33 @@ impl EqualityKkt {
         let (n_var, n_eq) = (asm.n_var(), asm.n_eq());
         let nk = n_var + n_eq;
         let (colptr, rowval) = asm.a_pattern();
-        // The equality rows of A as rows: (column, nonzero index) per row, columns ascending.
-        let mut rows: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n_eq];
+        // The equality rows of A as rows (compressed: row i's (column, nonzero index) pairs
+        // at `row_of[row_start[i]..row_start[i + 1]]`), columns ascending.
+        let mut row_start = vec![0usize; n_eq + 1];
+        for &r in rowval {
+            if r < n_eq {
+                row_start[r + 1] += 1;
+            }
+        }
+        for i in 0..n_eq {
+            row_start[i + 1] += row_start[i];
+        }
+        let mut next = row_start[..n_eq].to_vec();
+        let mut row_of = vec![(0usize, 0usize); row_start[n_eq]];
         for j in 0..n_var {
             for p in colptr[j]..colptr[j + 1] {
-                if rowval[p] < n_eq {
-                    rows[rowval[p]].push((j, p));
+                let r = rowval[p];
+                if r < n_eq {
+                    row_of[next[r]] = (j, p);
+                    next[r] += 1;
                 }
             }
         }
         let p = asm.p();
         let mut kcol = Vec::with_capacity(nk + 1);
-        let mut krow = Vec::new();
-        let mut kval = Vec::new();
+        let nnz = p.nzval.len() + row_of.len() + n_eq;
+        let mut krow = Vec::with_capacity(nnz);
+        let mut kval = Vec::with_capacity(nnz);
         kcol.push(0);
         // Columns of the primal block: P's upper triangle.
         for j in 0..n_var {
@@ -95,9 +109,12 @@ impl EqualityKkt {
             kcol.push(krow.len());
         }
         // Column n_var + i: row i of J (above the diagonal), then the regularised diagonal.
-        let (mut k_index, mut a_of) = (Vec::new(), Vec::new());
-        for (i, row) in rows.iter().enumerate() {
-            for &(j, ap) in row {
+        let (mut k_index, mut a_of) = (
+            Vec::with_capacity(row_of.len()),
+            Vec::with_capacity(row_of.len()),
+        );
+        for i in 0..n_eq {
+            for &(j, ap) in &row_of[row_start[i]..row_start[i + 1]] {
                 k_index.push(krow.len());
                 a_of.push(ap);
                 krow.push(j);
