@@ -8,6 +8,7 @@ use clarabel::solver::SupportedConeT;
 use shapeplan_core::ShapeAcceleratedSystem;
 
 /// Where a nonzero of `A` gets its value.
+#[derive(Clone, Copy)]
 enum Source {
     /// Fixed value.
     Const(f64),
@@ -42,41 +43,32 @@ pub(super) struct QpAssembly {
 
 /// `(row, col, source index)` triplets → CSC arrays and, per nonzero, its source index.
 /// The triplets' `(row, col)` pairs are distinct, so the order (by column, rows ascending
-/// within each) is unique: two stable counting passes, by row and then by column, give it in
-/// linear time (a comparison sort of the ~4 k triplets was a tenth of a solve's instructions).
+/// within each) is unique: a counting pass buckets the triplets by column and each column's
+/// few entries are then sorted by row (a comparison sort of all ~4 k triplets was a tenth of
+/// a solve's instructions).
 fn csc_from_triplets(
     n: usize,
     trip: Vec<(usize, usize, usize)>,
 ) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-    let n_rows = trip.iter().map(|t| t.0 + 1).max().unwrap_or(0);
-    // Pass 1: stable by row.
-    let mut start = vec![0usize; n_rows + 1];
-    for &(r, _, _) in &trip {
-        start[r + 1] += 1;
-    }
-    for i in 0..n_rows {
-        start[i + 1] += start[i];
-    }
-    let mut by_row = vec![(0usize, 0usize, 0usize); trip.len()];
-    for &t in &trip {
-        by_row[start[t.0]] = t;
-        start[t.0] += 1;
-    }
-    // Pass 2: stable by column, so rows stay ascending within a column.
     let mut colptr = vec![0usize; n + 1];
-    for &(_, c, _) in &by_row {
+    for &(_, c, _) in &trip {
         colptr[c + 1] += 1;
     }
     for j in 0..n {
         colptr[j + 1] += colptr[j];
     }
     let mut next = colptr[..n].to_vec();
-    let (mut rowval, mut src) = (vec![0usize; trip.len()], vec![0usize; trip.len()]);
-    for &(r, c, s) in &by_row {
-        rowval[next[c]] = r;
-        src[next[c]] = s;
+    // (row, source) per nonzero, bucketed by column.
+    let mut by_col = vec![(0usize, 0usize); trip.len()];
+    for &(r, c, s) in &trip {
+        by_col[next[c]] = (r, s);
         next[c] += 1;
     }
+    for j in 0..n {
+        by_col[colptr[j]..colptr[j + 1]].sort_unstable_by_key(|&(r, _)| r);
+    }
+    let rowval = by_col.iter().map(|t| t.0).collect();
+    let src = by_col.iter().map(|t| t.1).collect();
     (colptr, rowval, src)
 }
 
@@ -95,9 +87,12 @@ impl QpAssembly {
         let w = prob.w();
         let bc = block_cols::<N, NS>();
 
-        let mut sources = Vec::new();
-        let mut trip = Vec::new();
         let pattern = prob.block_pattern();
+        let linear = prob.linear_triplets();
+        // Sized once: growing them push by push was a sixth of the layout's instructions.
+        let nnz = (prob.points - 1) * pattern.len() + linear.len() + 2 * prob.bounded.len();
+        let mut sources = Vec::with_capacity(nnz);
+        let mut trip = Vec::with_capacity(nnz);
         for k in 0..prob.points - 1 {
             let (r0, c0) = (2 * N + k * 2 * N, k * w);
             for &(r, c) in &pattern {
@@ -105,7 +100,7 @@ impl QpAssembly {
                 sources.push(Source::Block(k, r * bc + c));
             }
         }
-        for (r, c, v) in prob.linear_triplets() {
+        for (r, c, v) in linear {
             trip.push((r, c, sources.len()));
             sources.push(Source::Const(v));
         }
@@ -126,12 +121,7 @@ impl QpAssembly {
             }
         }
         let (colptr, rowval, src) = csc_from_triplets(n_var, trip);
-        let sources: Vec<Source> = {
-            let mut by_idx: Vec<Option<Source>> = sources.into_iter().map(Some).collect();
-            src.iter()
-                .map(|&i| by_idx[i].take().unwrap_or(Source::Const(0.0)))
-                .collect()
-        };
+        let sources: Vec<Source> = src.iter().map(|&i| sources[i]).collect();
 
         let ht = prob.hessian_triplets(regularization);
         let hv: Vec<f64> = ht.iter().map(|t| t.2).collect();
