@@ -62,6 +62,8 @@ pub fn summary(n: &Navigated) -> Value {
             "planned": t.planned,
             "desired": t.desired,
             "clearance_m": t.clearance,
+            "ground_clearance_m": t.ground_clearance,
+            "part": if t.by_body() { "body" } else { "ground" },
         })
     };
     let reroutes: Vec<_> = n
@@ -123,15 +125,16 @@ pub fn files(n: &Navigated) -> Result<Vec<File>, ReportError> {
     }
     out.push(File::new(ROUTE, route.finish()));
     let plan = &n.planned.plan;
-    let mut clear = Writer::new(["t_s", "x_m", "y_m", "clearance_m"]).reserve(plan.t.len(), 40);
-    for (k, c) in n.clearance.iter().enumerate() {
+    let mut clear = Writer::new(["t_s", "x_m", "y_m", "clearance_m", "ground_clearance_m"])
+        .reserve(plan.t.len(), 52);
+    for (k, (c, g)) in n.clearance.iter().zip(&n.ground_clearance).enumerate() {
         // A system along a line (n_x = 1) is at y = 0.
         let y = if plan.world.ncols() > 1 {
             plan.world[(k, 1)]
         } else {
             0.0
         };
-        clear.row([plan.t[k], plan.world[(k, 0)], y, *c]);
+        clear.row([plan.t[k], plan.world[(k, 0)], y, *c, *g]);
     }
     out.push(File::new(CLEARANCE, clear.finish()));
     out.push(File::json(SUMMARY, &summary(n))?);

@@ -71,7 +71,8 @@ pub use line::LineSpec;
 pub use map::Map;
 pub use movers::{Mover, MoverSpec, movers};
 pub use navigate::{
-    NavError, Navigated, Navigation, Repair, Reroute, Touch, Try, Verdict, navigate, try_timing,
+    NavError, Navigated, Navigation, Parts, Repair, Reroute, Touch, Try, Verdict, navigate,
+    navigate_parts, try_timing,
 };
 pub use search::{Route, Tighten, search, search_tightened};
 pub use shapes::MapSpec;
@@ -81,6 +82,8 @@ pub use task::Task;
 mod drive_tests;
 #[cfg(test)]
 mod figure_tests;
+#[cfg(test)]
+mod lean_tests;
 #[cfg(test)]
 mod line_tests;
 #[cfg(test)]

@@ -191,6 +191,17 @@ pub struct Touch {
     pub desired: [f64; 2],
     /// The footprint's clearance then, m.
     pub clearance: f64,
+    /// The ground body's own clearance then (the ball, the wheel, the cart), m: above
+    /// `clearance` when what touched was another part (the leaning body, an arm).
+    pub ground_clearance: f64,
+}
+
+impl Touch {
+    /// Whether the part that came nearest was not the ground body (the ball, the wheel, the
+    /// cart) but one above it: the leaning body, an arm.
+    pub fn by_body(&self) -> bool {
+        self.ground_clearance > self.clearance
+    }
 }
 
 /// What the repair did (docs/navigation.md, "Repair"): whether the timing was set by the
@@ -250,6 +261,10 @@ pub struct Navigated {
     pub planned: Planned,
     /// The planned footprint's clearance at each plan sample, m (the plan's `t`).
     pub clearance: Vec<f64>,
+    /// The clearance of the ground body's parts alone (the ball, the wheel, the cart) at each
+    /// plan sample, m: what the clearance would be if the leaning body and the arms were
+    /// ignored (clearance.csv's `ground_clearance_m`).
+    pub ground_clearance: Vec<f64>,
     /// Every timing tried, in order (of the route used).
     pub tries: Vec<Try>,
     /// What the repair did ([`Repair`]).
@@ -265,6 +280,21 @@ impl Navigated {
     }
 }
 
+/// Which parts of the robot a navigation keeps clear of the map.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Parts {
+    /// Every body ([`mod@crate::footprint`]): the ground body, the leaning body, the arms.
+    /// What [`navigate`] does.
+    #[default]
+    Every,
+    /// The ground body alone (the ball, the wheel, the cart) for the timing and the repair,
+    /// the route still searched for the whole footprint at rest: a navigation that ignores
+    /// what the leaning body (and what it carries, the arms) sweeps as the robot moves, the
+    /// comparison that shows what the lean costs (docs/navigation.md, "Lean-aware"). Its
+    /// [`Navigated::clearance`] is still every part's, so what it would touch is seen.
+    Ground,
+}
+
 /// Navigates `problem`'s system on `map` as `nav` asks; `problem.trajectory` is replaced by the
 /// route's and the rest of the problem (system, planner settings, limits) is used as is.
 /// `file` names the scenario or map file in errors.
@@ -273,6 +303,18 @@ pub fn navigate(
     map: &Map,
     nav: &Navigation,
     file: &str,
+) -> Result<Navigated, NavError> {
+    navigate_parts(problem, map, nav, file, Parts::Every)
+}
+
+/// [`navigate`] keeping `parts` of the robot clear of the map ([`Parts::Every`]: the
+/// navigation; [`Parts::Ground`]: the ball alone, for comparison).
+pub fn navigate_parts(
+    problem: &Problem,
+    map: &Map,
+    nav: &Navigation,
+    file: &str,
+    parts: Parts,
 ) -> Result<Navigated, NavError> {
     if !(nav.margin.is_finite() && nav.margin >= 0.0) {
         return Err(MapError::new(
@@ -284,7 +326,7 @@ pub fn navigate(
         .into());
     }
     let done = |tight: &[crate::search::Tighten]| -> Result<Navigated, NavError> {
-        match visit(problem, map, nav, file, None, tight)? {
+        match visit(problem, map, nav, file, None, tight, parts)? {
             Out::Done(n) => Ok(*n),
             Out::Tried(_) => unreachable!("a search returns its navigation"),
         }
@@ -367,7 +409,7 @@ pub fn try_timing(
     file: &str,
     scale: f64,
 ) -> Result<Try, NavError> {
-    match visit(problem, map, nav, file, Some(scale), &[])? {
+    match visit(problem, map, nav, file, Some(scale), &[], Parts::Every)? {
         Out::Tried(t) => Ok(t),
         Out::Done(_) => unreachable!("one timing returns its try"),
     }
@@ -382,6 +424,7 @@ fn visit(
     file: &str,
     scale: Option<f64>,
     tight: &[crate::search::Tighten],
+    parts: Parts,
 ) -> Result<Out, NavError> {
     problem
         .system
@@ -392,6 +435,7 @@ fn visit(
             file,
             scale,
             tight,
+            parts,
         })
         .map_err(ProblemError::from)?
 }
@@ -402,8 +446,9 @@ enum Out {
     Tried(Try),
 }
 
-/// A timing's plan and its footprint clearance, when the planner made one.
-type Made = Option<(Planned, Vec<f64>)>;
+/// A timing's plan and its footprint clearance, of every part and of the ground body's, when
+/// the planner made one.
+type Made = Option<(Planned, (Vec<f64>, Vec<f64>))>;
 
 struct NavigateOn<'a> {
     problem: &'a Problem,
@@ -414,14 +459,18 @@ struct NavigateOn<'a> {
     scale: Option<f64>,
     /// The regions the route keeps clearer (the repair's re-route).
     tight: &'a [crate::search::Tighten],
+    /// The parts kept clear.
+    parts: Parts,
 }
 
-/// The planned footprint's clearance at every sample of `planned`, m.
+/// The planned footprint's clearance at every sample of `planned`, m: of every part (the
+/// footprint's), and of the ground body's parts alone (the ball, the wheel, the cart: the
+/// first body, the ground reference; [`Navigated::ground_clearance`]).
 fn clearance_along<S, const NX: usize, const NS: usize, const N: usize>(
     sys: &S,
     map: &Map,
     planned: &Planned,
-) -> Vec<f64>
+) -> (Vec<f64>, Vec<f64>)
 where
     S: ShapeAcceleratedSystem<NX, NS, N>,
 {
@@ -438,13 +487,23 @@ where
                 q[NX + i] = plan.qs[0][(k, i)];
             }
             footprint_into(sys, &look, &q, &mut caps);
-            map.footprint_clearance(&caps)
+            // The capsules are in the appearance's order (one per visual).
+            let (mut all, mut ground) = (f64::INFINITY, f64::INFINITY);
+            for (cap, v) in caps.iter().zip(&look.visuals) {
+                let c = map.capsule_clearance(cap);
+                all = all.min(c);
+                if v.body == 0 {
+                    ground = ground.min(c);
+                }
+            }
+            (all, ground)
         })
-        .collect()
+        .unzip()
 }
 
-/// The touch at sample `k` of `planned`, of clearance `clearance`.
-fn touch_at(planned: &Planned, k: usize, clearance: f64) -> Touch {
+/// The touch at sample `k` of `planned`, of clearance `clearance` (the ground body's
+/// `ground`).
+fn touch_at(planned: &Planned, k: usize, clearance: f64, ground: f64) -> Touch {
     let plan = &planned.plan;
     let xy = |m: &nalgebra::DMatrix<f64>| {
         let y = if m.ncols() > 1 { m[(k, 1)] } else { 0.0 };
@@ -455,6 +514,7 @@ fn touch_at(planned: &Planned, k: usize, clearance: f64) -> Touch {
         planned: xy(&plan.world),
         desired: xy(&plan.world_desired),
         clearance,
+        ground_clearance: ground,
     }
 }
 
@@ -481,6 +541,7 @@ impl SystemVisitor for NavigateOn<'_> {
             _ => {}
         }
         let radius = radius_at_rest(sys);
+        let parts = self.parts;
         let margin = self.nav.margin;
         // The route keeps the footprint at rest clear by the margin as measured (the map's
         // slack over the true distance).
@@ -522,8 +583,12 @@ impl SystemVisitor for NavigateOn<'_> {
                             desired: traj,
                             plan,
                         };
-                        let clearance = clearance_along(sys, self.map, &planned);
-                        let (worst, at) = clearance.iter().enumerate().fold(
+                        let (clearance, ground) = clearance_along(sys, self.map, &planned);
+                        let judged = match parts {
+                            Parts::Every => &clearance,
+                            Parts::Ground => &ground,
+                        };
+                        let (worst, at) = judged.iter().enumerate().fold(
                             (f64::INFINITY, 0),
                             |(c, a), (k, &v)| {
                                 if v < c { (v, k) } else { (c, a) }
@@ -532,12 +597,12 @@ impl SystemVisitor for NavigateOn<'_> {
                         let verdict = if !planned.plan.feasible {
                             Verdict::Infeasible(planned.plan.warnings.join("; "))
                         } else if worst < margin {
-                            touch = Some(touch_at(&planned, at, worst));
+                            touch = Some(touch_at(&planned, at, worst, ground[at]));
                             Verdict::Collides(worst, planned.plan.t.get(at).copied().unwrap_or(0.0))
                         } else {
                             Verdict::Holds(worst)
                         };
-                        (verdict, Some((planned, clearance)))
+                        (verdict, Some((planned, (clearance, ground))))
                     }
                 };
             let holds = verdict.holds();
@@ -550,7 +615,8 @@ impl SystemVisitor for NavigateOn<'_> {
             Ok((holds, made))
         };
         let done = |scale: f64, made: Made, tries: Vec<Try>| {
-            let (planned, clearance) = made.expect("a plan was made at a timing that holds");
+            let (planned, (clearance, ground_clearance)) =
+                made.expect("a plan was made at a timing that holds");
             Navigated {
                 trajectory: desired_in(&route, accel, scale, dt, NX),
                 route: route.clone(),
@@ -560,6 +626,7 @@ impl SystemVisitor for NavigateOn<'_> {
                 scale,
                 planned,
                 clearance,
+                ground_clearance,
                 tries,
                 repair: Repair::default(),
                 navigation: self.nav.clone(),
