@@ -340,3 +340,61 @@ fn validate_checks_every_example_map() {
         );
     }
 }
+
+/// A navigation scenario's `[map]` and `[navigation]` errors under `simulate --scenario` (and
+/// `validate`) are placed at their key, `FILE:LINE:COLUMN: FIELD: REASON`, as every other key
+/// of a document is; an error about a ROS map's own file still names that file.
+#[test]
+fn a_navigation_scenario_s_errors_give_the_key_s_line_and_column() {
+    let dir = scratch("navigation", "placed");
+    let place = |text: &str, key: &str| {
+        let at = text.find(key).unwrap();
+        let line = text[..at].matches('\n').count() + 1;
+        let column = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
+        format!("{line}:{column}")
+    };
+    let nav = format!("{ROOM}[navigation]\nstart = [1.0, 1.0]\ngoal = [7.0, 1.0]\n");
+    let shape = format!("{ROOM}[navigation]\nstart = [1.0, 1.0]\ngoal = [5.0, 1.0]\n")
+        .replace("max = [3.2, 3.0]", "max = [2.0, 3.0]");
+    let ros =
+        "[map]\nfile = \"none.yaml\"\n[navigation]\nstart = [0.75, 0.75]\ngoal = [1.25, 0.75]\n";
+    let cases = [
+        (
+            "goal",
+            nav.as_str(),
+            format!(
+                "n.toml:{}: navigation.goal: (7, 1) is off the map",
+                place(&nav, "goal")
+            ),
+        ),
+        (
+            "shape",
+            shape.as_str(),
+            format!("n.toml:{}: map.boxes[0].max: ", place(&shape, "max = [2.0")),
+        ),
+        ("ros", ros, "none.yaml: (file): ".to_string()),
+    ];
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text, expected) in cases {
+        let file = dir.join("n.toml");
+        std::fs::write(&file, text).unwrap();
+        for cmd in ["simulate", "validate"] {
+            let args: Vec<&str> = match cmd {
+                "simulate" => vec![cmd, "--scenario", "n.toml"],
+                _ => vec![cmd, "n.toml"],
+            };
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_shapeplan"))
+                .args(&args)
+                .current_dir(&dir)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(!out.status.success(), "{name} {cmd}: accepted");
+            assert!(
+                err.contains(&expected),
+                "{name} {cmd}: {err} (expected {expected})"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
