@@ -143,6 +143,12 @@ impl PyNavigation {
     fn clearance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         vector(py, &self.nav.clearance)
     }
+    /// The ball's (the ground body's) own clearance at each sample of `t`, m: the clearance
+    /// if the leaning body and the arms were ignored (clearance.csv's `ground_clearance_m`).
+    #[getter]
+    fn ground_clearance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector(py, &self.nav.ground_clearance)
+    }
     /// The least of `clearance`, m.
     #[getter]
     fn min_clearance(&self) -> f64 {

@@ -58,9 +58,12 @@ def test_room_is_the_clis(cli, tmp_path):
     np.testing.assert_array_equal(nav.route, np.array(want["route"]))
     assert nav.route.shape == (len(want["route"]), 2) and len(want["route"]) > 2
     head, clear = read_csv(cli_out / "clearance.csv")
-    assert head == ["t_s", "x_m", "y_m", "clearance_m"]
+    assert head == ["t_s", "x_m", "y_m", "clearance_m", "ground_clearance_m"]
     np.testing.assert_allclose(nav.t, clear[:, 0], rtol=1e-15, atol=0)
     np.testing.assert_allclose(nav.clearance, clear[:, 3], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(nav.ground_clearance, clear[:, 4], rtol=1e-15, atol=0)
+    # Every part is at least as near as the ball alone.
+    assert (nav.clearance <= nav.ground_clearance).all()
     np.testing.assert_allclose(nav.plan.world[:, :2], clear[:, 1:3], rtol=1e-15, atol=0)
     assert nav.min_clearance == want["min_clearance_m"] == nav.clearance.min()
     assert nav.min_clearance >= nav.margin == want["margin_m"]

@@ -226,6 +226,8 @@ class Navigation:
     """The plan's sample times, s."""
     clearance: FloatArray
     """The planned footprint's clearance at each sample of ``t``, m."""
+    ground_clearance: FloatArray
+    """The ball's (the ground body's) own clearance at each sample of ``t``, m."""
     min_clearance: float
     plan: Plan
     tries: List[Dict[str, Any]]
