@@ -5,7 +5,7 @@
 use anyhow::Result;
 use serde_json::{Value, json};
 use shapeplan_navigation::scenario::{navigate_into, simulated_clearance};
-use shapeplan_navigation::{Map, NavError, Navigated};
+use shapeplan_navigation::{Map, Navigated};
 use shapeplan_problem::{Problem, Simulated};
 use shapeplan_report::File;
 use shapeplan_scenario::Scenario;
@@ -25,23 +25,10 @@ pub fn apply(s: &Scenario, problem: &mut Problem) -> Result<Option<Nav>> {
     let base = Path::new(file).parent().unwrap_or(Path::new("."));
     navigate_into(problem, &text, file, base)
         .map(Some)
-        .map_err(|e| placed(s, &e).unwrap_or_else(|| e.into()))
-}
-
-/// A navigation error about a field of `s`'s own document (`navigation.goal`,
-/// `map.boxes[1].max`, `map.line`: every one of them reads `FILE: FIELD: REASON`) placed at
-/// that key, `FILE:LINE:COLUMN: FIELD: REASON`, as the rest of a document's errors are (at the
-/// deepest part of the key the document has, or at the flag that gave it); none for an error
-/// about another file (a ROS map's YAML or image) or without a field of the document.
-fn placed(s: &Scenario, e: &NavError) -> Option<anyhow::Error> {
-    let msg = e.to_string();
-    let rest = msg.strip_prefix(s.file())?.strip_prefix(": ")?;
-    let (field, reason) = rest.split_once(": ")?;
-    let root = field.split(['.', '[']).next()?;
-    if !matches!(root, "map" | "navigation" | "system") || !s.document().has(root) {
-        return None;
-    }
-    Some(s.error_at_path(field, field, reason).into())
+        .map_err(|e| match s.placed(&e.to_string()) {
+            Some(placed) => placed.into(),
+            None => e.into(),
+        })
 }
 
 /// What a simulation of a navigation reports of it, for summary.json's `navigation`: the

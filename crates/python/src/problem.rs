@@ -64,9 +64,14 @@ pub(crate) fn navigated(
     let base = std::path::Path::new(file)
         .parent()
         .unwrap_or(std::path::Path::new("."));
+    // An error about the document's own `[map]` or `[navigation]` at its line and column, as
+    // under the CLI; one about a ROS map's files names those.
     shapeplan_navigation::scenario::navigate_into(problem, &text, file, base)
         .map(|_| ())
-        .map_err(|e| Failure::from(&e))
+        .map_err(|e| match s.placed(&e.to_string()) {
+            Some(placed) => Failure::from_scenario(&placed, located),
+            None => Failure::from(&e),
+        })
 }
 
 /// `text` (named `file`) read as a scenario; `located`: errors keep `file:line:column`.

@@ -236,3 +236,15 @@ def test_a_problem_refuses_what_only_navigate_runs(tmp_path):
     with pytest.raises(shapeplan.Error) as e:
         shapeplan.Problem.from_file(lone)
     assert e.value.field == "map" and "needs a [navigation]" in str(e.value)
+
+
+def test_a_problem_s_navigation_errors_give_the_key_s_line_and_column(tmp_path):
+    # As under `simulate --scenario` (tests/navigation.rs): the document's own keys are placed.
+    path = tmp_path / "n.toml"
+    text = WALL.format(top=3.0).replace("goal = [5.0, 1.0]", "goal = [7.0, 1.0]")
+    path.write_text(text)
+    line = text[:text.index("goal")].count("\n") + 1
+    with pytest.raises(shapeplan.Error) as e:
+        shapeplan.Problem.from_file(path)
+    assert f"n.toml:{line}:1: navigation.goal: (7, 1) is off the map" in str(e.value)
+    assert e.value.field == "navigation.goal"

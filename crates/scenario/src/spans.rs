@@ -101,4 +101,20 @@ impl Scenario {
             },
         }
     }
+
+    /// A navigation error's message about a field of this document's own `[map]`,
+    /// `[navigation]` or `system` (`FILE: FIELD: REASON`, as the navigation crate writes them)
+    /// placed at that key, `FILE:LINE:COLUMN: FIELD: REASON`, as the rest of a document's
+    /// errors are (at the deepest part of the key the document has); none for a message about
+    /// another file (a ROS map's YAML or image) or without a field of the document. One
+    /// function for the CLI's navigation scenarios and Python's `Problem` of one.
+    pub fn placed(&self, message: &str) -> Option<ScenarioError> {
+        let rest = message.strip_prefix(self.file())?.strip_prefix(": ")?;
+        let (field, reason) = rest.split_once(": ")?;
+        let root = field.split(['.', '[']).next()?;
+        if !matches!(root, "map" | "navigation" | "system") || !self.document().has(root) {
+            return None;
+        }
+        Some(self.error_at_path(field, field, reason))
+    }
 }
