@@ -268,6 +268,12 @@ fn print_summary(o: &Simulated, name: &str, paper: &Reference) -> Result<()> {
             r.time_quantile(0.95) * 1e3,
             r.time_quantile(1.0) * 1e3
         )?;
+        if r.out_of_range > 0 {
+            outln!(
+                "  of the failures, {} plans sent an arm beyond its bound (not executed)",
+                r.out_of_range
+            )?;
+        }
     }
     outln!("  paper: {}", paper.note)?;
     Ok(())

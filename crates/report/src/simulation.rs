@@ -254,6 +254,7 @@ pub fn summary(s: &Simulated, name: &str, paper: &Reference) -> Value {
             "replans": r.replans,
             "deadline_misses": r.deadline_misses,
             "failures": r.failures,
+            "out_of_range": r.out_of_range,
             "time_median_s": r.time_quantile(0.5),
             "time_p95_s": r.time_quantile(0.95),
             "time_max_s": r.time_quantile(1.0),

@@ -253,6 +253,9 @@ pub struct ReplanStats {
     pub deadline_misses: usize,
     /// Plans the planner refused or found not executable (the previous plan was kept).
     pub failures: usize,
+    /// Of [`Self::failures`]: plans that sent an actuated shape (an arm) beyond its bound, the
+    /// plan's `shape_bound_deg` (docs/replanning.md, "The arms under replanning").
+    pub out_of_range: usize,
     /// Measured planning time of each attempt, s.
     pub times_s: Vec<f64>,
 }
@@ -436,6 +439,15 @@ where
                 let missed = took > period;
                 stats.deadline_misses += usize::from(missed);
                 match made {
+                    // A plan that sends an arm beyond its bound is a failed replan, not
+                    // executed (the previous plan is kept).
+                    Ok((p, _))
+                        if p.feasible
+                            && !arms_within_bounds(NS - NX, &p.peak_shape, &p.shape_bound_deg) =>
+                    {
+                        stats.failures += 1;
+                        stats.out_of_range += 1;
+                    }
                     Ok((p, start)) if p.feasible => {
                         if replan.warm_start {
                             last_k = Some(p.k.clone());
@@ -503,4 +515,41 @@ where
         .map(|i| qd0[i] - then.qd[i] + off1[i] + drift * (then.qd[i] - dv[i] - off1[i]))
         .collect();
     (e0, e1)
+}
+
+/// Whether every actuated, unconstrained shape of a plan (an arm: `q_s = [q_sa, q_su]`, so the
+/// first `actuated` shapes) peaks within its bound: `peak` the plan's peak |q_s| per shape, rad,
+/// `bound_deg` its `shape_bound_deg` (the arm set's linear region; `None` on a constrained shape,
+/// which follows its profile). Replans plan with `allow_nonlinear`, whose feasibility checks the
+/// body's floor contact only, so without this a plan that sends the arms round and round is
+/// executed (docs/replanning.md, "The arms under replanning").
+fn arms_within_bounds(actuated: usize, peak: &[f64], bound_deg: &[Option<f64>]) -> bool {
+    (0..actuated).all(|i| match bound_deg.get(i).copied().flatten() {
+        Some(bound) => peak.get(i).is_none_or(|x| x.to_degrees() <= bound),
+        None => true,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::arms_within_bounds;
+
+    #[test]
+    fn an_arm_beyond_its_bound_fails_the_plan_and_a_constrained_or_body_shape_does_not() {
+        let deg = f64::to_radians;
+        let bounds = [Some(55.0), None, Some(10.0)];
+        // Two actuated shapes (the first bounded, the second constrained) and the body.
+        assert!(arms_within_bounds(
+            2,
+            &[deg(54.9), deg(90.0), deg(25.0)],
+            &bounds
+        ));
+        assert!(!arms_within_bounds(
+            2,
+            &[deg(55.1), deg(0.0), deg(0.0)],
+            &bounds
+        ));
+        // The body's lean is the floor-contact check's, not this one's.
+        assert!(arms_within_bounds(0, &[deg(25.0)], &[Some(10.0)]));
+    }
 }
