@@ -334,8 +334,9 @@ struct Row {
 /// the shape accelerations) against Fig. 4 on the same run, on each system's pushed scenario
 /// and the Sec. V experiments the CI can afford (body-line, body-bezier, arms-waving, carry;
 /// arms-forward, arms-lateral and body-arms take minutes per run, and their arms run away
-/// under gentle replanning (arms-forward under the defaults too): measured and documented, docs/replanning.md,
-/// "arms-forward, arms-lateral, body-arms under gentle replanning"): it completes, its peak lean
+/// under gentle replanning (arms-forward under the defaults too); with the arms' range check
+/// they complete, but most replans fail out of range: measured and documented,
+/// docs/replanning.md, "The arms under replanning"): it completes, its peak lean
 /// stays inside the lean shape's linear region (the run's `shape_bound_deg`), its peak torque
 /// is at most 3× Fig. 4's, it fails no replan undisturbed and at most 1 % disturbed, and it ends
 /// no further from the goal than Fig. 4. The one exception, measured and documented:
