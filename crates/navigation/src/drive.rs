@@ -65,6 +65,15 @@ pub const ESCAPES: [(f64, f64); 13] = [
 /// this far aside of where it would, reached within the linear region's acceleration bound
 /// (not the timing's), then the wait there and back.
 pub const SWERVES: [f64; 6] = [0.6, -0.6, 1.2, -1.2, 1.8, -1.8];
+/// The hard stops tried with the swerves, m across the velocity: the stop on the route
+/// reached at the linear region's bound (0), and ending this far aside of it.
+pub const HARD_SWERVES: [f64; 5] = [0.0, 0.6, -0.6, 1.2, -1.2];
+/// The speed from which a replan whose candidates all fail the screen plans the best of
+/// them all the same, m/s: a robot this fast whose stop already comes within the screen's
+/// disc of a person (one who steps out late). Slower (at a corner, a person walking into
+/// the robot where it stands), the plan is kept as before: a greedy choice among candidates
+/// that all come near made things worse there (the room's trial 86 of seed 1).
+pub const FALLBACK_SPEED: f64 = 0.5;
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -574,6 +583,23 @@ impl<S> Replanner<'_, S> {
                         vias.push(Via::Swerve(sw, aside));
                     }
                 }
+                // The hard stop: on the route at the linear region's bound (timing factor
+                // 1, not the timing's), and swerves aside of it.
+                if let Some((hard, at)) = stop_segment(jet, self.accel0, self.dt)
+                    && (at - stop.1).dot(&v) < 0.0
+                {
+                    for d in HARD_SWERVES {
+                        let aside = at + left * d;
+                        if d == 0.0 {
+                            vias.push(Via::Swerve(hard.clone(), at));
+                        } else if self.segment_clear(at, aside)
+                            && let Some(sw) =
+                                stop_at(jet, aside, hard.duration(), self.accel0, self.dt)
+                        {
+                            vias.push(Via::Swerve(sw, aside));
+                        }
+                    }
+                }
             }
         }
         vias
@@ -686,48 +712,49 @@ impl<S> Replanner<'_, S> {
                 continue;
             }
             plans += 1;
-            let made = Start::new(
-                0.0,
-                traj.duration(),
-                q0.as_slice().to_vec(),
-                qd0.as_slice().to_vec(),
-            )
-            .and_then(|s| s.with_blend(BLEND))
-            .and_then(|s| {
-                s.with_kind(BlendKind::Responsive {
-                    shape_blend: SHAPE_BLEND,
-                })
-            })
-            .and_then(|s| {
-                shapeplan_planner::plan(self.sys, &traj, &self.request.clone().with_start(Some(s)))
-            });
-            let Ok(p) = made else { continue };
-            if !p.feasible {
-                continue;
+            if let Some((c, next)) = self.attempt(&traj, &q0, &qd0, t, tp, current_map, caps)? {
+                if best.as_ref().is_none_or(|b| c > b.2) {
+                    best = Some((wait, v, c, next));
+                }
+                done = c >= self.margin;
             }
-            let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
-            let r = match PlanReference::from_plan_moving(&p, &v0x) {
-                Ok(r) => r.starting_at(tp),
-                Err(e) => return Err(ProblemError::from(e).into()),
-            };
-            let (cs, cm) = self.predict_parts(&r, t, tp, caps);
-            let c = cs.min(cm);
-            // Not nearer the map than the margin, or than the current plan comes.
-            let map_ok = cs >= self.margin.min(current_map);
-            let good = c >= self.margin;
-            if map_ok && best.as_ref().is_none_or(|b| c > b.2) {
-                best = Some((
-                    wait,
-                    v,
-                    c,
-                    Next {
-                        reference: r,
-                        desired: traj,
-                        start: tp,
-                    },
-                ));
+        }
+        // No candidate passed the screen (a person who steps out late, already within the
+        // screen's disc of every candidate's stop): the best of each way by the screen's
+        // clearance, the best ways first, are planned and verified all the same.
+        if plans == 0
+            && jet.d[1].norm() >= FALLBACK_SPEED
+            && let Some(stop) = &stop
+        {
+            if vias.len() == 1 {
+                vias.extend(self.alternatives(&jet, Some(stop), t));
             }
-            done = good;
+            let mut ranked: Vec<(f64, usize, f64, Trajectory)> = Vec::new();
+            for (v, via) in vias.iter().enumerate() {
+                let mut top: Option<(f64, usize, f64, Trajectory)> = None;
+                for wait in WAITS {
+                    let Some(traj) = self.candidate(stop, wait, via) else {
+                        continue;
+                    };
+                    let value = self.screen_value(&traj, t, tp);
+                    if top.as_ref().is_none_or(|b| value > b.0) {
+                        top = Some((value, v, wait, traj));
+                    }
+                }
+                ranked.extend(top);
+            }
+            ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+            for (_value, v, wait, traj) in ranked.into_iter().take(MAX_PLANS) {
+                plans += 1;
+                if let Some((c, next)) = self.attempt(&traj, &q0, &qd0, t, tp, current_map, caps)? {
+                    if best.as_ref().is_none_or(|b| c > b.2) {
+                        best = Some((wait, v, c, next));
+                    }
+                    if c >= self.margin {
+                        break;
+                    }
+                }
+            }
         }
         let took = clock.elapsed().as_secs_f64();
         // A candidate is used when it keeps the margin, or at least does better than
@@ -765,18 +792,84 @@ impl<S> Replanner<'_, S> {
         Ok((record, accepted.map(|b| b.3)))
     }
 
+    /// The shape plan of the candidate `traj` from the moving start `q0`, `qd0` at the
+    /// hand-over `tp` (s), verified on its planned footprint against the map and the movers
+    /// predicted at `t`: its predicted clearance and the plan to hand over, or `None` where
+    /// it fails to plan, is infeasible or comes nearer the map than the margin or than the
+    /// current plan does (`current_map`, m).
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        traj: &Trajectory,
+        q0: &SVector<f64, N>,
+        qd0: &SVector<f64, N>,
+        t: f64,
+        tp: f64,
+        current_map: f64,
+        caps: &mut Vec<Capsule>,
+    ) -> Result<Option<(f64, Next<NX, NS, N>)>, NavError>
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let made = Start::new(
+            0.0,
+            traj.duration(),
+            q0.as_slice().to_vec(),
+            qd0.as_slice().to_vec(),
+        )
+        .and_then(|s| s.with_blend(BLEND))
+        .and_then(|s| {
+            s.with_kind(BlendKind::Responsive {
+                shape_blend: SHAPE_BLEND,
+            })
+        })
+        .and_then(|s| {
+            shapeplan_planner::plan(self.sys, traj, &self.request.clone().with_start(Some(s)))
+        });
+        let Ok(p) = made else { return Ok(None) };
+        if !p.feasible {
+            return Ok(None);
+        }
+        let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
+        let r = match PlanReference::from_plan_moving(&p, &v0x) {
+            Ok(r) => r.starting_at(tp),
+            Err(e) => return Err(ProblemError::from(e).into()),
+        };
+        let (cs, cm) = self.predict_parts(&r, t, tp, caps);
+        // Not nearer the map than the margin, or than the current plan comes.
+        if cs < self.margin.min(current_map) {
+            return Ok(None);
+        }
+        Ok(Some((
+            cs.min(cm),
+            Next {
+                reference: r,
+                desired: traj.clone(),
+                start: tp,
+            },
+        )))
+    }
+
     /// Whether the desired path of `traj` (from `from` s of the run), as a disc of the
     /// planned footprint's reach, keeps the margin from the movers predicted at `now`.
     fn screen(&self, traj: &Trajectory, now: f64, from: f64) -> bool {
+        self.screen_value(traj, now, from) >= self.margin
+    }
+
+    /// The least predicted clearance of `traj`'s desired path (from `from` s of the run), as a
+    /// disc of the planned footprint's reach, to the movers predicted at `now`, m.
+    fn screen_value(&self, traj: &Trajectory, now: f64, from: f64) -> f64 {
         let steps = (self.horizon.min(traj.duration()) / PREDICTION_STEP).ceil() as usize;
-        (0..=steps).all(|j| {
+        let mut least = f64::INFINITY;
+        for j in 0..=steps {
             let tau = j as f64 * PREDICTION_STEP;
             let d = traj.eval(tau).d[0];
-            self.movers.iter().all(|m| {
+            for m in self.movers {
                 let c = m.predicted(now, from + tau);
-                (d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius >= self.margin
-            })
-        })
+                least = least.min((d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius);
+            }
+        }
+        least
     }
 }
 
