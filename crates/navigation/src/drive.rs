@@ -74,6 +74,18 @@ pub const HARD_SWERVES: [f64; 5] = [0.0, 0.6, -0.6, 1.2, -1.2];
 /// the robot where it stands), the plan is kept as before: a greedy choice among candidates
 /// that all come near made things worse there (the room's trial 86 of seed 1).
 pub const FALLBACK_SPEED: f64 = 0.5;
+/// The swerves that keep moving, tried with the swerves: m across the velocity (positive:
+/// to its left) and the fraction of the speed kept while passing.
+pub const PASSES: [(f64, f64); 8] = [
+    (0.6, 1.0),
+    (-0.6, 1.0),
+    (1.2, 1.0),
+    (-1.2, 1.0),
+    (0.6, 0.5),
+    (-0.6, 0.5),
+    (1.2, 0.5),
+    (-1.2, 0.5),
+];
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -356,6 +368,10 @@ enum Via {
     /// aside of the stop (within the linear region's acceleration bound), the wait there,
     /// and back to the stop and the route.
     Swerve(Segment, Vector2<f64>),
+    /// A swerve that keeps moving ([`PASSES`]): these segments from the moving jet, aside of
+    /// the route while still travelling, then to rest at the first point (aside), the wait
+    /// there, and back to the route at the second.
+    Pass(Vec<Segment>, Vector2<f64>, Vector2<f64>),
 }
 
 /// A replan's plan, waiting for its hand-over: the reference, the desired motion it tracks and
@@ -473,10 +489,23 @@ impl<S> Replanner<'_, S> {
     ) -> Option<Trajectory> {
         let mut segs: Vec<Segment> = match via {
             Via::Swerve(seg, _) => vec![seg.clone()],
+            Via::Pass(p, _, _) => p.clone(),
             _ => stop.0.iter().cloned().collect(),
         };
-        let stop = stop.1;
+        let mut stop = stop.1;
         let rest: &[[f64; 2]] = match via {
+            Via::Pass(_, aside, back) => {
+                if wait > 0.0 {
+                    segs.push(Segment::hold(*aside, wait).ok()?);
+                }
+                if (aside - back).norm() > 1e-3 {
+                    let dur = leg_duration((aside - back).norm(), self.accel0, self.scale, self.dt);
+                    segs.push(Segment::nonic(*aside, *back, dur).ok()?);
+                }
+                stop = *back;
+                let k = nearest_leg(self.route, [stop[0], stop[1]]);
+                &self.route[k + 1..]
+            }
             Via::Swerve(_, aside) => {
                 if wait > 0.0 {
                     segs.push(Segment::hold(*aside, wait).ok()?);
@@ -583,6 +612,7 @@ impl<S> Replanner<'_, S> {
                         vias.push(Via::Swerve(sw, aside));
                     }
                 }
+                vias.extend(self.passes(jet));
                 // The hard stop: on the route at the linear region's bound (timing factor
                 // 1, not the timing's), and swerves aside of it.
                 if let Some((hard, at)) = stop_segment(jet, self.accel0, self.dt)
@@ -603,6 +633,73 @@ impl<S> Replanner<'_, S> {
             }
         }
         vias
+    }
+
+    /// The swerves that keep moving from `jet` ([`PASSES`]): for each offset `d` across the
+    /// velocity and speed fraction `f`, a Bézier of degree [`STOP_DEGREE`] from the jet to
+    /// the state `d` m aside of the route, moving along it at `f` times the speed (C⁴ at both
+    /// ends), as short as the linear region's bound allows; then the stop from there at that
+    /// bound, and back across to the route. Those whose straight steps keep the route's
+    /// inflation from the map.
+    fn passes(&self, jet: &Jet) -> Vec<Via> {
+        let v = jet.d[1];
+        let speed = v.norm();
+        let mut out = Vec::new();
+        if speed < FALLBACK_SPEED {
+            return out;
+        }
+        let u = v / speed;
+        let left = Vector2::new(-u[1], u[0]);
+        let n = STOP_DEGREE as f64;
+        let k = nearest_leg(self.route, [jet.d[0][0], jet.d[0][1]]);
+        let (a, b) = (self.route[k], self.route[k + 1]);
+        let (a, b) = (Vector2::new(a[0], a[1]), Vector2::new(b[0], b[1]));
+        for &(d, f) in &PASSES {
+            let mut tt = (4.0 * d.abs() / self.accel0).sqrt().max(0.4);
+            let mut made = None;
+            for _ in 0..12 {
+                tt = (tt / self.dt - 1e-9).ceil() * self.dt;
+                let end = jet.d[0] + u * (speed * tt * (1.0 + f) / 2.0) + left * d;
+                let mut back = Jet::at_rest(end);
+                back.d[1] = -u * (speed * f);
+                let head = jet_points(jet, tt, n);
+                let tail = jet_points(&back, tt, n);
+                let mut pts = head.to_vec();
+                pts.push(head[4] + (tail[4] - head[4]) / 3.0);
+                pts.push(head[4] + (tail[4] - head[4]) * (2.0 / 3.0));
+                pts.extend(tail.iter().rev());
+                let Ok(seg) = Segment::bezier(pts, tt) else {
+                    break;
+                };
+                let peak = (0..=50)
+                    .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
+                    .fold(0.0, f64::max);
+                if peak <= self.accel0 * 1.05 {
+                    made = Some((seg, end));
+                    break;
+                }
+                tt *= 1.2;
+            }
+            let Some((seg, end)) = made else { continue };
+            let mut moving = seg.eval(seg.duration());
+            for dk in moving.d.iter_mut().skip(2) {
+                *dk = Vector2::zeros();
+            }
+            let Some((halt, aside)) = stop_segment(&moving, self.accel0, self.dt) else {
+                continue;
+            };
+            // Back to the route: the foot of `aside` on the leg.
+            let ab = b - a;
+            let s = ((aside - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+            let foot = a + ab * s;
+            if self.segment_clear(jet.d[0], end)
+                && self.segment_clear(end, aside)
+                && self.segment_clear(aside, foot)
+            {
+                out.push(Via::Pass(vec![seg, halt], aside, foot));
+            }
+        }
+        out
     }
 
     /// The escapes from the stop `stop`, as offsets (m, world): [`DODGES`] across the leg it
@@ -776,6 +873,14 @@ impl<S> Replanner<'_, S> {
                 (Some(across), Some([off[0], off[1]]), None)
             }
             (Some(Via::Reroute(p)), _) => (Some(0.0), None, Some(p.clone())),
+            (Some(Via::Pass(_, aside, back)), _) => {
+                let off = aside - back;
+                let k = nearest_leg(self.route, [back[0], back[1]]);
+                let (a, b) = (self.route[k], self.route[k + 1]);
+                let along = Vector2::new(b[0] - a[0], b[1] - a[1]).normalize();
+                let across = along[0] * off[1] - along[1] * off[0];
+                (Some(across), Some([off[0], off[1]]), None)
+            }
         };
         let record = Replan {
             t,
@@ -784,7 +889,7 @@ impl<S> Replanner<'_, S> {
             dodge,
             aside,
             reroute,
-            swerve: matches!(via, Some(Via::Swerve(..))),
+            swerve: matches!(via, Some(Via::Swerve(..) | Via::Pass(..))),
             clearance: accepted.as_ref().map(|b| b.2),
             plans,
             time_s: took,
