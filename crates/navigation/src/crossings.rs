@@ -275,8 +275,13 @@ pub fn crossings(
             avoid,
             file,
         )?;
-        let unavoidable = (run.min_mover_clearance() < 0.0)
-            .then(|| crate::avoidable::unavoidable_at(&run, &m, navigated.acceleration).is_some());
+        // Either test shows it (each is sound; the reachable set's cells can miss a disc
+        // that only just fits inside the mover).
+        let unavoidable = (run.min_mover_clearance() < 0.0).then(|| {
+            crate::avoidable::unavoidable_at(&run, &m, navigated.acceleration).is_some()
+                || crate::avoidable::unavoidable_among(&run, &m, navigated.acceleration, map)
+                    .is_some()
+        });
         let warning_s = crate::avoidable::warning(&run, &m);
         trials.push(Trial {
             index: i,

@@ -371,3 +371,47 @@ fn a_late_person_whom_stopping_cannot_avoid_is_avoided_by_a_swerve() {
     // The control: without replanning, the person hits the robot.
     assert!(go(false).collided());
 }
+
+#[test]
+fn the_reachable_set_shows_a_blocked_corridor_unavoidable_and_a_slow_approach_not() {
+    use crate::avoidable::{disc_unavoidable, reachable_empty};
+    // A corridor 1 m wide (the map's edge is its walls) and a person (0.3 m) standing in it
+    // at x = 4 m: grown by the ball (0.106 m), they span it (0.406 > 0.5 − 0.106).
+    let grid = Grid::free(160, 20, 0.05, [0.0, 0.0], "c.toml", "map").unwrap();
+    let map = Map::new(grid, "c.toml").unwrap();
+    let person = Mover::path("p", 0.3, vec![[0.0, 4.0, 0.5], [1.0, 4.0, 0.5]]).unwrap();
+    let (a, ball) = (crate::smooth::acceleration_bound(10.0), 0.106);
+    // At 3 m/s from 2.2 m away: stopping takes 2.6 m at the bound, so the robot cannot stop
+    // short of them, and the walls leave no way round.
+    let fast = ([1.8, 0.5], [3.0, 0.0]);
+    // The disc alone does not show it: the disc is wider than the person when it reaches them.
+    assert_eq!(
+        disc_unavoidable(fast.0, fast.1, 0.0, &person, a, ball),
+        None
+    );
+    // Without the walls, the robot could go round: not shown either.
+    assert_eq!(
+        reachable_empty(fast.0, fast.1, 0.0, &person, a, ball, None),
+        None
+    );
+    // With them, and no passing through the person: every motion meets them.
+    let at = reachable_empty(fast.0, fast.1, 0.0, &person, a, ball, Some(&map));
+    assert!(at.is_some_and(|t| t > 0.5 && t < 1.5), "{at:?}");
+    // At 1 m/s it stops in 0.29 m, well short of them: not shown unavoidable.
+    let slow = ([1.8, 0.5], [1.0, 0.0]);
+    assert_eq!(
+        reachable_empty(slow.0, slow.1, 0.0, &person, a, ball, Some(&map)),
+        None
+    );
+    // A corridor 2 m wide: at 3 m/s the robot swerves past them (0.59 m of room each side).
+    let wide = Map::new(
+        Grid::free(160, 40, 0.05, [0.0, 0.0], "w.toml", "map").unwrap(),
+        "w.toml",
+    )
+    .unwrap();
+    let middle = Mover::path("p", 0.3, vec![[0.0, 4.0, 1.0], [1.0, 4.0, 1.0]]).unwrap();
+    assert_eq!(
+        reachable_empty([1.8, 1.0], fast.1, 0.0, &middle, a, ball, Some(&wide)),
+        None
+    );
+}

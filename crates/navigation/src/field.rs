@@ -145,6 +145,30 @@ impl Field {
         edge.min(d - r * std::f64::consts::FRAC_1_SQRT_2 - off)
     }
 
+    /// An upper bound of the distance from `p` to the nearest obstacle or the map's edge, m
+    /// (at most 0 off the map): the nearest obstacle cell holds some obstacle point, which is
+    /// within half its diagonal of its centre, so the distance is at most `D(c) + r/√2 + |p − c|`
+    /// (`c` the centre of `p`'s cell), and the edge's distance is exact.
+    pub fn upper_clearance(&self, p: [f64; 2]) -> f64 {
+        let edge = (p[0] - self.origin[0])
+            .min(self.upper[0] - p[0])
+            .min(p[1] - self.origin[1])
+            .min(self.upper[1] - p[1]);
+        if edge <= 0.0 {
+            return edge;
+        }
+        let r = self.resolution;
+        let i = (((p[0] - self.origin[0]) / r) as usize).min(self.width - 1);
+        let j = (((p[1] - self.origin[1]) / r) as usize).min(self.height - 1);
+        let c = [
+            self.origin[0] + (i as f64 + 0.5) * r,
+            self.origin[1] + (j as f64 + 0.5) * r,
+        ];
+        let off = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+        let d = self.distance[j * self.width + i];
+        edge.min(d + r * std::f64::consts::FRAC_1_SQRT_2 + off)
+    }
+
     /// The distance from cell `(i, j)`'s centre to the nearest obstacle cell's centre, m.
     pub fn at(&self, i: usize, j: usize) -> f64 {
         self.distance[j * self.width + i]
