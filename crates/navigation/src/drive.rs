@@ -462,11 +462,17 @@ impl<S> Replanner<'_, S> {
         if !moving {
             return Some((None, jet.d[0]));
         }
-        let (seg, stop) = stop_segment(jet, self.accel, self.dt)?;
+        // At the timing's bound, or at the jet's own acceleration where that is more (a
+        // replan at the linear region's bound being tracked): a stop can never keep a bound
+        // its start exceeds, and would grow to tens of seconds trying.
+        let bound = self
+            .accel
+            .max((jet.d[2].norm() * 1.05).min(self.accel0 * 1.05));
+        let (seg, stop) = stop_segment(jet, bound, self.dt)?;
         let dir = jet.d[1].normalize();
         if let Some((corner, left)) = rest_ahead(&desired.0, tp - desired.1)
             && (left < seg.duration() || (stop - corner).dot(&dir) > 0.0)
-            && let Some(at_corner) = stop_at(jet, corner, left, self.accel, self.dt)
+            && let Some(at_corner) = stop_at(jet, corner, left, bound, self.dt)
         {
             return Some((Some(at_corner), corner));
         }
