@@ -465,9 +465,7 @@ impl<S> Replanner<'_, S> {
         // At the timing's bound, or at the jet's own acceleration where that is more (a
         // replan at the linear region's bound being tracked): a stop can never keep a bound
         // its start exceeds, and would grow to tens of seconds trying.
-        let bound = self
-            .accel
-            .max((jet.d[2].norm() * 1.05).min(self.accel0 * 1.05));
+        let bound = self.accel.max(jet.d[2].norm() * 1.1);
         let (seg, stop) = stop_segment(jet, bound, self.dt)?;
         let dir = jet.d[1].normalize();
         if let Some((corner, left)) = rest_ahead(&desired.0, tp - desired.1)
@@ -1019,13 +1017,22 @@ fn stop_segment(jet: &Jet, accel: f64, dt: f64) -> Option<(Segment, Vector2<f64>
         let peak = (0..=50)
             .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
             .fold(0.0, f64::max);
-        last = Some((seg, stop));
-        if peak <= accel * 1.05 {
+        let ok = peak <= accel * 1.05;
+        // Where no length keeps the bound (a start of large jerk, whose share of the
+        // acceleration grows with the length), the try of least peak, not the longest.
+        if last
+            .as_ref()
+            .is_none_or(|l: &(f64, Segment, Vector2<f64>)| peak < l.0)
+            || ok
+        {
+            last = Some((peak, seg, stop));
+        }
+        if ok {
             break;
         }
         t = tt * 1.2;
     }
-    last
+    last.map(|(_, seg, stop)| (seg, stop))
 }
 
 /// Where the segment of `desired` at `t` s ends, if the motion is at rest there (a corner
