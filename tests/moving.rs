@@ -96,6 +96,41 @@ fn the_crossing_example_clears_the_person_and_its_control_case_does_not() {
 }
 
 #[test]
+fn people_who_step_out_late_are_avoided() {
+    // `--appear`, seed 1, trials 0-6: trials 0 and 6 hit the person at 35e4cbc (every
+    // candidate refused by the screen, no plan made); now a replan plans the best of them,
+    // swerves and hard stops (docs/navigation.md, "Strategy"; results/navigation.md).
+    let map = "examples/maps/crossing.toml";
+    let s = json(&run(&[
+        "navigate",
+        map,
+        "--crossings",
+        "7",
+        "--seed",
+        "1",
+        "--appear",
+        "--json",
+    ]));
+    assert_eq!(s["trials"], 7, "{s}");
+    assert_eq!(s["collisions"], 0, "{s}");
+    assert_eq!(s["successes"], 7, "{s}");
+    assert_eq!(s["unavoidable_collisions"], 0, "{s}");
+    // The same people without replanning: most of them hit the robot.
+    let blind = json(&run(&[
+        "navigate",
+        map,
+        "--crossings",
+        "7",
+        "--seed",
+        "1",
+        "--appear",
+        "--no-replan",
+        "--json",
+    ]));
+    assert!(blind["collisions"].as_u64().unwrap() >= 4, "{blind}");
+}
+
+#[test]
 fn bad_movers_are_one_line_naming_the_field() {
     let dir = scratch("moving", "bad");
     std::fs::create_dir_all(&dir).unwrap();
