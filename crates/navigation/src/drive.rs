@@ -7,7 +7,9 @@
 //! it stops on its route and waits ([`WAITS`]), the least wait whose motion is predicted
 //! clear; where no wait holds, it takes a new route round the movers' swept region
 //! ([`mod@crate::reroute`]), steps aside or backs off ([`DODGES`], [`ESCAPES`]) or, moving,
-//! swerves ([`SWERVES`]); planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
+//! swerves ([`SWERVES`], [`HARD_SWERVES`]) or swerves and keeps moving ([`PASSES`]); where no
+//! candidate passes the cheap screen and the robot moves at [`FALLBACK_SPEED`] or more, the
+//! best of them by the screen's clearance; planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
 //! and handed over to the loop one check period later (planned for that instant from the
 //! measured state moved on by the current plan, as `simulate_replanning`'s budget timing).
 //!
