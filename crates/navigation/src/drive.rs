@@ -7,7 +7,9 @@
 //! it stops on its route and waits ([`WAITS`]), the least wait whose motion is predicted
 //! clear; where no wait holds, it takes a new route round the movers' swept region
 //! ([`mod@crate::reroute`]), steps aside or backs off ([`DODGES`], [`ESCAPES`]) or, moving,
-//! swerves ([`SWERVES`]); planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
+//! swerves ([`SWERVES`], [`HARD_SWERVES`]) or swerves and keeps moving ([`PASSES`]); where no
+//! candidate passes the cheap screen and the robot moves at [`FALLBACK_SPEED`] or more, the
+//! best of them by the screen's clearance; planned by the shape planner from the moving start ([`shapeplan_planner::Start`])
 //! and handed over to the loop one check period later (planned for that instant from the
 //! measured state moved on by the current plan, as `simulate_replanning`'s budget timing).
 //!
@@ -65,6 +67,27 @@ pub const ESCAPES: [(f64, f64); 13] = [
 /// this far aside of where it would, reached within the linear region's acceleration bound
 /// (not the timing's), then the wait there and back.
 pub const SWERVES: [f64; 6] = [0.6, -0.6, 1.2, -1.2, 1.8, -1.8];
+/// The hard stops tried with the swerves, m across the velocity: the stop on the route
+/// reached at the linear region's bound (0), and ending this far aside of it.
+pub const HARD_SWERVES: [f64; 5] = [0.0, 0.6, -0.6, 1.2, -1.2];
+/// The speed from which a replan whose candidates all fail the screen plans the best of
+/// them all the same, m/s: a robot this fast whose stop already comes within the screen's
+/// disc of a person (one who steps out late). Slower (at a corner, a person walking into
+/// the robot where it stands), the plan is kept as before: a greedy choice among candidates
+/// that all come near made things worse there (the room's trial 86 of seed 1).
+pub const FALLBACK_SPEED: f64 = 0.5;
+/// The swerves that keep moving, tried with the swerves: m across the velocity (positive:
+/// to its left) and the fraction of the speed kept while passing.
+pub const PASSES: [(f64, f64); 8] = [
+    (0.6, 1.0),
+    (-0.6, 1.0),
+    (1.2, 1.0),
+    (-1.2, 1.0),
+    (0.6, 0.5),
+    (-0.6, 0.5),
+    (1.2, 0.5),
+    (-1.2, 0.5),
+];
 /// Shape plans a replan makes at most (candidates that pass the cheap screen of the desired
 /// path, each verified on its planned footprint).
 pub const MAX_PLANS: usize = 3;
@@ -347,6 +370,10 @@ enum Via {
     /// aside of the stop (within the linear region's acceleration bound), the wait there,
     /// and back to the stop and the route.
     Swerve(Segment, Vector2<f64>),
+    /// A swerve that keeps moving ([`PASSES`]): these segments from the moving jet, aside of
+    /// the route while still travelling, then to rest at the first point (aside), the wait
+    /// there, and back to the route at the second.
+    Pass(Vec<Segment>, Vector2<f64>, Vector2<f64>),
 }
 
 /// A replan's plan, waiting for its hand-over: the reference, the desired motion it tracks and
@@ -437,11 +464,15 @@ impl<S> Replanner<'_, S> {
         if !moving {
             return Some((None, jet.d[0]));
         }
-        let (seg, stop) = stop_segment(jet, self.accel, self.dt)?;
+        // At the timing's bound, or at the jet's own acceleration where that is more (a
+        // replan at the linear region's bound being tracked): a stop can never keep a bound
+        // its start exceeds, and would grow to tens of seconds trying.
+        let bound = self.accel.max(jet.d[2].norm() * 1.1);
+        let (seg, stop) = stop_segment(jet, bound, self.dt)?;
         let dir = jet.d[1].normalize();
         if let Some((corner, left)) = rest_ahead(&desired.0, tp - desired.1)
             && (left < seg.duration() || (stop - corner).dot(&dir) > 0.0)
-            && let Some(at_corner) = stop_at(jet, corner, left, self.accel, self.dt)
+            && let Some(at_corner) = stop_at(jet, corner, left, bound, self.dt)
         {
             return Some((Some(at_corner), corner));
         }
@@ -464,10 +495,23 @@ impl<S> Replanner<'_, S> {
     ) -> Option<Trajectory> {
         let mut segs: Vec<Segment> = match via {
             Via::Swerve(seg, _) => vec![seg.clone()],
+            Via::Pass(p, _, _) => p.clone(),
             _ => stop.0.iter().cloned().collect(),
         };
-        let stop = stop.1;
+        let mut stop = stop.1;
         let rest: &[[f64; 2]] = match via {
+            Via::Pass(_, aside, back) => {
+                if wait > 0.0 {
+                    segs.push(Segment::hold(*aside, wait).ok()?);
+                }
+                if (aside - back).norm() > 1e-3 {
+                    let dur = leg_duration((aside - back).norm(), self.accel0, self.scale, self.dt);
+                    segs.push(Segment::nonic(*aside, *back, dur).ok()?);
+                }
+                stop = *back;
+                let k = nearest_leg(self.route, [stop[0], stop[1]]);
+                &self.route[k + 1..]
+            }
             Via::Swerve(_, aside) => {
                 if wait > 0.0 {
                     segs.push(Segment::hold(*aside, wait).ok()?);
@@ -574,9 +618,94 @@ impl<S> Replanner<'_, S> {
                         vias.push(Via::Swerve(sw, aside));
                     }
                 }
+                vias.extend(self.passes(jet));
+                // The hard stop: on the route at the linear region's bound (timing factor
+                // 1, not the timing's), and swerves aside of it.
+                if let Some((hard, at)) = stop_segment(jet, self.accel0, self.dt)
+                    && (at - stop.1).dot(&v) < 0.0
+                {
+                    for d in HARD_SWERVES {
+                        let aside = at + left * d;
+                        if d == 0.0 {
+                            vias.push(Via::Swerve(hard.clone(), at));
+                        } else if self.segment_clear(at, aside)
+                            && let Some(sw) =
+                                stop_at(jet, aside, hard.duration(), self.accel0, self.dt)
+                        {
+                            vias.push(Via::Swerve(sw, aside));
+                        }
+                    }
+                }
             }
         }
         vias
+    }
+
+    /// The swerves that keep moving from `jet` ([`PASSES`]): for each offset `d` across the
+    /// velocity and speed fraction `f`, a Bézier of degree [`STOP_DEGREE`] from the jet to
+    /// the state `d` m aside of the route, moving along it at `f` times the speed (C⁴ at both
+    /// ends), as short as the linear region's bound allows; then the stop from there at that
+    /// bound, and back across to the route. Those whose straight steps keep the route's
+    /// inflation from the map.
+    fn passes(&self, jet: &Jet) -> Vec<Via> {
+        let v = jet.d[1];
+        let speed = v.norm();
+        let mut out = Vec::new();
+        if speed < FALLBACK_SPEED {
+            return out;
+        }
+        let u = v / speed;
+        let left = Vector2::new(-u[1], u[0]);
+        let n = STOP_DEGREE as f64;
+        let k = nearest_leg(self.route, [jet.d[0][0], jet.d[0][1]]);
+        let (a, b) = (self.route[k], self.route[k + 1]);
+        let (a, b) = (Vector2::new(a[0], a[1]), Vector2::new(b[0], b[1]));
+        for &(d, f) in &PASSES {
+            let mut tt = (4.0 * d.abs() / self.accel0).sqrt().max(0.4);
+            let mut made = None;
+            for _ in 0..12 {
+                tt = (tt / self.dt - 1e-9).ceil() * self.dt;
+                let end = jet.d[0] + u * (speed * tt * (1.0 + f) / 2.0) + left * d;
+                let mut back = Jet::at_rest(end);
+                back.d[1] = -u * (speed * f);
+                let head = jet_points(jet, tt, n);
+                let tail = jet_points(&back, tt, n);
+                let mut pts = head.to_vec();
+                pts.push(head[4] + (tail[4] - head[4]) / 3.0);
+                pts.push(head[4] + (tail[4] - head[4]) * (2.0 / 3.0));
+                pts.extend(tail.iter().rev());
+                let Ok(seg) = Segment::bezier(pts, tt) else {
+                    break;
+                };
+                let peak = (0..=50)
+                    .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
+                    .fold(0.0, f64::max);
+                if peak <= self.accel0 * 1.05 {
+                    made = Some((seg, end));
+                    break;
+                }
+                tt *= 1.2;
+            }
+            let Some((seg, end)) = made else { continue };
+            let mut moving = seg.eval(seg.duration());
+            for dk in moving.d.iter_mut().skip(2) {
+                *dk = Vector2::zeros();
+            }
+            let Some((halt, aside)) = stop_segment(&moving, self.accel0, self.dt) else {
+                continue;
+            };
+            // Back to the route: the foot of `aside` on the leg.
+            let ab = b - a;
+            let s = ((aside - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+            let foot = a + ab * s;
+            if self.segment_clear(jet.d[0], end)
+                && self.segment_clear(end, aside)
+                && self.segment_clear(aside, foot)
+            {
+                out.push(Via::Pass(vec![seg, halt], aside, foot));
+            }
+        }
+        out
     }
 
     /// The escapes from the stop `stop`, as offsets (m, world): [`DODGES`] across the leg it
@@ -686,48 +815,49 @@ impl<S> Replanner<'_, S> {
                 continue;
             }
             plans += 1;
-            let made = Start::new(
-                0.0,
-                traj.duration(),
-                q0.as_slice().to_vec(),
-                qd0.as_slice().to_vec(),
-            )
-            .and_then(|s| s.with_blend(BLEND))
-            .and_then(|s| {
-                s.with_kind(BlendKind::Responsive {
-                    shape_blend: SHAPE_BLEND,
-                })
-            })
-            .and_then(|s| {
-                shapeplan_planner::plan(self.sys, &traj, &self.request.clone().with_start(Some(s)))
-            });
-            let Ok(p) = made else { continue };
-            if !p.feasible {
-                continue;
+            if let Some((c, next)) = self.attempt(&traj, &q0, &qd0, t, tp, current_map, caps)? {
+                if best.as_ref().is_none_or(|b| c > b.2) {
+                    best = Some((wait, v, c, next));
+                }
+                done = c >= self.margin;
             }
-            let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
-            let r = match PlanReference::from_plan_moving(&p, &v0x) {
-                Ok(r) => r.starting_at(tp),
-                Err(e) => return Err(ProblemError::from(e).into()),
-            };
-            let (cs, cm) = self.predict_parts(&r, t, tp, caps);
-            let c = cs.min(cm);
-            // Not nearer the map than the margin, or than the current plan comes.
-            let map_ok = cs >= self.margin.min(current_map);
-            let good = c >= self.margin;
-            if map_ok && best.as_ref().is_none_or(|b| c > b.2) {
-                best = Some((
-                    wait,
-                    v,
-                    c,
-                    Next {
-                        reference: r,
-                        desired: traj,
-                        start: tp,
-                    },
-                ));
+        }
+        // No candidate passed the screen (a person who steps out late, already within the
+        // screen's disc of every candidate's stop): the best of each way by the screen's
+        // clearance, the best ways first, are planned and verified all the same.
+        if plans == 0
+            && jet.d[1].norm() >= FALLBACK_SPEED
+            && let Some(stop) = &stop
+        {
+            if vias.len() == 1 {
+                vias.extend(self.alternatives(&jet, Some(stop), t));
             }
-            done = good;
+            let mut ranked: Vec<(f64, usize, f64, Trajectory)> = Vec::new();
+            for (v, via) in vias.iter().enumerate() {
+                let mut top: Option<(f64, usize, f64, Trajectory)> = None;
+                for wait in WAITS {
+                    let Some(traj) = self.candidate(stop, wait, via) else {
+                        continue;
+                    };
+                    let value = self.screen_value(&traj, t, tp);
+                    if top.as_ref().is_none_or(|b| value > b.0) {
+                        top = Some((value, v, wait, traj));
+                    }
+                }
+                ranked.extend(top);
+            }
+            ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+            for (_value, v, wait, traj) in ranked.into_iter().take(MAX_PLANS) {
+                plans += 1;
+                if let Some((c, next)) = self.attempt(&traj, &q0, &qd0, t, tp, current_map, caps)? {
+                    if best.as_ref().is_none_or(|b| c > b.2) {
+                        best = Some((wait, v, c, next));
+                    }
+                    if c >= self.margin {
+                        break;
+                    }
+                }
+            }
         }
         let took = clock.elapsed().as_secs_f64();
         // A candidate is used when it keeps the margin, or at least does better than
@@ -749,6 +879,14 @@ impl<S> Replanner<'_, S> {
                 (Some(across), Some([off[0], off[1]]), None)
             }
             (Some(Via::Reroute(p)), _) => (Some(0.0), None, Some(p.clone())),
+            (Some(Via::Pass(_, aside, back)), _) => {
+                let off = aside - back;
+                let k = nearest_leg(self.route, [back[0], back[1]]);
+                let (a, b) = (self.route[k], self.route[k + 1]);
+                let along = Vector2::new(b[0] - a[0], b[1] - a[1]).normalize();
+                let across = along[0] * off[1] - along[1] * off[0];
+                (Some(across), Some([off[0], off[1]]), None)
+            }
         };
         let record = Replan {
             t,
@@ -757,7 +895,7 @@ impl<S> Replanner<'_, S> {
             dodge,
             aside,
             reroute,
-            swerve: matches!(via, Some(Via::Swerve(..))),
+            swerve: matches!(via, Some(Via::Swerve(..) | Via::Pass(..))),
             clearance: accepted.as_ref().map(|b| b.2),
             plans,
             time_s: took,
@@ -765,18 +903,84 @@ impl<S> Replanner<'_, S> {
         Ok((record, accepted.map(|b| b.3)))
     }
 
+    /// The shape plan of the candidate `traj` from the moving start `q0`, `qd0` at the
+    /// hand-over `tp` (s), verified on its planned footprint against the map and the movers
+    /// predicted at `t`: its predicted clearance and the plan to hand over, or `None` where
+    /// it fails to plan, is infeasible or comes nearer the map than the margin or than the
+    /// current plan does (`current_map`, m).
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<const NX: usize, const NS: usize, const N: usize>(
+        &self,
+        traj: &Trajectory,
+        q0: &SVector<f64, N>,
+        qd0: &SVector<f64, N>,
+        t: f64,
+        tp: f64,
+        current_map: f64,
+        caps: &mut Vec<Capsule>,
+    ) -> Result<Option<(f64, Next<NX, NS, N>)>, NavError>
+    where
+        S: ShapeAcceleratedSystem<NX, NS, N>,
+    {
+        let made = Start::new(
+            0.0,
+            traj.duration(),
+            q0.as_slice().to_vec(),
+            qd0.as_slice().to_vec(),
+        )
+        .and_then(|s| s.with_blend(BLEND))
+        .and_then(|s| {
+            s.with_kind(BlendKind::Responsive {
+                shape_blend: SHAPE_BLEND,
+            })
+        })
+        .and_then(|s| {
+            shapeplan_planner::plan(self.sys, traj, &self.request.clone().with_start(Some(s)))
+        });
+        let Ok(p) = made else { return Ok(None) };
+        if !p.feasible {
+            return Ok(None);
+        }
+        let v0x = SVector::<f64, NX>::from_fn(|i, _| qd0[i]);
+        let r = match PlanReference::from_plan_moving(&p, &v0x) {
+            Ok(r) => r.starting_at(tp),
+            Err(e) => return Err(ProblemError::from(e).into()),
+        };
+        let (cs, cm) = self.predict_parts(&r, t, tp, caps);
+        // Not nearer the map than the margin, or than the current plan comes.
+        if cs < self.margin.min(current_map) {
+            return Ok(None);
+        }
+        Ok(Some((
+            cs.min(cm),
+            Next {
+                reference: r,
+                desired: traj.clone(),
+                start: tp,
+            },
+        )))
+    }
+
     /// Whether the desired path of `traj` (from `from` s of the run), as a disc of the
     /// planned footprint's reach, keeps the margin from the movers predicted at `now`.
     fn screen(&self, traj: &Trajectory, now: f64, from: f64) -> bool {
+        self.screen_value(traj, now, from) >= self.margin
+    }
+
+    /// The least predicted clearance of `traj`'s desired path (from `from` s of the run), as a
+    /// disc of the planned footprint's reach, to the movers predicted at `now`, m.
+    fn screen_value(&self, traj: &Trajectory, now: f64, from: f64) -> f64 {
         let steps = (self.horizon.min(traj.duration()) / PREDICTION_STEP).ceil() as usize;
-        (0..=steps).all(|j| {
+        let mut least = f64::INFINITY;
+        for j in 0..=steps {
             let tau = j as f64 * PREDICTION_STEP;
             let d = traj.eval(tau).d[0];
-            self.movers.iter().all(|m| {
+            for m in self.movers {
                 let c = m.predicted(now, from + tau);
-                (d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius >= self.margin
-            })
-        })
+                least = least.min((d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius);
+            }
+        }
+        least
     }
 }
 
@@ -815,13 +1019,22 @@ fn stop_segment(jet: &Jet, accel: f64, dt: f64) -> Option<(Segment, Vector2<f64>
         let peak = (0..=50)
             .map(|i| seg.eval(tt * i as f64 / 50.0).d[2].norm())
             .fold(0.0, f64::max);
-        last = Some((seg, stop));
-        if peak <= accel * 1.05 {
+        let ok = peak <= accel * 1.05;
+        // Where no length keeps the bound (a start of large jerk, whose share of the
+        // acceleration grows with the length), the try of least peak, not the longest.
+        if last
+            .as_ref()
+            .is_none_or(|l: &(f64, Segment, Vector2<f64>)| peak < l.0)
+            || ok
+        {
+            last = Some((peak, seg, stop));
+        }
+        if ok {
             break;
         }
         t = tt * 1.2;
     }
-    last
+    last.map(|(_, seg, stop)| (seg, stop))
 }
 
 /// Where the segment of `desired` at `t` s ends, if the motion is at rest there (a corner
