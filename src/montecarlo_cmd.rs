@@ -24,7 +24,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         // The output checked first: a folder, writable, none of the inputs.
         shapeplan_montecarlo::merge::check_output(&dirs, &out)?;
         let limits = cli::limits(sub)?;
-        let (manifest, trials) = merge(&dirs, &limits)?;
+        let (manifest, trials) = merge(&dirs, &limits, shapeplan_problem::registry::SYSTEMS)?;
         let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
         return finish(&manifest, &trials, &out, cli::json(sub));
     }

@@ -343,8 +343,9 @@ fn reaches(deps: &std::collections::BTreeMap<String, Vec<String>>, krate: &str) 
 }
 
 /// The result types live below the systems (issue 21, item 7): `shapeplan-results` and its
-/// readers, the report and the view, depend on no system crate, directly or through another
-/// crate, so editing a system rebuilds none of them (docs/ARCHITECTURE.md). The registry's
+/// readers, the report, the view and the Monte Carlo study, depend on no system crate, directly
+/// or through another crate, so editing a system rebuilds none of them (docs/ARCHITECTURE.md;
+/// the study holds any `StudyProblem`, the front ends' typed problem). The registry's
 /// crate, `shapeplan-problem`, is the one that reaches every system (and is what the check
 /// would catch if one of these depended on it again).
 #[test]
@@ -357,7 +358,12 @@ fn the_results_and_their_readers_depend_on_no_system() {
         .map(|e| format!("shapeplan-{}", e.file_name().to_string_lossy()))
         .collect();
     assert!(systems.len() >= 5, "{systems:?}");
-    for krate in ["shapeplan-results", "shapeplan-report", "shapeplan-view"] {
+    for krate in [
+        "shapeplan-results",
+        "shapeplan-report",
+        "shapeplan-view",
+        "shapeplan-montecarlo",
+    ] {
         assert!(deps.contains_key(krate), "{krate} is a workspace crate");
         let through: Vec<String> = reaches(&deps, krate)
             .into_iter()

@@ -25,6 +25,7 @@ fuzz_target!(|data: &[u8]| {
         trials,
         timing,
         &shapeplan_problem::Limits::default(),
+        shapeplan_problem::registry::SYSTEMS,
     ) {
         let e = e.to_string();
         assert!(e.starts_with("s/"), "{e}");

@@ -3,6 +3,7 @@
 //! in what order, on how many threads or in which shard.
 
 use crate::study::{Ranges, Study};
+use shapeplan_results::StudyProblem;
 use shapeplan_sim::{Mismatch, Noise, PlantFriction, PlantOptions, Push, Rng};
 
 /// SplitMix64's finaliser: a bijective 64-bit mix (the generator's own output function).
@@ -42,7 +43,7 @@ impl Draw {
     /// Trial `trial`'s draw for a system with `nx` position coordinates and a desired motion
     /// of `duration` s. The draws happen in a fixed order, whatever the ranges (a zero range
     /// still consumes its draw), so changing one range does not reshuffle the others.
-    pub fn new(study: &Study, trial: usize, nx: usize, duration: f64) -> Self {
+    pub fn new<P: StudyProblem>(study: &Study<P>, trial: usize, nx: usize, duration: f64) -> Self {
         Self::of(study.seed, &study.ranges, trial, nx, duration)
     }
 

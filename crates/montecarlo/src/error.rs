@@ -15,10 +15,10 @@ pub enum StudyError {
     },
     /// The scenario could not be planned or simulated.
     #[error(transparent)]
-    Problem(#[from] shapeplan_problem::ProblemError),
+    Problem(#[from] shapeplan_results::ProblemError),
     /// A requested size is beyond its cap.
     #[error(transparent)]
-    Limit(#[from] shapeplan_problem::LimitError),
+    Limit(#[from] shapeplan_results::LimitError),
     /// An output could not be made or written.
     #[error(transparent)]
     Report(#[from] shapeplan_report::ReportError),

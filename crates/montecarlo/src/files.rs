@@ -11,9 +11,9 @@ use crate::summary::{METRICS, Quantiles, Summary};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use shapeplan_plot::{Chart, Series};
-use shapeplan_problem::{Limits, fmt};
 use shapeplan_report::File;
 use shapeplan_report::csv::Writer;
+use shapeplan_results::{Entry, Limits, StudyProblem, fmt};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -146,10 +146,10 @@ pub struct RangesDoc {
 impl Manifest {
     /// The manifest of `shard` of `study`, whose trials are `trials` (no file hashes yet:
     /// [`files`] adds them).
-    pub fn of(study: &Study, shard: Shard, trials: &Trials) -> Self {
+    pub fn of<P: StudyProblem>(study: &Study<P>, shard: Shard, trials: &Trials) -> Self {
         Self {
             version: VERSION.to_string(),
-            system: study.problem.system.entry.name.to_string(),
+            system: study.problem.system().entry.name.to_string(),
             seed: study.seed,
             trials: study.trials,
             shard,
@@ -197,8 +197,15 @@ impl Manifest {
     }
 
     /// From the typed document, every field checked (ranges as a study's, the settings
-    /// against their hash, the range against the shard's); `at` names the file in errors.
-    pub fn from_doc(d: ManifestDoc, at: &str, limits: &Limits) -> Result<Self, StudyError> {
+    /// against their hash, the range against the shard's, the system among `systems`: the
+    /// registry's list, `shapeplan_problem::registry::SYSTEMS`, which the caller passes, as
+    /// the view's readers are given it); `at` names the file in errors.
+    pub fn from_doc(
+        d: ManifestDoc,
+        at: &str,
+        limits: &Limits,
+        systems: &[&'static Entry],
+    ) -> Result<Self, StudyError> {
         let bad = |k: &str, reason: String| StudyError::field(format!("{at}: {k}"), reason);
         let seed = d.seed.parse().map_err(|_| {
             bad(
@@ -241,7 +248,7 @@ impl Manifest {
                 ),
             ));
         }
-        let entry = shapeplan_problem::registry::find(&d.system).map_err(|_| {
+        let entry = shapeplan_results::entry::find(systems, &d.system).map_err(|_| {
             bad(
                 "system",
                 format!("unknown system `{}`", fmt::text(&d.system)),
@@ -330,16 +337,22 @@ pub fn timing_csv(rows: &[TrialRow], timing: &[Timing]) -> String {
 
 /// `manifest` with the content hash of each file the folder of `trials` holds
 /// ([`HASHED`]): the manifest as `manifest.json` records it, for front ends that show it
-/// (`montecarlo --json` of a shard, Python's `MonteCarlo.manifest`), read back under `limits`.
+/// (`montecarlo --json` of a shard, Python's `MonteCarlo.manifest`), its hashes read back from
+/// the written manifest (`limits` is kept for the callers: the manifest is this run's own, so
+/// it is not checked again).
 pub fn hashed(
     manifest: &Manifest,
     trials: &Trials,
     limits: &Limits,
 ) -> Result<Manifest, StudyError> {
+    let _ = limits;
     let files = files(manifest, trials)?;
     let doc: ManifestDoc = serde_json::from_str(&files[0].contents)
         .map_err(|e| StudyError::field("manifest.json", format!("cannot be read back: {e}")))?;
-    Manifest::from_doc(doc, "manifest.json", limits)
+    Ok(Manifest {
+        files: doc.files,
+        ..manifest.clone()
+    })
 }
 
 /// The files of a folder: the manifest, `trials.csv`, `timing.csv`, and for a whole study

@@ -14,8 +14,12 @@
 //! - [`DEFAULT_TRIALS`], [`DEFAULT_SEED`]: the defaults of a front end (the settings are the
 //!   scenario document's `[montecarlo]` keys, read by `shapeplan_scenario::Scenario::study`);
 //! - [`Study::run`]: trials in parallel (rayon), each a simulation of the problem's plan on
-//!   the trial's plant ([`shapeplan_problem::PlannedOnce`]; [`Study::run_until`]: the same,
-//!   stoppable between trials);
+//!   the trial's plant ([`PlannedStudy`](shapeplan_results::PlannedStudy), the typed
+//!   problem's `shapeplan_problem::PlannedOnce`; [`Study::run_until`]: the same, stoppable
+//!   between trials);
+//! - the problem is any [`StudyProblem`](shapeplan_results::StudyProblem) (the front ends':
+//!   `Study<shapeplan_problem::Problem>`), so this crate depends on `shapeplan-results` and
+//!   on no system: editing a system does not rebuild it (`tests/tidy.rs`);
 //! - [`Outcome`], [`TrialRow`]: per-trial metrics; [`Summary`]: per architecture;
 //! - [`Shard`], [`files`](files::files), [`merge`](merge::merge): shards and their merge into
 //!   a summary byte-identical to a single run's.

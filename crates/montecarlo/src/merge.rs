@@ -4,7 +4,7 @@
 //! A shard folder is trusted only as far as it checks out (docs/reliability.md, "Merge"):
 //!
 //! - a folder a killed run left mid-commit is finished first, or refused where it cannot be;
-//! - every file is a regular file read under its cap (`shapeplan_problem::input`);
+//! - every file is a regular file read under its cap (`shapeplan_results::input`);
 //! - the manifest's fields are in range, its settings match their fingerprint, its system
 //!   is the settings' system, its range is its shard's, its trial count within the cap
 //!   (`--limit monte-carlo-trials`);
@@ -25,9 +25,9 @@ use crate::outcome::{COLUMNS, Timing, TrialRow};
 use crate::run::Trials;
 use crate::shard::Shard;
 use crate::study::Architecture;
-use shapeplan_problem::input::{self, Kind};
-use shapeplan_problem::{Limits, fmt};
 use shapeplan_report::csv::Table;
+use shapeplan_results::input::{self, Kind};
+use shapeplan_results::{Entry, Limits, fmt};
 use std::path::Path;
 
 /// Bytes a row of `trials.csv` or `timing.csv` can take when shapeplan writes it (21 fields of
@@ -76,7 +76,11 @@ fn settle(dir: &Path) -> Result<(), StudyError> {
 }
 
 /// One shard folder, read and checked against its own manifest.
-fn read_shard(dir: &Path, limits: &Limits) -> Result<(Manifest, Trials), StudyError> {
+fn read_shard(
+    dir: &Path,
+    limits: &Limits,
+    systems: &[&'static Entry],
+) -> Result<(Manifest, Trials), StudyError> {
     settle(dir)?;
     let manifest_text = read(dir, "manifest.json", Kind::Manifest, None, limits)?;
     let rows = |m: &str| -> Option<u64> {
@@ -92,7 +96,14 @@ fn read_shard(dir: &Path, limits: &Limits) -> Result<(Manifest, Trials), StudyEr
     ];
     let Some(cap) = rows(&manifest_text).map(|r| (r + 1).saturating_mul(MAX_ROW_BYTES)) else {
         // Not a manifest: its own error, before any table is read.
-        return check_shard(names.map(String::as_str), &manifest_text, "", None, limits);
+        return check_shard(
+            names.map(String::as_str),
+            &manifest_text,
+            "",
+            None,
+            limits,
+            systems,
+        );
     };
     let trials = read(dir, "trials.csv", Kind::Trials, Some(cap), limits)?;
     let timing = if dir.join("timing.csv").exists() {
@@ -106,22 +117,25 @@ fn read_shard(dir: &Path, limits: &Limits) -> Result<(Manifest, Trials), StudyEr
         &trials,
         timing.as_deref(),
         limits,
+        systems,
     )
 }
 
 /// A shard from the texts of its files (named `names`: manifest, trials, timing), checked
-/// as the module says (no I/O: the fuzz target's entry), the trial count under `limits`.
+/// as the module says (no I/O: the fuzz target's entry), the trial count under `limits`, the
+/// manifest's system among `systems` (the registry's list, [`Manifest::from_doc`]).
 pub fn check_shard(
     names: [&str; 3],
     manifest: &str,
     text: &str,
     timing: Option<&str>,
     limits: &Limits,
+    systems: &[&'static Entry],
 ) -> Result<(Manifest, Trials), StudyError> {
     let at = names[0].to_string();
     let doc: ManifestDoc = serde_json::from_str(manifest)
         .map_err(|e| StudyError::field(&at, format!("not a shard's manifest: {e}")))?;
-    let manifest = Manifest::from_doc(doc, &at, limits)?;
+    let manifest = Manifest::from_doc(doc, &at, limits, systems)?;
     let a = Architecture::ALL.len();
     let expected = manifest.range.len() * a;
     let csv_at = names[1].to_string();
@@ -282,14 +296,23 @@ pub fn check_output(dirs: &[impl AsRef<Path>], out: &Path) -> Result<(), StudyEr
 
 /// Reads and checks the shard folders `dirs` and combines them into the whole study: its
 /// manifest (as a single run's, shard `1/1`) and trials. Nothing is written here; an error
-/// names the folder and field. Files are read, and the merged trials counted, under `limits`.
-pub fn merge(dirs: &[impl AsRef<Path>], limits: &Limits) -> Result<(Manifest, Trials), StudyError> {
+/// names the folder and field. Files are read, and the merged trials counted, under `limits`;
+/// each manifest's system is found among `systems` (the registry's list,
+/// `shapeplan_problem::registry::SYSTEMS`, which the caller passes: this crate is below the
+/// systems).
+pub fn merge(
+    dirs: &[impl AsRef<Path>],
+    limits: &Limits,
+    systems: &[&'static Entry],
+) -> Result<(Manifest, Trials), StudyError> {
     if dirs.is_empty() {
         return Err(StudyError::field("merge", "give at least one shard folder"));
     }
     let mut shards = dirs
         .iter()
-        .map(|d| read_shard(d.as_ref(), limits).map(|s| (d.as_ref().display().to_string(), s)))
+        .map(|d| {
+            read_shard(d.as_ref(), limits, systems).map(|s| (d.as_ref().display().to_string(), s))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let (first_dir, (first, _)) = &shards[0];
     for (dir, (m, _)) in &shards[1..] {

@@ -5,7 +5,7 @@
 use crate::draw::Draw;
 use crate::error::StudyError;
 use crate::study::Architecture;
-use shapeplan_problem::{Simulated, fmt};
+use shapeplan_results::{Simulated, fmt};
 use shapeplan_sim::SimStatus;
 
 /// The reproducible figures of one trial under one architecture. Distances in metres, angles

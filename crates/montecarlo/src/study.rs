@@ -2,7 +2,7 @@
 //! are drawn from.
 
 use crate::error::StudyError;
-use shapeplan_problem::{Problem, ProblemError, Scale, SystemChoice};
+use shapeplan_results::{ProblemError, Scale, StudyProblem, SystemChoice};
 
 /// The ranges trial disturbances are drawn from (uniformly unless said otherwise). Plain struct;
 /// its defaults scale with the robot ([`Ranges::scaled`], docs/montecarlo.md, "Defaults that
@@ -94,11 +94,16 @@ fn round3(v: f64) -> f64 {
 /// One Monte Carlo study: `trials` runs of `problem` (planned once on its nominal model), each
 /// with disturbances drawn from `ranges` by a generator seeded from `(seed, trial index)` only,
 /// run under every [`Architecture`].
+///
+/// The problem is any [`StudyProblem`] (in `shapeplan-results`, below the systems): the front
+/// ends' is the typed problem, `Study<shapeplan_problem::Problem>`, which plans once and
+/// simulates each trial with the code the registry's crate compiles for every system. So this
+/// crate depends on no system and on no registry, and editing a system does not rebuild it.
 #[derive(Clone, Debug)]
-pub struct Study {
+pub struct Study<P: StudyProblem> {
     /// The scenario (system, desired motion, planner request, simulation settings).
-    pub problem: Problem,
-    /// Number of trials (≥ 1, at most [`shapeplan_problem::limits::MAX_MONTE_CARLO_TRIALS`]
+    pub problem: P,
+    /// Number of trials (≥ 1, at most [`shapeplan_results::limits::MAX_MONTE_CARLO_TRIALS`]
     /// unless raised with `--limit monte-carlo-trials=N`).
     pub trials: usize,
     /// The study's seed.
@@ -109,11 +114,11 @@ pub struct Study {
     pub replan_hz: f64,
 }
 
-impl Study {
+impl<P: StudyProblem> Study<P> {
     /// A study of `problem` with the default ranges of its system ([`Ranges::for_system`]),
     /// 50 Hz replanning; fails as building the problem's system does.
-    pub fn new(problem: Problem, trials: usize, seed: u64) -> Result<Self, StudyError> {
-        let ranges = Ranges::for_system(&problem.system)?;
+    pub fn new(problem: P, trials: usize, seed: u64) -> Result<Self, StudyError> {
+        let ranges = Ranges::for_system(problem.system())?;
         Ok(Self {
             problem,
             trials,
@@ -128,7 +133,9 @@ impl Study {
         if self.trials == 0 {
             return Err(StudyError::field("trials", "must be at least 1, got 0"));
         }
-        self.problem.limits.check_monte_carlo_trials(self.trials)?;
+        self.problem
+            .limits()
+            .check_monte_carlo_trials(self.trials)?;
         self.ranges.validate()?;
         positive_finite("replan_hz", self.replan_hz)
     }
@@ -152,7 +159,7 @@ fn positive_finite(field: &str, v: f64) -> Result<(), StudyError> {
             field,
             format!(
                 "must be positive and finite, got {}",
-                shapeplan_problem::fmt::number(v)
+                shapeplan_results::fmt::number(v)
             ),
         ))
     }
@@ -178,7 +185,7 @@ impl Ranges {
             } else {
                 Err(StudyError::field(
                     field,
-                    format!("must be {want}, got {}", shapeplan_problem::fmt::number(v)),
+                    format!("must be {want}, got {}", shapeplan_results::fmt::number(v)),
                 ))
             }
         };
@@ -233,7 +240,7 @@ impl Ranges {
     }
 }
 
-impl Study {
+impl<P: StudyProblem> Study<P> {
     /// FNV-1a (64 bit) of [`Study::description`], hex: a short settings fingerprint for
     /// manifests (not a security hash; the description is stored next to it).
     pub fn settings_hash(&self) -> String {

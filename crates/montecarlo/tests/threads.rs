@@ -5,7 +5,7 @@ use shapeplan_problem::Problem;
 
 /// Six trials of a 0.5 m line in 2 s on the planar ballbot (a fifth of the ballbot's cost;
 /// which system does not matter to the order of the trials).
-fn study() -> Study {
+fn study() -> Study<Problem> {
     let mut problem = Problem {
         system: shapeplan_problem::SystemChoice::new(shapeplan_problem::registry::PLANAR_BALLBOT),
         trajectory: shapeplan_problem::TrajectorySpec::Line {

@@ -78,6 +78,7 @@ pub use registry::{Visit, VisitEntry};
 pub use run::{Collocated, Planned};
 pub use scale::Scale;
 pub use shapeplan_results::{Part, Placed, Placement};
+pub use shapeplan_results::{PlannedStudy, StudyProblem};
 pub use simulation::{PlanSummary, Signals, Simulated, Tracking};
 pub use trajectory::{SegmentSpec, TrajectorySpec};
 pub use visitor::SystemVisitor;

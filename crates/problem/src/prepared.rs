@@ -132,3 +132,48 @@ pub fn check_control_rate(
     }
     choice.visit(Check(settings))?.map_err(ProblemError::Sim)
 }
+
+/// The typed problem as a Monte Carlo study's (`shapeplan-montecarlo`, which depends on
+/// `shapeplan-results` and not on this crate): planned once by [`Problem::plan_once`].
+impl shapeplan_results::StudyProblem for Problem {
+    type Planned = PlannedOnce;
+
+    fn system(&self) -> &SystemChoice {
+        &self.system
+    }
+
+    fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    fn loop_settings(&self) -> &shapeplan_sim::LoopSettings {
+        &self.simulation.settings
+    }
+
+    fn plan_once(&self) -> Result<PlannedOnce, ProblemError> {
+        Problem::plan_once(self)
+    }
+}
+
+/// [`PlannedOnce`]'s methods, for a study's trials.
+impl shapeplan_results::PlannedStudy for PlannedOnce {
+    fn system(&self) -> &SystemInfo {
+        PlannedOnce::system(self)
+    }
+
+    fn desired(&self) -> &Trajectory {
+        PlannedOnce::desired(self)
+    }
+
+    fn request(&self) -> &Request {
+        PlannedOnce::request(self)
+    }
+
+    fn limits(&self) -> &Limits {
+        PlannedOnce::limits(self)
+    }
+
+    fn simulate(&self, setup: &Setup) -> Result<Simulated, ProblemError> {
+        PlannedOnce::simulate(self, setup)
+    }
+}

@@ -427,7 +427,8 @@ pub fn montecarlo_merge(
         }
         // Python has no `--limit`: its runs and reads are under the default caps.
         let limits = shapeplan_problem::Limits::default();
-        let (manifest, trials) = shapeplan_montecarlo::merge(&dirs, &limits)?;
+        let (manifest, trials) =
+            shapeplan_montecarlo::merge(&dirs, &limits, shapeplan_problem::registry::SYSTEMS)?;
         let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
         if let Some(out) = &out {
             PyMonteCarlo::write_to(&manifest, &trials, out)?;

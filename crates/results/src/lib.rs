@@ -14,7 +14,9 @@
 //!   [`SystemVisitor`] trait (the visit itself is the registry's, `shapeplan_problem::Visit`);
 //! - what every reader shares: the caps ([`limits`], [`Limits`]), the one file reader
 //!   ([`input`]), values echoed in errors ([`fmt`]), the problem's errors ([`ProblemError`],
-//!   [`SpecError`]).
+//!   [`SpecError`]);
+//! - what a Monte Carlo study needs of its problem ([`StudyProblem`], [`PlannedStudy`]), so
+//!   the study names neither the problem's crate nor a system.
 //!
 //! `shapeplan-problem` re-exports every item at its former path (`shapeplan_problem::Simulated`,
 //! `shapeplan_problem::limits::Limits`, …).
@@ -32,6 +34,7 @@ pub mod placement;
 pub mod run;
 pub mod scale;
 pub mod simulation;
+pub mod study;
 pub mod visitor;
 
 pub use choice::{SystemChoice, SystemInfo, info_of};
@@ -43,4 +46,5 @@ pub use placement::{Part, Placed, Placement};
 pub use run::{Collocated, Init, Planned};
 pub use scale::Scale;
 pub use simulation::{PlanSummary, Signals, Simulated, Tracking};
+pub use study::{PlannedStudy, StudyProblem};
 pub use visitor::SystemVisitor;

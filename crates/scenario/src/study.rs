@@ -12,7 +12,7 @@ use std::path::PathBuf;
 #[derive(Clone, Debug)]
 pub struct StudySettings {
     /// The study (problem, trials, seed, ranges, replan rate), checked.
-    pub study: Study,
+    pub study: Study<shapeplan_problem::Problem>,
     /// The part to run (`montecarlo.shard`; the whole study by default).
     pub shard: Shard,
     /// The output folder (`output.dir`), if given. It is not part of the study: shards of
