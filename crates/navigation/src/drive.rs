@@ -974,7 +974,7 @@ impl<S> Replanner<'_, S> {
         let mut least = f64::INFINITY;
         for j in 0..=steps {
             let tau = j as f64 * PREDICTION_STEP;
-            let d = traj.eval(tau).d[0];
+            let d = traj.position(tau);
             for m in self.movers {
                 let c = m.predicted(now, from + tau);
                 least = least.min((d[0] - c[0]).hypot(d[1] - c[1]) - self.reach - m.radius);
@@ -1157,7 +1157,7 @@ impl SystemVisitor for DriveOn<'_> {
         for k in 0..plan.t.len() {
             let q = first.at(plan.t[k]).q;
             footprint_into(sys, &look, &q, &mut caps);
-            let d = desired.eval(plan.t[k]).d[0];
+            let d = desired.position(plan.t[k]);
             for c in &caps {
                 reach = reach.max(c.reach_from([d[0], d[1]]));
             }

@@ -282,6 +282,18 @@ impl Segment {
         }
         Jet { d }
     }
+
+    /// The position at local time `t ∈ [0, duration]` (clamped): `self.eval(t).d[0]` bit for
+    /// bit (the same arithmetic; the derivatives, most of a Bézier's work, not computed), for
+    /// callers that need only where the path is (a navigation's screens).
+    pub fn position(&self, t: f64) -> Vector2<f64> {
+        let tau = (t / self.duration()).clamp(0.0, 1.0);
+        match self {
+            Segment::Nonic { from, to, .. } => (to - from) * nonic_derivative(0, tau) + from,
+            Segment::Bezier { diffs, .. } => de_casteljau(&diffs[0], tau),
+            Segment::Hold { at, .. } => *at,
+        }
+    }
 }
 
 /// Evaluates the Bézier curve with control points `p` at `tau` (numerically stable).
@@ -446,6 +458,19 @@ impl Trajectory {
         self.segments[k].eval(local - self.starts[k])
     }
 
+    /// The position at time `t`: `self.eval(t).d[0]` bit for bit ([`Segment::position`]).
+    pub fn position(&self, t: f64) -> Vector2<f64> {
+        let local = t - self.offset;
+        if local <= 0.0 {
+            return self.segments[0].position(0.0);
+        }
+        let k = self
+            .starts
+            .partition_point(|&s| s <= local)
+            .saturating_sub(1);
+        self.segments[k].position(local - self.starts[k])
+    }
+
     /// Samples `k dt` for k = 0..=T/dt. `dt` must be positive and divide the duration (to 1e-9).
     pub fn sample(&self, dt: f64) -> Result<Samples, TrajectoryError> {
         positive("dt", dt)?;
@@ -492,6 +517,57 @@ mod tests {
                 mid.d[k],
                 fd
             );
+        }
+    }
+
+    /// `position` is `eval(t).d[0]` bit for bit (a navigation's screens call it in place of
+    /// `eval`, and their outcomes must not move): every kind of segment, a sequence, an
+    /// offset, before the start and past the end.
+    #[test]
+    fn position_is_the_jet_s_position_bit_for_bit() {
+        let v = |x: f64, y: f64| Vector2::new(x, y);
+        let bezier: Vec<_> = (0..12)
+            .map(|i| v((i as f64 * 0.37).sin() * 2.0, (i as f64 * 0.91).cos()))
+            .collect();
+        let segments = [
+            Segment::nonic(v(0.1, -0.2), v(2.3, 1.7), 3.17).unwrap(),
+            Segment::bezier(bezier.clone(), 2.71).unwrap(),
+            Segment::hold(v(0.4, 0.5), 1.3).unwrap(),
+        ];
+        let mut trajectories = vec![
+            Trajectory::sequence(vec![
+                Segment::nonic(v(0.0, 0.0), v(1.0, 0.5), 2.0).unwrap(),
+                Segment::hold(v(1.0, 0.5), 0.7).unwrap(),
+                Segment::nonic(v(1.0, 0.5), v(-0.3, 2.2), 3.3).unwrap(),
+            ])
+            .unwrap(),
+            Trajectory::bezier(bezier, 4.4).unwrap(),
+            Trajectory::bezier43(),
+        ];
+        trajectories.push(trajectories[0].clone().with_offset(0.9).unwrap());
+        let same = |a: Vector2<f64>, b: Vector2<f64>, at: &str| {
+            assert_eq!(
+                (a[0].to_bits(), a[1].to_bits()),
+                (b[0].to_bits(), b[1].to_bits()),
+                "{at}"
+            );
+        };
+        for i in -50..=1100 {
+            let t = i as f64 * 0.00731;
+            for (k, seg) in segments.iter().enumerate() {
+                same(
+                    seg.position(t),
+                    seg.eval(t).d[0],
+                    &format!("segment {k} at {t}"),
+                );
+            }
+            for (k, traj) in trajectories.iter().enumerate() {
+                same(
+                    traj.position(t),
+                    traj.eval(t).d[0],
+                    &format!("trajectory {k} at {t}"),
+                );
+            }
         }
     }
 
