@@ -1,6 +1,6 @@
 //! Running a study's trials on its system (any registered system: the problem plans once and
 //! simulates each trial, [`PlannedStudy`]; the typed problem's is `shapeplan_problem::PlannedOnce`),
-//! in parallel over trials. The trials run in [`run_planned`], which is not generic, so it is
+//! in parallel over trials. The trials run in `run_planned`, which is not generic, so it is
 //! compiled here once and not in every caller of the generic [`Study::run`].
 
 use crate::draw::Draw;

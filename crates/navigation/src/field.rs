@@ -122,27 +122,14 @@ impl Field {
     /// A lower bound of the distance from `p` to the nearest obstacle or the map's edge, m
     /// (negative inside an obstacle or off the map).
     pub fn clearance(&self, p: [f64; 2]) -> f64 {
-        let edge = (p[0] - self.origin[0])
-            .min(self.upper[0] - p[0])
-            .min(p[1] - self.origin[1])
-            .min(self.upper[1] - p[1]);
-        if edge <= 0.0 {
-            return edge;
-        }
-        let r = self.resolution;
-        let i = (((p[0] - self.origin[0]) / r) as usize).min(self.width - 1);
-        let j = (((p[1] - self.origin[1]) / r) as usize).min(self.height - 1);
-        let c = [
-            self.origin[0] + (i as f64 + 0.5) * r,
-            self.origin[1] + (j as f64 + 0.5) * r,
-        ];
-        let off = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
-        let d = self.distance[j * self.width + i];
-        if d == 0.0 {
+        match self.cell_of(p) {
+            Err(edge) => edge,
             // Inside an obstacle cell: how deep is not measured; −(half a cell) marks it.
-            return -r / 2.0;
+            Ok((_, 0.0, _)) => -self.resolution / 2.0,
+            Ok((edge, d, off)) => {
+                edge.min(d - self.resolution * std::f64::consts::FRAC_1_SQRT_2 - off)
+            }
         }
-        edge.min(d - r * std::f64::consts::FRAC_1_SQRT_2 - off)
     }
 
     /// An upper bound of the distance from `p` to the nearest obstacle or the map's edge, m
@@ -150,12 +137,24 @@ impl Field {
     /// within half its diagonal of its centre, so the distance is at most `D(c) + r/√2 + |p − c|`
     /// (`c` the centre of `p`'s cell), and the edge's distance is exact.
     pub fn upper_clearance(&self, p: [f64; 2]) -> f64 {
+        match self.cell_of(p) {
+            Err(edge) => edge,
+            Ok((edge, d, off)) => {
+                edge.min(d + self.resolution * std::f64::consts::FRAC_1_SQRT_2 + off)
+            }
+        }
+    }
+
+    /// What both bounds read at `p`: the distance to the map's edge, the distance transform
+    /// `D(c)` at the centre `c` of `p`'s cell and `|p − c|`; the edge's distance (at most 0)
+    /// as the error when `p` is off the map.
+    fn cell_of(&self, p: [f64; 2]) -> Result<(f64, f64, f64), f64> {
         let edge = (p[0] - self.origin[0])
             .min(self.upper[0] - p[0])
             .min(p[1] - self.origin[1])
             .min(self.upper[1] - p[1]);
         if edge <= 0.0 {
-            return edge;
+            return Err(edge);
         }
         let r = self.resolution;
         let i = (((p[0] - self.origin[0]) / r) as usize).min(self.width - 1);
@@ -165,8 +164,7 @@ impl Field {
             self.origin[1] + (j as f64 + 0.5) * r,
         ];
         let off = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
-        let d = self.distance[j * self.width + i];
-        edge.min(d + r * std::f64::consts::FRAC_1_SQRT_2 + off)
+        Ok((edge, self.distance[j * self.width + i], off))
     }
 
     /// The distance from cell `(i, j)`'s centre to the nearest obstacle cell's centre, m.
