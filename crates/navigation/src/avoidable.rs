@@ -155,6 +155,8 @@ pub fn reachable_empty(
     let mut cur = vec![false; nx * ny];
     cur[j0 * nx + i0] = true;
     let (mut tmp, mut next) = (vec![false; nx * ny], vec![false; nx * ny]);
+    // The dilation's distance buffers, one row and one column, reused every step.
+    let (mut near_x, mut near_y) = (vec![0; nx], vec![0; ny]);
     let steps = (REACH_S / REACH_STEP_S).round() as usize;
     let grown = mover.radius + inner;
     for s in 1..=steps {
@@ -165,23 +167,9 @@ pub fn reachable_empty(
         // Square dilation by `k` cells (a superset of the disc), rows then columns.
         for j in 0..ny {
             let row = &cur[j * nx..(j + 1) * nx];
-            let mut last: Option<usize> = None;
-            let mut near = vec![usize::MAX; nx];
-            for (i, &on) in row.iter().enumerate() {
-                if on {
-                    last = Some(i);
-                }
-                if let Some(l) = last {
-                    near[i] = i - l;
-                }
-            }
-            last = None;
-            for i in (0..nx).rev() {
-                if row[i] {
-                    last = Some(i);
-                }
-                let d = last.map_or(usize::MAX, |l| l - i).min(near[i]);
-                tmp[j * nx + i] = d <= k;
+            nearest_on(|i| row[i], &mut near_x);
+            for (t, &d) in tmp[j * nx..(j + 1) * nx].iter_mut().zip(&near_x) {
+                *t = d <= k;
             }
         }
         let c = [p0[0] + v0[0] * tau, p0[1] + v0[1] * tau];
@@ -189,22 +177,8 @@ pub fn reachable_empty(
         let m = mover.position(tw + tau);
         let mut any = false;
         for i in 0..nx {
-            let mut last: Option<usize> = None;
-            let mut near = vec![usize::MAX; ny];
-            for j in 0..ny {
-                if tmp[j * nx + i] {
-                    last = Some(j);
-                }
-                if let Some(l) = last {
-                    near[j] = j - l;
-                }
-            }
-            last = None;
-            for j in (0..ny).rev() {
-                if tmp[j * nx + i] {
-                    last = Some(j);
-                }
-                let d = last.map_or(usize::MAX, |l| l - j).min(near[j]);
+            nearest_on(|j| tmp[j * nx + i], &mut near_y);
+            for (j, &d) in near_y.iter().enumerate() {
                 let idx = j * nx + i;
                 let keep = d <= k && !blocked[idx] && {
                     let q = centre(i, j);
@@ -222,4 +196,24 @@ pub fn reachable_empty(
         std::mem::swap(&mut cur, &mut next);
     }
     None
+}
+
+/// For every index of `near` (a row or a column of cells), the distance in cells to the
+/// nearest `on` index (`usize::MAX` where none is): a square dilation's one-dimensional pass,
+/// forward then backward.
+fn nearest_on(on: impl Fn(usize) -> bool, near: &mut [usize]) {
+    let mut last: Option<usize> = None;
+    for (i, d) in near.iter_mut().enumerate() {
+        if on(i) {
+            last = Some(i);
+        }
+        *d = last.map_or(usize::MAX, |l| i - l);
+    }
+    last = None;
+    for i in (0..near.len()).rev() {
+        if on(i) {
+            last = Some(i);
+        }
+        near[i] = last.map_or(usize::MAX, |l| l - i).min(near[i]);
+    }
 }

@@ -999,12 +999,7 @@ fn stop_segment(jet: &Jet, accel: f64, dt: f64) -> Option<(Segment, Vector2<f64>
     let mut last = None;
     for _ in 0..12 {
         let tt = (t / dt - 1e-9).ceil() * dt;
-        let p0 = jet.d[0];
-        let p1 = p0 + jet.d[1] * (tt / n);
-        let p2 = p1 * 2.0 - p0 + jet.d[2] * (tt * tt / (n * (n - 1.0)));
-        let p3 = p2 * 3.0 - p1 * 3.0 + p0 + jet.d[3] * (tt.powi(3) / (n * (n - 1.0) * (n - 2.0)));
-        let p4 = p3 * 4.0 - p2 * 6.0 + p1 * 4.0 - p0
-            + jet.d[4] * (tt.powi(4) / (n * (n - 1.0) * (n - 2.0) * (n - 3.0)));
+        let [p0, p1, p2, p3, p4] = jet_points(jet, tt, n);
         let dir = if speed > 1e-9 {
             jet.d[1] / speed
         } else {
