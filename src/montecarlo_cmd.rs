@@ -25,7 +25,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
         shapeplan_montecarlo::merge::check_output(&dirs, &out)?;
         let limits = cli::limits(sub)?;
         let (manifest, trials) = merge(&dirs, &limits, shapeplan_problem::registry::SYSTEMS)?;
-        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
+        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials)?;
         return finish(&manifest, &trials, &out, cli::json(sub));
     }
     let json = cli::json(m);
@@ -45,11 +45,8 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     let progress = Progress::new(format!("montecarlo {shard}"), "trials", range.len(), json);
     let trials = study.run(range, &|| progress.tick(false, None))?;
     progress.finish();
-    let manifest = shapeplan_montecarlo::files::hashed(
-        &Manifest::of(study, shard, &trials),
-        &trials,
-        &study.problem.limits,
-    )?;
+    let manifest =
+        shapeplan_montecarlo::files::hashed(&Manifest::of(study, shard, &trials), &trials)?;
     finish(&manifest, &trials, &out, json)
 }
 

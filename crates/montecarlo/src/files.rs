@@ -338,14 +338,8 @@ pub fn timing_csv(rows: &[TrialRow], timing: &[Timing]) -> String {
 /// `manifest` with the content hash of each file the folder of `trials` holds
 /// ([`HASHED`]): the manifest as `manifest.json` records it, for front ends that show it
 /// (`montecarlo --json` of a shard, Python's `MonteCarlo.manifest`), its hashes read back from
-/// the written manifest (`limits` is kept for the callers: the manifest is this run's own, so
-/// it is not checked again).
-pub fn hashed(
-    manifest: &Manifest,
-    trials: &Trials,
-    limits: &Limits,
-) -> Result<Manifest, StudyError> {
-    let _ = limits;
+/// the written manifest (the manifest is this run's own, so it is not checked again).
+pub fn hashed(manifest: &Manifest, trials: &Trials) -> Result<Manifest, StudyError> {
     let files = files(manifest, trials)?;
     let doc: ManifestDoc = serde_json::from_str(&files[0].contents)
         .map_err(|e| StudyError::field("manifest.json", format!("cannot be read back: {e}")))?;

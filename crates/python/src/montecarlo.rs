@@ -378,11 +378,8 @@ pub fn montecarlo(
     let result = off_gil(py, move |cancel| {
         let range = shard.range(study.trials);
         let trials = study.run_until(range, &|| {}, &|| cancel.load(Ordering::Relaxed))?;
-        let manifest = shapeplan_montecarlo::files::hashed(
-            &Manifest::of(&study, shard, &trials),
-            &trials,
-            &study.problem.limits,
-        )?;
+        let manifest =
+            shapeplan_montecarlo::files::hashed(&Manifest::of(&study, shard, &trials), &trials)?;
         if let Some(out) = &out {
             PyMonteCarlo::write_to(&manifest, &trials, out)?;
         }
@@ -435,7 +432,7 @@ pub fn montecarlo_merge(
         let limits = shapeplan_problem::Limits::default();
         let (manifest, trials) =
             shapeplan_montecarlo::merge(&dirs, &limits, shapeplan_problem::registry::SYSTEMS)?;
-        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials, &limits)?;
+        let manifest = shapeplan_montecarlo::files::hashed(&manifest, &trials)?;
         if let Some(out) = &out {
             PyMonteCarlo::write_to(&manifest, &trials, out)?;
         }
