@@ -218,9 +218,9 @@ fn a_prepared_problem_simulates_as_the_problem_does() {
 
 /// `montecarlo --system S` at its defaults is a meaningful study on every registered system
 /// (issue 23, item 5; docs/montecarlo.md, "Defaults that scale with the robot"): the ranges the
-/// manifest records are the rule's for the robot's scale (a push of a tenth of its weight, an
-/// offset of 3 % of its centre-of-mass height, rate noise of 2.5 pendulum rates of the angle
-/// noise), Fig. 4 survives at least 95 % of the trials, and the disturbances matter: without
+/// manifest records are the rule's for the robot's scale (a push of a tenth of its balancing
+/// weight, an offset of 3 % of its pendulum length, rate noise of 2.5 pendulum rates of the
+/// angle noise), Fig. 4 survives at least 95 % of the trials, and the disturbances matter: without
 /// the outer loop the robot ends at least 5 times farther from the goal than with it. A few
 /// trials each, seeded, so the test is quick; docs/montecarlo.md has 100 trials of each.
 #[test]
@@ -256,8 +256,14 @@ fn every_system_s_default_study_is_meaningful() {
                 entry.name
             );
         };
-        near("push_max_n", PUSH_WEIGHT_FRACTION * scale.weight_n());
-        near("offset_m", OFFSET_HEIGHT_FRACTION * scale.com_height_m);
+        near(
+            "push_max_n",
+            PUSH_WEIGHT_FRACTION * scale.balancing_weight_n,
+        );
+        near(
+            "offset_m",
+            OFFSET_HEIGHT_FRACTION * scale.pendulum_length_m(),
+        );
         near(
             "noise_rate_deg_s",
             NOISE_RATE_PER_PENDULUM_RATE * scale.pendulum_rate() * NOISE_ANGLE_DEG,
@@ -275,15 +281,19 @@ fn every_system_s_default_study_is_meaningful() {
         let (fig4, open) = (arch("fig4"), arch("open-loop"));
         let final_error = |a: &serde_json::Value| a["metrics"]["final_error_m"]["median"].as_f64();
         eprintln!(
-            "{}: m {:.4} kg, h {:.4} m; push up to {} N, offset {} m, rate noise {} °/s; fig4 success {}, final error {:?} m; open loop {:?} m",
+            "{}: m {:.4} kg, h {:.4} m, lambda {:.4} 1/s, l {:.4} m, W {:.4} N; push up to {} N, offset {} m, rate noise {} °/s; fig4 success {}, final error {:?} m, largest shape / bound {}; open loop {:?} m",
             entry.name,
             scale.mass_kg,
             scale.com_height_m,
+            scale.unstable_rate,
+            scale.pendulum_length_m(),
+            scale.balancing_weight_n,
             r["push_max_n"],
             r["offset_m"],
             r["noise_rate_deg_s"],
             fig4["success_rate"],
             final_error(&fig4),
+            fig4["metrics"]["shape_bound_share"]["max"],
             final_error(&open)
         );
         assert!(
@@ -309,7 +319,8 @@ fn every_system_s_default_study_is_meaningful() {
 
 /// A system's scale is read from its bodies: the cart-pole's mass is its cart's and pole's, its
 /// centre-of-mass height the pole's share of it (the cart is at the pivot), from the parameter
-/// values the system reports.
+/// values the system reports. (Its pendulum rate is not `√(g/h)` of that height: the next
+/// tests.)
 #[test]
 fn the_scale_is_the_bodies_mass_and_centre_of_mass() {
     use shapeplan_problem::{SystemChoice, registry};
@@ -324,5 +335,107 @@ fn the_scale_is_the_bodies_mass_and_centre_of_mass() {
         "{s:?}"
     );
     assert!((s.weight_n() - m * p["g"]).abs() < 1e-9, "{s:?}");
-    assert!((s.pendulum_rate() - (p["g"] / s.com_height_m).sqrt()).abs() < 1e-12);
+}
+
+/// The parameters of a system choice, by name.
+fn params_of(
+    choice: &shapeplan_problem::SystemChoice,
+) -> std::collections::HashMap<&'static str, f64> {
+    choice.info().unwrap().parameters.into_iter().collect()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// The pendulum rate is the rate at which the lean grows when nothing balances it, the
+/// unstable eigenvalue of the undriven dynamics linearised at rest, against closed forms
+/// (docs/montecarlo.md, "Defaults that scale with the robot"): the cart-pole with a free cart,
+/// `λ² = g (m_c + m_p) m_p ℓ / ((m_c + m_p)(m_p ℓ² + I_p) − m_p² ℓ²)`, whatever the cart's
+/// mass; for a point-mass pole `g (1 + m_p / m_c) / ℓ`, and under a cart a million times the
+/// pole's, the simple pendulum's `g / ℓ`. The balancing weight (the steady push per radian of
+/// lean) is the pole's weight `m_p g`, not the robot's.
+#[test]
+fn the_pendulum_rate_is_the_free_cart_pole_s_unstable_eigenvalue() {
+    use shapeplan_problem::{SystemChoice, registry};
+    for (m_c, m_p, l_p, i_p) in [
+        (1.0, 1.0, 0.5, 0.0),
+        (2.0, 1.0, 0.5, 0.0),
+        (0.3, 1.2, 0.8, 0.05),
+        (5.0, 0.2, 0.3, 0.01),
+        (1.0e6, 1.0, 0.5, 0.0),
+    ] {
+        let mut choice = SystemChoice::new(registry::CART_POLE);
+        choice.overrides = vec![
+            ("m_c".into(), m_c),
+            ("m_p".into(), m_p),
+            ("l_p".into(), l_p),
+            ("I_p".into(), i_p),
+        ];
+        let g = params_of(&choice)["g"];
+        let s = choice.scale().unwrap();
+        let m = m_c + m_p;
+        let want = g * m * m_p * l_p / (m * (m_p * l_p * l_p + i_p) - (m_p * l_p).powi(2));
+        let got = s.pendulum_rate().powi(2);
+        assert!(rel(got, want) < 1e-9, "{choice:?}: λ² {got}, want {want}");
+        assert!(rel(s.pendulum_length_m(), g / want) < 1e-9, "{s:?}");
+        if i_p == 0.0 {
+            let point = g * (1.0 + m_p / m_c) / l_p;
+            assert!(
+                rel(got, point) < 1e-9,
+                "{choice:?}: λ² {got}, point mass {point}"
+            );
+            if m_c > 1e5 {
+                assert!(rel(got, g / l_p) < 1e-5, "{choice:?}: λ² {got}, g/ℓ");
+                assert!(rel(s.pendulum_length_m(), l_p) < 1e-5, "{s:?}");
+            }
+        }
+        assert!(rel(s.balancing_weight_n, m_p * g) < 1e-9, "{s:?}");
+    }
+}
+
+/// The ballbots' pendulum rate against the paper's planar model (Sec. III, the `η` of
+/// Eqs. 20–23: `η1 = I_w + (m_b + m_w) r_w²`, `η2 = m_b ℓ_b r_w`, `η3 = m_b g ℓ_b`, and the
+/// body's `η4 = I_b + m_b ℓ_b²`): with `θ` the ball angle relative to the body, `M` at rest is
+/// `[[η1, η1 + η2], [η1 + η2, η1 + 2η2 + η4]]` and `∂G/∂q = diag(0, −η3)`, so with no ball
+/// torque `λ² = η1 η3 / (η1 η4 − η2²)`. The 3D ballbot's is the faster of its pitch (`I_yy`)
+/// and roll (`I_xx`) planes. The balancing weight: a steady push `F` on the body holds it at
+/// `φ = F (r_w + ℓ_b) / (m_b g ℓ_b)` (moments about the contact point).
+#[test]
+fn the_ballbots_pendulum_rate_is_the_paper_s_planar_model_s() {
+    use shapeplan_problem::{SystemChoice, registry};
+    for (entry, preset) in [
+        (registry::PLANAR_BALLBOT, "ijrr2013"),
+        (registry::PLANAR_BALLBOT, "ijrr2014"),
+        (registry::BALLBOT, "ijrr2013"),
+        (registry::BALLBOT, "ijrr2014"),
+    ] {
+        let mut choice = SystemChoice::new(entry);
+        choice.preset = Some(preset.into());
+        let p = params_of(&choice);
+        let s = choice.scale().unwrap();
+        let eta1 = p["I_w"] + (p["m_b"] + p["m_w"]) * p["r_w"].powi(2);
+        let eta2 = p["m_b"] * p["l_b"] * p["r_w"];
+        let eta3 = p["m_b"] * p["g"] * p["l_b"];
+        let lambda2 = |inertia: f64| {
+            let eta4 = inertia + p["m_b"] * p["l_b"].powi(2);
+            eta1 * eta3 / (eta1 * eta4 - eta2 * eta2)
+        };
+        let want = match p.get("Ixx_b") {
+            Some(ixx) => lambda2(*ixx).max(lambda2(p["Iyy_b"])),
+            None => lambda2(p["Iyy_b"]),
+        };
+        let got = s.pendulum_rate().powi(2);
+        assert!(
+            rel(got, want) < 1e-9,
+            "{} {preset}: λ² {got}, want {want}",
+            entry.name
+        );
+        let weight = eta3 / (p["r_w"] + p["l_b"]);
+        assert!(
+            rel(s.balancing_weight_n, weight) < 1e-9,
+            "{} {preset}: {s:?}, want W {weight}",
+            entry.name
+        );
+    }
 }

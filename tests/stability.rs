@@ -2,7 +2,7 @@
 //! default control rate the designed balancing and outer loops are stable on the nominal
 //! linearised model (`shapeplan_sim::stability`), so no rate is chosen in their place, and
 //! each system completes its pushed scenario: Table II's line with the Monte Carlo study's
-//! largest push (a fraction of the robot's weight, docs/montecarlo.md), a 10 % heavier plant
+//! largest push (a fraction of the robot's balancing weight, docs/montecarlo.md), a 10 % heavier plant
 //! with a 10 % higher centre of mass, and its own friction. The heavy-torso robot whose 500 Hz
 //! loop was unstable, and the refusal of a rate too low, are `crates/sim/tests/stability.rs`.
 
@@ -22,7 +22,7 @@ fn every_system_s_default_loop_is_stable_and_completes_its_pushed_scenario() {
         let open_radius = check_control_rate(&choice, &open)
             .unwrap_or_else(|e| panic!("{} without the outer loop: {e}", entry.name));
         let scale = choice.scale().unwrap();
-        let push = PUSH_WEIGHT_FRACTION * scale.weight_n();
+        let push = PUSH_WEIGHT_FRACTION * scale.balancing_weight_n;
         let mut problem = Problem {
             system: choice,
             ..Problem::default()

@@ -14,7 +14,8 @@ pub struct Ranges {
     pub mismatch: f64,
     /// Largest push magnitude `F`, N: each trial is pushed with a magnitude uniform in
     /// `[0, F]`, in a uniform direction, at a uniform time within the desired motion. Default
-    /// [`PUSH_WEIGHT_FRACTION`] of the robot's weight; 0 for no push.
+    /// [`PUSH_WEIGHT_FRACTION`] of the robot's balancing weight ([`Scale::balancing_weight_n`]);
+    /// 0 for no push.
     pub push_max: f64,
     /// Push duration `D`, s. Default 0.5; > 0.
     pub push_duration: f64,
@@ -30,19 +31,24 @@ pub struct Ranges {
     /// Default true.
     pub friction: bool,
     /// Largest initial position offset per world coordinate, m (uniform in `[−o, o]`).
-    /// Default [`OFFSET_HEIGHT_FRACTION`] of the robot's centre-of-mass height.
+    /// Default [`OFFSET_HEIGHT_FRACTION`] of the robot's pendulum length
+    /// ([`Scale::pendulum_length_m`]).
     pub offset: f64,
 }
 
-/// The default largest push as a fraction of the robot's weight `m g` (all its bodies): a push
-/// long against the robot's time constant leans it by about `F / (m g)` rad whatever its size,
-/// so a fraction of the weight is the same push to every robot. 0.1 (the ballbot's 53 N; the
-/// two-wheeled robot's 0.65 N).
+/// The default largest push as a fraction of the robot's balancing weight `W`
+/// ([`Scale::balancing_weight_n`]: the steady push on its lean body that holds it at a lean of
+/// 1 rad): a push long against the robot's time constant leans it by about `F / W` rad whatever
+/// its size, so a fraction of `W` is the same push to every robot. `W` is the lean body's
+/// weight on a cart-pole, not the robot's: a heavier cart does not help the pole stand a push.
+/// 0.1 (the cart-pole's 0.981 N, the ballbot's 43.9 N).
 pub const PUSH_WEIGHT_FRACTION: f64 = 0.1;
 
-/// The default largest initial offset as a fraction of the robot's centre-of-mass height above
-/// its pivot ([`Scale::com_height_m`]): recovering from an offset `o` in the robot's own time
-/// `√(h/g)` asks a lean of about `o / h`, the same on every robot. 0.03 (the ballbot's 2.0 cm).
+/// The default largest initial offset as a fraction of the robot's pendulum length
+/// `ℓ = g / λ²` ([`Scale::pendulum_length_m`], `λ` the rate at which its lean grows when nothing
+/// balances it, [`Scale::unstable_rate`]): recovering from an offset `o` in the robot's own
+/// time `1/λ` asks an acceleration of about `o λ²`, so a lean of about `o λ² / g = o / ℓ` rad,
+/// the same on every robot. 0.03 (the cart-pole's 7.5 mm).
 pub const OFFSET_HEIGHT_FRACTION: f64 = 0.03;
 
 /// The default sensor noise on every angle, degrees: an angle is dimensionless, so the same on
@@ -50,27 +56,28 @@ pub const OFFSET_HEIGHT_FRACTION: f64 = 0.03;
 pub const NOISE_ANGLE_DEG: f64 = 0.05;
 
 /// The default rate noise in units of the angle noise per the robot's pendulum time
-/// ([`Scale::pendulum_rate`], `√(g/h)`): the same noise relative to the robot's own motions,
-/// which are faster the smaller it is. 2.5 (the ballbot's 0.48 °/s).
+/// ([`Scale::pendulum_rate`], `λ`: the rate at which its lean grows when nothing balances it):
+/// the same noise relative to the robot's own motions, which are faster the smaller it is.
+/// 2.5 (the cart-pole's 0.783 °/s).
 pub const NOISE_RATE_PER_PENDULUM_RATE: f64 = 2.5;
 
 impl Ranges {
     /// The default ranges for a robot of scale `scale`: ±20 % mismatch, pushes up to
-    /// [`PUSH_WEIGHT_FRACTION`] of its weight for 0.5 s, [`NOISE_ANGLE_DEG`] of angle noise
+    /// [`PUSH_WEIGHT_FRACTION`] of its balancing weight for 0.5 s, [`NOISE_ANGLE_DEG`] of angle noise
     /// and [`NOISE_RATE_PER_PENDULUM_RATE`] pendulum rates of it on the rates, its own
-    /// friction, and offsets up to [`OFFSET_HEIGHT_FRACTION`] of its centre-of-mass height.
+    /// friction, and offsets up to [`OFFSET_HEIGHT_FRACTION`] of its pendulum length.
     /// Each value is rounded to 3 significant digits, so the manifests and `--help` read plainly.
     pub fn scaled(scale: &Scale) -> Self {
         Self {
             mismatch: 0.2,
-            push_max: round3(PUSH_WEIGHT_FRACTION * scale.weight_n()),
+            push_max: round3(PUSH_WEIGHT_FRACTION * scale.balancing_weight_n),
             push_duration: 0.5,
             noise_angle_deg: NOISE_ANGLE_DEG,
             noise_rate_deg_s: round3(
                 NOISE_RATE_PER_PENDULUM_RATE * scale.pendulum_rate() * NOISE_ANGLE_DEG,
             ),
             friction: true,
-            offset: round3(OFFSET_HEIGHT_FRACTION * scale.com_height_m.max(0.0)),
+            offset: round3(OFFSET_HEIGHT_FRACTION * scale.pendulum_length_m()),
         }
     }
 

@@ -309,10 +309,10 @@ pub(crate) fn lay_keywords(
 /// The keywords are the keys of the document's `[montecarlo]` table, with its values and
 /// defaults (None keeps the default; docs/scenarios.md): `trials` (100), `seed` (1; an int up
 /// to 2**64 - 1), `shard` (`"K/N"`: part K of N), `mismatch_max` (relative bound, 0.2 =
-/// ±20 %; 0.2), `push_max` (N; 10 % of the robot's weight), `push_duration` (s; 0.5), `noise`
-/// (`{"angle_deg": A, "rate_deg_s": R}` standard deviations or `"off"`; 0.05° and 2.5 √(g/h)
-/// × 0.05°/s, `h` the robot's centre-of-mass height), `friction` (`"own"` or `"off"`; own),
-/// `offset_max` (m per coordinate; 3 % of `h`; docs/montecarlo.md, "Defaults that scale with
+/// ±20 %; 0.2), `push_max` (N; 10 % of the robot's balancing weight), `push_duration` (s; 0.5), `noise`
+/// (`{"angle_deg": A, "rate_deg_s": R}` standard deviations or `"off"`; 0.05° and 2.5 λ
+/// × 0.05°/s, `λ` the rate at which the robot's lean grows unbalanced), `friction` (`"own"` or `"off"`; own),
+/// `offset_max` (m per coordinate; 3 % of its pendulum length `g/λ²`; docs/montecarlo.md, "Defaults that scale with
 /// the robot"). `out` is the output folder
 /// (`output.dir`; the document's if it has one): the CLI's files (manifest.json, trials.csv,
 /// timing.csv, and for a whole study summary.json, summary.md and the figures), written

@@ -87,7 +87,7 @@ def test_the_default_settings_are_the_cli_defaults(tmp_path):
         default = re.search(rf"{flag} <\w+>.*?Default: ([0-9]+(?:\.[0-9]+)?)", usage).group(1)
         assert re.search(rf"`{name}` \([^)]*?{re.escape(default)}\)", doc), name
     # Defaults that scale with the robot (docs/montecarlo.md): the same rule in both.
-    for name, flag, rule in [("push_max", "--push-max", "10 % of the robot's weight"),
+    for name, flag, rule in [("push_max", "--push-max", "10 % of the robot's balancing weight"),
                              ("offset_max", "--offset-max", "3 % of")]:
         assert re.search(rf"{flag} <\w+>.*?Default: {re.escape(rule)}", usage), flag
         assert re.search(rf"`{name}` \([^)]*?{re.escape(rule)}", doc), name

@@ -464,7 +464,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.push_max", Grammar::Number, &[Montecarlo])
         .flag("push-max")
         .py("push_max")
-        .none("10 % of the robot's weight m·g (the ballbot's 53.1 N)")
+        .none("10 % of the robot's balancing weight W, the steady push that holds it at a 1 rad lean (the ballbot's 43.9 N)")
         .unit("N")
         .doc("Largest push: magnitude uniform in [0, F], random direction (±x on a planar system) and time"),
     row("montecarlo.push_duration", Grammar::Number, &[Montecarlo])
@@ -476,7 +476,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.noise", Grammar::Noise, &[Montecarlo])
         .flag("noise")
         .py("noise")
-        .none("0.05° and 2.5 √(g/h) × 0.05°/s, h the robot's centre-of-mass height (the ballbot's 0.05,0.482)")
+        .none("0.05° and 2.5 λ × 0.05°/s, λ the rate at which the robot's lean grows unbalanced (the ballbot's 0.05,0.619)")
         .unit("°, °/s")
         .doc("Sensor noise on every trial, as simulate's (`ANGLE_DEG,RATE_DEG_S` or `off`), seeded per trial"),
     row("montecarlo.friction", Grammar::Friction, &[Montecarlo])
@@ -487,7 +487,7 @@ pub static SETTINGS: &[Setting] = &[
     row("montecarlo.offset_max", Grammar::Number, &[Montecarlo])
         .flag("offset-max")
         .py("offset_max")
-        .none("3 % of the robot's centre-of-mass height (the ballbot's 0.0198)")
+        .none("3 % of the robot's pendulum length g/λ² (the ballbot's 0.012)")
         .unit("m")
         .doc("Largest initial position offset per coordinate (uniform in ±o)"),
     // The sweep.

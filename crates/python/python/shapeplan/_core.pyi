@@ -178,9 +178,10 @@ def montecarlo(problem: Union[Problem, Spec, str, "PathLike[str]", None] = None,
                friction: Optional[str] = None, offset_max: Optional[float] = None,
                out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
     """A Monte Carlo study; the keywords are the document's ``[montecarlo]`` keys (defaults:
-    100 trials, seed 1, mismatch bound 0.2, pushes up to 10 % of the robot's weight for 0.5 s,
-    noise {angle_deg: 0.05, rate_deg_s: 2.5 sqrt(g/h) x 0.05}, friction "own", offsets up to
-    3 % of its centre-of-mass height h; docs/montecarlo.md); ``out`` is ``output.dir``."""
+    100 trials, seed 1, mismatch bound 0.2, pushes up to 10 % of the robot's balancing weight
+    for 0.5 s, noise {angle_deg: 0.05, rate_deg_s: 2.5 lambda x 0.05}, friction "own", offsets
+    up to 3 % of its pendulum length g/lambda^2, lambda the rate at which its lean grows
+    unbalanced; docs/montecarlo.md); ``out`` is ``output.dir``."""
 def montecarlo_merge(dirs: Sequence[Union[str, "PathLike[str]"]],
                      out: Union[str, "PathLike[str]", None] = None) -> MonteCarlo:
     """Shard folders of one study merged, as ``shapeplan montecarlo merge``."""
