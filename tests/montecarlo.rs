@@ -439,3 +439,61 @@ fn the_ballbots_pendulum_rate_is_the_paper_s_planar_model_s() {
         );
     }
 }
+
+/// `x` rounded to 4 significant digits, as docs/montecarlo.md's table of defaults writes it.
+fn sig4(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let p = 10f64.powi(3 - x.abs().log10().floor() as i32);
+    format!("{}", (x * p).round() / p)
+}
+
+/// docs/montecarlo.md's table of the defaults that scale with the robot is the rule's, on every
+/// registered system and on nothing else: each row is the system's scale (`m`, `h`, `λ`,
+/// `g/λ²`, `W`, to 4 significant digits) and the ranges `montecarlo --system S` uses
+/// (`Ranges::for_system`). A system added without its row, or a rule changed without the
+/// table, fails here, and the message gives the rows to paste.
+#[test]
+fn the_table_of_defaults_is_the_rule_s_on_every_system() {
+    use shapeplan_montecarlo::Ranges;
+    use shapeplan_problem::{SystemChoice, registry};
+    let want: Vec<String> = registry::SYSTEMS
+        .iter()
+        .map(|entry| {
+            let choice = SystemChoice::new(entry);
+            let s = choice.scale().unwrap();
+            let r = Ranges::for_system(&choice).unwrap();
+            format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {}, {} |",
+                entry.name,
+                sig4(s.mass_kg),
+                sig4(s.com_height_m),
+                sig4(s.unstable_rate),
+                sig4(s.pendulum_length_m()),
+                sig4(s.balancing_weight_n),
+                r.push_max,
+                r.offset,
+                r.noise_angle_deg,
+                r.noise_rate_deg_s
+            )
+        })
+        .collect();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/montecarlo.md")).unwrap();
+    let header = "| system | `m` (kg) | `h` (m) | `λ` (1/s) | `g/λ²` (m) | `W` (N) |";
+    let at = doc
+        .find(header)
+        .expect("docs/montecarlo.md: the table of defaults");
+    let got: Vec<&str> = doc[at..]
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(
+        got,
+        want,
+        "docs/montecarlo.md's table of defaults (\"Defaults that scale with the robot\"); the rule's rows:\n{}",
+        want.join("\n")
+    );
+}

@@ -384,3 +384,143 @@ fn the_results_and_their_readers_depend_on_no_system() {
         );
     }
 }
+
+/// `n` as the docs write a count (zero to twenty).
+fn count_word(n: usize) -> &'static str {
+    const WORDS: [&str; 21] = [
+        "zero",
+        "one",
+        "two",
+        "three",
+        "four",
+        "five",
+        "six",
+        "seven",
+        "eight",
+        "nine",
+        "ten",
+        "eleven",
+        "twelve",
+        "thirteen",
+        "fourteen",
+        "fifteen",
+        "sixteen",
+        "seventeen",
+        "eighteen",
+        "nineteen",
+        "twenty",
+    ];
+    WORDS.get(n).copied().unwrap_or("many")
+}
+
+/// The names written between backticks in `text`.
+fn backticked(text: &str) -> Vec<String> {
+    text.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// The systems each page lists (sorted), by page: the code map's `systems/*` row of
+/// docs/ARCHITECTURE.md (each `;`-separated entry starts with a name), README.md's
+/// "N systems (…)" sentence with N the registry's count in words (the names between
+/// backticks), docs/model.md's table under "The systems" (its first column). A page whose list
+/// is not found gives a list with the reason in it.
+fn listed_systems(
+    arch: &str,
+    readme: &str,
+    model: &str,
+    n: usize,
+) -> [(&'static str, Vec<String>); 3] {
+    let sorted = |mut v: Vec<String>| {
+        v.sort();
+        v
+    };
+    let arch = match arch.lines().find(|l| l.starts_with("| `systems/*` |")) {
+        Some(row) => sorted(
+            row.split(" | ")
+                .nth(2)
+                .unwrap_or("")
+                .split("; ")
+                .map(|entry| entry.split_whitespace().next().unwrap_or("").to_string())
+                .collect(),
+        ),
+        None => vec!["(no `systems/*` row)".into()],
+    };
+    let readme = readme.replace('\n', " ");
+    let sentence = format!("{} systems (", count_word(n));
+    let readme = match readme.find(&sentence) {
+        Some(at) => {
+            let list = &readme[at + sentence.len()..];
+            sorted(backticked(&list[..list.find(')').unwrap_or(list.len())]))
+        }
+        None => vec![format!("(no \"{sentence}…)\")")],
+    };
+    let model = match model.find("## The systems") {
+        Some(at) => sorted(
+            model[at..]
+                .lines()
+                .skip_while(|l| !l.starts_with('|'))
+                .take_while(|l| l.starts_with('|'))
+                .skip(2)
+                .map(|l| backticked(l.split(" | ").next().unwrap_or("")).concat())
+                .collect(),
+        ),
+        None => vec!["(no \"## The systems\")".into()],
+    };
+    [
+        ("docs/ARCHITECTURE.md (the `systems/*` row)", arch),
+        ("README.md (the \"N systems (…)\" list)", readme),
+        ("docs/model.md (the table under \"The systems\")", model),
+    ]
+}
+
+/// The pages that list the systems name exactly the registry's, so step 12 of
+/// docs/adding-a-system.md (the `systems/*` row of the code map in docs/ARCHITECTURE.md, the
+/// README's system list and docs/model.md) is checked, not trusted: all from
+/// `registry::names()`, no hand count. A system added without its docs, or docs naming one
+/// that is gone, fails here, naming the page.
+#[test]
+fn the_docs_list_exactly_the_registry_s_systems() {
+    let mut want = shapeplan_problem::registry::names();
+    want.sort();
+    let read = |p: &str| std::fs::read_to_string(root().join(p)).unwrap();
+    let (arch, readme, model) = (
+        read("docs/ARCHITECTURE.md"),
+        read("README.md"),
+        read("docs/model.md"),
+    );
+    for (page, got) in listed_systems(&arch, &readme, &model, want.len()) {
+        assert_eq!(
+            got, want,
+            "{page} against the registry (docs/adding-a-system.md, step 12: the docs name every \
+             registered system, and the README their count in words)"
+        );
+    }
+}
+
+/// The check above catches each page's list one short, and a README whose count is stale.
+#[test]
+fn the_system_list_check_catches_a_missing_name() {
+    let mut want = shapeplan_problem::registry::names();
+    want.sort();
+    let read = |p: &str| std::fs::read_to_string(root().join(p)).unwrap();
+    let last = want.last().unwrap().to_string();
+    let (arch, readme, model) = (
+        read("docs/ARCHITECTURE.md"),
+        read("README.md"),
+        read("docs/model.md"),
+    );
+    let arch_short = arch.replace(&format!("; {last} "), "; ");
+    let readme_short = readme.replace(&format!("`{last}`"), &last);
+    let model_short = model.replace(&format!("| `{last}` |"), "| |");
+    for (page, got) in listed_systems(&arch_short, &readme_short, &model_short, want.len()) {
+        assert_ne!(got, want, "{page}: {last} left out, and not caught");
+    }
+    let [_, (_, stale), _] = listed_systems(&arch, &readme, &model, want.len() + 1);
+    assert_ne!(
+        stale, want,
+        "a count one more than the registry's is not caught"
+    );
+}

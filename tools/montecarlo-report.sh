@@ -12,8 +12,12 @@ arms_trials=${2:-1000}
 out=docs/results/montecarlo
 mkdir -p "$out"
 declare -A cmd
-cmd[body-line]="montecarlo --to 1,1 --duration 4 --trials $line_trials --seed 1 --out $out/body-line"
-cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --out $out/body-arms"
+# The recorded study's ranges as flags: the defaults of commit 868e5ca, where it ran, before the
+# defaults followed the pendulum rate and the balancing weight (docs/montecarlo.md, "Defaults
+# that scale with the robot"); with them the commands draw the recorded trials.
+cmd[body-line]="montecarlo --to 1,1 --duration 4 --trials $line_trials --seed 1 --push-max 53.1 --offset-max 0.0198 --noise 0.05,0.482 --out $out/body-line"
+cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --push-max 73.3 --offset-max 0.0252 --noise 0.05,0.428 --out $out/body-arms"
+ranges_note="The ranges are given as flags: the defaults of commit 868e5ca, where this study ran (the defaults now follow the pendulum rate and the balancing weight, docs/montecarlo.md), so the command draws these trials."
 names=()
 [ "$line_trials" != 0 ] && names+=(body-line)
 [ "$arms_trials" != 0 ] && names+=(body-arms)
@@ -35,6 +39,7 @@ done
         echo
         echo "## $name"
         echo
+        echo "$ranges_note"
         echo "\`shapeplan ${cmd[$name]}\` — wall time $(cat "$out/$name.time")."
         echo
         sed 1d "$out/$name/summary.md" | sed 's/^# /### /'
