@@ -95,7 +95,7 @@ where
     // With the static forces held (τ = G(0), so q̈ = 0), ∂q̈/∂q = −M⁻¹ ∂G/∂q.
     let lin = sys.forward_dynamics_linearized(&q, &q, &bias).ok()?;
     let k = -(m * lin.d_q);
-    let k = (&k + k.transpose()) * 0.5; // ∂G/∂q is a potential's Hessian: symmetric.
+    let k = (k + k.transpose()) * 0.5; // ∂G/∂q is a potential's Hessian: symmetric.
     // q = [q_x (NX), q_sa (NS − NX), q_su (NX)]: the positions and the lean free, arms held.
     let free: Vec<usize> = (0..NX).chain(N - NX..N).collect();
     let n = free.len();
