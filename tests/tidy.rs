@@ -385,8 +385,9 @@ fn the_results_and_their_readers_depend_on_no_system() {
     }
 }
 
-/// `n` as the docs write a count (zero to twenty).
-fn count_word(n: usize) -> &'static str {
+/// `n` as the docs write a count (zero to twenty; "many" above), for tidy's and the
+/// tutorial's checks.
+pub(crate) fn count_word(n: usize) -> &'static str {
     const WORDS: [&str; 21] = [
         "zero",
         "one",

@@ -150,29 +150,6 @@ fn quoted_figures_are_current() {
 /// total `cargo test` prints (the kit runs twice, on the preset and the geared set).
 #[test]
 fn conformance_counts_are_current() {
-    const WORDS: [&str; 21] = [
-        "zero",
-        "one",
-        "two",
-        "three",
-        "four",
-        "five",
-        "six",
-        "seven",
-        "eight",
-        "nine",
-        "ten",
-        "eleven",
-        "twelve",
-        "thirteen",
-        "fourteen",
-        "fifteen",
-        "sixteen",
-        "seventeen",
-        "eighteen",
-        "nineteen",
-        "twenty",
-    ];
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let kit = std::fs::read_to_string(root.join("crates/conformance/src/lib.rs")).unwrap();
     let kit = &kit[kit.find("macro_rules! conformance_tests").unwrap()..];
@@ -197,8 +174,8 @@ fn conformance_counts_are_current() {
     let own = crate_src.matches("#[test]").count();
     let capital = |w: &str| w[..1].to_uppercase() + &w[1..];
     for want in [
-        format!("({} checks on each", capital(WORDS[checks.len()])),
-        format!("plus {} tests of the crate's own", WORDS[own]),
+        format!("({} checks on each", capital(crate::tidy::count_word(checks.len()))),
+        format!("plus {} tests of the crate's own", crate::tidy::count_word(own)),
         format!("test result: ok. {} passed", 2 * checks.len() + own),
     ] {
         assert!(
