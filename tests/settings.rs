@@ -179,6 +179,8 @@ fn the_enums_names_in_the_docs_are_the_schemas() {
         "simulation.replan.kind",
         "simulation.replan.anchor",
         "simulation.replan.prediction",
+        "simulation.replan.shape_penalty_to",
+        "simulation.replan.shape_penalty_on",
         "simulation.replan.timing",
     ] {
         let s = settings::by_key(key).unwrap();

@@ -46,12 +46,12 @@ pub use limits::LinearLimits;
 pub use lm::LevenbergMarquardt;
 pub use prepare::prepare;
 pub use problem::{
-    ArgminProblem, Objective, PlanResiduals, Prepared, cost_and_gradient, integrate,
+    ArgminProblem, Objective, PlanResiduals, Prepared, ShapePenalty, cost_and_gradient, integrate,
 };
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Evaluations, Plan, Status};
 pub use solve::plan;
-pub use start::{BlendKind, Start};
+pub use start::{BlendKind, ShapeReference, Start};
 
 #[cfg(all(test, feature = "serde"))]
 mod serde_names {

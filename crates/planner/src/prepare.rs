@@ -122,6 +122,7 @@ where
         free,
         objective: req.objective(),
         prior: None,
+        shape_penalty: None,
     };
     let sign = match req.net_sign() {
         NetSign::Eq35 => -1.0,
@@ -239,6 +240,7 @@ where
         let scale = p0.amax().max(f64::MIN_POSITIVE);
         let w = PRIOR_M * (prep.net.len() as f64).sqrt() / scale;
         prep.prior = Some((p0.clone(), DVector::from_element(p0.len(), w)));
+        prep.shape_penalty = shape_penalty::<NS>(start, &prep.free, m)?;
     }
     // Linear region (Sec. IV-E): the initial plan's angles, on every unconstrained shape.
     let mut peak = [0.0_f64; NS];
@@ -256,6 +258,55 @@ where
         return Err(first.into_error());
     }
     Ok((prep, k0))
+}
+
+/// The penalty rows of [`Start::with_shape_reference`]: the free shapes with a positive weight,
+/// over the reference's samples (at most the plan's `m`); `None` without a reference or where
+/// no shape is penalised (so the plan is the one without it, bit for bit).
+fn shape_penalty<const NS: usize>(
+    start: &Start,
+    free: &[usize],
+    m: usize,
+) -> Result<Option<crate::ShapePenalty<NS>>, PlanError> {
+    let Some(r) = start.shape_reference() else {
+        return Ok(None);
+    };
+    if r.weights.len() != NS {
+        return Err(PlanError::setting(
+            "start.shape_reference.weights",
+            format!(
+                "{} values given, the system has {NS} shapes",
+                r.weights.len()
+            ),
+        ));
+    }
+    if let Some(bad) = r.samples.iter().find(|s| s.len() != NS) {
+        return Err(PlanError::setting(
+            "start.shape_reference",
+            format!(
+                "a sample has {} values, the system has {NS} shapes",
+                bad.len()
+            ),
+        ));
+    }
+    let shapes: Vec<usize> = free
+        .iter()
+        .copied()
+        .filter(|&f| r.weights[f] > 0.0)
+        .collect();
+    if shapes.is_empty() || r.samples.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(crate::ShapePenalty {
+        weights: shapes.iter().map(|&f| r.weights[f]).collect(),
+        shapes,
+        reference: r
+            .samples
+            .iter()
+            .take(m)
+            .map(|s| SVector::from_fn(|i, _| s[i]))
+            .collect(),
+    }))
 }
 
 /// The desired motion from `start.time()` on, `round(horizon/dt) + 1` samples at `dt` (past the

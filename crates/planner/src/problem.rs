@@ -88,6 +88,30 @@ pub struct Prepared<const NX: usize, const NS: usize> {
     /// A prior on the parameters (moving starts only, docs/replanning.md): residual rows
     /// `weight_i · (θ_i − θ⁰_i)` appended to the objective's. `None` from rest.
     pub prior: Option<(DVector<f64>, DVector<f64>)>,
+    /// A penalty on departing from reference shapes (moving starts with
+    /// [`Start::with_shape_reference`](crate::Start::with_shape_reference) only): residual rows
+    /// after the prior's. `None` otherwise.
+    pub shape_penalty: Option<ShapePenalty<NS>>,
+}
+
+/// Residual rows `weight_j (q_s^p[shape_j](t_i) − reference_i[shape_j])` for every sample `i`
+/// of `reference` and penalised shape `j`, sample-major (docs/replanning.md, "A penalty on
+/// departing from reference shapes").
+#[derive(Clone, Debug)]
+pub struct ShapePenalty<const NS: usize> {
+    /// The penalised shapes: free rows of `K` with a positive weight.
+    pub shapes: Vec<usize>,
+    /// Their weights, m/rad.
+    pub weights: Vec<f64>,
+    /// Reference `q_s` per sample from the plan's start (at most the plan's samples).
+    pub reference: Vec<SVector<f64, NS>>,
+}
+
+impl<const NS: usize> ShapePenalty<NS> {
+    /// Rows it adds.
+    pub fn rows(&self) -> usize {
+        self.shapes.len() * self.reference.len()
+    }
 }
 
 impl<const NX: usize, const NS: usize> Prepared<NX, NS> {
@@ -237,12 +261,33 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
                 out[m * NX + i] = weight[i] * (p[i] - p0[i]);
             }
         }
+        if let Some(pen) = &prep.shape_penalty {
+            let k = prep.k_from(p);
+            let base = m * NX + self.prior_only_rows();
+            let ns = pen.shapes.len();
+            for (i, reference) in pen.reference.iter().enumerate() {
+                let q = prep.shapes(&k, i)[0];
+                for (j, (&s, &w)) in pen.shapes.iter().zip(&pen.weights).enumerate() {
+                    out[base + i * ns + j] = w * (q[s] - reference[s]);
+                }
+            }
+        }
         (r, Some(acc))
     }
 
     /// Rows the parameter prior adds.
-    fn prior_rows(&self) -> usize {
+    fn prior_only_rows(&self) -> usize {
         self.prep.prior.as_ref().map_or(0, |(p0, _)| p0.len())
+    }
+
+    /// Rows the parameter prior and the shape penalty add after the objective's.
+    fn prior_rows(&self) -> usize {
+        self.prior_only_rows()
+            + self
+                .prep
+                .shape_penalty
+                .as_ref()
+                .map_or(0, ShapePenalty::rows)
     }
 
     /// The parameters whose tangent is non-zero at some sample: `K[f, c]` moves `q_s` only
@@ -362,6 +407,19 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
         if let Some((_, weight)) = &prep.prior {
             for i in 0..weight.len() {
                 jac[(m * NX + i, i)] = weight[i];
+            }
+        }
+        if let Some(pen) = &prep.shape_penalty {
+            // q_s^p[f](t_i) = Σ_c K[f, c] q̈_net[c](t_i) + fixed: linear in the parameters.
+            let base = m * NX + self.prior_only_rows();
+            let ns = pen.shapes.len();
+            for p in 0..prep.n_params() {
+                let (f, c) = (prep.free[p / NX], p % NX);
+                if let Some(j) = pen.shapes.iter().position(|&s| s == f) {
+                    for i in 0..pen.reference.len() {
+                        jac[(base + i * ns + j, p)] = pen.weights[j] * prep.net[i][0][c];
+                    }
+                }
             }
         }
         jac

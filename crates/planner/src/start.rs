@@ -50,6 +50,21 @@ pub struct Start {
     kind: BlendKind,
     errors: Option<(Vec<f64>, Vec<f64>)>,
     shape_acceleration: Option<Vec<f64>>,
+    shape_reference: Option<ShapeReference>,
+}
+
+/// Reference shapes a plan from a moving start is penalised for departing from
+/// ([`Start::with_shape_reference`]; docs/replanning.md, "A penalty on departing from reference
+/// shapes").
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeReference {
+    /// `q_s` per plan sample from the plan's start on (one entry per shape each; fewer samples
+    /// than the plan's: the penalty covers only these, the overlap).
+    pub samples: Vec<Vec<f64>>,
+    /// Weight per shape, m/rad (finite, ≥ 0; 0 leaves the shape out): a departure of 1 rad at
+    /// every sample costs as much as `weight` m of position error at every sample. Only shapes
+    /// whose rows of `K` are free are penalised (the others do not depend on `K`).
+    pub weights: Vec<f64>,
 }
 
 /// How a plan from a moving start blends from the measured state into the desired motion
@@ -106,6 +121,7 @@ impl Start {
             kind: BlendKind::Smooth,
             errors: None,
             shape_acceleration: None,
+            shape_reference: None,
         })
     }
 
@@ -145,6 +161,40 @@ impl Start {
         }
         self.shape_acceleration = Some(qdd);
         Ok(self)
+    }
+
+    /// Adds to the planner's least-squares objective (Eq. 33) one residual row per reference
+    /// sample and penalised shape, `weight_r (q_s^p[r](t_i) − reference_i[r])`: the plan is
+    /// penalised for departing from the reference shapes over the samples given (a replanning
+    /// loop passes the current plan's shapes over the overlap of the new horizon, or the first
+    /// plan's). `q_s^p` is linear in `K`, so these rows are linear in the parameters, and the
+    /// Jacobian gets them exactly. Every sample needs one finite entry per shape and `weights`
+    /// one finite, non-negative entry per shape (the lengths are checked when planning).
+    /// Default: no penalty.
+    pub fn with_shape_reference(mut self, reference: ShapeReference) -> Result<Self, PlanError> {
+        if let Some(x) = reference.samples.iter().flatten().find(|x| !x.is_finite()) {
+            return Err(PlanError::setting(
+                "start.shape_reference",
+                format!("{x} is not finite"),
+            ));
+        }
+        if let Some(w) = reference
+            .weights
+            .iter()
+            .find(|w| !(w.is_finite() && **w >= 0.0))
+        {
+            return Err(PlanError::setting(
+                "start.shape_reference.weights",
+                format!("{w} must be finite and >= 0"),
+            ));
+        }
+        self.shape_reference = Some(reference);
+        Ok(self)
+    }
+
+    /// The reference shapes given by [`Start::with_shape_reference`], if any.
+    pub fn shape_reference(&self) -> Option<&ShapeReference> {
+        self.shape_reference.as_ref()
     }
 
     /// The shape accelerations given by [`Start::with_shape_acceleration`], if any.

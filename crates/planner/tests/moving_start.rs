@@ -373,3 +373,117 @@ fn given_shape_accelerations_and_errors_shape_the_start() {
             .is_err()
     );
 }
+
+/// The shape penalty of [`Start::with_shape_reference`] (docs/replanning.md, "A penalty on
+/// departing from reference shapes"): its rows' Jacobian is exact (central differences on the
+/// ballbot with arms, arms and body free, from a moving start), a weight pulls the plan's
+/// shapes towards the reference, zero weights leave the plan bit for bit, and bad sizes name
+/// their field.
+#[test]
+fn a_shape_penalty_pulls_the_plan_towards_its_reference_with_an_exact_jacobian() {
+    let sys = BallbotArms::default();
+    let req = Request::default()
+        .with_allow_nonlinear(true)
+        .with_contributions(Contributions::new([
+            ("body", 0.9),
+            ("left-arm", 0.06),
+            ("right-arm", 0.04),
+        ]));
+    let base = plan(
+        &sys,
+        &table2(),
+        &Request::default().with_contributions(Contributions::body_only()),
+    )
+    .unwrap();
+    let (q, qd) = state_of(&base, 100, &[0.0; 8], &[0.0; 8]);
+    let start = Start::new(1.0, 2.0, q, qd).unwrap();
+    // The reference: every shape at zero over the first second (101 samples of 201).
+    let reference = |w: f64| ShapeReference {
+        samples: vec![vec![0.0; 6]; 101],
+        weights: vec![w, w, w, w, 0.0, 0.0],
+    };
+    let with = |r: Option<ShapeReference>| {
+        let s = match r {
+            Some(r) => start.clone().with_shape_reference(r).unwrap(),
+            None => start.clone(),
+        };
+        req.clone().with_start(Some(s))
+    };
+    let (prep, k0) = prepare::<_, 2, 6, 8>(&sys, &table2(), &with(Some(reference(0.05)))).unwrap();
+    let pen = prep
+        .shape_penalty
+        .as_ref()
+        .expect("the arms are free and weighted");
+    assert_eq!(
+        (pen.shapes.as_slice(), pen.reference.len()),
+        (&[0, 1, 2, 3][..], 101)
+    );
+    let problem = ArgminProblem::<_, 2, 6, 8>(PlanResiduals {
+        sys: &sys,
+        prep: &prep,
+    });
+    let p = prep.params_from(&k0) * 1.1;
+    let jac = problem.jacobian_at(&p);
+    let r = problem.residuals(&p);
+    assert_eq!(jac.nrows(), r.len());
+    let first = r.len() - pen.rows();
+    for c in 0..p.len() {
+        let h = 1e-6 * p[c].abs().max(1e-3);
+        let (mut pp, mut pm) = (p.clone(), p.clone());
+        pp[c] += h;
+        pm[c] -= h;
+        let fd = (problem.residuals(&pp) - problem.residuals(&pm)) / (2.0 * h);
+        for row in first..r.len() {
+            let (a, b) = (jac[(row, c)], fd[row]);
+            assert!(
+                (a - b).abs() <= 1e-6 * a.abs().max(1e-6),
+                "row {row}, column {c}: {a} vs {b}"
+            );
+        }
+    }
+    // Zero weights (or a reference over no free shape) add nothing: the same plan.
+    let free = plan(&sys, &table2(), &with(None)).unwrap();
+    let zero = plan(&sys, &table2(), &with(Some(reference(0.0)))).unwrap();
+    assert_eq!((&free.k, &free.qs), (&zero.k, &zero.qs));
+    // A weight pulls the arms towards the reference (zero) over the first second.
+    let arms = |p: &Plan| {
+        (0..101)
+            .flat_map(|i| (0..4).map(move |c| (i, c)))
+            .map(|(i, c)| p.qs[0][(i, c)].powi(2))
+            .sum::<f64>()
+    };
+    let pulled = plan(&sys, &table2(), &with(Some(reference(1.0)))).unwrap();
+    assert!(
+        arms(&pulled) < 0.5 * arms(&free),
+        "{} vs {}",
+        arms(&pulled),
+        arms(&free)
+    );
+    // Sizes are checked when planning, values when given.
+    let short = ShapeReference {
+        samples: vec![vec![0.0; 6]],
+        weights: vec![1.0; 5],
+    };
+    let e = plan(&sys, &table2(), &with(Some(short))).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanError::Setting {
+                field: "start.shape_reference.weights",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let bad = ShapeReference {
+        samples: vec![vec![0.0; 6]],
+        weights: vec![-1.0; 6],
+    };
+    assert!(matches!(
+        start.clone().with_shape_reference(bad),
+        Err(PlanError::Setting {
+            field: "start.shape_reference.weights",
+            ..
+        })
+    ));
+}

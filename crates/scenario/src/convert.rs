@@ -329,6 +329,16 @@ impl Scenario {
                     "applies to timing = \"budget\" only (measured replans take over when they are computed)",
                 ));
             }
+            if r.shape_penalty.is_none()
+                && (r.shape_penalty_to.is_some() || r.shape_penalty_on.is_some())
+            {
+                let key = if r.shape_penalty_to.is_some() {
+                    "simulation.replan.shape_penalty_to"
+                } else {
+                    "simulation.replan.shape_penalty_on"
+                };
+                return Err(self.error_at_path(key, key, "applies with shape_penalty only"));
+            }
             let base = shapeplan_sim::Replan::at(r.hz);
             let replan = shapeplan_sim::Replan {
                 horizon: r.horizon,
@@ -347,6 +357,25 @@ impl Scenario {
                     }
                     Some(crate::schema::ReplanPrediction::ErrorHeld) | None => base.prediction,
                 },
+                shape_anchor: r.shape_penalty.map(|weight| shapeplan_sim::ShapeAnchor {
+                    weight,
+                    to: match r.shape_penalty_to {
+                        Some(crate::schema::ReplanPenaltyTo::FirstPlan) => {
+                            shapeplan_sim::AnchorPlan::FirstPlan
+                        }
+                        Some(crate::schema::ReplanPenaltyTo::Plan) | None => {
+                            shapeplan_sim::AnchorPlan::CurrentPlan
+                        }
+                    },
+                    shapes: match r.shape_penalty_on {
+                        Some(crate::schema::ReplanPenaltyOn::All) => {
+                            shapeplan_sim::AnchoredShapes::All
+                        }
+                        Some(crate::schema::ReplanPenaltyOn::Actuated) | None => {
+                            shapeplan_sim::AnchoredShapes::Actuated
+                        }
+                    },
+                }),
                 ..base
             };
             let replan = match r.anchor {

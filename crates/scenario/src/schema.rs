@@ -167,6 +167,35 @@ pub struct ReplanTable {
     /// current plan stays over the period) or `closed-loop` (the shapes and rates carried over
     /// the period by the designed closed loop, docs/replanning.md).
     pub prediction: Option<ReplanPrediction>,
+    /// Weight, m/rad, of a penalty in each replan's objective on its shapes departing from a
+    /// reference plan's (docs/replanning.md). Default: no penalty.
+    pub shape_penalty: Option<f64>,
+    /// With `shape_penalty`: the reference, `plan` (the current plan, default) or
+    /// `first-plan` (the plan made from rest).
+    pub shape_penalty_to: Option<ReplanPenaltyTo>,
+    /// With `shape_penalty`: the shapes penalised, `actuated` (default) or `all`.
+    pub shape_penalty_on: Option<ReplanPenaltyOn>,
+}
+
+/// The reference plan of a replan's shape penalty (`shape_penalty_to = "plan"` or
+/// `"first-plan"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanPenaltyTo {
+    /// The current plan ([`shapeplan_sim::AnchorPlan::CurrentPlan`]).
+    Plan,
+    /// The plan made from rest ([`shapeplan_sim::AnchorPlan::FirstPlan`]).
+    FirstPlan,
+}
+
+/// The shapes a replan's shape penalty covers (`shape_penalty_on = "actuated"` or `"all"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanPenaltyOn {
+    /// The actuated shapes ([`shapeplan_sim::AnchoredShapes::Actuated`]).
+    Actuated,
+    /// Every shape ([`shapeplan_sim::AnchoredShapes::All`]).
+    All,
 }
 
 /// How a budget-timed replan predicts the hand-over state (`prediction = "error-held"` or

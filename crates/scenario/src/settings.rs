@@ -423,6 +423,19 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-prediction")
         .none("error-held")
         .doc("With budget timing: how each new plan predicts the state at its hand-over: `error-held` (the measured deviation from the current plan stays over the period) or `closed-loop` (the shapes and rates carried over the period by the designed balancing and outer loops, docs/replanning.md)"),
+    row("simulation.replan.shape_penalty", Grammar::Number, SIMULATE_MONTECARLO)
+        .flag("replan-shape-penalty")
+        .none("off")
+        .unit("m/rad")
+        .doc("Weight of a penalty in each replan's objective on its shapes departing from a reference plan's (1 rad at every sample costs as much as this many metres of position error at every sample; docs/replanning.md)"),
+    row("simulation.replan.shape_penalty_to", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-shape-penalty-to")
+        .none("plan")
+        .doc("With replan-shape-penalty: the reference plan, `plan` (the current plan, over the overlap of the new horizon) or `first-plan` (the plan made from rest, held at its end)"),
+    row("simulation.replan.shape_penalty_on", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-shape-penalty-on")
+        .none("actuated")
+        .doc("With replan-shape-penalty: the shapes penalised, `actuated` (the actuated shapes: arms, hips) or `all` (the lean too)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

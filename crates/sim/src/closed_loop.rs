@@ -167,6 +167,11 @@ impl<const NX: usize, const NS: usize, const N: usize> PlanReference<NX, NS, N> 
         self.dt * (self.states.len() - 1) as f64
     }
 
+    /// The run's time at which the plan ends, s (its start plus [`Self::duration`]).
+    pub fn end(&self) -> f64 {
+        self.start + self.duration()
+    }
+
     /// The reference at time `t` of the run (interpolated; after the end: the last
     /// configuration at rest).
     pub fn at(&self, t: f64) -> RefState<N> {

@@ -76,6 +76,43 @@ pub struct Replan {
     /// With [`Self::predict`] on budget timing: how the state at the hand-over is predicted.
     /// Default [`Prediction::ErrorHeld`].
     pub prediction: Prediction,
+    /// A penalty in each replan's objective on departing from reference shapes
+    /// ([`Start::with_shape_reference`](shapeplan_planner::Start::with_shape_reference);
+    /// docs/replanning.md, "A penalty on departing from reference shapes"). Default `None`.
+    pub shape_anchor: Option<ShapeAnchor>,
+}
+
+/// A replan's penalty on its shapes departing from a reference plan's over the new horizon.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeAnchor {
+    /// Weight, m/rad (finite, > 0): 1 rad of departure at every sample costs as much as
+    /// `weight` m of position error at every sample.
+    pub weight: f64,
+    /// Which plan's shapes are the reference.
+    pub to: AnchorPlan,
+    /// Which shapes are penalised (only those whose rows of `K` are free count).
+    pub shapes: AnchoredShapes,
+}
+
+/// The plan whose shapes a [`ShapeAnchor`] penalises departing from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AnchorPlan {
+    /// The current plan, over the overlap of its samples with the new horizon.
+    #[default]
+    CurrentPlan,
+    /// The plan made from rest before the run (held at its end after it), so a drift from
+    /// plan to plan cannot accumulate.
+    FirstPlan,
+}
+
+/// The shapes a [`ShapeAnchor`] penalises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AnchoredShapes {
+    /// The actuated shapes (`q_sa`, the first `n_s − n_x`: arms, hips), not the lean.
+    #[default]
+    Actuated,
+    /// Every shape.
+    All,
 }
 
 /// How a budget-timed replan predicts the state at the instant it takes over, one period after
@@ -167,6 +204,7 @@ impl Replan {
             errors: ReplanErrors::Desired,
             continuous_acceleration: false,
             prediction: Prediction::ErrorHeld,
+            shape_anchor: None,
         }
     }
 
@@ -228,6 +266,9 @@ impl Replan {
                 field: "replan.errors.drift",
                 reason: format!("{drift} must be finite and in 0..=1"),
             });
+        }
+        if let Some(a) = self.shape_anchor {
+            positive("replan.shape_anchor.weight", a.weight)?;
         }
         if self.max_iters == Some(0) {
             return Err(SimError::Setting {
@@ -421,6 +462,22 @@ where
                             Ok(s)
                         }
                     })
+                    .and_then(|s| match replan.shape_anchor {
+                        None => Ok(s),
+                        Some(anchor) => {
+                            let source = match anchor.to {
+                                AnchorPlan::CurrentPlan => &current,
+                                AnchorPlan::FirstPlan => reference,
+                            };
+                            s.with_shape_reference(shape_reference::<NX, NS, N>(
+                                source,
+                                anchor,
+                                tp,
+                                horizon,
+                                request.dt(),
+                            ))
+                        }
+                    })
                     .and_then(|s| {
                         let start = s.clone();
                         shapeplan_planner::plan(
@@ -515,6 +572,38 @@ where
         .map(|i| qd0[i] - then.qd[i] + off1[i] + drift * (then.qd[i] - dv[i] - off1[i]))
         .collect();
     (e0, e1)
+}
+
+/// The reference shapes of a [`ShapeAnchor`] for a plan starting at `tp` over `horizon` s at
+/// step `dt`: `source`'s shapes at each sample (the current plan's over its overlap with the
+/// horizon; the first plan's over the whole horizon, held at its end), and the anchor's weight
+/// on the shapes it names.
+fn shape_reference<const NX: usize, const NS: usize, const N: usize>(
+    source: &PlanReference<NX, NS, N>,
+    anchor: ShapeAnchor,
+    tp: f64,
+    horizon: f64,
+    dt: f64,
+) -> shapeplan_planner::ShapeReference {
+    let steps = (horizon / dt).round() as usize;
+    let last = match anchor.to {
+        AnchorPlan::CurrentPlan => steps.min(((source.end() - tp) / dt + 1e-9).floor() as usize),
+        AnchorPlan::FirstPlan => steps,
+    };
+    let samples = (0..=last)
+        .map(|i| {
+            let q = source.at(tp + i as f64 * dt).q;
+            (NX..N).map(|j| q[j]).collect()
+        })
+        .collect();
+    let weights = (0..NS)
+        .map(|r| match anchor.shapes {
+            AnchoredShapes::All => anchor.weight,
+            AnchoredShapes::Actuated if r < NS - NX => anchor.weight,
+            AnchoredShapes::Actuated => 0.0,
+        })
+        .collect();
+    shapeplan_planner::ShapeReference { samples, weights }
 }
 
 /// Whether every actuated, unconstrained shape of a plan (an arm: `q_s = [q_sa, q_su]`, so the
