@@ -2,4 +2,5 @@
 
 mod moving_start;
 mod planner;
+mod replan_drift;
 mod warm_start;

@@ -357,6 +357,7 @@ impl Scenario {
                     }
                     Some(crate::schema::ReplanPrediction::ErrorHeld) | None => base.prediction,
                 },
+                arm_outer_loop: r.arm_outer_loop.unwrap_or(base.arm_outer_loop),
                 shape_anchor: r.shape_penalty.map(|weight| shapeplan_sim::ShapeAnchor {
                     weight,
                     to: match r.shape_penalty_to {

@@ -175,6 +175,8 @@ pub struct ReplanTable {
     pub shape_penalty_to: Option<ReplanPenaltyTo>,
     /// With `shape_penalty`: the shapes penalised, `actuated` (default) or `all`.
     pub shape_penalty_on: Option<ReplanPenaltyOn>,
+    /// Keep the arms' share of the outer position loop while replanning. Default true.
+    pub arm_outer_loop: Option<bool>,
 }
 
 /// The reference plan of a replan's shape penalty (`shape_penalty_to = "plan"` or

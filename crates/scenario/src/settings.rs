@@ -436,6 +436,10 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-shape-penalty-on")
         .none("actuated")
         .doc("With replan-shape-penalty: the shapes penalised, `actuated` (the actuated shapes: arms, hips) or `all` (the lean too)"),
+    row("simulation.replan.arm_outer_loop", Grammar::Negated, SIMULATE_MONTECARLO)
+        .flag("replan-no-arm-outer-loop")
+        .none("true")
+        .doc("Keep the arms' share of the outer position loop while replanning (`--replan-no-arm-outer-loop`: the arms track each plan only, the body keeps its share; docs/replanning.md)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

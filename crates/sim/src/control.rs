@@ -117,6 +117,12 @@ pub struct ControlSettings {
     /// Outer-loop position feedback on (Fig. 4). Off replays the plan open loop (the shape
     /// controllers still track `q_s^p`). Default true.
     pub outer_loop: bool,
+    /// With [`Self::outer_loop`]: the arms' share of the outer loop on (the arms compensate
+    /// their share of the position error, [`Self::arm_outer_bandwidth`]). Off: the arms track
+    /// their plan only and the body's share stays. Default true; replanning turns it off
+    /// unless [`crate::Replan::arm_outer_loop`] (docs/replanning.md, "The arms under
+    /// replanning").
+    pub arm_outer_loop: bool,
     /// Contribution ratios used to share the compensation among shape sets (normally the
     /// plan's). Default body = 1.
     pub contributions: Contributions,
@@ -132,6 +138,7 @@ impl Default for ControlSettings {
             arm_filter: 2.0,
             limits: CompensationLimits::default(),
             outer_loop: true,
+            arm_outer_loop: true,
             contributions: Contributions::body_only(),
         }
     }
@@ -431,8 +438,13 @@ where
         // body-only plan); the arms' share from the slower critically damped PD.
         let body_rows =
             SMatrix::<f64, NS, NX>::from_fn(|r, c| if lean(r) { k0_qx[(r, c)] } else { 0.0 });
-        let arm_rows =
-            SMatrix::<f64, NS, NX>::from_fn(|r, c| if arm[r] { k0_qx[(r, c)] } else { 0.0 });
+        let arm_rows = SMatrix::<f64, NS, NX>::from_fn(|r, c| {
+            if arm[r] && s.arm_outer_loop {
+                k0_qx[(r, c)]
+            } else {
+                0.0
+            }
+        });
         let share = body_rows * k0_body;
         let (comp_theta, comp_theta_dot) = if gains.shapes.len() == NX {
             // The lean alone in the design (every actuated shape an arm): Fig. 4's cascade.

@@ -80,6 +80,15 @@ pub struct Replan {
     /// ([`Start::with_shape_reference`](shapeplan_planner::Start::with_shape_reference);
     /// docs/replanning.md, "A penalty on departing from reference shapes"). Default `None`.
     pub shape_anchor: Option<ShapeAnchor>,
+    /// Keep the arms' share of the outer position loop while replanning
+    /// ([`ControlSettings::arm_outer_loop`](crate::ControlSettings::arm_outer_loop)). Default
+    /// `true` (Fig. 4's controllers). `false`: the arms track each plan only, the body keeps its
+    /// share, and the replans are the arms' position feedback. Measured: with the arms' share
+    /// the plans run away on every experiment whose arms share the motion (the outer loop's arm
+    /// compensation, which no plan contains, and the replans that restart from its result feed
+    /// each other), without it they do not (docs/replanning.md, "The arms' outer loop under
+    /// replanning").
+    pub arm_outer_loop: bool,
 }
 
 /// A replan's penalty on its shapes departing from a reference plan's over the new horizon.
@@ -205,6 +214,7 @@ impl Replan {
             continuous_acceleration: false,
             prediction: Prediction::ErrorHeld,
             shape_anchor: None,
+            arm_outer_loop: true,
         }
     }
 
@@ -329,6 +339,10 @@ where
         return crate::simulate(plant, model, reference, options, settings);
     };
     let every = replan.validate(settings.control.control_hz)?;
+    // The arms' share of the outer loop, as the replan settings ask.
+    let mut owned = settings.clone();
+    owned.control.arm_outer_loop &= replan.arm_outer_loop;
+    let settings = &owned;
     let dt_c = 1.0 / settings.control.control_hz;
     let period = every as f64 * dt_c;
     let end = desired.duration();

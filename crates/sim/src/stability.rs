@@ -58,7 +58,10 @@ where
     let cl = closed_loop_transition::<Sys, NX, NS, N>(model, control)?;
     let nz = cl.matrix.nrows();
     let (n, na) = (2 * N, cl.arms.len());
-    let keep: Vec<usize> = if control.outer_loop {
+    // Without position feedback (the outer loop off, or on with no share that feeds the
+    // position back: the arms' share off under replanning on an arms-only plan) the positions
+    // are the plan's to hold, and their modes (a double integrator) are left out, as open loop.
+    let keep: Vec<usize> = if control.outer_loop && cl.position_feedback {
         (0..nz).collect()
     } else {
         (0..nz)
@@ -82,6 +85,8 @@ pub(crate) struct ClosedLoop {
     pub(crate) matrix: DMatrix<f64>,
     /// The arms' shape indices (into `q_s`), the order of the controller-state rows.
     pub(crate) arms: Vec<usize>,
+    /// Whether the controllers feed the position error `q_x − q_x^p` back at all.
+    pub(crate) position_feedback: bool,
 }
 
 /// [`ClosedLoop`] for `control` on `model`.
@@ -160,7 +165,12 @@ where
     cl.view_mut((0, 0), (n, n)).copy_from(&plant);
     cl.view_mut((n, 0), (2 * na, nz))
         .copy_from(&jac.rows(N, 2 * na));
-    Ok(ClosedLoop { matrix: cl, arms })
+    let position_feedback = jac.columns(0, NX).iter().any(|x| x.abs() > 1e-9);
+    Ok(ClosedLoop {
+        matrix: cl,
+        arms,
+        position_feedback,
+    })
 }
 
 /// `settings` with the control rate `hz` (and, above the integration rate, the integration
