@@ -467,3 +467,76 @@ fn the_closed_loop_prediction_removes_the_two_wheeled_hand_over_cycle() {
         }
     });
 }
+
+/// Gentle replanning without the arms' share of the outer loop (`--replan-no-arm-outer-loop`).
+const GENTLE_ARMS_ON_PLAN: &[&str] = &[
+    "--replan",
+    "50",
+    "--replan-timing",
+    "budget",
+    "--replan-anchor",
+    "plan",
+    "--replan-no-arm-outer-loop",
+];
+
+/// Issue 23, items 2 and 6 (docs/replanning.md, "The arms' outer loop under replanning"): the
+/// arms' runaway under replanning is the outer loop's arm compensation (which no plan contains)
+/// and the replans that restart from its result feeding each other. With the arms' share of the
+/// outer loop (gentle replanning as it is) arms-forward fails most of its replans out of range
+/// (measured 641 of 900, 33× Fig. 4's torque); with `--replan-no-arm-outer-loop` it and
+/// arms-lateral meet item 2's four criteria (measured 0 of 900 and 0 of 1100 failed, 1.02× and
+/// 0.49× Fig. 4's torque, 0.05 and 0.01 cm from the goal against 0.22 and 0.06 cm). body-arms
+/// meets three (0 of 800 failed, 0.43×, lean 0.30°) and ends 0.70 mm from the goal against
+/// Fig. 4's 0.65 mm, still converging when the run ends (1.03 mm a second before): the final
+/// error is held here within 1.25× Fig. 4's, the documented exception.
+#[test]
+fn without_the_arms_outer_loop_share_replanning_holds_the_arms_experiments() {
+    let row = |scenario, torque_factor| Row {
+        scenario,
+        friction: "off",
+        disturbed: false,
+        torque_factor,
+    };
+    std::thread::scope(|scope| {
+        scope.spawn(|| meets_item_2(&row("arms-forward", 3.0), GENTLE_ARMS_ON_PLAN));
+        scope.spawn(|| meets_item_2(&row("arms-lateral", 3.0), GENTLE_ARMS_ON_PLAN));
+        scope.spawn(|| {
+            let run = |extra: &[&str]| {
+                let mut args = vec!["simulate", "--scenario", "body-arms", "--friction", "off"];
+                args.extend(extra);
+                args.push("--json");
+                json(&args)
+            };
+            let (fig4, s) = (run(&[]), run(GENTLE_ARMS_ON_PLAN));
+            assert_eq!(s["outcome"]["status"], "completed", "{s}");
+            assert_eq!(s["replan"]["failures"], 0, "{s}");
+            assert!(s["max_lean_deg"].as_f64().unwrap() <= 10.0);
+            assert!(peak_torque(&s) <= 3.0 * peak_torque(&fig4));
+            let (f, f4) = (
+                s["vs_desired"]["final_m"].as_f64().unwrap(),
+                fig4["vs_desired"]["final_m"].as_f64().unwrap(),
+            );
+            assert!(f <= 1.25 * f4, "final error {f} m, Fig. 4 {f4} m");
+        });
+        // The mechanism: the same experiment with the arms' share of the outer loop.
+        scope.spawn(|| {
+            let s = json(&[
+                "simulate",
+                "--scenario",
+                "arms-forward",
+                "--friction",
+                "off",
+                "--json",
+                "--replan",
+                "50",
+                "--replan-timing",
+                "budget",
+                "--replan-anchor",
+                "plan",
+            ]);
+            let failed = s["replan"]["out_of_range"].as_u64().unwrap() as f64;
+            let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
+            assert!(failed >= 0.3 * replans, "{failed} of {replans} out of range");
+        });
+    });
+}
