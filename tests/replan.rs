@@ -536,7 +536,10 @@ fn without_the_arms_outer_loop_share_replanning_holds_the_arms_experiments() {
             ]);
             let failed = s["replan"]["out_of_range"].as_u64().unwrap() as f64;
             let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
-            assert!(failed >= 0.3 * replans, "{failed} of {replans} out of range");
+            assert!(
+                failed >= 0.3 * replans,
+                "{failed} of {replans} out of range"
+            );
         });
     });
 }

@@ -43,7 +43,10 @@ impl Current {
         let k = (((t - self.t0) / dt).round() as usize).min(self.plan.t.len() - 1);
         let ns = self.plan.qs[0].ncols();
         let shapes = |o: usize| (0..ns).map(move |c| self.plan.qs[o][(k, c)]);
-        let q = (0..2).map(|c| self.plan.qx[(k, c)]).chain(shapes(0)).collect();
+        let q = (0..2)
+            .map(|c| self.plan.qx[(k, c)])
+            .chain(shapes(0))
+            .collect();
         let qd = self.vx[k].iter().copied().chain(shapes(1)).collect();
         (q, qd, shapes(2).collect())
     }
@@ -75,8 +78,12 @@ fn ideal_loop(dq: &[f64; 8], until: f64) -> (f64, usize) {
             .unwrap_or((vec![0.0; 2], vec![0.0; 2]));
         let jet = desired.eval(tp);
         let (dx, dv) = (to_qx(&jet.d[0]), to_qx(&jet.d[1]));
-        let e0 = (0..2).map(|i| off0[i] + drift * (q[i] - dx[i] - off0[i])).collect();
-        let e1 = (0..2).map(|i| off1[i] + drift * (qd[i] - dv[i] - off1[i])).collect();
+        let e0 = (0..2)
+            .map(|i| off0[i] + drift * (q[i] - dx[i] - off0[i]))
+            .collect();
+        let e1 = (0..2)
+            .map(|i| off1[i] + drift * (qd[i] - dv[i] - off1[i]))
+            .collect();
         let moved = q.iter().zip(dq).map(|(a, b)| a + b).collect();
         let horizon = if end - tp > blend { end - tp } else { blend };
         let s = Start::new(tp, horizon, moved, qd.clone())
