@@ -147,6 +147,26 @@ fn bad_replan_input_is_a_one_line_error() {
             vec!["--replan", "50", "--replan-max-iters", "0"],
             "--replan-max-iters:",
         ),
+        (
+            vec!["--replan", "50", "--replan-shape-penalty", "0"],
+            "--replan-shape-penalty:",
+        ),
+        (
+            vec!["--replan", "50", "--replan-shape-penalty", "-1"],
+            "--replan-shape-penalty:",
+        ),
+        (
+            vec!["--replan", "50", "--replan-shape-penalty-to", "first-plan"],
+            "--replan-shape-penalty-to: applies with shape_penalty only",
+        ),
+        (
+            vec!["--replan", "50", "--replan-shape-penalty-on", "all"],
+            "--replan-shape-penalty-on: applies with shape_penalty only",
+        ),
+        (
+            vec!["--replan-no-arm-outer-loop"],
+            "--replan-no-arm-outer-loop",
+        ),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
         all.extend(args.iter().copied());

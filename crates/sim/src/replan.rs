@@ -278,7 +278,7 @@ impl Replan {
             });
         }
         if let Some(a) = self.shape_anchor {
-            positive("replan.shape_anchor.weight", a.weight)?;
+            positive("replan.shape_penalty", a.weight)?;
         }
         if self.max_iters == Some(0) {
             return Err(SimError::Setting {
