@@ -174,8 +174,14 @@ fn conformance_counts_are_current() {
     let own = crate_src.matches("#[test]").count();
     let capital = |w: &str| w[..1].to_uppercase() + &w[1..];
     for want in [
-        format!("({} checks on each", capital(crate::tidy::count_word(checks.len()))),
-        format!("plus {} tests of the crate's own", crate::tidy::count_word(own)),
+        format!(
+            "({} checks on each",
+            capital(crate::tidy::count_word(checks.len()))
+        ),
+        format!(
+            "plus {} tests of the crate's own",
+            crate::tidy::count_word(own)
+        ),
         format!("test result: ok. {} passed", 2 * checks.len() + own),
     ] {
         assert!(
