@@ -164,8 +164,8 @@ fn bad_replan_input_is_a_one_line_error() {
             "--replan-shape-penalty-on: applies with shape_penalty only",
         ),
         (
-            vec!["--replan-no-arm-outer-loop"],
-            "--replan-no-arm-outer-loop",
+            vec!["--replan-arm-outer-loop"],
+            "--replan-arm-outer-loop",
         ),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
@@ -338,37 +338,51 @@ fn replanning_is_reported_against_the_desired_path_and_the_first_plan() {
     }
 }
 
-/// One row of [`gentle_replanning_meets_item_2_on_every_pushed_system_and_experiment`]: a
+/// One row of [`replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment`]: a
 /// scenario, its plant's friction, whether the run is disturbed (pushed, mismatched or noisy:
-/// up to 1 % failed replans allowed, else none), and the largest peak torque allowed as a
-/// multiple of Fig. 4's on the same run.
+/// up to 1 % failed replans allowed, else none), the largest peak torque allowed as a multiple
+/// of Fig. 4's on the same run, and the largest final error allowed as a multiple of Fig. 4's.
+/// Item 2 asks for 3× and 1×; a row with more is a documented miss, and its `miss` band holds
+/// the measured figure from below as well, so a miss that is met or gets worse shows.
 struct Row {
     scenario: &'static str,
     friction: &'static str,
     disturbed: bool,
     torque_factor: f64,
+    final_factor: f64,
+    miss: Option<Miss>,
 }
 
-/// Issue 23, item 2 (docs/replanning.md, "Gentle replanning"): replanning at 50 Hz on budget
-/// timing with `--replan-anchor plan` (errors against the current plan, hand-over continuous in
-/// the shape accelerations) against Fig. 4 on the same run, on each system's pushed scenario
-/// and the Sec. V experiments the CI can afford (body-line, body-bezier, arms-waving, carry;
-/// arms-forward, arms-lateral and body-arms take minutes per run, and their arms run away
-/// under gentle replanning (arms-forward under the defaults too); with the arms' range check
-/// they complete, but most replans fail out of range: measured and documented,
-/// docs/replanning.md, "The arms under replanning"): it completes, its peak lean
-/// stays inside the lean shape's linear region (the run's `shape_bound_deg`), its peak torque
-/// is at most 3× Fig. 4's, it fails no replan undisturbed and at most 1 % disturbed, and it ends
-/// no further from the goal than Fig. 4. The one exception, measured and documented:
-/// two-wheeled-pushed peaks at 8.4× Fig. 4's torque (a hand-over cycle of its fast balancing
-/// loop, docs/replanning.md), held here under 10× so a regression still shows.
+/// A documented miss of item 2: which figure, as a multiple of Fig. 4's on the same run, and
+/// the band its measured value is held in.
+#[derive(Clone, Copy)]
+enum Miss {
+    /// Peak torque / Fig. 4's peak torque, in `[low, high]`.
+    Torque(f64, f64),
+    /// Final error / Fig. 4's final error, in `[low, high]`.
+    Final(f64, f64),
+}
+
+/// Issue 23, item 2 (docs/replanning.md, "Replanning's defaults"): replanning at its defaults
+/// (50 Hz on budget timing, nothing else given: gentle replanning, the arms without their share
+/// of the outer loop) against Fig. 4 on the same run, on each system's pushed scenario and every
+/// Sec. V experiment but arms-raised (body-line, body-bezier, arms-forward, arms-lateral,
+/// arms-waving, body-arms, carry): it completes, its peak lean stays inside the lean shape's
+/// linear region (the run's `shape_bound_deg`), its peak torque is at most 3× Fig. 4's, it
+/// fails no replan undisturbed and at most 1 % disturbed, and it ends no further from the goal
+/// than Fig. 4. The two misses, measured and documented: two-wheeled-pushed peaks at 8.4× Fig.
+/// 4's torque (a hand-over cycle of its fast balancing loop) and body-arms ends 0.70 mm from
+/// the goal against Fig. 4's 0.65 mm (still converging when the run ends); each is held in a
+/// band round its measured value, and meets the other three criteria.
 #[test]
-fn gentle_replanning_meets_item_2_on_every_pushed_system_and_experiment() {
+fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
     let row = |scenario, friction, disturbed| Row {
         scenario,
         friction,
         disturbed,
         torque_factor: 3.0,
+        final_factor: 1.0,
+        miss: None,
     };
     let rows = [
         row("examples/scenarios/ballbot-line-pushed.toml", "off", true),
@@ -376,29 +390,30 @@ fn gentle_replanning_meets_item_2_on_every_pushed_system_and_experiment() {
         row("examples/scenarios/cart-pole-pushed.toml", "off", true),
         Row {
             torque_factor: 10.0,
+            miss: Some(Miss::Torque(3.0, 10.0)),
             ..row("examples/scenarios/two-wheeled-pushed.toml", "off", true)
         },
         row("body-line", "off", false),
         row("body-bezier", "off", false),
         row("arms-waving", "off", false),
         row("carry", "off", false),
+        row("arms-forward", "off", false),
+        row("arms-lateral", "off", false),
+        Row {
+            final_factor: 1.25,
+            miss: Some(Miss::Final(1.0, 1.25)),
+            ..row("body-arms", "off", false)
+        },
     ];
     std::thread::scope(|scope| {
         for r in &rows {
-            scope.spawn(move || meets_item_2(r, GENTLE));
+            scope.spawn(move || meets_item_2(r, DEFAULTS));
         }
     });
 }
 
-/// Gentle replanning at 50 Hz on budget timing (`--replan-anchor plan`).
-const GENTLE: &[&str] = &[
-    "--replan",
-    "50",
-    "--replan-timing",
-    "budget",
-    "--replan-anchor",
-    "plan",
-];
+/// Replanning at its defaults, 50 Hz on budget timing (reproducible).
+const DEFAULTS: &[&str] = &["--replan", "50", "--replan-timing", "budget"];
 
 /// The largest peak torque of a run's summary, N·m.
 fn peak_torque(s: &serde_json::Value) -> f64 {
@@ -411,7 +426,8 @@ fn peak_torque(s: &serde_json::Value) -> f64 {
 }
 
 /// Runs `r` without replanning (Fig. 4) and with the flags `replan`, and checks issue 23 item
-/// 2's four criteria against Fig. 4 on the same run; returns the replanned run's summary.
+/// 2's four criteria against Fig. 4 on the same run (the torque and final error within the
+/// row's factors, a documented miss within its band); returns the replanned run's summary.
 fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
     let go = |extra: &[&str]| {
         let mut args = vec![
@@ -452,7 +468,22 @@ fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
         s["vs_desired"]["final_m"].as_f64().unwrap(),
         fig4["vs_desired"]["final_m"].as_f64().unwrap(),
     );
-    assert!(f <= f4, "{name}: final error {f} m, Fig. 4 {f4} m");
+    assert!(
+        f <= r.final_factor * f4,
+        "{name}: final error {f} m, Fig. 4 {f4} m"
+    );
+    let band = |what: &str, ratio: f64, low: f64, high: f64| {
+        assert!(
+            (low..=high).contains(&ratio),
+            "{name}: the documented miss's {what} is {ratio}× Fig. 4's, outside [{low}, {high}] \
+             (docs/replanning.md, \"Replanning's defaults\": update the table and this band)"
+        );
+    };
+    match r.miss {
+        Some(Miss::Torque(low, high)) => band("peak torque", t / t4, low, high),
+        Some(Miss::Final(low, high)) => band("final error", f / f4, low, high),
+        None => {}
+    }
     s
 }
 
@@ -465,19 +496,23 @@ fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
 /// gentle default; the row here keeps it from growing.
 #[test]
 fn the_closed_loop_prediction_removes_the_two_wheeled_hand_over_cycle() {
-    let closed = [GENTLE, &["--replan-prediction", "closed-loop"]].concat();
+    let closed = [DEFAULTS, &["--replan-prediction", "closed-loop"]].concat();
     let rows = [
         Row {
             scenario: "examples/scenarios/two-wheeled-pushed.toml",
             friction: "off",
             disturbed: true,
             torque_factor: 3.0,
+            final_factor: 1.0,
+            miss: None,
         },
         Row {
             scenario: "examples/scenarios/ballbot-line-pushed.toml",
             friction: "off",
             disturbed: true,
             torque_factor: 10.0,
+            final_factor: 1.0,
+            miss: None,
         },
     ];
     std::thread::scope(|scope| {
@@ -488,78 +523,31 @@ fn the_closed_loop_prediction_removes_the_two_wheeled_hand_over_cycle() {
     });
 }
 
-/// Gentle replanning without the arms' share of the outer loop (`--replan-no-arm-outer-loop`).
-const GENTLE_ARMS_ON_PLAN: &[&str] = &[
-    "--replan",
-    "50",
-    "--replan-timing",
-    "budget",
-    "--replan-anchor",
-    "plan",
-    "--replan-no-arm-outer-loop",
-];
-
 /// Issue 23, items 2 and 6 (docs/replanning.md, "The arms' outer loop under replanning"): the
 /// arms' runaway under replanning is the outer loop's arm compensation (which no plan contains)
-/// and the replans that restart from its result feeding each other. With the arms' share of the
-/// outer loop (gentle replanning as it is) arms-forward fails most of its replans out of range
-/// (measured 641 of 900, 33× Fig. 4's torque); with `--replan-no-arm-outer-loop` it and
-/// arms-lateral meet item 2's four criteria (measured 0 of 900 and 0 of 1100 failed, 1.02× and
-/// 0.49× Fig. 4's torque, 0.05 and 0.01 cm from the goal against 0.22 and 0.06 cm). body-arms
-/// meets three (0 of 800 failed, 0.43×, lean 0.30°) and ends 0.70 mm from the goal against
-/// Fig. 4's 0.65 mm, still converging when the run ends (1.03 mm a second before): the final
-/// error is held here within 1.25× Fig. 4's, the documented exception.
+/// and the replans that restart from its result feeding each other; the defaults leave the
+/// arms' share out (the table test above: arms-forward fails none of its replans). With the
+/// share turned back on (`--replan-arm-outer-loop`) arms-forward fails most of its replans out
+/// of range (measured 641 of 900, 33× Fig. 4's torque).
 #[test]
-fn without_the_arms_outer_loop_share_replanning_holds_the_arms_experiments() {
-    let row = |scenario, torque_factor| Row {
-        scenario,
-        friction: "off",
-        disturbed: false,
-        torque_factor,
-    };
-    std::thread::scope(|scope| {
-        scope.spawn(|| meets_item_2(&row("arms-forward", 3.0), GENTLE_ARMS_ON_PLAN));
-        scope.spawn(|| meets_item_2(&row("arms-lateral", 3.0), GENTLE_ARMS_ON_PLAN));
-        scope.spawn(|| {
-            let run = |extra: &[&str]| {
-                let mut args = vec!["simulate", "--scenario", "body-arms", "--friction", "off"];
-                args.extend(extra);
-                args.push("--json");
-                json(&args)
-            };
-            let (fig4, s) = (run(&[]), run(GENTLE_ARMS_ON_PLAN));
-            assert_eq!(s["outcome"]["status"], "completed", "{s}");
-            assert_eq!(s["replan"]["failures"], 0, "{s}");
-            assert!(s["max_lean_deg"].as_f64().unwrap() <= 10.0);
-            assert!(peak_torque(&s) <= 3.0 * peak_torque(&fig4));
-            let (f, f4) = (
-                s["vs_desired"]["final_m"].as_f64().unwrap(),
-                fig4["vs_desired"]["final_m"].as_f64().unwrap(),
-            );
-            assert!(f <= 1.25 * f4, "final error {f} m, Fig. 4 {f4} m");
-        });
-        // The mechanism: the same experiment with the arms' share of the outer loop.
-        scope.spawn(|| {
-            let s = json(&[
-                "simulate",
-                "--scenario",
-                "arms-forward",
-                "--friction",
-                "off",
-                "--json",
-                "--replan",
-                "50",
-                "--replan-timing",
-                "budget",
-                "--replan-anchor",
-                "plan",
-            ]);
-            let failed = s["replan"]["out_of_range"].as_u64().unwrap() as f64;
-            let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
-            assert!(
-                failed >= 0.3 * replans,
-                "{failed} of {replans} out of range"
-            );
-        });
-    });
+fn with_the_arms_outer_loop_share_the_arms_run_away_under_replanning() {
+    let s = json(&[
+        "simulate",
+        "--scenario",
+        "arms-forward",
+        "--friction",
+        "off",
+        "--json",
+        "--replan",
+        "50",
+        "--replan-timing",
+        "budget",
+        "--replan-arm-outer-loop",
+    ]);
+    let failed = s["replan"]["out_of_range"].as_u64().unwrap() as f64;
+    let replans = s["replan"]["replans"].as_u64().unwrap() as f64;
+    assert!(
+        failed >= 0.3 * replans,
+        "{failed} of {replans} out of range"
+    );
 }

@@ -381,7 +381,8 @@ impl Scenario {
             };
             let replan = match r.anchor {
                 Some(crate::schema::ReplanAnchor::Plan) => replan.gentle(),
-                Some(crate::schema::ReplanAnchor::Desired) | None => replan,
+                Some(crate::schema::ReplanAnchor::Desired) => replan.from_desired(),
+                None => replan,
             };
             let smooth = r.kind.map(|k| k == crate::schema::ReplanKind::Smooth);
             o.settings.replan = Some(

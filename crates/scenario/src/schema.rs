@@ -159,9 +159,9 @@ pub struct ReplanTable {
     /// `measured` (real time on this machine, default) or `budget` (each plan charged the
     /// whole period: reproducible).
     pub timing: Option<ReplanTiming>,
-    /// `desired` (default: each new plan blends out the measured deviation from the desired
-    /// motion) or `plan` (the deviation from the current plan, with a hand-over continuous in
-    /// the shape accelerations: gentle replanning, docs/replanning.md).
+    /// `plan` (default: each new plan blends out the deviation from the current plan, with a
+    /// hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md)
+    /// or `desired` (the measured deviation from the desired motion).
     pub anchor: Option<ReplanAnchor>,
     /// With `timing = "budget"` and `predict`: `error-held` (default: the deviation from the
     /// current plan stays over the period) or `closed-loop` (the shapes and rates carried over
@@ -175,7 +175,7 @@ pub struct ReplanTable {
     pub shape_penalty_to: Option<ReplanPenaltyTo>,
     /// With `shape_penalty`: the shapes penalised, `actuated` (default) or `all`.
     pub shape_penalty_on: Option<ReplanPenaltyOn>,
-    /// Keep the arms' share of the outer position loop while replanning. Default true.
+    /// Keep the arms' share of the outer position loop while replanning. Default false.
     pub arm_outer_loop: Option<bool>,
 }
 

@@ -417,8 +417,8 @@ pub static SETTINGS: &[Setting] = &[
         .doc("Shape blend time of the responsive blend"),
     row("simulation.replan.anchor", Grammar::Name, SIMULATE_MONTECARLO)
         .flag("replan-anchor")
-        .none("desired")
-        .doc("Which errors each new plan blends out: `desired` (the measured deviation from the desired motion) or `plan` (the deviation from the current plan, with a hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md)"),
+        .none("plan")
+        .doc("Which errors each new plan blends out: `plan` (the deviation from the current plan, with a hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md) or `desired` (the measured deviation from the desired motion, the formulation before gentle replanning)"),
     row("simulation.replan.prediction", Grammar::Name, SIMULATE_MONTECARLO)
         .flag("replan-prediction")
         .none("error-held")
@@ -436,10 +436,10 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-shape-penalty-on")
         .none("actuated")
         .doc("With replan-shape-penalty: the shapes penalised, `actuated` (the actuated shapes: arms, hips) or `all` (the lean too)"),
-    row("simulation.replan.arm_outer_loop", Grammar::Negated, SIMULATE_MONTECARLO)
-        .flag("replan-no-arm-outer-loop")
-        .none("true")
-        .doc("Keep the arms' share of the outer position loop while replanning (`--replan-no-arm-outer-loop`: the arms track each plan only, the body keeps its share; docs/replanning.md)"),
+    row("simulation.replan.arm_outer_loop", Grammar::Switch, SIMULATE_MONTECARLO)
+        .flag("replan-arm-outer-loop")
+        .none("false")
+        .doc("Keep the arms' share of the outer position loop while replanning, as Fig. 4 does (the default: the arms track each plan only, the body keeps its share; docs/replanning.md)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

@@ -63,15 +63,16 @@ pub struct Replan {
     /// plan before the run keeps). Default `None`: the request's.
     pub max_iters: Option<u64>,
     /// Which errors a replan blends out of its desired motion. Default
-    /// [`ReplanErrors::Desired`]; [`Replan::gentle`] sets [`ReplanErrors::CurrentPlan`] with a
-    /// drift gain of [`DRIFT`] (docs/replanning.md, "Gentle replanning").
+    /// [`ReplanErrors::CurrentPlan`] with a drift gain of [`DRIFT`] (gentle replanning,
+    /// [`Replan::gentle`]); [`Replan::from_desired`] sets [`ReplanErrors::Desired`], the
+    /// formulation before issue 23 item 2 (docs/replanning.md, "Gentle replanning").
     pub errors: ReplanErrors,
     /// Start each replan's shapes at the current plan's commanded shape accelerations as well
     /// as at the measured shapes and rates
     /// ([`Start::with_shape_acceleration`](shapeplan_planner::Start::with_shape_acceleration)),
     /// so the commanded shape accelerations, and the torques fed forward from them, do not jump
-    /// at a hand-over. Default `false`; `true` with [`Replan::gentle`] (docs/replanning.md,
-    /// "Gentle replanning").
+    /// at a hand-over. Default `true` (gentle replanning); `false` with
+    /// [`Replan::from_desired`] (docs/replanning.md, "Gentle replanning").
     pub continuous_acceleration: bool,
     /// With [`Self::predict`] on budget timing: how the state at the hand-over is predicted.
     /// Default [`Prediction::ErrorHeld`].
@@ -82,8 +83,9 @@ pub struct Replan {
     pub shape_anchor: Option<ShapeAnchor>,
     /// Keep the arms' share of the outer position loop while replanning
     /// ([`ControlSettings::arm_outer_loop`](crate::ControlSettings::arm_outer_loop)). Default
-    /// `true` (Fig. 4's controllers). `false`: the arms track each plan only, the body keeps its
-    /// share, and the replans are the arms' position feedback. Measured: with the arms' share
+    /// `false`: the arms track each plan only, the body keeps its share, and the replans are
+    /// the arms' position feedback; `true` keeps Fig. 4's controllers (the runs without
+    /// replanning keep them either way). Measured: with the arms' share
     /// the plans run away on every experiment whose arms share the motion (the outer loop's arm
     /// compensation, which no plan contains, and the replans that restart from its result feed
     /// each other), without it they do not (docs/replanning.md, "The arms' outer loop under
@@ -196,7 +198,9 @@ pub const BLEND: f64 = 2.0;
 pub const SHAPE_BLEND: f64 = 0.5;
 
 impl Replan {
-    /// Replanning at `hz` with the other defaults.
+    /// Replanning at `hz` with the other defaults: gentle replanning ([`Self::gentle`]) without
+    /// the arms' share of the outer loop, the setting measured safest on every system and
+    /// experiment (docs/replanning.md, "Replanning's defaults").
     pub fn at(hz: f64) -> Self {
         Self {
             hz,
@@ -210,22 +214,30 @@ impl Replan {
             predict: true,
             warm_start: false,
             max_iters: None,
-            errors: ReplanErrors::Desired,
-            continuous_acceleration: false,
+            errors: ReplanErrors::CurrentPlan { drift: DRIFT },
+            continuous_acceleration: true,
             prediction: Prediction::ErrorHeld,
             shape_anchor: None,
-            arm_outer_loop: true,
+            arm_outer_loop: false,
         }
     }
 
     /// These settings with gentle replanning (docs/replanning.md, "Gentle replanning"): errors
     /// against the current plan ([`ReplanErrors::CurrentPlan`] with [`DRIFT`]) and a hand-over
     /// continuous in the shape accelerations (`continuous_acceleration`); the prediction is
-    /// left as it is. Not the default: measured, it meets issue 23 item 2 on seven of the
-    /// table's eight runs, with either prediction (a different run fails with each).
+    /// left as it is. The default of [`Self::at`].
     pub fn gentle(mut self) -> Self {
         self.errors = ReplanErrors::CurrentPlan { drift: DRIFT };
         self.continuous_acceleration = true;
+        self
+    }
+
+    /// These settings with the formulation before gentle replanning: errors against the
+    /// desired motion ([`ReplanErrors::Desired`]) and no hand-over continuity in the shape
+    /// accelerations (`--replan-anchor desired`; docs/replanning.md, "Gentle replanning").
+    pub fn from_desired(mut self) -> Self {
+        self.errors = ReplanErrors::Desired;
+        self.continuous_acceleration = false;
         self
     }
 

@@ -71,7 +71,7 @@ fn budget_timing_replans_reproducibly_and_recovers_an_offset() {
         timing: Timing::Budget,
         blend: 1.0,
         predict: false,
-        ..Replan::at(1.0)
+        ..Replan::at(1.0).from_desired()
     };
     let a = run(Some(replan.clone()), &options);
     let b = run(Some(replan), &options);
@@ -142,13 +142,18 @@ fn replan_settings_are_checked() {
         );
     }
     // Gentle replanning (docs/replanning.md): errors against the current plan, continuous
-    // shape accelerations at a hand-over; not the default.
-    let gentle = Replan::at(50.0).gentle();
-    assert_eq!(gentle.errors, ReplanErrors::CurrentPlan { drift: DRIFT });
-    assert!(gentle.continuous_acceleration);
+    // shape accelerations at a hand-over, without the arms' share of the outer loop: the
+    // defaults; `from_desired` is the formulation before it.
     let plain = Replan::at(50.0);
-    assert_eq!(plain.errors, ReplanErrors::Desired);
-    assert!(!plain.continuous_acceleration);
+    assert_eq!(plain.errors, ReplanErrors::CurrentPlan { drift: DRIFT });
+    assert!(plain.continuous_acceleration);
+    assert!(!plain.arm_outer_loop);
+    let gentle = plain.clone().gentle();
+    assert_eq!(gentle, plain);
+    let desired = Replan::at(50.0).from_desired();
+    assert_eq!(desired.errors, ReplanErrors::Desired);
+    assert!(!desired.continuous_acceleration);
+    assert_eq!(desired.clone().gentle(), plain);
     // The hand-over prediction is a setting of its own: "the error stays" by default, and
     // gentle replanning leaves it (docs/replanning.md, "Prediction from the designed closed
     // loop").
@@ -200,10 +205,12 @@ fn replanning_at_50_hz_feeds_back_with_the_responsive_blend_only() {
     let (fig4, fig4_off) = body_line(None);
     assert_eq!(fig4.status, SimStatus::Completed);
     assert!(fig4_off > 0.03, "{fig4_off}");
+    // The formulation before gentle replanning (`--replan-anchor desired`), which this test
+    // and its figures in docs/replanning.md measured.
     let at50 = |kind| Replan {
         timing: Timing::Budget,
         kind,
-        ..Replan::at(50.0)
+        ..Replan::at(50.0).from_desired()
     };
     // The default (responsive) blend: every replan succeeds, and the loop brings the robot to
     // the goal, well inside the plan's own terminal error, with little lean.
@@ -240,7 +247,7 @@ fn budget_replans_plan_for_the_instant_they_take_over() {
     let at25 = |predict| Replan {
         timing: Timing::Budget,
         predict,
-        ..Replan::at(25.0)
+        ..Replan::at(25.0).from_desired()
     };
     let (stale, stale_off) = body_line_with(Some(at25(false)), &options);
     let (r, off) = body_line_with(Some(at25(true)), &options);
@@ -287,7 +294,8 @@ fn one_warm_started_iteration_per_replan_tracks_like_converged_replans() {
             timing: Timing::Budget,
             max_iters,
             warm_start,
-            ..Replan::at(50.0)
+            // The formulation the study of docs/replanning.md measured (`--replan-anchor desired`).
+            ..Replan::at(50.0).from_desired()
         };
         line_run_on(&plant, Vector2::new(1.0, 1.0), 2.0, Some(replan), &options)
     };
