@@ -163,10 +163,7 @@ fn bad_replan_input_is_a_one_line_error() {
             vec!["--replan", "50", "--replan-shape-penalty-on", "all"],
             "--replan-shape-penalty-on: applies with shape_penalty only",
         ),
-        (
-            vec!["--replan-arm-outer-loop"],
-            "--replan-arm-outer-loop",
-        ),
+        (vec!["--replan-arm-outer-loop"], "--replan-arm-outer-loop"),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
         all.extend(args.iter().copied());
