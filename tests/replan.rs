@@ -385,6 +385,8 @@ fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
         row("examples/scenarios/ballbot-line-pushed.toml", "off", true),
         row("examples/scenarios/body-line-pushed.toml", "own", true),
         row("examples/scenarios/cart-pole-pushed.toml", "off", true),
+        row("examples/scenarios/planar-ballbot-pushed.toml", "off", true),
+        row("examples/scenarios/ballbot-arms-pushed.toml", "off", true),
         Row {
             torque_factor: 10.0,
             miss: Some(Miss::Torque(3.0, 10.0)),
