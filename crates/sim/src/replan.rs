@@ -214,12 +214,14 @@ impl Replan {
             predict: true,
             warm_start: false,
             max_iters: None,
-            errors: ReplanErrors::CurrentPlan { drift: DRIFT },
-            continuous_acceleration: true,
+            // Set by `gentle` below, which holds gentle replanning's values in one place.
+            errors: ReplanErrors::Desired,
+            continuous_acceleration: false,
             prediction: Prediction::ErrorHeld,
             shape_anchor: None,
             arm_outer_loop: false,
         }
+        .gentle()
     }
 
     /// These settings with gentle replanning (docs/replanning.md, "Gentle replanning"): errors
