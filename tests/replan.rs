@@ -362,15 +362,16 @@ enum Miss {
 
 /// Issue 23, item 2 (docs/replanning.md, "Replanning's defaults"): replanning at its defaults
 /// (50 Hz on budget timing, nothing else given: gentle replanning, the arms without their share
-/// of the outer loop) against Fig. 4 on the same run, on each system's pushed scenario and every
-/// Sec. V experiment but arms-raised (body-line, body-bezier, arms-forward, arms-lateral,
-/// arms-waving, body-arms, carry): it completes, its peak lean stays inside the lean shape's
-/// linear region (the run's `shape_bound_deg`), its peak torque is at most 3× Fig. 4's, it
-/// fails no replan undisturbed and at most 1 % disturbed, and it ends no further from the goal
-/// than Fig. 4. The two misses, measured and documented: two-wheeled-pushed peaks at 8.4× Fig.
-/// 4's torque (a hand-over cycle of its fast balancing loop) and body-arms ends 0.70 mm from
-/// the goal against Fig. 4's 0.65 mm (still converging when the run ends); each is held in a
-/// band round its measured value, and meets the other three criteria.
+/// of the outer loop, the hand-over predicted on the designed loop's fast modes) against Fig. 4
+/// on the same run, on each system's pushed scenario and every Sec. V experiment but
+/// arms-raised (body-line, body-bezier, arms-forward, arms-lateral, arms-waving, body-arms,
+/// carry): it completes, its peak lean stays inside the lean shape's linear region (the run's
+/// `shape_bound_deg`), its peak torque is at most 3× Fig. 4's, it fails no replan undisturbed
+/// and at most 1 % disturbed, and it ends no further from the goal than Fig. 4. The one miss,
+/// measured and documented: body-arms ends 0.70 mm from the goal against Fig. 4's 0.65 mm
+/// (still converging when the run ends), held in a band round its measured value, and meets
+/// the other three criteria. (two-wheeled-pushed, 8.4× Fig. 4's torque with the error held,
+/// meets all four since the fast modes' prediction: 1.01×.)
 #[test]
 fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
     let row = |scenario, friction, disturbed| Row {
@@ -387,11 +388,7 @@ fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
         row("examples/scenarios/cart-pole-pushed.toml", "off", true),
         row("examples/scenarios/planar-ballbot-pushed.toml", "off", true),
         row("examples/scenarios/ballbot-arms-pushed.toml", "off", true),
-        Row {
-            torque_factor: 10.0,
-            miss: Some(Miss::Torque(3.0, 10.0)),
-            ..row("examples/scenarios/two-wheeled-pushed.toml", "off", true)
-        },
+        row("examples/scenarios/two-wheeled-pushed.toml", "off", true),
         row("body-line", "off", false),
         row("body-bezier", "off", false),
         row("arms-waving", "off", false),
@@ -484,6 +481,43 @@ fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
         None => {}
     }
     s
+}
+
+/// Issue 23, item 2 (docs/replanning.md, "Predicting the modes that settle"): the default
+/// prediction holds the measured deviation from the current plan over the period but for the
+/// part on the designed loop's modes that settle within it (`|μ| < e⁻³` over the period),
+/// which it carries through the loop. With the error held whole (`--replan-prediction
+/// error-held`, the default before) two-wheeled-pushed's period-two cycle at the hand-overs
+/// returns (measured 8.44× Fig. 4's torque, held in a band: the other three criteria met); on
+/// the ballbot, whose designed loop has no such mode at 50 Hz, the default is the held error
+/// bit for bit (every figure of the summary but the measured planning times).
+#[test]
+fn the_fast_modes_prediction_removes_the_two_wheeled_cycle_and_is_the_held_error_elsewhere() {
+    let held = [DEFAULTS, &["--replan-prediction", "error-held"]].concat();
+    let cycle = Row {
+        scenario: "examples/scenarios/two-wheeled-pushed.toml",
+        friction: "off",
+        disturbed: true,
+        torque_factor: 10.0,
+        final_factor: 1.0,
+        miss: Some(Miss::Torque(3.0, 10.0)),
+    };
+    let go = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--scenario", "body-line", "--json"];
+        args.extend(extra);
+        let mut s = json(&args);
+        // What the machine's load decides: the planning times and the deadlines they miss.
+        let r = s["replan"].as_object_mut().unwrap();
+        r.retain(|k, _| !k.starts_with("time") && k != "deadline_misses");
+        s
+    };
+    std::thread::scope(|scope| {
+        let held = &held;
+        scope.spawn(move || meets_item_2(&cycle, held));
+        let default = scope.spawn(move || go(DEFAULTS));
+        let error_held = go(held);
+        assert_eq!(default.join().unwrap(), error_held);
+    });
 }
 
 /// Issue 23, item 2 (docs/replanning.md, "Prediction from the designed closed loop"): with

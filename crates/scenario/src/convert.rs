@@ -355,7 +355,13 @@ impl Scenario {
                     Some(crate::schema::ReplanPrediction::ClosedLoop) => {
                         shapeplan_sim::Prediction::ClosedLoop
                     }
-                    Some(crate::schema::ReplanPrediction::ErrorHeld) | None => base.prediction,
+                    Some(crate::schema::ReplanPrediction::FastModes) => {
+                        shapeplan_sim::Prediction::FastModes
+                    }
+                    Some(crate::schema::ReplanPrediction::ErrorHeld) => {
+                        shapeplan_sim::Prediction::ErrorHeld
+                    }
+                    None => base.prediction,
                 },
                 arm_outer_loop: r.arm_outer_loop.unwrap_or(base.arm_outer_loop),
                 shape_anchor: r.shape_penalty.map(|weight| shapeplan_sim::ShapeAnchor {

@@ -163,9 +163,10 @@ pub struct ReplanTable {
     /// hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md)
     /// or `desired` (the measured deviation from the desired motion).
     pub anchor: Option<ReplanAnchor>,
-    /// With `timing = "budget"` and `predict`: `error-held` (default: the deviation from the
-    /// current plan stays over the period) or `closed-loop` (the shapes and rates carried over
-    /// the period by the designed closed loop, docs/replanning.md).
+    /// With `timing = "budget"` and `predict`: `error-held` (the deviation from the current
+    /// plan stays over the period), `closed-loop` (the shapes and rates carried over the period
+    /// by the designed closed loop) or `fast-modes` (default: the error held but for the modes
+    /// the designed loop removes within the period, docs/replanning.md).
     pub prediction: Option<ReplanPrediction>,
     /// Weight, m/rad, of a penalty in each replan's objective on its shapes departing from a
     /// reference plan's (docs/replanning.md). Default: no penalty.
@@ -200,8 +201,8 @@ pub enum ReplanPenaltyOn {
     All,
 }
 
-/// How a budget-timed replan predicts the hand-over state (`prediction = "error-held"` or
-/// `"closed-loop"`).
+/// How a budget-timed replan predicts the hand-over state (`prediction = "error-held"`,
+/// `"closed-loop"` or `"fast-modes"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ReplanPrediction {
@@ -209,6 +210,9 @@ pub enum ReplanPrediction {
     ErrorHeld,
     /// The designed closed loop ([`shapeplan_sim::Prediction::ClosedLoop`]).
     ClosedLoop,
+    /// The held error but for the modes the designed loop settles within the period
+    /// ([`shapeplan_sim::Prediction::FastModes`]).
+    FastModes,
 }
 
 /// Which errors a replan blends out (`anchor = "desired"` or `"plan"`).

@@ -421,8 +421,8 @@ pub static SETTINGS: &[Setting] = &[
         .doc("Which errors each new plan blends out: `plan` (the deviation from the current plan, with a hand-over continuous in the shape accelerations: gentle replanning, docs/replanning.md) or `desired` (the measured deviation from the desired motion, the formulation before gentle replanning)"),
     row("simulation.replan.prediction", Grammar::Name, SIMULATE_MONTECARLO)
         .flag("replan-prediction")
-        .none("error-held")
-        .doc("With budget timing: how each new plan predicts the state at its hand-over: `error-held` (the measured deviation from the current plan stays over the period) or `closed-loop` (the shapes and rates carried over the period by the designed balancing and outer loops, docs/replanning.md)"),
+        .none("fast-modes")
+        .doc("With budget timing: how each new plan predicts the state at its hand-over: `error-held` (the measured deviation from the current plan stays over the period), `closed-loop` (the shapes and rates carried over the period by the designed balancing and outer loops) or `fast-modes` (the error held but for the modes the designed loops remove within the period, carried through them; docs/replanning.md)"),
     row("simulation.replan.shape_penalty", Grammar::Number, SIMULATE_MONTECARLO)
         .flag("replan-shape-penalty")
         .none("off")

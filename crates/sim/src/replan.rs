@@ -75,7 +75,9 @@ pub struct Replan {
     /// [`Replan::from_desired`] (docs/replanning.md, "Gentle replanning").
     pub continuous_acceleration: bool,
     /// With [`Self::predict`] on budget timing: how the state at the hand-over is predicted.
-    /// Default [`Prediction::ErrorHeld`].
+    /// Default [`Prediction::FastModes`] (the held error on a system whose designed loop has no
+    /// mode that settles within the period; docs/replanning.md, "Predicting the modes that
+    /// settle").
     pub prediction: Prediction,
     /// A penalty in each replan's objective on departing from reference shapes
     /// ([`Start::with_shape_reference`](shapeplan_planner::Start::with_shape_reference);
@@ -131,8 +133,8 @@ pub enum AnchoredShapes {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Prediction {
     /// The current plan's state there plus the measured deviation from it, as if the tracking
-    /// error stayed constant over the period (the usual MPC delay compensation).
-    #[default]
+    /// error stayed constant over the period (the usual MPC delay compensation; the default
+    /// before issue 23 item 2's two-wheeled row, docs/replanning.md).
     ErrorHeld,
     /// The shapes and all rates: the current plan's state there plus the measured deviation
     /// (and the controllers' own state) carried over the period by the designed closed loop,
@@ -146,6 +148,18 @@ pub enum Prediction {
     /// longer has, and the controllers kick the other way at each hand-over (measured: a
     /// period-two cycle on the two-wheeled robot, which this removes).
     ClosedLoop,
+    /// The held error ([`Prediction::ErrorHeld`]) but for the part the designed closed loop
+    /// removes within the period: the measured deviation (and the controllers' own state) split
+    /// into the closed loop's modes over one period ([`ClosedLoop`](Prediction::ClosedLoop)'s
+    /// transition `Φ_cl^P`), the fast ones (`|μ| <`
+    /// [`SETTLED`](crate::stability::SETTLED)) carried through the loop, the others held. A
+    /// system whose loop has no such mode at the replan rate (the ballbots at 50 Hz) predicts
+    /// exactly as with the held error; on one whose balancing loop settles a deviation within
+    /// the period (the two-wheeled robot's wheel) the plan no longer starts at an error the
+    /// robot does not have (docs/replanning.md, "Predicting the modes that settle"). The
+    /// default.
+    #[default]
+    FastModes,
 }
 
 /// Which position and velocity errors a replan blends out of its desired motion
@@ -199,7 +213,8 @@ pub const SHAPE_BLEND: f64 = 0.5;
 
 impl Replan {
     /// Replanning at `hz` with the other defaults: gentle replanning ([`Self::gentle`]) without
-    /// the arms' share of the outer loop, the setting measured safest on every system and
+    /// the arms' share of the outer loop, the hand-over predicted on the designed loop's fast
+    /// modes ([`Prediction::FastModes`]), the setting measured safest on every system and
     /// experiment (docs/replanning.md, "Replanning's defaults").
     pub fn at(hz: f64) -> Self {
         Self {
@@ -217,7 +232,7 @@ impl Replan {
             // Set by `gentle` below, which holds gentle replanning's values in one place.
             errors: ReplanErrors::Desired,
             continuous_acceleration: false,
-            prediction: Prediction::ErrorHeld,
+            prediction: Prediction::FastModes,
             shape_anchor: None,
             arm_outer_loop: false,
         }
@@ -381,16 +396,19 @@ where
     // With the closed-loop prediction: the designed loop's transition over one period.
     let predict = replan.predict && replan.timing == Timing::Budget;
     let transition = match replan.prediction {
-        Prediction::ClosedLoop if predict => {
-            let one = crate::stability::closed_loop_transition::<Sys, NX, NS, N>(
-                model,
-                &settings.control,
-            )?;
-            let mut m = DMatrix::<f64>::identity(one.matrix.nrows(), one.matrix.ncols());
-            for _ in 0..every {
-                m = &one.matrix * m;
-            }
-            Some((m, one.arms))
+        Prediction::ClosedLoop if predict => Some(period_transition::<Sys, NX, NS, N>(
+            model,
+            &settings.control,
+            every,
+        )?),
+        _ => None,
+    };
+    // With the fast modes' prediction: the correction to the held error, `None` without a
+    // fast mode (the held error, bit for bit).
+    let fast = match replan.prediction {
+        Prediction::FastModes if predict => {
+            let (m, arms) = period_transition::<Sys, NX, NS, N>(model, &settings.control, every)?;
+            crate::stability::fast_mode_correction(&m).map(|g| (g, arms))
         }
         _ => None,
     };
@@ -430,20 +448,18 @@ where
                         None => {
                             q0 += then.q - now.q;
                             qd0 += then.qd - now.qd;
+                            if let Some((g, arms)) = &fast {
+                                // The fast modes' part carried through the loop.
+                                let c = g * deviation(qm, qdm, &now, arms, integral, filtered);
+                                for i in 0..N {
+                                    q0[i] += c[i];
+                                    qd0[i] += c[N + i];
+                                }
+                            }
                         }
                         Some((m, arms)) => {
                             // z = [q − q^p, q̇ − q̇^p, ∫e, filtered] carried over the period.
-                            let na = arms.len();
-                            let mut z = DVector::<f64>::zeros(2 * N + 2 * na);
-                            for i in 0..N {
-                                z[i] = qm[i] - now.q[i];
-                                z[N + i] = qdm[i] - now.qd[i];
-                            }
-                            for (j, &a) in arms.iter().enumerate() {
-                                z[2 * N + j] = integral[a];
-                                z[2 * N + na + j] = filtered[a];
-                            }
-                            let z = m * z;
+                            let z = m * deviation(qm, qdm, &now, arms, integral, filtered);
                             // Shapes and every rate from the closed loop; the positions
                             // keep their measured error (the outer loop's slow mode, which
                             // friction and pushes hold where the model would remove it).
@@ -566,6 +582,47 @@ where
     }
     result.metrics.replan = Some(stats);
     Ok(result)
+}
+
+/// The designed closed loop's transition over one replan period of `every` control ticks
+/// (`Φ_cl^P`) and its arms' shape indices ([`crate::stability::closed_loop_transition`]).
+fn period_transition<Sys, const NX: usize, const NS: usize, const N: usize>(
+    model: &Sys,
+    control: &crate::ControlSettings,
+    every: usize,
+) -> Result<(DMatrix<f64>, Vec<usize>), SimError>
+where
+    Sys: ShapeAcceleratedSystem<NX, NS, N>,
+{
+    let one = crate::stability::closed_loop_transition::<Sys, NX, NS, N>(model, control)?;
+    let mut m = DMatrix::<f64>::identity(one.matrix.nrows(), one.matrix.ncols());
+    for _ in 0..every {
+        m = &one.matrix * m;
+    }
+    Ok((m, one.arms))
+}
+
+/// The closed loop's state `z = [q − q^p, q̇ − q̇^p, ∫e_arms, filtered_arms]`: the measured
+/// deviation from the plan at `now` and the controllers' own state on `arms`.
+fn deviation<const NS: usize, const N: usize>(
+    qm: &SVector<f64, N>,
+    qdm: &SVector<f64, N>,
+    now: &crate::control::RefState<N>,
+    arms: &[usize],
+    integral: &SVector<f64, NS>,
+    filtered: &SVector<f64, NS>,
+) -> DVector<f64> {
+    let na = arms.len();
+    let mut z = DVector::<f64>::zeros(2 * N + 2 * na);
+    for i in 0..N {
+        z[i] = qm[i] - now.q[i];
+        z[N + i] = qdm[i] - now.qd[i];
+    }
+    for (j, &a) in arms.iter().enumerate() {
+        z[2 * N + j] = integral[a];
+        z[2 * N + na + j] = filtered[a];
+    }
+    z
 }
 
 /// The errors a replan at `tp` blends out with [`ReplanErrors::CurrentPlan`]: the start's

@@ -282,3 +282,111 @@ where
         }),
     ))
 }
+
+/// The share of a mode's deviation that the designed loop must remove within one replan period
+/// for [`crate::Prediction::FastModes`] to count the mode as settled by the hand-over: a mode
+/// of the period's transition `Φ_cl^P` with eigenvalue `|μ| <` this (95 % of its deviation
+/// gone within the period, `e⁻³`).
+pub const SETTLED: f64 = 0.049_787_068_367_863_944;
+
+/// Points of the contour integral of [`fast_mode_correction`].
+const CONTOUR_POINTS: usize = 256;
+
+/// With `phi_p` the designed closed loop's transition over one replan period (`Φ_cl^P`): the
+/// correction `(Φ_cl^P − I) Π_f` that, added to a deviation `z` held over the period, carries
+/// the part of `z` on the fast modes (those with `|μ| <` [`SETTLED`]: the loop removes them
+/// within the period) through the closed loop and holds the rest. `Π_f` is the spectral
+/// projector on the fast modes, the resolvent's contour integral on a circle between the fast
+/// and the slow eigenvalues (trapezoid rule, exact to rounding for a gap of this size; every
+/// mode fast: `Π_f = I`, the closed loop's prediction). `None` when no mode is fast, so the
+/// prediction is the held error, bit for bit.
+pub(crate) fn fast_mode_correction(phi_p: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    use nalgebra::Complex;
+    let n = phi_p.nrows();
+    let ident = DMatrix::<f64>::identity(n, n);
+    let mags: Vec<f64> = phi_p
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .collect();
+    let fast = mags
+        .iter()
+        .copied()
+        .filter(|&m| m < SETTLED)
+        .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))))?;
+    let slow = mags
+        .iter()
+        .copied()
+        .filter(|&m| m >= SETTLED)
+        .fold(f64::INFINITY, f64::min);
+    if !slow.is_finite() {
+        return Some(phi_p - ident);
+    }
+    // A circle between the two groups (in ratio), not too near zero for the resolvent.
+    let r = (fast.max(1e-3 * SETTLED) * slow).sqrt();
+    let a = phi_p.map(|x| Complex::new(x, 0.0));
+    let mut proj = DMatrix::<Complex<f64>>::zeros(n, n);
+    for k in 0..CONTOUR_POINTS {
+        let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.5) / CONTOUR_POINTS as f64;
+        let z = Complex::from_polar(r, th);
+        let shifted = DMatrix::<Complex<f64>>::identity(n, n) * z - &a;
+        let inv = shifted.try_inverse()?;
+        proj += inv * z;
+    }
+    let proj = proj.map(|c| c.re / CONTOUR_POINTS as f64);
+    Some((phi_p - ident) * proj)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fast_mode_correction;
+    use nalgebra::DMatrix;
+
+    /// `V · blocks · V⁻¹` in a basis `V` that is not orthogonal.
+    fn similar(blocks: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+        let v = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 0.5, 0.2, -0.1, 0.3, 1.0, -0.4, 0.2, -0.2, 0.7, 1.0, 0.3, 0.1, -0.3, 0.6, 1.0,
+            ],
+        );
+        let vi = v.clone().try_inverse().unwrap();
+        (&v * blocks * vi, v)
+    }
+
+    #[test]
+    fn the_fast_modes_are_carried_through_the_loop_and_the_slow_ones_held() {
+        // A fast complex pair (|μ| = 0.01) and two slow modes, 0.6 and 0.95.
+        let (c, s) = (0.01 * 0.7_f64.cos(), 0.01 * 0.7_f64.sin());
+        let blocks = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.95,
+            ],
+        );
+        let (phi, v) = similar(&blocks);
+        let g = fast_mode_correction(&phi).unwrap();
+        for j in 0..4 {
+            let z = v.column(j).into_owned();
+            let predicted = &z + &g * &z;
+            let want = if j < 2 { &phi * &z } else { z.clone() };
+            assert!(
+                (&predicted - &want).norm() < 1e-12,
+                "mode {j}: {predicted} against {want}"
+            );
+        }
+        // No fast mode: none (the held error, bit for bit); every mode fast: the closed loop.
+        let (slow, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+            0.3, 0.6, 0.9, 1.0,
+        ])));
+        assert!(fast_mode_correction(&slow).is_none());
+        let (quick, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+            1e-3, 2e-3, 0.0, 1e-6,
+        ])));
+        let all = fast_mode_correction(&quick).unwrap();
+        let ident = DMatrix::<f64>::identity(4, 4);
+        assert!((all - (&quick - ident)).norm() < 1e-15);
+    }
+}

@@ -154,11 +154,12 @@ fn replan_settings_are_checked() {
     assert_eq!(desired.errors, ReplanErrors::Desired);
     assert!(!desired.continuous_acceleration);
     assert_eq!(desired.clone().gentle(), plain);
-    // The hand-over prediction is a setting of its own: "the error stays" by default, and
-    // gentle replanning leaves it (docs/replanning.md, "Prediction from the designed closed
-    // loop").
-    assert_eq!(plain.prediction, Prediction::ErrorHeld);
-    assert_eq!(gentle.prediction, Prediction::ErrorHeld);
+    // The hand-over prediction is a setting of its own: the error held but for the modes the
+    // designed loop settles within the period, by default, and gentle replanning leaves it
+    // (docs/replanning.md, "Predicting the modes that settle").
+    assert_eq!(plain.prediction, Prediction::FastModes);
+    assert_eq!(gentle.prediction, Prediction::FastModes);
+    assert_eq!(Prediction::default(), Prediction::FastModes);
     // Parts as a file or the flags give them: a shape blend on the smooth blend is refused.
     let e = Replan::at(50.0).with_blend_kind(Some(true), Some(0.3));
     assert!(
