@@ -297,10 +297,10 @@ const CONTOUR_POINTS: usize = 256;
 /// the part of `z` on the fast modes (those with `|μ| <` [`SETTLED`]: the loop removes them
 /// within the period) through the closed loop and holds the rest. `Π_f` is the spectral
 /// projector on the fast modes, the resolvent's contour integral on a circle between the fast
-/// and the slow eigenvalues (trapezoid rule, exact to rounding for a gap of this size; every
-/// mode fast: `Π_f = I`, the closed loop's prediction). `None` when no mode is fast, so the
+/// and the slow eigenvalues (trapezoid rule, whose error falls as the gap's ratio to the power
+/// of the points; every mode fast: `Π_f = I`, the closed loop's prediction). `None` when no mode is fast, so the
 /// prediction is the held error, bit for bit.
-pub(crate) fn fast_mode_correction(phi_p: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+pub fn fast_mode_correction(phi_p: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     use nalgebra::Complex;
     let n = phi_p.nrows();
     let ident = DMatrix::<f64>::identity(n, n);
@@ -335,58 +335,4 @@ pub(crate) fn fast_mode_correction(phi_p: &DMatrix<f64>) -> Option<DMatrix<f64>>
     }
     let proj = proj.map(|c| c.re / CONTOUR_POINTS as f64);
     Some((phi_p - ident) * proj)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::fast_mode_correction;
-    use nalgebra::DMatrix;
-
-    /// `V · blocks · V⁻¹` in a basis `V` that is not orthogonal.
-    fn similar(blocks: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
-        let v = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                1.0, 0.5, 0.2, -0.1, 0.3, 1.0, -0.4, 0.2, -0.2, 0.7, 1.0, 0.3, 0.1, -0.3, 0.6, 1.0,
-            ],
-        );
-        let vi = v.clone().try_inverse().unwrap();
-        (&v * blocks * vi, v)
-    }
-
-    #[test]
-    fn the_fast_modes_are_carried_through_the_loop_and_the_slow_ones_held() {
-        // A fast complex pair (|μ| = 0.01) and two slow modes, 0.6 and 0.95.
-        let (c, s) = (0.01 * 0.7_f64.cos(), 0.01 * 0.7_f64.sin());
-        let blocks = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.95,
-            ],
-        );
-        let (phi, v) = similar(&blocks);
-        let g = fast_mode_correction(&phi).unwrap();
-        for j in 0..4 {
-            let z = v.column(j).into_owned();
-            let predicted = &z + &g * &z;
-            let want = if j < 2 { &phi * &z } else { z.clone() };
-            assert!(
-                (&predicted - &want).norm() < 1e-12,
-                "mode {j}: {predicted} against {want}"
-            );
-        }
-        // No fast mode: none (the held error, bit for bit); every mode fast: the closed loop.
-        let (slow, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
-            0.3, 0.6, 0.9, 1.0,
-        ])));
-        assert!(fast_mode_correction(&slow).is_none());
-        let (quick, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
-            1e-3, 2e-3, 0.0, 1e-6,
-        ])));
-        let all = fast_mode_correction(&quick).unwrap();
-        let ident = DMatrix::<f64>::identity(4, 4);
-        assert!((all - (&quick - ident)).norm() < 1e-15);
-    }
 }

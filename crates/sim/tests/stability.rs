@@ -4,12 +4,14 @@
 //! the 500 Hz loop unstable; a rate too low refused; every registered system's default loop is
 //! checked over the registry in the root package's `tests/stability.rs`.
 
-use nalgebra::{Matrix3, SVector, Vector2, Vector3};
+use nalgebra::{DMatrix, Matrix3, SVector, Vector2, Vector3};
 use shapeplan_core::{
     Body, Mechanism, ModelError, ParameterSet, Scalar, ShapeAcceleratedSystem, ShapeSet, lit, rot_y,
 };
 use shapeplan_planner::{Request, plan};
-use shapeplan_sim::stability::{closed_loop_radius, needed_rate, require_stable, resolve_rate};
+use shapeplan_sim::stability::{
+    closed_loop_radius, fast_mode_correction, needed_rate, require_stable, resolve_rate,
+};
 use shapeplan_sim::{ControlSettings, LoopSettings, PlanReference, PlantOptions, Push, SimError};
 use shapeplan_trajectory::Trajectory;
 
@@ -299,4 +301,57 @@ fn a_rate_too_low_is_refused() {
     }
     let r = require_stable::<_, 2, 6, 8>(&sys, &LoopSettings::default()).unwrap();
     assert!(r < 1.0);
+}
+
+/// `V · blocks · V⁻¹` in a basis `V` that is not orthogonal.
+fn similar(blocks: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    let v = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            1.0, 0.5, 0.2, -0.1, 0.3, 1.0, -0.4, 0.2, -0.2, 0.7, 1.0, 0.3, 0.1, -0.3, 0.6, 1.0,
+        ],
+    );
+    let vi = v.clone().try_inverse().unwrap();
+    (&v * blocks * vi, v)
+}
+
+/// [`fast_mode_correction`], the replanning default's prediction (docs/replanning.md,
+/// "Predicting the modes that settle"): on a transition with a fast complex pair and two slow
+/// modes, in a basis that is not orthogonal, a deviation on a fast mode is carried through the
+/// loop and one on a slow mode is held; no fast mode gives none (the held error), every mode
+/// fast the closed loop's whole transition.
+#[test]
+fn the_fast_modes_are_carried_through_the_loop_and_the_slow_ones_held() {
+    // A fast complex pair (|μ| = 0.01) and two slow modes, 0.6 and 0.95.
+    let (c, s) = (0.01 * 0.7_f64.cos(), 0.01 * 0.7_f64.sin());
+    let blocks = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            c, -s, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.95,
+        ],
+    );
+    let (phi, v) = similar(&blocks);
+    let g = fast_mode_correction(&phi).unwrap();
+    for j in 0..4 {
+        let z = v.column(j).into_owned();
+        let predicted = &z + &g * &z;
+        let want = if j < 2 { &phi * &z } else { z.clone() };
+        assert!(
+            (&predicted - &want).norm() < 1e-12,
+            "mode {j}: {predicted} against {want}"
+        );
+    }
+    // No fast mode: none (the held error, bit for bit); every mode fast: the closed loop.
+    let (slow, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+        0.3, 0.6, 0.9, 1.0,
+    ])));
+    assert!(fast_mode_correction(&slow).is_none());
+    let (quick, _) = similar(&DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![
+        1e-3, 2e-3, 0.0, 1e-6,
+    ])));
+    let all = fast_mode_correction(&quick).unwrap();
+    let ident = DMatrix::<f64>::identity(4, 4);
+    assert!((all - (&quick - ident)).norm() < 1e-15);
 }
