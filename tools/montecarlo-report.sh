@@ -16,11 +16,12 @@ declare -A cmd
 # defaults followed the pendulum rate and the balancing weight (docs/montecarlo.md, "Defaults
 # that scale with the robot"); with them the commands draw the recorded trials. The replanning
 # settings of then as flags too (50 Hz, errors against the desired motion, the arms' share of the
-# outer loop on), the defaults before gentle replanning (docs/replanning.md, "Replanning's defaults").
-replan_then="--replan 50 --replan-anchor desired --replan-arm-outer-loop"
+# outer loop on, the hand-over error held), the defaults before gentle replanning and the fast
+# modes' prediction (docs/replanning.md, "Replanning's defaults").
+replan_then="--replan 50 --replan-anchor desired --replan-arm-outer-loop --replan-prediction error-held"
 cmd[body-line]="montecarlo --to 1,1 --duration 4 --trials $line_trials --seed 1 --push-max 53.1 --offset-max 0.0198 --noise 0.05,0.482 $replan_then --out $out/body-line"
-cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --push-max 73.3 --offset-max 0.0252 --noise 0.05,0.428 --replan-anchor desired --replan-arm-outer-loop --out $out/body-arms"
-ranges_note="The ranges and the replanning settings are given as flags: the defaults of commit 868e5ca, where this study ran (the ranges now follow the pendulum rate and the balancing weight, docs/montecarlo.md; replanning is now gentle, without the arms' share of the outer loop, docs/replanning.md), so the command draws these trials and replans as they did."
+cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --push-max 73.3 --offset-max 0.0252 --noise 0.05,0.428 --replan-anchor desired --replan-arm-outer-loop --replan-prediction error-held --out $out/body-arms"
+ranges_note="The ranges and the replanning settings are given as flags: the defaults of commit 868e5ca, where this study ran (the ranges now follow the pendulum rate and the balancing weight, docs/montecarlo.md; replanning is now gentle, without the arms' share of the outer loop, its hand-over predicted on the designed loop's fast modes, docs/replanning.md), so the command draws these trials and replans as they did."
 names=()
 [ "$line_trials" != 0 ] && names+=(body-line)
 [ "$arms_trials" != 0 ] && names+=(body-arms)
