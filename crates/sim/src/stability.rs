@@ -282,3 +282,57 @@ where
         }),
     ))
 }
+
+/// The share of a mode's deviation that the designed loop must remove within one replan period
+/// for [`crate::Prediction::FastModes`] to count the mode as settled by the hand-over: a mode
+/// of the period's transition `Φ_cl^P` with eigenvalue `|μ| <` this (95 % of its deviation
+/// gone within the period, `e⁻³`).
+pub const SETTLED: f64 = 0.049_787_068_367_863_944;
+
+/// Points of the contour integral of [`fast_mode_correction`].
+const CONTOUR_POINTS: usize = 256;
+
+/// With `phi_p` the designed closed loop's transition over one replan period (`Φ_cl^P`): the
+/// correction `(Φ_cl^P − I) Π_f` that, added to a deviation `z` held over the period, carries
+/// the part of `z` on the fast modes (those with `|μ| <` [`SETTLED`]: the loop removes them
+/// within the period) through the closed loop and holds the rest. `Π_f` is the spectral
+/// projector on the fast modes, the resolvent's contour integral on a circle between the fast
+/// and the slow eigenvalues (trapezoid rule, whose error falls as the gap's ratio to the power
+/// of the points; every mode fast: `Π_f = I`, the closed loop's prediction). `None` when no mode is fast, so the
+/// prediction is the held error, bit for bit.
+pub fn fast_mode_correction(phi_p: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    use nalgebra::Complex;
+    let n = phi_p.nrows();
+    let ident = DMatrix::<f64>::identity(n, n);
+    let mags: Vec<f64> = phi_p
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .collect();
+    let fast = mags
+        .iter()
+        .copied()
+        .filter(|&m| m < SETTLED)
+        .fold(None, |a: Option<f64>, m| Some(a.map_or(m, |a| a.max(m))))?;
+    let slow = mags
+        .iter()
+        .copied()
+        .filter(|&m| m >= SETTLED)
+        .fold(f64::INFINITY, f64::min);
+    if !slow.is_finite() {
+        return Some(phi_p - ident);
+    }
+    // A circle between the two groups (in ratio), not too near zero for the resolvent.
+    let r = (fast.max(1e-3 * SETTLED) * slow).sqrt();
+    let a = phi_p.map(|x| Complex::new(x, 0.0));
+    let mut proj = DMatrix::<Complex<f64>>::zeros(n, n);
+    for k in 0..CONTOUR_POINTS {
+        let th = 2.0 * std::f64::consts::PI * (k as f64 + 0.5) / CONTOUR_POINTS as f64;
+        let z = Complex::from_polar(r, th);
+        let shifted = DMatrix::<Complex<f64>>::identity(n, n) * z - &a;
+        let inv = shifted.try_inverse()?;
+        proj += inv * z;
+    }
+    let proj = proj.map(|c| c.re / CONTOUR_POINTS as f64);
+    Some((phi_p - ident) * proj)
+}
