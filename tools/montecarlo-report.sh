@@ -12,15 +12,13 @@ arms_trials=${2:-1000}
 out=docs/results/montecarlo
 mkdir -p "$out"
 declare -A cmd
-# The recorded study's ranges as flags: the defaults of commit 868e5ca, where it ran, before the
-# defaults followed the pendulum rate and the balancing weight (docs/montecarlo.md, "Defaults
-# that scale with the robot"); with them the commands draw the recorded trials. The replanning
-# settings of then as flags too (50 Hz, errors against the desired motion, the arms' share of the
-# outer loop on), the defaults before gentle replanning (docs/replanning.md, "Replanning's defaults").
-replan_then="--replan 50 --replan-anchor desired --replan-arm-outer-loop"
-cmd[body-line]="montecarlo --to 1,1 --duration 4 --trials $line_trials --seed 1 --push-max 53.1 --offset-max 0.0198 --noise 0.05,0.482 $replan_then --out $out/body-line"
-cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --push-max 73.3 --offset-max 0.0252 --noise 0.05,0.428 --replan-anchor desired --replan-arm-outer-loop --out $out/body-arms"
-ranges_note="The ranges and the replanning settings are given as flags: the defaults of commit 868e5ca, where this study ran (the ranges now follow the pendulum rate and the balancing weight, docs/montecarlo.md; replanning is now gentle, without the arms' share of the outer loop, docs/replanning.md), so the command draws these trials and replans as they did."
+# Every range, replanning setting and the study's architectures at today's defaults (the ranges
+# follow the pendulum rate and the balancing weight, docs/montecarlo.md; replanning is gentle,
+# without the arms' share of the outer loop, docs/replanning.md); the body-arms study's own
+# replanning settings are in its scenario file.
+cmd[body-line]="montecarlo --to 1,1 --duration 4 --trials $line_trials --seed 1 --out $out/body-line"
+cmd[body-arms]="montecarlo --scenario examples/scenarios/montecarlo-body-arms.toml --trials $arms_trials --seed 1 --out $out/body-arms"
+ranges_note="The ranges and replanning settings are the defaults of the commit below (docs/montecarlo.md, docs/replanning.md); the scenario file gives the body-arms study's own."
 names=()
 [ "$line_trials" != 0 ] && names+=(body-line)
 [ "$arms_trials" != 0 ] && names+=(body-arms)

@@ -51,7 +51,7 @@ pub use problem::{
 pub use request::{Method, NetSign, Request, ShapeConstraint};
 pub use result::{Evaluations, Plan, Status};
 pub use solve::plan;
-pub use start::{BlendKind, ShapeReference, Start};
+pub use start::{BlendKind, Correction, ShapeReference, Start};
 
 #[cfg(all(test, feature = "serde"))]
 mod serde_names {

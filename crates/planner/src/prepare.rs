@@ -4,7 +4,7 @@
 
 use crate::limits::excursions;
 use crate::start::{acceleration_weight, blend_weight, rate_weight, responsive_weights};
-use crate::{BlendKind, NetSign, PlanError, Prepared, Request, Start};
+use crate::{BlendKind, Correction, NetSign, PlanError, Prepared, Request, Start};
 use nalgebra::{DVector, SMatrix, SVector, Vector2};
 use num_dual::{Dual2, Dual64};
 use shapeplan_core::ShapeAcceleratedSystem;
@@ -123,7 +123,25 @@ where
         objective: req.objective(),
         prior: None,
         shape_penalty: None,
+        correction: None,
     };
+    // The correction by the lean body (the last n_x shapes' set) alone, where it shares the
+    // motion with other sets: its rows' factor 1/r, the other rows 0.
+    let body_factor = match req.start().map(Start::correction) {
+        Some(Correction::Body) => sets
+            .iter()
+            .zip(&ratios)
+            .find(|(s, _)| s.indices.contains(&(NS - 1)))
+            .filter(|(_, r)| **r > 0.0 && **r < 1.0)
+            .map(|(s, r)| {
+                SVector::<f64, NS>::from_fn(|i, _| {
+                    if s.indices.contains(&i) { 1.0 / r } else { 0.0 }
+                })
+            }),
+        _ => None,
+    };
+    // With it, the desired motion's own net signal (no errors), beside the one with them.
+    let mut net_plain = Vec::with_capacity(if body_factor.is_some() { m } else { 0 });
     let sign = match req.net_sign() {
         NetSign::Eq35 => -1.0,
         NetSign::AsPrintedInAlgorithm1 => 1.0,
@@ -163,6 +181,7 @@ where
     for (i, &t) in samples.t.iter().enumerate() {
         let jet = &samples.jets[i];
         let mut d: [SVector<f64, NX>; 5] = std::array::from_fn(|k| to_qx(&jet.d[k]));
+        let plain = [d[2], d[3], d[4]];
         match (&errors, kind) {
             (Some((e0, e1)), BlendKind::Smooth) => {
                 // (e₀ + e₁ t) w(t) and its derivatives (Leibniz: f'' = 0).
@@ -210,6 +229,9 @@ where
             d[3] + ac[1] * sign,
             d[4] + ac[2] * sign,
         ]);
+        if body_factor.is_some() {
+            net_plain.push(std::array::from_fn(|o| plain[o] + ac[o] * sign));
+        }
         prep.constrained
             .push(std::array::from_fn(|o| SVector::from_fn(|r, _| cq[r][o])));
         prep.acc_desired.push(d[2]);
@@ -230,7 +252,25 @@ where
         }
     }
     if let Some(start) = req.start() {
-        blend_shapes::<Sys, NX, NS, N>(sys, &mut prep, start, tb)?;
+        if let Some(factor) = body_factor {
+            // n_d: the same blend with no shape offsets, on the desired motion's own signal.
+            let mut desired_only = Prepared {
+                net: net_plain,
+                ..prep.clone()
+            };
+            blend_shapes::<Sys, NX, NS, N>(sys, &mut desired_only, start, tb, false)?;
+            blend_shapes::<Sys, NX, NS, N>(sys, &mut prep, start, tb, true)?;
+            let corr = prep
+                .net
+                .iter()
+                .zip(&desired_only.net)
+                .map(|(n, d)| std::array::from_fn(|o| n[o] - d[o]))
+                .collect();
+            prep.net = desired_only.net;
+            prep.correction = Some((corr, factor));
+        } else {
+            blend_shapes::<Sys, NX, NS, N>(sys, &mut prep, start, tb, true)?;
+        }
         // From a measured state the motion is never exactly along a line, so directions of K
         // that a rest-to-rest plan cannot see (e.g. K·(1, −1) on a diagonal) become weakly
         // observable and LM drives them to huge gains that fit measurement noise. A prior
@@ -344,17 +384,21 @@ fn blend_shapes<Sys, const NX: usize, const NS: usize, const N: usize>(
     prep: &mut Prepared<NX, NS>,
     start: &Start,
     tb: f64,
+    offsets: bool,
 ) -> Result<(), PlanError>
 where
     Sys: ShapeAcceleratedSystem<NX, NS, N>,
 {
+    // `offsets = false`: the blend of a plan with no shape offsets (the desired motion's part
+    // of a correction by the body, `Correction::Body`).
+    let on = if offsets { 1.0 } else { 0.0 };
     let (c0, c1, c2) = (
         prep.constrained[0][0],
         prep.constrained[0][1],
         prep.constrained[0][2],
     );
-    let d0 = SVector::<f64, NS>::from_fn(|r, _| start.q()[NX + r] - c0[r]);
-    let d1 = SVector::<f64, NS>::from_fn(|r, _| start.qd()[NX + r] - c1[r]);
+    let d0 = SVector::<f64, NS>::from_fn(|r, _| start.q()[NX + r] - c0[r]) * on;
+    let d1 = SVector::<f64, NS>::from_fn(|r, _| start.qd()[NX + r] - c1[r]) * on;
     let (a, c) = linearisation::<Sys, NX, NS, N>(sys)?;
     let (ts, responsive) = match start.kind() {
         BlendKind::Smooth => (tb, false),
@@ -374,7 +418,7 @@ where
     let d2 = match start.shape_acceleration() {
         Some(qdd) => SVector::<f64, NS>::from_fn(|r, _| {
             qdd[r] - c2[r] - pair0.0[2] * d0[r] - pair0.1[2] * d1[r]
-        }),
+        }) * on,
         None => SVector::zeros(),
     };
     let third = start.shape_acceleration().is_some();

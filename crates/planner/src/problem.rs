@@ -92,6 +92,12 @@ pub struct Prepared<const NX: usize, const NS: usize> {
     /// [`Start::with_shape_reference`](crate::Start::with_shape_reference) only): residual rows
     /// after the prior's. `None` otherwise.
     pub shape_penalty: Option<ShapePenalty<NS>>,
+    /// The correction carried by the lean body alone ([`Correction::Body`](crate::Correction::Body)):
+    /// its net signal `n_c` per sample (then [`Self::net`] is the desired motion's part `n_d`)
+    /// and the factor of each shape row (`1/r` on the lean set's rows, `r` its contribution
+    /// ratio; 0 on the others): row `f` of the plan is `K_f (n_d + s_f n_c) + fixed`. `None`
+    /// otherwise.
+    pub correction: Option<(Vec<[SVector<f64, NX>; 3]>, SVector<f64, NS>)>,
 }
 
 /// Residual rows `weight_j (q_s^p[shape_j](t_i) − reference_i[shape_j])` for every sample `i`
@@ -136,8 +142,33 @@ impl<const NX: usize, const NS: usize> Prepared<NX, NS> {
         DVector::from_fn(self.n_params(), |i, _| k[(self.free[i / NX], i % NX)])
     }
 
+    /// The net signal row `f` of `K` multiplies at sample `i` (value and two derivatives):
+    /// `q̈_net` and its derivatives, plus the row's share of the correction where the lean
+    /// body carries it ([`Self::correction`]).
+    #[inline]
+    pub fn net_of(&self, i: usize, f: usize) -> [SVector<f64, NX>; 3] {
+        match &self.correction {
+            None => self.net[i],
+            Some((corr, s)) => {
+                let (n, c) = (&self.net[i], &corr[i]);
+                std::array::from_fn(|o| n[o] + c[o] * s[f])
+            }
+        }
+    }
+
     /// Planned shape trajectory at sample `i`: `q_s = K q̈_net + q_ac` and its two derivatives.
     pub fn shapes(&self, k: &SMatrix<f64, NS, NX>, i: usize) -> [SVector<f64, NS>; 3] {
+        if self.correction.is_some() {
+            let [c0, c1, c2] = &self.constrained[i];
+            let mut out = [*c0, *c1, *c2];
+            for r in 0..NS {
+                let n = self.net_of(i, r);
+                for (o, v) in out.iter_mut().enumerate() {
+                    v[r] += (0..NX).fold(0.0, |acc, q| acc + k[(r, q)] * n[o][q]);
+                }
+            }
+            return out;
+        }
         let [a, j, s] = &self.net[i];
         let [c0, c1, c2] = &self.constrained[i];
         // Written out: nalgebra's generic product costs more than this at these sizes.
@@ -295,8 +326,12 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
     /// moves the y column), and a parameter that never moves `q_s` has a zero Jacobian column.
     pub fn active_params(&self) -> Vec<usize> {
         let prep = self.prep;
-        let moving: [bool; NX] =
-            std::array::from_fn(|c| prep.net.iter().any(|n| n.iter().any(|v| v[c] != 0.0)));
+        let moving: [bool; NX] = std::array::from_fn(|c| {
+            prep.net.iter().any(|n| n.iter().any(|v| v[c] != 0.0))
+                || prep.correction.as_ref().is_some_and(|(corr, _)| {
+                    corr.iter().any(|n| n.iter().any(|v| v[c] != 0.0))
+                })
+        });
         (0..prep.n_params()).filter(|p| moving[p % NX]).collect()
     }
 
@@ -308,11 +343,11 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
     #[inline]
     pub fn directions(&self, i: usize, active: &[usize], out: &mut Vec<[SVector<f64, NS>; 3]>) {
         let prep = self.prep;
-        let net = &prep.net[i];
         // Overwritten in place: the buffer keeps its length from sample to sample.
         out.resize(active.len(), [SVector::zeros(); 3]);
         for (d, &p) in out.iter_mut().zip(active) {
             let (f, c) = (prep.free[p / NX], p % NX);
+            let net = prep.net_of(i, f);
             for (o, v) in d.iter_mut().enumerate() {
                 *v = SVector::zeros();
                 v[f] = net[o][c];
@@ -346,8 +381,8 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
         let mut dirs = vec![[SVector::<f64, NS>::zeros(); 3]; na];
         for (slot, i) in out.chunks_exact_mut(na).zip(range) {
             let x = prep.shapes(k, i);
-            let net = &prep.net[i];
             for (d, &(f, c)) in dirs.iter_mut().zip(&rows) {
+                let net = prep.net_of(i, f);
                 for (o, v) in d.iter_mut().enumerate() {
                     v[f] = net[o][c];
                 }
@@ -417,7 +452,7 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
                 let (f, c) = (prep.free[p / NX], p % NX);
                 if let Some(j) = pen.shapes.iter().position(|&s| s == f) {
                     for i in 0..pen.reference.len() {
-                        jac[(base + i * ns + j, p)] = pen.weights[j] * prep.net[i][0][c];
+                        jac[(base + i * ns + j, p)] = pen.weights[j] * prep.net_of(i, f)[0][c];
                     }
                 }
             }

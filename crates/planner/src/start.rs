@@ -51,6 +51,25 @@ pub struct Start {
     errors: Option<(Vec<f64>, Vec<f64>)>,
     shape_acceleration: Option<Vec<f64>>,
     shape_reference: Option<ShapeReference>,
+    correction: Correction,
+}
+
+/// Which shapes carry a moving start's correction, the part of the plan that blends its errors
+/// out ([`Start::with_correction`]; docs/replanning.md, "The correction by the body").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Correction {
+    /// Every contributing shape set, by the contribution ratios, as the desired motion (the
+    /// default): the plan is `K n + c + Δ` with one `n`.
+    #[default]
+    Shared,
+    /// The lean body's set alone: `n = n_d + n_c` is split into the desired motion's part `n_d`
+    /// (as a plan with no errors and no shape offsets) and the correction `n_c`, and the plan
+    /// is `K n_d + S K n_c + c + Δ`, `S` scaling the lean set's rows by the inverse of its
+    /// contribution ratio and zeroing the others. Why: a set with little authority (the arms,
+    /// about 1/130 of the body's on the ballbot) turns its share of a small lean error into a
+    /// large arm motion. No effect where the lean set is the only contributing one, or does not
+    /// contribute.
+    Body,
 }
 
 /// Reference shapes a plan from a moving start is penalised for departing from
@@ -122,6 +141,7 @@ impl Start {
             errors: None,
             shape_acceleration: None,
             shape_reference: None,
+            correction: Correction::Shared,
         })
     }
 
@@ -190,6 +210,17 @@ impl Start {
         }
         self.shape_reference = Some(reference);
         Ok(self)
+    }
+
+    /// Which shapes carry the correction (default [`Correction::Shared`]).
+    pub fn with_correction(mut self, correction: Correction) -> Self {
+        self.correction = correction;
+        self
+    }
+
+    /// The correction's shapes given by [`Start::with_correction`].
+    pub fn correction(&self) -> Correction {
+        self.correction
     }
 
     /// The reference shapes given by [`Start::with_shape_reference`], if any.

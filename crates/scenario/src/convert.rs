@@ -358,6 +358,13 @@ impl Scenario {
                     Some(crate::schema::ReplanPrediction::ErrorHeld) | None => base.prediction,
                 },
                 arm_outer_loop: r.arm_outer_loop.unwrap_or(base.arm_outer_loop),
+                estimate: r.estimate.unwrap_or(base.estimate),
+                correction: match r.correction {
+                    Some(crate::schema::ReplanCorrection::Body) => {
+                        shapeplan_planner::Correction::Body
+                    }
+                    Some(crate::schema::ReplanCorrection::Shared) | None => base.correction,
+                },
                 shape_anchor: r.shape_penalty.map(|weight| shapeplan_sim::ShapeAnchor {
                     weight,
                     to: match r.shape_penalty_to {

@@ -177,6 +177,22 @@ pub struct ReplanTable {
     pub shape_penalty_on: Option<ReplanPenaltyOn>,
     /// Keep the arms' share of the outer position loop while replanning. Default false.
     pub arm_outer_loop: Option<bool>,
+    /// Time constant, s, of the state estimate each replan starts from (0: the measurement
+    /// itself). Default 0.
+    pub estimate: Option<f64>,
+    /// Which shapes carry each replan's correction: `shared` (default: by the contribution
+    /// ratios) or `body` (the lean body alone).
+    pub correction: Option<ReplanCorrection>,
+}
+
+/// Which shapes carry a replan's correction (`correction = "shared"` or `"body"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReplanCorrection {
+    /// By the contribution ratios ([`shapeplan_planner::Correction::Shared`]).
+    Shared,
+    /// The lean body alone ([`shapeplan_planner::Correction::Body`]).
+    Body,
 }
 
 /// The reference plan of a replan's shape penalty (`shape_penalty_to = "plan"` or

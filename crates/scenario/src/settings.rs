@@ -440,6 +440,15 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-arm-outer-loop")
         .none("false")
         .doc("Keep the arms' share of the outer position loop while replanning, as Fig. 4 does (the default: the arms track each plan only, the body keeps its share; docs/replanning.md)"),
+    row("simulation.replan.estimate", Grammar::Number, SIMULATE_MONTECARLO)
+        .flag("replan-estimate")
+        .none("0 (the measurement)")
+        .unit("s")
+        .doc("Time constant of the state estimate each replan starts from in place of the raw measurement: the deviation from the current plan carried by the designed closed loop and pulled towards each measurement (0: the measurement itself; the controllers always act on the measurement; docs/replanning.md)"),
+    row("simulation.replan.correction", Grammar::Name, SIMULATE_MONTECARLO)
+        .flag("replan-correction")
+        .none("shared")
+        .doc("Which shapes carry each replan's correction (the part of the plan that blends its start's errors out): `shared` (by the contribution ratios, as the desired motion) or `body` (the lean body alone, where it shares the motion with other sets; docs/replanning.md)"),
     row("simulation.replan.warm_start", Grammar::Switch, SIMULATE_MONTECARLO)
         .flag("replan-warm-start")
         .none("false")

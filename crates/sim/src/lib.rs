@@ -50,6 +50,7 @@ pub mod closed_loop;
 pub mod control;
 pub mod driven;
 pub mod dynamics;
+mod estimate;
 pub mod integrator;
 pub mod plant;
 pub mod replan;

@@ -6,10 +6,10 @@
 
 use crate::SimError;
 use crate::closed_loop::{LoopSettings, PlanReference, SimResult, run_loop, whole_multiple};
-use crate::plant::{PlantOptions, positive};
+use crate::plant::{PlantOptions, nonneg, positive};
 use nalgebra::{DMatrix, DVector, SVector};
 use shapeplan_core::ShapeAcceleratedSystem;
-use shapeplan_planner::{BlendKind, Request, Start};
+use shapeplan_planner::{BlendKind, Correction, Request, Start};
 use shapeplan_trajectory::Trajectory;
 use std::time::Instant;
 
@@ -91,6 +91,20 @@ pub struct Replan {
     /// each other), without it they do not (docs/replanning.md, "The arms' outer loop under
     /// replanning").
     pub arm_outer_loop: bool,
+    /// Time constant `τ`, s (finite, ≥ 0), of the state estimate each replan starts from, in
+    /// place of the raw (noisy) measurement: the deviation from the current plan carried from
+    /// tick to tick by the designed closed loop (the nominal model linearised at rest, the
+    /// matrix of [`crate::Prediction::ClosedLoop`]) with the controllers' actual state, and
+    /// pulled towards each measured deviation by `α = 1 − exp(−Δt_c/τ)` per control tick (a
+    /// constant-gain observer; docs/replanning.md, "A state estimate for the replan start").
+    /// `0` starts every replan at the measurement itself, bit for bit. The controllers always
+    /// act on the measurement. Default `0`.
+    pub estimate: f64,
+    /// Which shapes carry each replan's correction (the part that blends its start's errors
+    /// out): [`Correction::Shared`] by the contribution ratios (the default) or
+    /// [`Correction::Body`], the lean body alone (docs/replanning.md, "The correction by the
+    /// body").
+    pub correction: Correction,
 }
 
 /// A replan's penalty on its shapes departing from a reference plan's over the new horizon.
@@ -220,6 +234,8 @@ impl Replan {
             prediction: Prediction::ErrorHeld,
             shape_anchor: None,
             arm_outer_loop: false,
+            estimate: 0.0,
+            correction: Correction::Shared,
         }
         .gentle()
     }
@@ -294,6 +310,7 @@ impl Replan {
         if let Some(a) = self.shape_anchor {
             positive("replan.shape_penalty", a.weight)?;
         }
+        nonneg("replan.estimate", self.estimate)?;
         if self.max_iters == Some(0) {
             return Err(SimError::Setting {
                 field: "replan.max_iters",
@@ -380,18 +397,32 @@ where
     let mut error = None;
     // With the closed-loop prediction: the designed loop's transition over one period.
     let predict = replan.predict && replan.timing == Timing::Budget;
-    let transition = match replan.prediction {
-        Prediction::ClosedLoop if predict => {
-            let one = crate::stability::closed_loop_transition::<Sys, NX, NS, N>(
-                model,
-                &settings.control,
-            )?;
+    let closed_predict = replan.prediction == Prediction::ClosedLoop && predict;
+    let one = if closed_predict || replan.estimate > 0.0 {
+        Some(crate::stability::closed_loop_transition::<Sys, NX, NS, N>(
+            model,
+            &settings.control,
+        )?)
+    } else {
+        None
+    };
+    let transition = match &one {
+        Some(one) if closed_predict => {
             let mut m = DMatrix::<f64>::identity(one.matrix.nrows(), one.matrix.ncols());
             for _ in 0..every {
                 m = &one.matrix * m;
             }
-            Some((m, one.arms))
+            Some((m, one.arms.clone()))
         }
+        _ => None,
+    };
+    // With `estimate`: the replans start from the observer's state, not the measurement's.
+    let mut estimate = match &one {
+        Some(one) if replan.estimate > 0.0 => Some(crate::estimate::Estimate::<N, NS>::new(
+            one,
+            &settings.control,
+            replan.estimate,
+        )?),
         _ => None,
     };
     // With `warm_start`: the newest feasible plan's gain, the next replan's start.
@@ -403,14 +434,28 @@ where
         &reference.at(0.0),
         options,
         settings,
-        |k, t, qm, qdm, (integral, filtered)| {
+        |k, t, qm, qdm, controller| {
+            let (integral, filtered) = controller;
+            let mut before = None;
             if let Some((from, _, _)) = &pending
                 && k >= *from
                 && let Some((_, next, start)) = pending.take()
             {
+                if estimate.is_some() {
+                    before = Some(current.at(t));
+                }
                 current = next;
                 carried = start;
             }
+            let (qm, qdm) = match estimate.as_mut() {
+                Some(e) => {
+                    let now = current.at(t);
+                    e.update((qm, qdm), &now, before.as_ref(), controller);
+                    e.state(&now)
+                }
+                None => (*qm, *qdm),
+            };
+            let (qm, qdm) = (&qm, &qdm);
             if k > 0 && k % every == 0 && error.is_none() {
                 // Budget timing hands the plan over one period later: plan for that instant,
                 // from the measured state moved on by what the current plan does meanwhile.
@@ -468,6 +513,7 @@ where
                 let made = Start::new(tp, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
                     .and_then(|s| s.with_blend(replan.blend))
                     .and_then(|s| s.with_kind(replan.kind))
+                    .map(|s| s.with_correction(replan.correction))
                     .and_then(|s| match replan.errors {
                         ReplanErrors::Desired => Ok(s),
                         ReplanErrors::CurrentPlan { drift } => {

@@ -87,6 +87,9 @@ pub(crate) struct ClosedLoop {
     pub(crate) arms: Vec<usize>,
     /// Whether the controllers feed the position error `q_x − q_x^p` back at all.
     pub(crate) position_feedback: bool,
+    /// The plant alone over one tick, `x_{k+1} = plant · x_k` with the torques held at zero
+    /// (`Φ` of the module doc, `2N` square).
+    pub(crate) plant: DMatrix<f64>,
 }
 
 /// [`ClosedLoop`] for `control` on `model`.
@@ -170,6 +173,7 @@ where
         matrix: cl,
         arms,
         position_feedback,
+        plant: phi,
     })
 }
 
