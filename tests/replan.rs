@@ -164,6 +164,20 @@ fn bad_replan_input_is_a_one_line_error() {
             "--replan-shape-penalty-on: applies with shape_penalty only",
         ),
         (vec!["--replan-arm-outer-loop"], "--replan-arm-outer-loop"),
+        (vec!["--replan-estimate", "0.02"], "--replan-estimate"),
+        (
+            vec!["--replan", "50", "--replan-estimate", "-0.1"],
+            "--replan-estimate:",
+        ),
+        (
+            vec!["--replan", "50", "--replan-estimate", "5"],
+            "`replan.estimate`: 5 s is too slow for this system",
+        ),
+        (vec!["--replan-correction", "body"], "--replan-correction"),
+        (
+            vec!["--replan", "50", "--replan-correction", "arms"],
+            "--replan-correction",
+        ),
     ] {
         let mut all = vec!["simulate", "--scenario", "body-line"];
         all.extend(args.iter().copied());

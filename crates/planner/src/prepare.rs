@@ -134,9 +134,11 @@ where
             .find(|(s, _)| s.indices.contains(&(NS - 1)))
             .filter(|(_, r)| **r > 0.0 && **r < 1.0)
             .map(|(s, r)| {
-                SVector::<f64, NS>::from_fn(|i, _| {
-                    if s.indices.contains(&i) { 1.0 / r } else { 0.0 }
-                })
+                SVector::<f64, NS>::from_fn(
+                    |i, _| {
+                        if s.indices.contains(&i) { 1.0 / r } else { 0.0 }
+                    },
+                )
             }),
         _ => None,
     };
@@ -416,9 +418,11 @@ where
         (w, rate_weight(0.0, &w))
     };
     let d2 = match start.shape_acceleration() {
-        Some(qdd) => SVector::<f64, NS>::from_fn(|r, _| {
-            qdd[r] - c2[r] - pair0.0[2] * d0[r] - pair0.1[2] * d1[r]
-        }) * on,
+        Some(qdd) => {
+            SVector::<f64, NS>::from_fn(|r, _| {
+                qdd[r] - c2[r] - pair0.0[2] * d0[r] - pair0.1[2] * d1[r]
+            }) * on
+        }
         None => SVector::zeros(),
     };
     let third = start.shape_acceleration().is_some();

@@ -328,9 +328,10 @@ impl<Sys, const NX: usize, const NS: usize> PlanResiduals<'_, Sys, NX, NS> {
         let prep = self.prep;
         let moving: [bool; NX] = std::array::from_fn(|c| {
             prep.net.iter().any(|n| n.iter().any(|v| v[c] != 0.0))
-                || prep.correction.as_ref().is_some_and(|(corr, _)| {
-                    corr.iter().any(|n| n.iter().any(|v| v[c] != 0.0))
-                })
+                || prep
+                    .correction
+                    .as_ref()
+                    .is_some_and(|(corr, _)| corr.iter().any(|n| n.iter().any(|v| v[c] != 0.0)))
         });
         (0..prep.n_params()).filter(|p| moving[p % NX]).collect()
     }

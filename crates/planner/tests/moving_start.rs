@@ -487,3 +487,69 @@ fn a_shape_penalty_pulls_the_plan_towards_its_reference_with_an_exact_jacobian()
         })
     ));
 }
+
+/// `Correction::Body` splits the net signal exactly: on the body-arms request from a moving
+/// start (the first plan's state 3 s in, 1 mrad of lean and 2 cm of position off), the
+/// desired motion's part `n_d` plus the correction `n_c` is the shared formulation's signal on
+/// every sample, the lean rows carry `n_c` times 1/0.5 and the arms' rows `n_d` alone, and the
+/// plan still starts at the measured shapes and rates (the fixed part is untouched).
+#[test]
+fn the_body_s_correction_splits_the_net_signal_exactly() {
+    let sys = BallbotArms::default();
+    let desired = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 14.0).unwrap();
+    let req = Request::default()
+        .with_contributions(Contributions::new([
+            ("body", 0.5),
+            ("left-arm", 0.25),
+            ("right-arm", 0.25),
+        ]))
+        .with_allow_nonlinear(true);
+    let first = plan(&sys, &desired, &req).unwrap();
+    let r_w = sys.world_position(&SVector::from([1.0, 0.0]), &SVector::zeros())[0];
+    let mut dq = [0.0; 8];
+    dq[0] = 0.02 / r_w;
+    dq[7] = 1e-3;
+    let (q, qd) = state_of(&first, 300, &dq, &[0.0; 8]);
+    let start = Start::new(3.0, 4.0, q.clone(), qd.clone()).unwrap();
+    let shared = req.clone().with_start(Some(start.clone()));
+    let body = req.with_start(Some(start.with_correction(Correction::Body)));
+    let (a, _) = prepare::<_, 2, 6, 8>(&sys, &desired, &shared).unwrap();
+    let (b, _) = prepare::<_, 2, 6, 8>(&sys, &desired, &body).unwrap();
+    assert!(a.correction.is_none());
+    let (corr, factor) = b.correction.as_ref().expect("the split is made");
+    // The lean set (phi_x, phi_y) carries 1/0.5, the arms nothing.
+    assert_eq!(factor.as_slice(), &[0.0, 0.0, 0.0, 0.0, 2.0, 2.0]);
+    let mut largest = 0.0_f64;
+    for i in 0..a.net.len() {
+        for o in 0..3 {
+            let sum = b.net[i][o] + corr[i][o];
+            assert!(
+                (sum - a.net[i][o]).norm() <= 1e-9 * (1.0 + a.net[i][o].norm()),
+                "sample {i}"
+            );
+            largest = largest.max(corr[i][o].norm());
+        }
+        // The arms' rows multiply the desired motion's part only.
+        assert_eq!(b.net_of(i, 1), b.net[i]);
+    }
+    assert!(largest > 0.0, "the start's errors give a correction");
+    assert_eq!(a.constrained, b.constrained);
+    let p = plan(&sys, &desired, &body).unwrap();
+    check_continuity(&p, &q, &qd);
+}
+
+/// Where the lean body is the only contributing set, `Correction::Body` changes nothing: the
+/// same prepared data, bit for bit.
+#[test]
+fn the_body_s_correction_is_the_shared_one_where_the_body_moves_alone() {
+    let sys = Ballbot::default();
+    let base = plan(&sys, &table2(), &Request::default()).unwrap();
+    let (q, qd) = state_of(&base, 150, &[0.0, 0.0, 0.0, 1e-3], &[0.0; 4]);
+    let start = Start::new(1.5, 3.5, q, qd).unwrap();
+    let shared = Request::default().with_start(Some(start.clone()));
+    let body = Request::default().with_start(Some(start.with_correction(Correction::Body)));
+    let (a, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &shared).unwrap();
+    let (b, _) = prepare::<_, 2, 2, 4>(&sys, &table2(), &body).unwrap();
+    assert!(b.correction.is_none());
+    assert_eq!((a.net, a.constrained), (b.net, b.constrained));
+}

@@ -57,10 +57,25 @@ impl Current {
 /// `alpha_ly` from the first plan's and the number of replans whose arms leave 55° (not
 /// executed, as in the loop).
 fn ideal_loop(dq: &[f64; 8], until: f64) -> (f64, usize) {
+    ideal_loop_of(
+        Contributions::new([("left-arm", 0.5), ("right-arm", 0.5)]),
+        Correction::Shared,
+        dq,
+        until,
+    )
+}
+
+/// [`ideal_loop`] with the contributions and the correction's carrier given.
+fn ideal_loop_of(
+    contributions: Contributions,
+    correction: Correction,
+    dq: &[f64; 8],
+    until: f64,
+) -> (f64, usize) {
     let sys = BallbotArms::default();
     let desired = Trajectory::line(Vector2::zeros(), Vector2::new(2.0, 0.0), 16.0).unwrap();
     let req = Request::default()
-        .with_contributions(Contributions::new([("left-arm", 0.5), ("right-arm", 0.5)]))
+        .with_contributions(contributions)
         .with_allow_nonlinear(true);
     let first = plan(&sys, &desired, &req).unwrap();
     let reference = Current::new(first.clone(), 0.0, None, [0.0; 2]);
@@ -91,7 +106,8 @@ fn ideal_loop(dq: &[f64; 8], until: f64) -> (f64, usize) {
             .and_then(|s| s.with_kind(BlendKind::Responsive { shape_blend: 0.5 }))
             .and_then(|s| s.with_errors(e0, e1))
             .and_then(|s| s.with_shape_acceleration(qdd))
-            .unwrap();
+            .unwrap()
+            .with_correction(correction);
         let p = plan(&sys, &desired, &req.clone().with_start(Some(s.clone()))).unwrap();
         if p.peak_shape[..4].iter().any(|x| x.to_degrees() > 55.0) {
             out_of_range += 1;
@@ -135,4 +151,26 @@ fn a_small_lean_error_at_every_replan_drives_the_arms_out_of_range() {
     eprintln!("arm error: alpha_ly departs {departure:.5} rad, {out_of_range} out of range");
     assert_eq!(out_of_range, 0);
     assert!(departure < 0.01, "alpha_ly departs {departure} rad");
+}
+
+/// The body-arms request (the body 0.5, each arm 0.25): the same 1 mrad lean error at every
+/// replan sends the replanned arms out of range where they share the correction by the
+/// contribution ratios, and not where the body carries it (`Correction::Body`,
+/// docs/replanning.md, "The correction by the body").
+#[test]
+fn with_the_body_carrying_the_correction_a_lean_error_leaves_the_arms_alone() {
+    let shared = || Contributions::new([("body", 0.5), ("left-arm", 0.25), ("right-arm", 0.25)]);
+    let mut lean = [0.0; 8];
+    lean[7] = 1e-3;
+    let (d_shared, out_shared) = ideal_loop_of(shared(), Correction::Shared, &lean, 1.0);
+    let (d_body, out_body) = ideal_loop_of(shared(), Correction::Body, &lean, 1.0);
+    eprintln!(
+        "shared: departs {d_shared:.5} rad, {out_shared} out; body: {d_body:.5} rad, {out_body} out"
+    );
+    assert!(out_shared > 10, "{out_shared} replans out of range");
+    assert_eq!(out_body, 0);
+    assert!(d_body < 0.25 * d_shared, "{d_body} against {d_shared}");
+    let (d0, out0) = ideal_loop_of(shared(), Correction::Body, &[0.0; 8], 3.0);
+    let (d1, out1) = ideal_loop_of(shared(), Correction::Shared, &[0.0; 8], 3.0);
+    eprintln!("ideal body: {d0:.5} rad, {out0} out; shared {d1:.5}, {out1}");
 }

@@ -17,6 +17,7 @@
 //!   for loops whose desired trajectory changes (closed-loop navigation).
 //! - [`replan`]: the planner in the loop, from the measured state ([`simulate_replanning`],
 //!   docs/replanning.md).
+//! - [`estimate`]: the state estimate a replan may start from (`Replan::estimate`).
 //! - [`stability`]: the designed loops checked for discrete-time stability at the control
 //!   rate before a run, a stable rate chosen for the default one where it is not.
 //! - [`setup`]: one run's plant/model [`Mismatch`] (generic, by the kind of each parameter),
@@ -50,7 +51,7 @@ pub mod closed_loop;
 pub mod control;
 pub mod driven;
 pub mod dynamics;
-mod estimate;
+pub mod estimate;
 pub mod integrator;
 pub mod plant;
 pub mod replan;

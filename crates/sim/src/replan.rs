@@ -93,12 +93,14 @@ pub struct Replan {
     pub arm_outer_loop: bool,
     /// Time constant `τ`, s (finite, ≥ 0), of the state estimate each replan starts from, in
     /// place of the raw (noisy) measurement: the deviation from the current plan carried from
-    /// tick to tick by the designed closed loop (the nominal model linearised at rest, the
-    /// matrix of [`crate::Prediction::ClosedLoop`]) with the controllers' actual state, and
-    /// pulled towards each measured deviation by `α = 1 − exp(−Δt_c/τ)` per control tick (a
-    /// constant-gain observer; docs/replanning.md, "A state estimate for the replan start").
-    /// `0` starts every replan at the measurement itself, bit for bit. The controllers always
-    /// act on the measurement. Default `0`.
+    /// tick to tick by the nominal model linearised at rest, driven by the torques the
+    /// controllers commanded and by an estimated disturbance acceleration, and pulled towards
+    /// each measured deviation by `α = 1 − exp(−Δt_c/τ)` per control tick (a constant-gain
+    /// observer; docs/replanning.md, "A state estimate for the replan start"). A `τ` too slow
+    /// for the plant's unstable mode is refused at the run's start. `0` starts every replan at
+    /// the measurement itself, bit for bit. The controllers always act on the measurement.
+    /// Default `0`: measured, it helps against sensor noise alone and fails more replans where
+    /// the ball's friction acts.
     pub estimate: f64,
     /// Which shapes carry each replan's correction (the part that blends its start's errors
     /// out): [`Correction::Shared`] by the contribution ratios (the default) or

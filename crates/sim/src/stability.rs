@@ -80,20 +80,20 @@ where
 /// controllers' own state on the arms of `arms` (shape indices, in this order), on the nominal
 /// model linearised at rest and discretised by zero-order hold at `control`'s rate. The
 /// replanning loop predicts the state at a hand-over with it ([`crate::Prediction`]).
-pub(crate) struct ClosedLoop {
+pub struct ClosedLoop {
     /// The transition matrix, `2N + 2·arms` square.
-    pub(crate) matrix: DMatrix<f64>,
+    pub matrix: DMatrix<f64>,
     /// The arms' shape indices (into `q_s`), the order of the controller-state rows.
-    pub(crate) arms: Vec<usize>,
+    pub arms: Vec<usize>,
     /// Whether the controllers feed the position error `q_x − q_x^p` back at all.
-    pub(crate) position_feedback: bool,
+    pub position_feedback: bool,
     /// The plant alone over one tick, `x_{k+1} = plant · x_k` with the torques held at zero
     /// (`Φ` of the module doc, `2N` square).
-    pub(crate) plant: DMatrix<f64>,
+    pub plant: DMatrix<f64>,
 }
 
 /// [`ClosedLoop`] for `control` on `model`.
-pub(crate) fn closed_loop_transition<Sys, const NX: usize, const NS: usize, const N: usize>(
+pub fn closed_loop_transition<Sys, const NX: usize, const NS: usize, const N: usize>(
     model: &Sys,
     control: &ControlSettings,
 ) -> Result<ClosedLoop, SimError>
