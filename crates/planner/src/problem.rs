@@ -97,8 +97,11 @@ pub struct Prepared<const NX: usize, const NS: usize> {
     /// and the factor of each shape row (`1/r` on the lean set's rows, `r` its contribution
     /// ratio; 0 on the others): row `f` of the plan is `K_f (n_d + s_f n_c) + fixed`. `None`
     /// otherwise.
-    pub correction: Option<(Vec<[SVector<f64, NX>; 3]>, SVector<f64, NS>)>,
+    pub correction: Option<(Vec<Jet<NX>>, SVector<f64, NS>)>,
 }
+
+/// A signal's value and first two time derivatives at one sample.
+pub type Jet<const NX: usize> = [SVector<f64, NX>; 3];
 
 /// Residual rows `weight_j (q_s^p[shape_j](t_i) − reference_i[shape_j])` for every sample `i`
 /// of `reference` and penalised shape `j`, sample-major (docs/replanning.md, "A penalty on
