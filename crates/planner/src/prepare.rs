@@ -125,13 +125,13 @@ where
         shape_penalty: None,
         correction: None,
     };
-    // The correction by the lean body (the last n_x shapes' set) alone, where it shares the
-    // motion with other sets: its rows' factor 1/r, the other rows 0.
+    // The correction by the lean body (the unactuated set) alone, where it shares the motion
+    // with other sets: its rows' factor 1/r, the other rows 0.
     let body_factor = match req.start().map(Start::correction) {
         Some(Correction::Body) => sets
             .iter()
             .zip(&ratios)
-            .find(|(s, _)| s.indices.contains(&(NS - 1)))
+            .find(|(s, _)| !s.actuated)
             .filter(|(_, r)| **r > 0.0 && **r < 1.0)
             .map(|(s, r)| {
                 SVector::<f64, NS>::from_fn(

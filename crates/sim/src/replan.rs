@@ -414,34 +414,44 @@ where
     let mut error = None;
     // With the closed-loop prediction: the designed loop's transition over one period.
     let predict = replan.predict && replan.timing == Timing::Budget;
-    let transition = match replan.prediction {
-        Prediction::ClosedLoop if predict => Some(period_transition::<Sys, NX, NS, N>(
+    // The designed loop over one control tick, built once for whatever needs it: the
+    // closed-loop and fast modes' predictions (over a period) and the estimate (per tick).
+    let closed_predict = predict
+        && matches!(
+            replan.prediction,
+            Prediction::ClosedLoop | Prediction::FastModes
+        );
+    let one = if closed_predict || replan.estimate > 0.0 {
+        Some(crate::stability::closed_loop_transition::<Sys, NX, NS, N>(
             model,
             &settings.control,
-            every,
-        )?),
+        )?)
+    } else {
+        None
+    };
+    let over_period =
+        |one: &crate::stability::ClosedLoop| (period_transition(one, every), one.arms.clone());
+    let transition = match (&one, replan.prediction) {
+        (Some(one), Prediction::ClosedLoop) if predict => Some(over_period(one)),
         _ => None,
     };
     // With the fast modes' prediction: the correction to the held error, `None` without a
     // fast mode (the held error, bit for bit).
-    let fast = match replan.prediction {
-        Prediction::FastModes if predict => {
-            let (m, arms) = period_transition::<Sys, NX, NS, N>(model, &settings.control, every)?;
+    let fast = match (&one, replan.prediction) {
+        (Some(one), Prediction::FastModes) if predict => {
+            let (m, arms) = over_period(one);
             crate::stability::fast_mode_correction(&m).map(|g| (g, arms))
         }
         _ => None,
     };
     // With `estimate`: the replans start from the observer's state, not the measurement's.
-    let mut estimate = if replan.estimate > 0.0 {
-        let one =
-            crate::stability::closed_loop_transition::<Sys, NX, NS, N>(model, &settings.control)?;
-        Some(crate::estimate::Estimate::<N, NS>::new(
-            &one,
+    let mut estimate = match &one {
+        Some(one) if replan.estimate > 0.0 => Some(crate::estimate::Estimate::<N, NS>::new(
+            one,
             &settings.control,
             replan.estimate,
-        )?)
-    } else {
-        None
+        )?),
+        _ => None,
     };
     // With `warm_start`: the newest feasible plan's gain, the next replan's start.
     let mut last_k = None;
@@ -465,9 +475,10 @@ where
                 current = next;
                 carried = start;
             }
+            // The current plan now (what this tick tracks; the replan below only sets `pending`).
+            let now = current.at(t);
             let (qm, qdm) = match estimate.as_mut() {
                 Some(e) => {
-                    let now = current.at(t);
                     e.update((qm, qdm), &now, before.as_ref(), controller);
                     e.state(&now)
                 }
@@ -488,7 +499,6 @@ where
                 // The current plan at the new plan's start.
                 let then = current.at(tp);
                 if predict {
-                    let now = current.at(t);
                     match &transition {
                         None => {
                             q0 += then.q - now.q;
@@ -620,7 +630,7 @@ where
                     _ => stats.failures += 1,
                 }
             }
-            current.at(t)
+            now
         },
     )?;
     if let Some(e) = error {
@@ -631,21 +641,13 @@ where
 }
 
 /// The designed closed loop's transition over one replan period of `every` control ticks
-/// (`Φ_cl^P`) and its arms' shape indices ([`crate::stability::closed_loop_transition`]).
-fn period_transition<Sys, const NX: usize, const NS: usize, const N: usize>(
-    model: &Sys,
-    control: &crate::ControlSettings,
-    every: usize,
-) -> Result<(DMatrix<f64>, Vec<usize>), SimError>
-where
-    Sys: ShapeAcceleratedSystem<NX, NS, N>,
-{
-    let one = crate::stability::closed_loop_transition::<Sys, NX, NS, N>(model, control)?;
+/// (`Φ_cl^P`), from its transition over one tick ([`crate::stability::closed_loop_transition`]).
+fn period_transition(one: &crate::stability::ClosedLoop, every: usize) -> DMatrix<f64> {
     let mut m = DMatrix::<f64>::identity(one.matrix.nrows(), one.matrix.ncols());
     for _ in 0..every {
         m = &one.matrix * m;
     }
-    Ok((m, one.arms))
+    m
 }
 
 /// The closed loop's state `z = [q − q^p, q̇ − q̇^p, ∫e_arms, filtered_arms]`: the measured
