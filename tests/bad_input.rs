@@ -638,6 +638,13 @@ fn hostile_cases() -> Vec<Hostile> {
             Old,
         ),
         hostile(
+            "replan hold blend of 1e15 s",
+            &["simulate", "--scenario", "body-line", "--replan", "50", "--replan-hold-blend", "1e15", "--out", "{OUT}"],
+            None,
+            "error: simulation.replan.hold_blend: 100000000000000000 exceeds the cap",
+            Old,
+        ),
+        hostile(
             "validate a file whose every run would abort on its replan horizon",
             &["validate", "{FILE}"],
             Some("[simulation]\nreplan = { hz = 50.0, horizon = 1e12 }\n".into()),
@@ -670,6 +677,13 @@ fn hostile_cases() -> Vec<Hostile> {
             &["simulate", "--scenario", "body-line", "--replan", "50", "--replan-horizon", "2", "--replan-blend", "1e-300"],
             None,
             "error: simulation.replan.blend: 1e-300 s is shorter than one plan step (dt = 0.01 s)",
+            Unused,
+        ),
+        hostile(
+            "a 1e-300 s hold blend",
+            &["simulate", "--scenario", "body-line", "--replan", "50", "--replan-horizon", "2", "--replan-hold-blend", "1e-300"],
+            None,
+            "error: simulation.replan.hold_blend: 1e-300 s is shorter than one plan step (dt = 0.01 s)",
             Unused,
         ),
         hostile(

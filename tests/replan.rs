@@ -174,6 +174,11 @@ fn bad_replan_input_is_a_one_line_error() {
             "`replan.estimate`: 5 s is too slow for this system",
         ),
         (vec!["--replan-correction", "body"], "--replan-correction"),
+        (vec!["--replan-hold-blend", "3"], "--replan-hold-blend"),
+        (
+            vec!["--replan", "50", "--replan-hold-blend", "0"],
+            "--replan-hold-blend:",
+        ),
         (
             vec!["--replan", "50", "--replan-correction", "arms"],
             "--replan-correction",
@@ -381,11 +386,11 @@ enum Miss {
 /// arms-raised (body-line, body-bezier, arms-forward, arms-lateral, arms-waving, body-arms,
 /// carry): it completes, its peak lean stays inside the lean shape's linear region (the run's
 /// `shape_bound_deg`), its peak torque is at most 3× Fig. 4's, it fails no replan undisturbed
-/// and at most 1 % disturbed, and it ends no further from the goal than Fig. 4. The one miss,
-/// measured and documented: body-arms ends 0.70 mm from the goal against Fig. 4's 0.65 mm
-/// (still converging when the run ends), held in a band round its measured value, and meets
-/// the other three criteria. (two-wheeled-pushed, 8.4× Fig. 4's torque with the error held,
-/// meets all four since the fast modes' prediction: 1.01×.)
+/// and at most 1 % disturbed, and it ends no further from the goal than Fig. 4, on all
+/// thirteen rows. (two-wheeled-pushed, 8.4× Fig. 4's torque with the error held, meets all four
+/// since the fast modes' prediction: 1.01×; body-arms, 1.08× Fig. 4's final error with the
+/// motion's blend after its end, since the hold's own blend: 0.71×,
+/// `the_hold_s_blend_brings_body_arms_to_its_goal_where_the_motion_s_blend_does_not`.)
 #[test]
 fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
     let row = |scenario, friction, disturbed| Row {
@@ -409,11 +414,7 @@ fn replanning_at_its_defaults_meets_item_2_on_every_system_and_experiment() {
         row("carry", "off", false),
         row("arms-forward", "off", false),
         row("arms-lateral", "off", false),
-        Row {
-            final_factor: 1.25,
-            miss: Some(Miss::Final(1.0, 1.25)),
-            ..row("body-arms", "off", false)
-        },
+        row("body-arms", "off", false),
     ];
     std::thread::scope(|scope| {
         for r in &rows {
@@ -495,6 +496,56 @@ fn meets_item_2(r: &Row, replan: &[&str]) -> serde_json::Value {
         None => {}
     }
     s
+}
+
+/// Issue 23, item 2 (docs/replanning.md, "The blend once the motion has ended"): the replans
+/// made once the desired motion has ended blend over `hold_blend` (default 2.5 s), not the
+/// motion's 2 s. With the motion's blend kept after the end (`--replan-hold-blend 2`, the
+/// default before) body-arms is still converging when the run ends and ends further from the
+/// goal than Fig. 4 (measured 1.08×, held in a band: the other three criteria met); at the
+/// default it meets all four (the table above, measured 0.71×). Before the motion's end the
+/// two runs are the same, bit for bit (the summary's peak lean and torque, set during the
+/// motion, are equal).
+#[test]
+fn the_hold_s_blend_brings_body_arms_to_its_goal_where_the_motion_s_blend_does_not() {
+    let motion_s = [DEFAULTS, &["--replan-hold-blend", "2"]].concat();
+    let miss = Row {
+        scenario: "body-arms",
+        friction: "off",
+        disturbed: false,
+        torque_factor: 3.0,
+        final_factor: 1.25,
+        miss: Some(Miss::Final(1.0, 1.25)),
+    };
+    let go = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--scenario",
+            "body-arms",
+            "--friction",
+            "off",
+            "--json",
+        ];
+        args.extend(extra);
+        json(&args)
+    };
+    std::thread::scope(|scope| {
+        let motion_s = &motion_s;
+        let before = scope.spawn(move || meets_item_2(&miss, motion_s));
+        let now = go(DEFAULTS);
+        let before = before.join().unwrap();
+        for key in ["max_lean_deg", "peak_torque_nm"] {
+            assert_eq!(before[key], now[key], "{key}");
+        }
+        let (b, n) = (
+            before["vs_desired"]["final_m"].as_f64().unwrap(),
+            now["vs_desired"]["final_m"].as_f64().unwrap(),
+        );
+        assert!(
+            n < 0.9 * b,
+            "final error {n} m at the default, {b} m with 2 s"
+        );
+    });
 }
 
 /// Issue 23, item 2 (docs/replanning.md, "Predicting the modes that settle"): the default

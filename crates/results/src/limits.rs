@@ -238,16 +238,30 @@ pub fn sample_count(duration: f64, dt: f64) -> u64 {
 }
 
 /// The longest planning window a replan can ask for, s: its fixed `horizon`, or (without
-/// one) the rest of the reference, at most `duration`, and after the reference's end the
-/// blend time (docs/replanning.md).
+/// one) the rest of the reference, at most `duration`, at least the blend time near the
+/// reference's end, and after its end the hold's blend time (docs/replanning.md).
 pub fn replan_horizon_max(replan: &shapeplan_sim::Replan, duration: f64) -> f64 {
-    replan.horizon.unwrap_or(duration.max(replan.blend))
+    replan
+        .horizon
+        .unwrap_or(duration.max(replan.blend).max(replan.hold_blend))
 }
 
-/// The shortest planning window a replan can be given, s: its fixed `horizon`, or the blend
-/// time (the window after the reference's end).
+/// The shortest planning window a replan can be given, s: its fixed `horizon`, or the shorter
+/// of the blend times (the window near the reference's end, and after it).
 pub fn replan_horizon_min(replan: &shapeplan_sim::Replan) -> f64 {
-    replan.horizon.unwrap_or(replan.blend)
+    replan
+        .horizon
+        .unwrap_or(replan.blend.min(replan.hold_blend))
+}
+
+/// The key that sets a replan's longest window ([`replan_horizon_max`], `longest`) or its
+/// shortest ([`replan_horizon_min`]): `horizon` where one is fixed, else that blend time's.
+fn replan_window_key(replan: &shapeplan_sim::Replan, longest: bool) -> &'static str {
+    match replan.horizon {
+        Some(_) => "horizon",
+        None if (replan.hold_blend > replan.blend) == longest => "hold_blend",
+        None => "blend",
+    }
 }
 
 /// The checks, each against the caps of this value.
@@ -354,11 +368,7 @@ impl Limits {
                 reason,
             ))
         };
-        let field = if r.horizon.is_some() {
-            "horizon"
-        } else {
-            "blend"
-        };
+        let field = replan_window_key(r, true);
         let most = sample_count(replan_horizon_max(r, duration), dt);
         let key = format!("simulation.replan.{field}");
         check_named(&key, most, self.samples as u64, "samples")?;
@@ -366,7 +376,7 @@ impl Limits {
         let least = sample_count(replan_horizon_min(r), dt);
         if least < MIN_SAMPLES {
             return Err(spec(
-                field,
+                replan_window_key(r, false),
                 format!(
                     "a window of {} s is {least} plan samples at dt = {} s; a replan needs at least \
                      {MIN_SAMPLES} (a window of at least {} s)",
@@ -382,6 +392,16 @@ impl Limits {
                 format!(
                     "{} s is shorter than one plan step (dt = {} s)",
                     crate::fmt::number(r.blend),
+                    crate::fmt::number(dt)
+                ),
+            ));
+        }
+        if r.hold_blend < dt {
+            return Err(spec(
+                "hold_blend",
+                format!(
+                    "{} s is shorter than one plan step (dt = {} s)",
+                    crate::fmt::number(r.hold_blend),
                     crate::fmt::number(dt)
                 ),
             ));

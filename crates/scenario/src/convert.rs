@@ -343,6 +343,7 @@ impl Scenario {
             let replan = shapeplan_sim::Replan {
                 horizon: r.horizon,
                 blend: r.blend.unwrap_or(base.blend),
+                hold_blend: r.hold_blend.unwrap_or(base.hold_blend),
                 predict: r.predict.unwrap_or(base.predict),
                 warm_start: r.warm_start.unwrap_or(base.warm_start),
                 max_iters: r.max_iters.or(base.max_iters),

@@ -142,8 +142,10 @@ pub struct ReplanTable {
     pub hz: f64,
     /// Fixed planning window, s. Default: to the end of the reference.
     pub horizon: Option<f64>,
-    /// Blend time from the measured state, s. Default 2.
+    /// Blend time from the measured state, s, while the desired motion runs. Default 2.
     pub blend: Option<f64>,
+    /// Blend time of the replans made once the desired motion has ended, s. Default 2.5.
+    pub hold_blend: Option<f64>,
     /// `responsive` (default: the plan curves back against the measured errors at once) or
     /// `smooth` (flat start; no feedback, docs/replanning.md).
     pub kind: Option<ReplanKind>,

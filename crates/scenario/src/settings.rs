@@ -405,7 +405,12 @@ pub static SETTINGS: &[Setting] = &[
         .flag("replan-blend")
         .none("2")
         .unit("s")
-        .doc("Blend time from the measured state into each new plan"),
+        .doc("Blend time from the measured state into each new plan while the desired motion runs"),
+    row("simulation.replan.hold_blend", Grammar::Number, SIMULATE_MONTECARLO)
+        .flag("replan-hold-blend")
+        .none("2.5")
+        .unit("s")
+        .doc("Blend time of the replans made once the desired motion has ended (the goal held; docs/replanning.md)"),
     row("simulation.replan.kind", Grammar::Name, SIMULATE_MONTECARLO)
         .flag("replan-kind")
         .none("responsive")

@@ -68,8 +68,8 @@ pub use driven::simulate_driven;
 pub use integrator::Integrator;
 pub use plant::{Friction, Noise, PlantFriction, PlantOptions, Push, Rng};
 pub use replan::{
-    AnchorPlan, AnchoredShapes, BLEND, DRIFT, Prediction, Replan, ReplanErrors, ReplanStats,
-    SHAPE_BLEND, ShapeAnchor, ShapeStart, Timing, simulate_replanning,
+    AnchorPlan, AnchoredShapes, BLEND, DRIFT, HOLD_BLEND, Prediction, Replan, ReplanErrors,
+    ReplanStats, SHAPE_BLEND, ShapeAnchor, ShapeStart, Timing, simulate_replanning,
 };
 pub use setup::{Mismatch, Setup};
 pub use shapeplan_planner::BlendKind;

@@ -34,10 +34,18 @@ pub struct Replan {
     /// Replan rate, Hz (finite, > 0, and the control rate a whole multiple of it). E.g. 50.
     pub hz: f64,
     /// Planning window, s. `None` (the default): to the end of the reference (after its end, a
-    /// window of `blend` s holding the goal).
+    /// window of the blend time holding the goal).
     pub horizon: Option<f64>,
-    /// Blend time `T_b` from the measured state into the plan, s. Default [`BLEND`] (2 s).
+    /// Blend time `T_b` from the measured state into the plan, s, for the replans made while
+    /// the desired motion runs. Default [`BLEND`] (2 s).
     pub blend: f64,
+    /// Blend time `T_b` of the replans made once the desired motion has ended (their start at
+    /// or after its end: the goal held), s; like [`Self::blend`], at most a fixed
+    /// [`Self::horizon`]. Default [`HOLD_BLEND`] (2.5 s): measured, a plan
+    /// from a measured state lags its blend, and under replanning only each plan's first
+    /// period runs, so a longer blend once nothing moves brings the robot to its goal sooner
+    /// (docs/replanning.md, "The blend once the motion has ended").
+    pub hold_blend: f64,
     /// How each plan blends from the measured state: default
     /// [`BlendKind::Responsive`] with a shape blend of [`SHAPE_BLEND`] s (the smooth blend
     /// gives the loop no feedback: docs/replanning.md, "A blend with feedback").
@@ -227,6 +235,12 @@ pub const BLEND: f64 = 2.0;
 /// 50 Hz, docs/replanning.md).
 pub const SHAPE_BLEND: f64 = 0.5;
 
+/// The default blend time of the replans made once the desired motion has ended, s
+/// ([`Replan::hold_blend`]; docs/replanning.md, "The blend once the motion has ended": on item
+/// 2's table every hold blend from 2.25 s to 3 s meets the four criteria on all thirteen rows,
+/// 2 s misses body-arms' final error and 4 s body-line-pushed's; 2.5 s is the middle).
+pub const HOLD_BLEND: f64 = 2.5;
+
 impl Replan {
     /// Replanning at `hz` with the other defaults: gentle replanning ([`Self::gentle`]) without
     /// the arms' share of the outer loop, the hand-over predicted on the designed loop's fast
@@ -237,6 +251,7 @@ impl Replan {
             hz,
             horizon: None,
             blend: BLEND,
+            hold_blend: HOLD_BLEND,
             kind: BlendKind::Responsive {
                 shape_blend: SHAPE_BLEND,
             },
@@ -310,6 +325,7 @@ impl Replan {
     pub fn validate(&self, control_hz: f64) -> Result<usize, SimError> {
         positive("replan.hz", self.hz)?;
         positive("replan.blend", self.blend)?;
+        positive("replan.hold_blend", self.hold_blend)?;
         if let BlendKind::Responsive { shape_blend } = self.kind {
             positive("replan.shape_blend", shape_blend)?;
         }
@@ -489,11 +505,16 @@ where
                 // Budget timing hands the plan over one period later: plan for that instant,
                 // from the measured state moved on by what the current plan does meanwhile.
                 let tp = if predict { t + period } else { t };
-                let horizon = replan.horizon.unwrap_or(if end - tp > replan.blend {
-                    end - tp
+                // Once the desired motion has ended, the hold's own (longer) blend.
+                let blend = if tp >= end {
+                    replan.hold_blend
                 } else {
                     replan.blend
-                });
+                };
+                let horizon =
+                    replan
+                        .horizon
+                        .unwrap_or(if end - tp > blend { end - tp } else { blend });
                 let clock = Instant::now();
                 let (mut q0, mut qd0) = (*qm, *qdm);
                 // The current plan at the new plan's start.
@@ -537,7 +558,7 @@ where
                     }
                 }
                 let made = Start::new(tp, horizon, q0.as_slice().to_vec(), qd0.as_slice().to_vec())
-                    .and_then(|s| s.with_blend(replan.blend))
+                    .and_then(|s| s.with_blend(blend))
                     .and_then(|s| s.with_kind(replan.kind))
                     .map(|s| s.with_correction(replan.correction))
                     .and_then(|s| match replan.errors {
