@@ -386,37 +386,28 @@ impl Limits {
                 ),
             ));
         }
-        if r.blend < dt {
-            return Err(spec(
-                "blend",
-                format!(
-                    "{} s is shorter than one plan step (dt = {} s)",
-                    crate::fmt::number(r.blend),
-                    crate::fmt::number(dt)
-                ),
-            ));
-        }
-        if r.hold_blend < dt {
-            return Err(spec(
-                "hold_blend",
-                format!(
-                    "{} s is shorter than one plan step (dt = {} s)",
-                    crate::fmt::number(r.hold_blend),
-                    crate::fmt::number(dt)
-                ),
-            ));
-        }
-        if let shapeplan_planner::BlendKind::Responsive { shape_blend } = r.kind
-            && shape_blend < dt
-        {
-            return Err(spec(
-                "shape_blend",
-                format!(
-                    "{} s is shorter than one plan step (dt = {} s)",
-                    crate::fmt::number(shape_blend),
-                    crate::fmt::number(dt)
-                ),
-            ));
+        // Every blend time at least one plan step.
+        let shape_blend = match r.kind {
+            shapeplan_planner::BlendKind::Responsive { shape_blend } => Some(shape_blend),
+            shapeplan_planner::BlendKind::Smooth => None,
+        };
+        for (field, t) in [
+            ("blend", Some(r.blend)),
+            ("hold_blend", Some(r.hold_blend)),
+            ("shape_blend", shape_blend),
+        ] {
+            if let Some(t) = t
+                && t < dt
+            {
+                return Err(spec(
+                    field,
+                    format!(
+                        "{} s is shorter than one plan step (dt = {} s)",
+                        crate::fmt::number(t),
+                        crate::fmt::number(dt)
+                    ),
+                ));
+            }
         }
         let run = duration + settings.tail;
         if r.hz.is_finite() && r.hz > 0.0 && 1.0 / r.hz >= run {
