@@ -3,6 +3,7 @@
 
 use crate::error::StudyError;
 use shapeplan_results::{ProblemError, Scale, StudyProblem, SystemChoice};
+use shapeplan_sim::Replan;
 
 /// The ranges trial disturbances are drawn from (uniformly unless said otherwise). Plain struct;
 /// its defaults scale with the robot ([`Ranges::scaled`], docs/montecarlo.md, "Defaults that
@@ -149,11 +150,19 @@ impl<P: StudyProblem> Study<P> {
 
     /// Everything that decides the trials' results, as text: two folders with the same
     /// description (and version and seed) hold parts of the same study. The typed problem's
-    /// `Debug` form is complete (every field), and stable within a version.
+    /// `Debug` form is complete (every field), and stable within a version. It also holds
+    /// replanning's defaults at the study's rate (`replan_defaults`, [`Replan::at`]), which the
+    /// replanning architectures run where the problem gives no replanning settings: a change
+    /// of those defaults changes the description, so shards made before and after it do not
+    /// merge as one study.
     pub fn description(&self) -> String {
         format!(
-            "trials={} replan_hz={} ranges={:?} problem={:?}",
-            self.trials, self.replan_hz, self.ranges, self.problem
+            "trials={} replan_hz={} ranges={:?} problem={:?} replan_defaults={:?}",
+            self.trials,
+            self.replan_hz,
+            self.ranges,
+            self.problem,
+            Replan::at(self.replan_hz)
         )
     }
 }

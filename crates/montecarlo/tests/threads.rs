@@ -81,3 +81,20 @@ fn a_stopped_study_ends_early_with_stopped() {
         s.run(0..2, &|| {}).unwrap().rows
     );
 }
+
+/// The settings fingerprint covers replanning's defaults: where the problem gives no
+/// replanning settings the replanning architectures run `Replan::at(replan_hz)`, so its every
+/// field is in the description (a change of a default, e.g. the hold's blend, changes the
+/// hash and two such shards do not merge), and the rate changes the hash.
+#[test]
+fn the_settings_hash_covers_replanning_s_defaults() {
+    let s = study();
+    assert!(s.problem.simulation.settings.replan.is_none());
+    let d = s.description();
+    let defaults = format!("{:?}", shapeplan_sim::Replan::at(s.replan_hz));
+    assert!(defaults.contains("hold_blend: 2.5"), "{defaults}");
+    assert!(d.contains(&defaults), "{d}");
+    let mut faster = study();
+    faster.replan_hz = 25.0;
+    assert_ne!(s.settings_hash(), faster.settings_hash());
+}
