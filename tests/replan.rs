@@ -90,6 +90,37 @@ fn the_scenario_file_sets_the_blend_kind() {
             "--json"
         ])["rmse_world_m"]
     );
+    let hold = write("hold.toml", "hold_blend = 3.0");
+    assert_eq!(rmse(&hold), flagged("--replan-hold-blend", "3"));
+    // A setting refused only once the run starts is named as the file gives it, at its line;
+    // the study names the flag.
+    let slow = write("slow.toml", "estimate = 5.0");
+    let out = run(&["simulate", "--scenario", &slow]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("{slow}:"))
+            && err.contains(": simulation.replan.estimate: 5 s is too slow for this system"),
+        "{err}"
+    );
+    let study = dir.join("study");
+    let out = run(&[
+        "montecarlo",
+        "--trials",
+        "2",
+        "--replan",
+        "50",
+        "--replan-estimate",
+        "5",
+        "--out",
+        &study.to_string_lossy(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error: --replan-estimate: 5 s is too slow for this system"),
+        "{err}"
+    );
     let zero = write("zero.toml", "max_iters = 0");
     let out = run(&["simulate", "--scenario", &zero]);
     assert_eq!(out.status.code(), Some(1));
@@ -171,7 +202,7 @@ fn bad_replan_input_is_a_one_line_error() {
         ),
         (
             vec!["--replan", "50", "--replan-estimate", "5"],
-            "`replan.estimate`: 5 s is too slow for this system",
+            "error: --replan-estimate: 5 s is too slow for this system",
         ),
         (vec!["--replan-correction", "body"], "--replan-correction"),
         (vec!["--replan-hold-blend", "3"], "--replan-hold-blend"),

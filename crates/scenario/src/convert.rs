@@ -409,6 +409,22 @@ impl Scenario {
         Ok(o)
     }
 
+    /// The document's own error for a simulator setting refused only once a run starts (e.g.
+    /// a state estimate too slow for the plant, `simulation.replan.estimate`): at the flag or
+    /// the file's line that gave the key, as the document's other errors are; `None` for every
+    /// other error, which the caller reports as it is.
+    pub fn setting_error(&self, e: &shapeplan_problem::ProblemError) -> Option<ScenarioError> {
+        match e {
+            shapeplan_problem::ProblemError::Sim(SimError::Setting { field, reason }) => {
+                Some(self.sim_error(SimError::Setting {
+                    field,
+                    reason: reason.clone(),
+                }))
+            }
+            _ => None,
+        }
+    }
+
     /// A simulator error at the document's key it is about.
     pub(crate) fn sim_error(&self, e: SimError) -> ScenarioError {
         match &e {
