@@ -43,15 +43,7 @@ pub fn run(m: &ArgMatches) -> Result<()> {
     shapeplan_report::atomic::check_output(&out, &shapeplan_montecarlo::files::NAMES)?;
     let range = shard.range(study.trials);
     let progress = Progress::new(format!("montecarlo {shard}"), "trials", range.len(), json);
-    // A setting refused only once the trials start is named as the document gives it.
-    let trials = study
-        .run(range, &|| progress.tick(false, None))
-        .map_err(|e| match &e {
-            shapeplan_montecarlo::StudyError::Problem(p) => s
-                .setting_error(p)
-                .map_or_else(|| anyhow::Error::from(e), anyhow::Error::from),
-            _ => anyhow::Error::from(e),
-        })?;
+    let trials = study.run(range, &|| progress.tick(false, None))?;
     progress.finish();
     let manifest =
         shapeplan_montecarlo::files::hashed(&Manifest::of(study, shard, &trials), &trials)?;

@@ -105,12 +105,7 @@ pub fn simulate(m: &ArgMatches) -> Result<()> {
             }
             _ => ("custom".to_string(), Reference::NONE),
         };
-        // A setting refused only once the run starts is named as the document gives it.
-        let out = problem.simulate().map_err(|e| match s.setting_error(&e) {
-            Some(named) => anyhow::Error::from(named),
-            None => anyhow::Error::from(e),
-        })?;
-        (out, name, paper, problem.output)
+        (problem.simulate()?, name, paper, problem.output)
     };
     let mut doc = report::summary(&out, &name, &paper);
     if let (Some((n, problem)), Some(o)) = (&nav, doc.as_object_mut()) {

@@ -133,6 +133,42 @@ pub fn check_control_rate(
     choice.visit(Check(settings))?.map_err(ProblemError::Sim)
 }
 
+/// The replan-start state estimate of `settings` (its `replan.estimate` time constant, where
+/// it is positive) checked on `choice`'s nominal model at the rate the run will use
+/// (`shapeplan_sim::stability::resolve_rate`), as [`check_control_rate`] checks the rate: what
+/// a front end asks before any work, so that a time constant too slow for the plant is refused
+/// naming the setting as the user wrote it. The estimate's error depends on the plant and the
+/// control rate only, so the run, which checks again, refuses the same. Where the rate itself
+/// cannot be resolved or the loop designed, `Ok`: the run reports that.
+pub fn check_estimate(
+    choice: &SystemChoice,
+    settings: &shapeplan_sim::LoopSettings,
+) -> Result<(), ProblemError> {
+    struct Check<'a>(&'a shapeplan_sim::LoopSettings);
+    impl SystemVisitor for Check<'_> {
+        type Output = Result<(), shapeplan_sim::SimError>;
+        fn visit<S, const NX: usize, const NS: usize, const N: usize>(self, sys: &S) -> Self::Output
+        where
+            S: ShapeAcceleratedSystem<NX, NS, N>,
+        {
+            let tau = self.0.replan.as_ref().map_or(0.0, |r| r.estimate);
+            if tau <= 0.0 {
+                return Ok(());
+            }
+            let Ok((s, _)) = shapeplan_sim::stability::resolve_rate(sys, self.0) else {
+                return Ok(());
+            };
+            let Ok(one) =
+                shapeplan_sim::stability::closed_loop_transition::<S, NX, NS, N>(sys, &s.control)
+            else {
+                return Ok(());
+            };
+            shapeplan_sim::estimate::Estimate::<N, NS>::new(&one, &s.control, tau).map(|_| ())
+        }
+    }
+    choice.visit(Check(settings))?.map_err(ProblemError::Sim)
+}
+
 /// The typed problem as a Monte Carlo study's (`shapeplan-montecarlo`, which depends on
 /// `shapeplan-results` and not on this crate): planned once by [`Problem::plan_once`].
 impl shapeplan_results::StudyProblem for Problem {

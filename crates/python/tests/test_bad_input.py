@@ -218,3 +218,12 @@ def test_issue_22_a_huge_array_is_refused_before_it_is_converted():
         S.Problem(trajectory={"kind": "bezier", "points": big, "duration": 10.0})
     assert "50000000 values" in str(e.value)
     assert time.monotonic() - start < 2
+
+
+def test_a_state_estimate_too_slow_for_the_plant_is_refused_naming_the_key():
+    """A replan-start estimate whose time constant the plant's unstable mode outruns is refused
+    before any work, naming the key as the CLI does (`--replan-estimate` there)."""
+    with pytest.raises(shapeplan.Error) as e:
+        S.simulate(S.Problem(simulation={"replan": {"hz": 50.0, "estimate": 5.0}}))
+    assert "simulation.replan.estimate" in str(e.value), str(e.value)
+    assert "5 s is too slow for this system" in str(e.value), str(e.value)

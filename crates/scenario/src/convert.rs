@@ -90,6 +90,16 @@ impl Scenario {
                 Err(e) => return Err(self.system_error(e)),
             }
         }
+        // A state estimate too slow for the plant, named as written (the run would refuse it
+        // only once it starts).
+        match shapeplan_problem::prepared::check_estimate(&system, &simulation.settings) {
+            Ok(()) => {}
+            Err(shapeplan_problem::ProblemError::Sim(SimError::Setting { reason, .. })) => {
+                let key = "simulation.replan.estimate";
+                return Err(self.error_at_path(key, key, reason));
+            }
+            Err(e) => return Err(self.system_error(e)),
+        }
         // An empty folder would write into the working directory, unasked.
         if self
             .spec
@@ -407,22 +417,6 @@ impl Scenario {
         }
         o.validate().map_err(in_file)?;
         Ok(o)
-    }
-
-    /// The document's own error for a simulator setting refused only once a run starts (e.g.
-    /// a state estimate too slow for the plant, `simulation.replan.estimate`): at the flag or
-    /// the file's line that gave the key, as the document's other errors are; `None` for every
-    /// other error, which the caller reports as it is.
-    pub fn setting_error(&self, e: &shapeplan_problem::ProblemError) -> Option<ScenarioError> {
-        match e {
-            shapeplan_problem::ProblemError::Sim(SimError::Setting { field, reason }) => {
-                Some(self.sim_error(SimError::Setting {
-                    field,
-                    reason: reason.clone(),
-                }))
-            }
-            _ => None,
-        }
     }
 
     /// A simulator error at the document's key it is about.
